@@ -1,0 +1,78 @@
+cmake_minimum_required(VERSION 3.18)
+project(pastel VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(PASTEL_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(PASTEL_BUILD_BENCH "Build the Google Benchmark clients" ON)
+
+find_package(OpenCL REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(Boost 1.74 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(Threads REQUIRED)
+
+include(cmake/EmbedKernels.cmake)
+
+add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+# Boost.Compute 1.74 and the OpenCL 3.0 headers disagree unless the target version is pinned.
+add_compile_definitions(CL_TARGET_OPENCL_VERSION=120 BOOST_COMPUTE_USE_CPP11)
+
+pastel_embed_kernels(pastel_kernels
+  kernels/rng.h
+  kernels/load.cl
+  kernels/gradient.cl
+  kernels/etf.cl
+  kernels/segment.cl
+  kernels/directions.cl
+  kernels/darts.cl
+  kernels/noise.cl
+  kernels/thick_filter.cl
+  kernels/composite.cl)
+
+add_library(pastel_core
+  host/device.cpp
+  host/program_cache.cpp
+  host/error.cpp
+  pipeline/graph.cpp
+  pipeline/image.cpp
+  pipeline/presets.cpp
+  pipeline/regions.cpp
+  pipeline/region_statistics.cpp
+  pipeline/dart_set.cpp
+  pipeline/stroke_table.cpp
+  pipeline/stages/stage_util.cpp
+  pipeline/stages/load_stage.cpp
+  pipeline/stages/etf_stage.cpp
+  pipeline/stages/segment_stage.cpp
+  pipeline/stages/directions_stage.cpp
+  pipeline/stages/stroke_stage.cpp
+  pipeline/stages/darts_stage.cpp
+  pipeline/stages/noise_stage.cpp
+  pipeline/stages/thick_filter_stage.cpp
+  pipeline/stages/composite_stage.cpp
+  pipeline/pastel_style.cpp)
+target_include_directories(pastel_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${Boost_INCLUDE_DIRS})
+target_include_directories(pastel_core SYSTEM PUBLIC ${Boost_INCLUDE_DIRS})
+target_link_libraries(pastel_core PUBLIC OpenCL::OpenCL pastel_kernels Threads::Threads)
+
+add_library(pastel_io apps/image_io.cpp)
+target_include_directories(pastel_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(pastel_io PUBLIC pastel_core ${OpenCV_LIBS})
+
+add_executable(pastel apps/pastel.cpp apps/region_map.cpp apps/stage_dump.cpp)
+target_link_libraries(pastel PRIVATE pastel_io CLI11::CLI11 nlohmann_json::nlohmann_json)
+
+if(PASTEL_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(PASTEL_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,87 @@
+#include "apps/image_io.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <random>
+
+#include "host/error.hpp"
+
+namespace pastel {
+namespace fs = std::filesystem;
+
+RawImage load_image(const std::string& path) {
+  std::error_code error;
+  if (!fs::exists(path, error)) throw Error("input '" + path + "' does not exist");
+  if (fs::is_directory(path, error)) throw Error("input '" + path + "' is a folder, not an image");
+  if (!std::ifstream(path, std::ios::binary).good()) throw Error("input '" + path + "' cannot be read");
+  cv::Mat mat;
+  try {
+    mat = cv::imread(path, cv::IMREAD_UNCHANGED | cv::IMREAD_ANYDEPTH | cv::IMREAD_ANYCOLOR);
+  } catch (const cv::Exception&) {
+    mat.release();
+  }
+  if (mat.empty()) throw Error("input '" + path + "' is not an image OpenCV can decode (or it is empty)");
+  if (mat.depth() == CV_8S || mat.depth() == CV_16S || mat.depth() == CV_32S || mat.depth() == CV_64F) {
+    mat.convertTo(mat, CV_32F, mat.depth() == CV_64F ? 1.0 : 1.0 / 65535.0);
+  }
+  if (mat.channels() == 2) throw Error("input '" + path + "' has 2 channels (gray, RGB or RGBA expected)");
+  RawImage image;
+  image.size = {mat.cols, mat.rows};
+  image.channels = mat.channels();
+  image.bytes_per_sample = static_cast<int>(mat.elemSize1());
+  const cv::Mat continuous = mat.isContinuous() ? mat : mat.clone();
+  image.samples.assign(continuous.datastart, continuous.dataend);
+  validate(image);
+  return image;
+}
+
+void check_output_path(const std::string& output, const std::string& input) {
+  std::error_code error;
+  const fs::path out(output);
+  if (output.empty()) throw Error("no output path given (-o)");
+  if (fs::exists(out, error) && fs::exists(input, error) && fs::equivalent(out, input, error)) {
+    throw Error("output '" + output + "' is the input; refusing to overwrite it");
+  }
+  const fs::path folder = out.has_parent_path() ? out.parent_path() : fs::path(".");
+  if (!fs::is_directory(folder, error)) throw Error("output folder '" + folder.string() + "' does not exist");
+  if (fs::is_directory(out, error)) throw Error("output '" + output + "' is a folder");
+  if (!cv::haveImageWriter(output)) throw Error("output '" + output + "': unknown image type (use .png, .jpg or .tif)");
+}
+
+void save_image(const std::string& path, const FloatImage& image) {
+  const bool sixteen = [&] {
+    const auto ext = fs::path(path).extension().string();
+    return ext == ".tif" || ext == ".tiff";
+  }();
+  const int depth = sixteen ? CV_16U : CV_8U;
+  const double scale = sixteen ? 65535.0 : 255.0;
+  cv::Mat rgb(image.size.height, image.size.width, CV_32FC(image.channels), const_cast<float*>(image.data.data()));
+  cv::Mat out;
+  rgb.convertTo(out, CV_MAKETYPE(depth, image.channels), scale);
+  if (image.channels == 3) cv::cvtColor(out, out, cv::COLOR_RGB2BGR);
+
+  const fs::path target(path);
+  std::random_device entropy;
+  const fs::path temporary =
+      target.parent_path() / (".pastel-" + std::to_string(entropy()) + "-" + target.filename().string());
+  bool written = false;
+  try {
+    written = cv::imwrite(temporary.string(), out);
+  } catch (const cv::Exception&) {
+    written = false;
+  }
+  std::error_code error;
+  if (!written) {
+    fs::remove(temporary, error);
+    throw Error("could not write '" + path + "'");
+  }
+  fs::rename(temporary, target, error);
+  if (error) {
+    fs::remove(temporary, error);
+    throw Error("could not move the finished image into '" + path + "'");
+  }
+}
+
+}  // namespace pastel

@@ -1,0 +1,184 @@
+// The `pastel` command-line tool: parse, load, run a style, save. Everything else lives in the library.
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <optional>
+
+#include "apps/image_io.hpp"
+#include "apps/region_map.hpp"
+#include "apps/stage_dump.hpp"
+#include "host/device.hpp"
+#include "host/error.hpp"
+#include "pipeline/pastel_style.hpp"
+#include "pipeline/presets.hpp"
+
+namespace {
+
+using namespace pastel;
+
+struct RenderArguments {
+  std::string input;
+  std::string output;
+  std::string style = "pastel";
+  std::string preset = "building";
+  std::optional<float> length, width, spread, density;
+  std::optional<int> along, across;
+  std::string composite = "media";
+  std::string saturated_on = "top";
+  std::string device;
+  std::string regions, region_presets;
+  std::string profile, dump_stages;
+  double memory_limit_mib = 0.0;
+  bool darker = false;
+  PastelOptions options;
+};
+
+int list_devices_command() {
+  const auto entries = list_devices();
+  if (entries.empty()) throw Error("no OpenCL device found; install a driver, e.g. `apt-get install pocl-opencl-icd`");
+  for (const auto& entry : entries) {
+    std::cout << entry.index << ": " << describe_device(entry.device) << "\n";
+  }
+  return 0;
+}
+
+int list_presets_command() {
+  std::cout << "name           l    w    S    T    tau  density  from Table 1\n";
+  for (const auto& preset : presets()) {
+    const auto& s = preset.stroke;
+    std::printf("%-13s %4g %4g %4d %4d %5g %6g    %s\n", preset.name.c_str(), s.length, s.width, s.along, s.across,
+                s.spread_degrees, s.density, preset.origin.c_str());
+  }
+  return 0;
+}
+
+void write_profile(const std::string& path, const Runtime& runtime, const RunReport& report) {
+  nlohmann::json stages = nlohmann::json::array();
+  for (const auto& stage : report.stages) {
+    stages.push_back({{"name", stage.name}, {"ms", stage.ms()}, {"device_ms", stage.device_ms}, {"host_ms", stage.host_ms}});
+  }
+  const nlohmann::json document = {{"device", runtime.device().name()},
+                                   {"stages", stages},
+                                   {"total_ms", report.wall_ms},
+                                   {"peak_device_bytes", report.peak_device_bytes}};
+  const std::string temporary = path + ".partial";
+  {
+    std::ofstream file(temporary);
+    file << document.dump(2) << "\n";
+    if (!file) throw Error("could not write profile '" + path + "'");
+  }
+  std::filesystem::rename(temporary, path);
+}
+
+int render_command(RenderArguments& args) {
+  if (args.style != "pastel") throw Error("unknown style '" + args.style + "' (known: pastel)");
+  check_output_path(args.output, args.input);
+  if (!args.profile.empty()) check_output_path(args.profile + ".png", args.input);
+  if (args.regions.empty() != args.region_presets.empty()) {
+    throw Error("--regions and --region-presets go together");
+  }
+  if (args.composite != "media" && args.composite != "alpha") {
+    throw Error("--composite must be media or alpha, got '" + args.composite + "'");
+  }
+  if (args.saturated_on != "top" && args.saturated_on != "bottom") {
+    throw Error("--saturated-on must be top or bottom, got '" + args.saturated_on + "'");
+  }
+  auto& options = args.options;
+  StrokeParams stroke = find_preset(args.preset).stroke;
+  if (args.length) stroke.length = *args.length;
+  if (args.width) stroke.width = *args.width;
+  if (args.along) stroke.along = *args.along;
+  if (args.across) stroke.across = *args.across;
+  if (args.spread) stroke.spread_degrees = *args.spread;
+  if (args.density) stroke.density = *args.density;
+  validate(stroke);
+  options.region_strokes = {stroke};
+  options.composite.mode = args.composite == "alpha" ? Compositing::Alpha : Compositing::Media;
+  options.coordination.darker = args.darker;
+  options.coordination.saturated_on_top = args.saturated_on == "top";
+
+  Runtime runtime(args.device);
+  if (args.memory_limit_mib > 0.0) runtime.set_memory_limit(static_cast<std::size_t>(args.memory_limit_mib * 1048576.0));
+  auto image = std::make_shared<RawImage>(load_image(args.input));
+  if (!args.regions.empty()) {
+    auto assignment = load_region_map(args.regions, args.region_presets, image->size, stroke);
+    for (const auto& row : assignment.rows) validate(row);
+    options.region_strokes = assignment.rows;
+    options.region_map = assignment.map;
+  }
+  Executor executor(runtime);
+  executor.keep_everything(!args.dump_stages.empty());
+  const auto rendering = render_pastel(runtime, image, options, &executor);
+  if (!args.dump_stages.empty()) dump_stages(runtime, executor, args.dump_stages);
+  save_image(args.output, rendering.picture);
+  if (!args.profile.empty()) write_profile(args.profile, runtime, rendering.report);
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"pastel: photographs into color-pastel drawings, on OpenCL"};
+  app.require_subcommand(1);
+  auto* devices = app.add_subcommand("devices", "list OpenCL platforms and devices");
+  auto* preset_list = app.add_subcommand("presets", "list the stroke presets (the pastel paper's Table 1)");
+  auto* render = app.add_subcommand("render", "render an image");
+
+  RenderArguments args;
+  auto& o = args.options;
+  render->add_option("input", args.input, "input photograph")->required();
+  render->add_option("-o,--output", args.output, "output image (.png, .jpg, .tif)")->required();
+  render->add_option("--style", args.style, "rendering style (pastel)");
+  render->add_option("--preset", args.preset, "stroke preset, see `pastel presets`");
+  render->add_option("-l,--length", args.length, "bold noise length l (pixels)");
+  render->add_option("-w,--width", args.width, "bold noise width w (pixels)");
+  render->add_option("-S,--along", args.along, "thick filter half length S (pixels)");
+  render->add_option("-T,--across", args.across, "thick filter half width T (pixels)");
+  render->add_option("--tau", args.spread, "thick filter angular spread (degrees)");
+  render->add_option("--density", args.density, "pigment coverage (1: the area once)");
+  render->add_option("--layers", o.layers, "number of pigment layers");
+  render->add_option("--composite", args.composite, "layer rendering: media (participating media) or alpha");
+  render->add_option("--seed", o.seed, "seed of every random choice");
+  render->add_option("--device", args.device, "OpenCL device: index, cpu, gpu or a name substring");
+  render->add_option("--seg-sigma", o.segment.sigma, "segmentation Gaussian sigma");
+  render->add_option("--seg-k", o.segment.k, "segmentation scale k");
+  render->add_option("--seg-min-size", o.segment.min_size, "segmentation minimum region size");
+  render->add_option("--etf-radius", o.etf.radius, "edge tangent flow radius");
+  render->add_option("--etf-iterations", o.etf.iterations, "edge tangent flow iterations");
+  render->add_option("--coordination", o.coordination.strength, "probability a stroke's colour is coordinated");
+  render->add_flag("--darker", args.darker, "coordinate towards darker colours (E = c^2)");
+  render->add_option("--saturated-on", args.saturated_on, "layer of the most saturated strokes: top or bottom");
+  render->add_option("--jitter", o.jitter_degrees, "random perturbation of stroke angles (degrees)");
+  render->add_option("--intensity-sigma", o.filter.intensity_sigma, "thick filter sigma2 on luminance");
+  render->add_option("--angle-sigma", o.filter.angle_sigma_ratio, "thick filter sigma1 as a fraction of tau");
+  render->add_flag("--sharp-boundaries", o.filter.sharp_boundaries, "never smear across segmentation boundaries");
+  render->add_option("--grain", o.composite.grain, "how much more pigment the paper's peaks catch");
+  render->add_option("--regions", args.regions, "label map: an image whose colours name regions");
+  render->add_option("--region-presets", args.region_presets, "JSON from #rrggbb to preset (or preset + overrides)");
+  render->add_option("--profile", args.profile, "write per-stage times as JSON");
+  render->add_option("--dump-stages", args.dump_stages, "write every stage's output into this folder");
+  render->add_option("--device-memory-limit", args.memory_limit_mib, "pretend the device has only this many MiB");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& help) {
+    return app.exit(help);
+  } catch (const CLI::CallForAllHelp& help) {
+    return app.exit(help);
+  } catch (const CLI::ParseError& error) {
+    std::cerr << "pastel: error: " << error.what() << "\n";
+    return 2;
+  }
+  try {
+    if (*devices) return list_devices_command();
+    if (*preset_list) return list_presets_command();
+    if (*render) return render_command(args);
+  } catch (const std::exception& error) {
+    std::cerr << "pastel: error: " << error.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,125 @@
+#include "apps/stage_dump.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "host/error.hpp"
+
+namespace pastel {
+
+namespace {
+
+template <class T>
+std::vector<T> read_all(Runtime& runtime, compute::buffer& buffer, std::size_t count) {
+  std::vector<T> values(count);
+  runtime.queue().enqueue_read_buffer(buffer, 0, count * sizeof(T), values.data());
+  return values;
+}
+
+void write(const std::filesystem::path& path, const cv::Mat& image) {
+  if (!cv::imwrite(path.string(), image)) throw Error("could not write stage dump '" + path.string() + "'");
+}
+
+cv::Mat rgba_to_bgr8(const float* rgba, int width, int height) {
+  cv::Mat rgba_mat(height, width, CV_32FC4, const_cast<float*>(rgba));
+  cv::Mat bgr;
+  cv::cvtColor(rgba_mat, bgr, cv::COLOR_RGBA2BGR);
+  bgr.convertTo(bgr, CV_8UC3, 255.0);
+  return bgr;
+}
+
+}  // namespace
+
+void dump_stages(Runtime& runtime, const Executor& executor, const std::string& folder) {
+  namespace fs = std::filesystem;
+  std::error_code error;
+  fs::create_directories(folder, error);
+  if (!fs::is_directory(folder)) throw Error("cannot create stage dump folder '" + folder + "'");
+  auto& mutable_executor = const_cast<Executor&>(executor);
+  for (const auto& spec : executor.retained()) {
+    if (spec.view == View::None) continue;
+    auto& buffer = mutable_executor.buffer(spec.name);
+    const int w = spec.width;
+    const int h = spec.height;
+    const std::size_t pixels = static_cast<std::size_t>(w) * h;
+    const fs::path base = fs::path(folder) / spec.name;
+    switch (spec.view) {
+      case View::Gray: {
+        auto values = read_all<float>(runtime, buffer, pixels);
+        cv::Mat gray(h, w, CV_32F, values.data());
+        cv::Mat out;
+        gray.convertTo(out, CV_8U, 255.0);
+        write(base.string() + ".png", out);
+        break;
+      }
+      case View::Rgba: {
+        auto values = read_all<float>(runtime, buffer, 4 * pixels);
+        write(base.string() + ".png", rgba_to_bgr8(values.data(), w, h));
+        break;
+      }
+      case View::Flow: {
+        auto values = read_all<float>(runtime, buffer, 2 * pixels);
+        cv::Mat hsv(h, w, CV_8UC3);
+        for (std::size_t i = 0; i < pixels; ++i) {
+          const float x = values[2 * i];
+          const float y = values[2 * i + 1];
+          const float length = std::hypot(x, y);
+          // A stroke direction has no sign: the doubled angle maps d and -d to one hue.
+          const double doubled = std::atan2(2.0 * x * y, x * x - y * y);
+          const double hue = (doubled + M_PI) / (2.0 * M_PI) * 180.0;
+          hsv.at<cv::Vec3b>(static_cast<int>(i / w), static_cast<int>(i % w)) =
+              cv::Vec3b(static_cast<uchar>(std::min(179.0, hue)), 200, static_cast<uchar>(length > 0.5f ? 255 : 0));
+        }
+        cv::Mat bgr;
+        cv::cvtColor(hsv, bgr, cv::COLOR_HSV2BGR);
+        write(base.string() + ".png", bgr);
+        break;
+      }
+      case View::Labels: {
+        cv::Mat out(h, w, CV_16U);
+        if (spec.bytes == pixels * 4) {
+          const auto values = read_all<std::uint32_t>(runtime, buffer, pixels);
+          for (std::size_t i = 0; i < pixels; ++i) out.at<std::uint16_t>(static_cast<int>(i / w), static_cast<int>(i % w)) = static_cast<std::uint16_t>(std::min<std::uint32_t>(values[i], 65535));
+        } else {
+          const auto values = read_all<unsigned char>(runtime, buffer, pixels);
+          for (std::size_t i = 0; i < pixels; ++i) out.at<std::uint16_t>(static_cast<int>(i / w), static_cast<int>(i % w)) = values[i];
+        }
+        write(base.string() + ".png", out);
+        break;
+      }
+      case View::Mask: {
+        auto values = read_all<unsigned char>(runtime, buffer, pixels);
+        cv::Mat mask(h, w, CV_8U, values.data());
+        write(base.string() + ".png", mask * 255);
+        break;
+      }
+      case View::Layers: {
+        auto values = read_all<float>(runtime, buffer, 4 * pixels * static_cast<std::size_t>(spec.planes));
+        for (int layer = 0; layer < spec.planes; ++layer) {
+          const float* plane = values.data() + 4 * pixels * static_cast<std::size_t>(layer);
+          cv::Mat density(h, w, CV_8U);
+          std::vector<float> color(4 * pixels);
+          for (std::size_t i = 0; i < pixels; ++i) {
+            const float d = plane[4 * i + 3];
+            density.at<uchar>(static_cast<int>(i / w), static_cast<int>(i % w)) =
+                static_cast<uchar>(std::lround(255.0f * std::min(1.0f, std::max(0.0f, d))));
+            // Premultiplied noise is shown unpremultiplied, so both dumps read as colours.
+            const float scale = spec.name == "noise" ? (d > 0.0f ? 1.0f / d : 0.0f) : 1.0f;
+            for (int c = 0; c < 3; ++c) color[4 * i + c] = std::min(1.0f, plane[4 * i + c] * scale);
+            color[4 * i + 3] = 1.0f;
+          }
+          const std::string prefix = base.string() + "-" + std::to_string(layer);
+          write(prefix + "-density.png", density);
+          write(prefix + "-color.png", rgba_to_bgr8(color.data(), w, h));
+        }
+        break;
+      }
+      case View::None:
+        break;
+    }
+  }
+}
+
+}  // namespace pastel

@@ -1,0 +1,101 @@
+#include "host/device.hpp"
+
+#include <algorithm>
+#include <boost/compute/system.hpp>
+#include <cctype>
+
+#include "host/error.hpp"
+
+namespace pastel {
+namespace compute = boost::compute;
+
+namespace {
+
+std::string lower(std::string text) {
+  std::transform(text.begin(), text.end(), text.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return text;
+}
+
+bool is_index(const std::string& spec) {
+  return !spec.empty() && std::all_of(spec.begin(), spec.end(), [](unsigned char c) { return std::isdigit(c); });
+}
+
+}  // namespace
+
+std::vector<DeviceEntry> list_devices() {
+  std::vector<DeviceEntry> entries;
+  std::vector<compute::platform> platforms;
+  try {
+    platforms = compute::system::platforms();
+  } catch (const compute::opencl_error&) {
+    // The ICD loader reports "no platform" as an error; for us it is an empty list.
+  }
+  for (const auto& platform : platforms) {
+    std::vector<compute::device> devices;
+    try {
+      devices = platform.devices();
+    } catch (const compute::opencl_error&) {
+      continue;
+    }
+    for (const auto& device : devices) {
+      entries.push_back({static_cast<int>(entries.size()), platform.name(), device});
+    }
+  }
+  return entries;
+}
+
+compute::device choose_device(const std::string& spec) {
+  const auto entries = list_devices();
+  if (entries.empty()) {
+    throw Error("no OpenCL device found; install a driver, e.g. `apt-get install pocl-opencl-icd` for the CPU");
+  }
+  const auto by_type = [&](cl_device_type type) -> const DeviceEntry* {
+    for (const auto& entry : entries) {
+      if (entry.device.type() & type) return &entry;
+    }
+    return nullptr;
+  };
+  const std::string wanted = lower(spec);
+  if (wanted.empty()) {
+    if (const auto* gpu = by_type(CL_DEVICE_TYPE_GPU)) return gpu->device;
+    if (const auto* cpu = by_type(CL_DEVICE_TYPE_CPU)) return cpu->device;
+    return entries.front().device;
+  }
+  if (wanted == "gpu" || wanted == "cpu") {
+    const auto* found = by_type(wanted == "gpu" ? CL_DEVICE_TYPE_GPU : CL_DEVICE_TYPE_CPU);
+    if (!found) throw Error("no OpenCL " + wanted + " device found (see `pastel devices`)");
+    return found->device;
+  }
+  if (is_index(wanted)) {
+    const auto index = std::stoul(wanted);
+    if (index >= entries.size()) {
+      throw Error("device index " + spec + " is out of range: " + std::to_string(entries.size()) +
+                  " device(s) found (see `pastel devices`)");
+    }
+    return entries[index].device;
+  }
+  for (const auto& entry : entries) {
+    if (lower(entry.device.name()).find(wanted) != std::string::npos ||
+        lower(entry.platform).find(wanted) != std::string::npos) {
+      return entry.device;
+    }
+  }
+  throw Error("no OpenCL device matches '" + spec + "' (see `pastel devices`)");
+}
+
+std::string describe_device(const compute::device& device) {
+  const char* type = (device.type() & CL_DEVICE_TYPE_GPU) ? "GPU" : (device.type() & CL_DEVICE_TYPE_CPU) ? "CPU" : "other";
+  return device.name() + " (" + type + ", " + device.platform().name() + ", " +
+         std::to_string(device.compute_units()) + " compute units, " +
+         std::to_string(device.global_memory_size() >> 20) + " MiB)";
+}
+
+Runtime::Runtime(const compute::device& device)
+    : device_(device),
+      context_(device),
+      queue_(context_, device, compute::command_queue::enable_profiling),
+      programs_(context_),
+      memory_limit_(device.global_memory_size()) {}
+
+}  // namespace pastel

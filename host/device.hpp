@@ -1,0 +1,49 @@
+#pragma once
+#include <algorithm>
+#include <boost/compute/command_queue.hpp>
+#include <boost/compute/context.hpp>
+#include <boost/compute/device.hpp>
+#include <string>
+#include <vector>
+
+#include "host/program_cache.hpp"
+
+namespace pastel {
+
+struct DeviceEntry {
+  int index;  // position in the flat list across platforms, as `pastel devices` prints it
+  std::string platform;
+  boost::compute::device device;
+};
+
+std::vector<DeviceEntry> list_devices();
+
+// spec: "" (first GPU, else first CPU), an index, "cpu", "gpu", or a substring of the device or platform name.
+boost::compute::device choose_device(const std::string& spec);
+
+std::string describe_device(const boost::compute::device& device);
+
+// One device, its context, a profiling in-order queue and the program cache: what every stage runs on.
+class Runtime {
+ public:
+  explicit Runtime(const boost::compute::device& device);
+  explicit Runtime(const std::string& device_spec) : Runtime(choose_device(device_spec)) {}
+
+  const boost::compute::device& device() const { return device_; }
+  boost::compute::context& context() { return context_; }
+  boost::compute::command_queue& queue() { return queue_; }
+  ProgramCache& programs() { return programs_; }
+  // Device memory the executor may allocate: the device's own size unless lowered (to try how a smaller
+  // device copes with an image).
+  std::size_t memory_limit() const { return memory_limit_; }
+  void set_memory_limit(std::size_t bytes) { memory_limit_ = std::min<std::size_t>(bytes, memory_limit_); }
+
+ private:
+  boost::compute::device device_;
+  boost::compute::context context_;
+  boost::compute::command_queue queue_;
+  ProgramCache programs_;
+  std::size_t memory_limit_;
+};
+
+}  // namespace pastel

@@ -1,0 +1,28 @@
+#pragma once
+#include <boost/compute/context.hpp>
+#include <boost/compute/kernel.hpp>
+#include <boost/compute/program.hpp>
+#include <map>
+#include <string>
+#include <utility>
+
+namespace pastel {
+
+// Builds each (kernel file, options) program once per context from the sources embedded at build time.
+// Every program is prefixed with rng.h, the counter-based generator the host shares with the kernels.
+class ProgramCache {
+ public:
+  explicit ProgramCache(const boost::compute::context& context) : context_(context) {}
+
+  boost::compute::program& program(const std::string& file, const std::string& options = "");
+  boost::compute::kernel kernel(const std::string& file, const std::string& name, const std::string& options = "");
+
+ private:
+  boost::compute::context context_;
+  std::map<std::pair<std::string, std::string>, boost::compute::program> programs_;
+};
+
+// The source of one embedded kernel file; throws pastel::Error for an unknown name.
+const char* kernel_source(const std::string& file);
+
+}  // namespace pastel

@@ -1,0 +1,54 @@
+/* Paper and layered rendering (pastel paper §5). */
+
+/* Value noise on a lattice of `scale` pixels, smoothstep-interpolated, from the seeded hash. */
+inline float lattice_value(uint seed, uint octave, int ix, int iy) {
+  return pastel_uniform(seed, PASTEL_STREAM_PAPER, pastel_mix(octave * 0x632be5abu ^ (uint)ix) ^ ((uint)iy * 0x85ebca6bu));
+}
+
+inline float value_noise(uint seed, uint octave, float x, float y, float scale) {
+  const float gx = x / scale;
+  const float gy = y / scale;
+  const int ix = (int)floor(gx);
+  const int iy = (int)floor(gy);
+  float fx = gx - (float)ix;
+  float fy = gy - (float)iy;
+  fx = fx * fx * (3.0f - 2.0f * fx);
+  fy = fy * fy * (3.0f - 2.0f * fy);
+  const float a = lattice_value(seed, octave, ix, iy);
+  const float b = lattice_value(seed, octave, ix + 1, iy);
+  const float c = lattice_value(seed, octave, ix, iy + 1);
+  const float d = lattice_value(seed, octave, ix + 1, iy + 1);
+  return mix(mix(a, b, fx), mix(c, d, fx), fy);
+}
+
+/* A height field in [0,1] with mean 1/2: fine tooth (about 2 px) over a coarser grain (about 9 px),
+ * stretched a little along x as laid paper is. */
+__kernel void paper_height(int width, int height, uint seed, __global float* paper) {
+  const int x = get_global_id(0);
+  const int y = get_global_id(1);
+  if (x >= width || y >= height) return;
+  const float fine = value_noise(seed, 1u, (float)x * 0.8f, (float)y, 2.0f);
+  const float coarse = value_noise(seed, 2u, (float)x * 0.7f, (float)y, 9.0f);
+  paper[y * width + x] = 0.6f * fine + 0.4f * coarse;
+}
+
+/* L_0 = paper colour times its texture; then, bottom to top,
+ *   media: L_i = D_i C_i + (1 - D_i)^2 L_{i-1}      alpha: L_i = D_i C_i + (1 - D_i) L_{i-1}
+ * Pigment catches on the paper's peaks: D is scaled by 1 + grain (2h - 1). */
+__kernel void composite_layers(__global const float4* filtered, __global const float* paper, int count,
+                               float4 paper_color, float paper_texture, float grain, __global float4* out) {
+  const int i = get_global_id(0);
+  if (i >= count) return;
+  const float h = paper[i];
+  float3 result = paper_color.xyz * (1.0f - paper_texture * (1.0f - h));
+  for (int l = 0; l < LAYERS; ++l) {
+    const float4 layer = filtered[l * count + i];
+    const float d = clamp(layer.w * (1.0f + grain * (2.0f * h - 1.0f)), 0.0f, 1.0f);
+#ifdef ALPHA_BLEND
+    result = d * layer.xyz + (1.0f - d) * result;
+#else
+    result = d * layer.xyz + (1.0f - d) * (1.0f - d) * result;
+#endif
+  }
+  out[i] = (float4)(clamp(result, 0.0f, 1.0f), 1.0f);
+}

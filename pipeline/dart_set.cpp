@@ -1,0 +1,172 @@
+#include "pipeline/dart_set.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <mutex>
+#include <numeric>
+#include <queue>
+#include <tuple>
+
+#include "pipeline/rng.hpp"
+
+namespace pastel {
+
+namespace {
+
+// Points of a torus in a uniform grid of buckets, for neighbour queries within `radius`.
+class TorusGrid {
+ public:
+  TorusGrid(const std::vector<Point>& points, const std::vector<int>& alive, float tile, float radius)
+      : points_(points), tile_(tile) {
+    side_ = std::max(1, static_cast<int>(tile / radius));
+    bucket_ = tile / static_cast<float>(side_);
+    buckets_.resize(static_cast<std::size_t>(side_) * side_);
+    for (int i : alive) buckets_[index(points[i])].push_back(i);
+  }
+
+  template <class F>
+  void for_neighbours(int i, float radius, F&& visit) const {
+    const Point& p = points_[i];
+    const int reach = static_cast<int>(std::ceil(radius / bucket_));
+    const int bx = cell(p[0]);
+    const int by = cell(p[1]);
+    const int span = std::min(2 * reach + 1, side_);
+    for (int dy = 0; dy < span; ++dy) {
+      for (int dx = 0; dx < span; ++dx) {
+        const int cx = ((bx - reach + dx) % side_ + side_) % side_;
+        const int cy = ((by - reach + dy) % side_ + side_) % side_;
+        for (int j : buckets_[static_cast<std::size_t>(cy) * side_ + cx]) {
+          if (j == i) continue;
+          const float d = distance(p, points_[j]);
+          if (d < radius) visit(j, d);
+        }
+      }
+    }
+  }
+
+  float distance(const Point& a, const Point& b) const {
+    float dx = std::fabs(a[0] - b[0]);
+    float dy = std::fabs(a[1] - b[1]);
+    dx = std::min(dx, tile_ - dx);
+    dy = std::min(dy, tile_ - dy);
+    return std::sqrt(dx * dx + dy * dy);
+  }
+
+ private:
+  int cell(float v) const { return std::min(side_ - 1, static_cast<int>(v / bucket_)); }
+  std::size_t index(const Point& p) const { return static_cast<std::size_t>(cell(p[1])) * side_ + cell(p[0]); }
+
+  const std::vector<Point>& points_;
+  float tile_;
+  int side_ = 1;
+  float bucket_ = 1.0f;
+  std::vector<std::vector<int>> buckets_;
+};
+
+// Removes points from `alive` until `target` remain, the most crowded first (Yuksel's weights
+// w = (1 - d / 2r_max)^8 with d clamped below at 2r_min); returns the removed points in removal order.
+std::vector<int> eliminate(const std::vector<Point>& points, std::vector<int>& alive, std::size_t target, float tile) {
+  const float area = tile * tile;
+  const float r_max = std::sqrt(area / (2.0f * std::sqrt(3.0f) * static_cast<float>(target)));
+  const float ratio = static_cast<float>(target) / static_cast<float>(alive.size());
+  const float r_min = r_max * (1.0f - std::pow(ratio, 1.5f)) * 0.65f;
+  const float radius = 2.0f * r_max;
+  TorusGrid grid(points, alive, tile, radius);
+  const auto weight_of = [&](float d) {
+    const float clamped = std::max(d, 2.0f * r_min);
+    return std::pow(1.0f - clamped / radius, 8.0f);
+  };
+
+  std::vector<double> weight(points.size(), 0.0);
+  std::vector<char> removed(points.size(), 1);
+  for (int i : alive) removed[i] = 0;
+  for (int i : alive) {
+    grid.for_neighbours(i, radius, [&](int j, float d) {
+      if (!removed[j]) weight[i] += weight_of(d);
+    });
+  }
+  // Max-heap on (weight, index); stale entries are skipped when popped.
+  using Entry = std::pair<double, int>;
+  std::priority_queue<Entry> heap;
+  for (int i : alive) heap.emplace(weight[i], i);
+  std::vector<int> order;
+  std::size_t remaining = alive.size();
+  while (remaining > target && !heap.empty()) {
+    const auto [w, i] = heap.top();
+    heap.pop();
+    if (removed[i] || w != weight[i]) continue;
+    removed[i] = 1;
+    --remaining;
+    order.push_back(i);
+    grid.for_neighbours(i, radius, [&](int j, float d) {
+      if (removed[j]) return;
+      weight[j] -= weight_of(d);
+      heap.emplace(weight[j], j);
+    });
+  }
+  alive.erase(std::remove_if(alive.begin(), alive.end(), [&](int i) { return removed[i] != 0; }), alive.end());
+  return order;
+}
+
+}  // namespace
+
+std::vector<Point> progressive_poisson_sequence(int count, float tile, std::uint32_t seed) {
+  if (count <= 0) return {};
+  const std::size_t n = static_cast<std::size_t>(count);
+  std::vector<Point> candidates(5 * n);
+  for (std::size_t i = 0; i < candidates.size(); ++i) {
+    const auto c = static_cast<std::uint32_t>(i);
+    candidates[i] = {tile * rng::pastel_uniform(seed, PASTEL_STREAM_DART_CANDIDATE, 2 * c),
+                     tile * rng::pastel_uniform(seed, PASTEL_STREAM_DART_CANDIDATE, 2 * c + 1)};
+  }
+  std::vector<int> alive(candidates.size());
+  std::iota(alive.begin(), alive.end(), 0);
+  eliminate(candidates, alive, n, tile);
+
+  // Halving stages: the points removed while going from m to m/2 take ranks m-1 down to m/2.
+  std::vector<Point> sequence(n);
+  std::size_t m = alive.size();
+  while (m > 1) {
+    const std::size_t half = m / 2;
+    const auto removed = eliminate(candidates, alive, half, tile);
+    std::size_t rank = m;
+    for (int i : removed) sequence[--rank] = candidates[i];
+    m = half;
+  }
+  sequence[0] = candidates[alive.front()];
+  return sequence;
+}
+
+const DartSet& dart_set(int count, int tile, int cell, std::uint32_t seed) {
+  static std::mutex mutex;
+  static std::map<std::tuple<int, int, int, std::uint32_t>, DartSet> cache;
+  std::lock_guard<std::mutex> lock(mutex);
+  const auto key = std::make_tuple(count, tile, cell, seed);
+  if (auto found = cache.find(key); found != cache.end()) return found->second;
+
+  const auto sequence = progressive_poisson_sequence(count, static_cast<float>(tile), seed);
+  const int side = tile / cell;
+  const auto cell_of = [&](const Point& p) {
+    const int cx = std::min(side - 1, static_cast<int>(p[0]) / cell);
+    const int cy = std::min(side - 1, static_cast<int>(p[1]) / cell);
+    return cy * side + cx;
+  };
+  std::vector<std::uint32_t> order(sequence.size());
+  std::iota(order.begin(), order.end(), 0u);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::uint32_t a, std::uint32_t b) { return cell_of(sequence[a]) < cell_of(sequence[b]); });
+  DartSet set;
+  set.tile = tile;
+  set.cell = cell;
+  set.cell_first.assign(static_cast<std::size_t>(side) * side + 1, 0);
+  for (std::uint32_t rank : order) {
+    set.positions.push_back(sequence[rank]);
+    set.ranks.push_back(rank);
+    set.cell_first[static_cast<std::size_t>(cell_of(sequence[rank])) + 1]++;
+  }
+  std::partial_sum(set.cell_first.begin(), set.cell_first.end(), set.cell_first.begin());
+  return cache.emplace(key, std::move(set)).first->second;
+}
+
+}  // namespace pastel

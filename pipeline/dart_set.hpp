@@ -1,0 +1,27 @@
+#pragma once
+#include <array>
+#include <cstdint>
+#include <vector>
+
+namespace pastel {
+
+using Point = std::array<float, 2>;
+
+// A progressive Poisson-disk sequence on a torus of side `tile`: every prefix is itself well spread
+// (weighted sample elimination, Yuksel 2015, eliminating in halving stages). Seeded, host-only.
+std::vector<Point> progressive_poisson_sequence(int count, float tile, std::uint32_t seed);
+
+// The sequence laid out for the dart kernels: points sorted by (cell, rank) for a grid of `cell`-pixel
+// cells, with each point's rank and each cell's first index (cells + 1 entries).
+struct DartSet {
+  int tile = 0;
+  int cell = 0;
+  std::vector<Point> positions;
+  std::vector<std::uint32_t> ranks;
+  std::vector<std::uint32_t> cell_first;
+};
+
+// Cached per (count, tile, cell, seed): a render asks once, a batch shares it.
+const DartSet& dart_set(int count, int tile, int cell, std::uint32_t seed);
+
+}  // namespace pastel

@@ -1,0 +1,195 @@
+#include "pipeline/graph.hpp"
+
+#include <algorithm>
+#include <boost/compute/exception/opencl_error.hpp>
+#include <chrono>
+#include <set>
+
+#include "host/error.hpp"
+
+namespace pastel {
+
+namespace {
+double elapsed_ms(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - since).count();
+}
+}  // namespace
+
+compute::buffer& StageContext::buffer(const std::string& name) {
+  const auto found = buffers_.find(name);
+  if (found == buffers_.end()) throw std::logic_error("stage '" + stage_ + "' did not declare buffer '" + name + "'");
+  return *found->second;
+}
+
+compute::kernel StageContext::kernel(const std::string& file, const std::string& name, const std::string& options) {
+  return runtime_.programs().kernel(file, name, options);
+}
+
+void StageContext::launch(const compute::kernel& kernel, std::size_t global_x, std::size_t global_y) {
+  if (global_x == 0) return;
+  const std::size_t global[2] = {global_x, global_y == 0 ? 1 : global_y};
+  const cl_uint dims = global_y == 0 ? 1 : 2;
+  std::vector<cl_event> waits;
+  for (const auto& event : wait_for_) waits.push_back(event.get());
+  cl_event raw = nullptr;
+  const cl_int status =
+      clEnqueueNDRangeKernel(queue().get(), kernel.get(), dims, nullptr, global, nullptr,
+                             static_cast<cl_uint>(waits.size()), waits.empty() ? nullptr : waits.data(), &raw);
+  if (status != CL_SUCCESS) throw_opencl_error(stage_, "clEnqueueNDRangeKernel(" + kernel.name() + ")", status);
+  events_.emplace_back(raw, false);
+}
+
+void StageContext::host_work(const std::function<void()>& work) {
+  const auto start = std::chrono::steady_clock::now();
+  work();
+  host_ms_ += elapsed_ms(start);
+}
+
+Stage& Graph::add(std::unique_ptr<Stage> stage) {
+  stages_.push_back(std::move(stage));
+  return *stages_.back();
+}
+
+std::vector<Stage*> Executor::order(const Graph& graph) const {
+  const auto& stages = graph.stages();
+  std::map<std::string, std::size_t> producer;
+  for (std::size_t i = 0; i < stages.size(); ++i) {
+    for (const auto& name : stages[i]->outputs()) {
+      if (!producer.emplace(name, i).second) throw std::logic_error("two stages write buffer '" + name + "'");
+    }
+  }
+  std::vector<std::set<std::size_t>> needs(stages.size());
+  for (std::size_t i = 0; i < stages.size(); ++i) {
+    for (const auto& name : stages[i]->inputs()) {
+      const auto found = producer.find(name);
+      if (found == producer.end()) {
+        throw std::logic_error("stage '" + stages[i]->name() + "' reads '" + name + "' that no stage writes");
+      }
+      needs[i].insert(found->second);
+    }
+  }
+  // Kahn's algorithm, always taking the earliest-added ready stage, so the order is stable.
+  std::vector<Stage*> ordered;
+  std::vector<bool> done(stages.size(), false);
+  while (ordered.size() < stages.size()) {
+    bool progressed = false;
+    for (std::size_t i = 0; i < stages.size() && !progressed; ++i) {
+      if (done[i] || !std::all_of(needs[i].begin(), needs[i].end(), [&](std::size_t j) { return done[j]; })) continue;
+      done[i] = true;
+      ordered.push_back(stages[i].get());
+      progressed = true;
+    }
+    if (!progressed) throw std::logic_error("the stage graph has a cycle");
+  }
+  return ordered;
+}
+
+compute::buffer Executor::acquire(std::size_t bytes, const std::string& name) {
+  bytes = std::max<std::size_t>(bytes, 4);
+  // Best fit among freed buffers, but never waste more than half of one.
+  const auto found = pool_.lower_bound(bytes);
+  if (found != pool_.end() && found->first <= 2 * bytes) {
+    compute::buffer reused = found->second;
+    pool_.erase(found);
+    return reused;
+  }
+  const auto& device = runtime_.device();
+  if (bytes > device.get_info<cl_ulong>(CL_DEVICE_MAX_MEM_ALLOC_SIZE) ||
+      allocated_bytes_ + bytes > runtime_.memory_limit()) {
+    throw Error("the image needs more memory than device '" + device.name() + "' can hold (buffer '" + name +
+                "' of " + std::to_string(bytes >> 20) + " MiB on top of " + std::to_string(allocated_bytes_ >> 20) +
+                " MiB, limit " + std::to_string(runtime_.memory_limit() >> 20) + " MiB); try a smaller image");
+  }
+  try {
+    compute::buffer created(runtime_.context(), bytes);
+    allocated_bytes_ += bytes;
+    peak_bytes_ = std::max(peak_bytes_, allocated_bytes_);
+    return created;
+  } catch (const compute::opencl_error& error) {
+    throw_opencl_error("executor", "clCreateBuffer(" + name + ")", error.error_code());
+  }
+}
+
+void Executor::release(const std::string& name) {
+  const auto found = live_.find(name);
+  if (found == live_.end()) return;
+  pool_.emplace(found->second.size(), found->second);
+  live_.erase(found);
+}
+
+RunReport Executor::run(Graph& graph) {
+  const auto start = std::chrono::steady_clock::now();
+  const auto stages = order(graph);
+
+  std::map<std::string, std::size_t> last_use;
+  std::map<std::string, std::size_t> produced_by;
+  for (std::size_t i = 0; i < stages.size(); ++i) {
+    for (const auto& name : stages[i]->outputs()) {
+      produced_by[name] = i;
+      last_use[name] = i;
+    }
+    for (const auto& name : stages[i]->inputs()) last_use[name] = i;
+  }
+  const std::set<std::string> kept(graph.kept().begin(), graph.kept().end());
+
+  std::vector<std::vector<compute::event>> events(stages.size());
+  std::vector<StageTiming> timings(stages.size());
+  for (std::size_t i = 0; i < stages.size(); ++i) {
+    Stage& stage = *stages[i];
+    std::map<std::string, compute::buffer*> buffers;
+    std::vector<compute::event> wait_for;
+    for (const auto& name : stage.inputs()) {
+      buffers[name] = &live_.at(name);
+      const auto& producer_events = events[produced_by.at(name)];
+      if (!producer_events.empty()) wait_for.push_back(producer_events.back());
+    }
+    for (const auto& spec : stage.specs(board_)) {
+      specs_[spec.name] = spec;
+      live_.erase(spec.name);
+      live_.emplace(spec.name, acquire(spec.bytes, spec.name));
+      buffers[spec.name] = &live_.at(spec.name);
+    }
+    StageContext context(runtime_, board_, stage.name(), std::move(buffers), std::move(wait_for));
+    try {
+      stage.run(context);
+    } catch (const compute::opencl_error& error) {
+      throw_opencl_error(stage.name(), "an OpenCL call", error.error_code());
+    }
+    events[i] = context.events();
+    timings[i].name = stage.name();
+    timings[i].host_ms = context.host_ms();
+
+    if (keep_everything_) continue;
+    for (const auto& [name, last] : last_use) {
+      if (last == i && !kept.count(name)) release(name);
+    }
+  }
+  runtime_.queue().finish();
+
+  RunReport report;
+  for (std::size_t i = 0; i < stages.size(); ++i) {
+    for (const auto& event : events[i]) {
+      timings[i].device_ms += static_cast<double>(event.duration<std::chrono::nanoseconds>().count()) / 1e6;
+    }
+  }
+  report.stages = std::move(timings);
+  report.wall_ms = elapsed_ms(start);
+  report.peak_device_bytes = peak_bytes_;
+  return report;
+}
+
+compute::buffer& Executor::buffer(const std::string& name) {
+  const auto found = live_.find(name);
+  if (found == live_.end()) throw std::logic_error("buffer '" + name + "' was not kept after the run");
+  return found->second;
+}
+
+const BufferSpec& Executor::spec(const std::string& name) const { return specs_.at(name); }
+
+std::vector<BufferSpec> Executor::retained() const {
+  std::vector<BufferSpec> result;
+  for (const auto& [name, buffer] : live_) result.push_back(specs_.at(name));
+  return result;
+}
+
+}  // namespace pastel

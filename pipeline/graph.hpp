@@ -1,0 +1,160 @@
+#pragma once
+#include <any>
+#include <boost/compute/buffer.hpp>
+#include <boost/compute/event.hpp>
+#include <boost/compute/kernel.hpp>
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "host/device.hpp"
+
+namespace pastel {
+namespace compute = boost::compute;
+
+// How `--dump-stages` pictures a buffer.
+enum class View { None, Gray, Rgba, Flow, Labels, Mask, Layers };
+
+struct BufferSpec {
+  std::string name;
+  std::size_t bytes = 0;
+  View view = View::None;
+  int width = 0;
+  int height = 0;
+  int planes = 1;  // layered buffers hold `planes` images one after another
+};
+
+using ParameterList = std::vector<std::pair<std::string, std::string>>;
+
+// Host-side values one stage hands to later ones (the region table, the dart count): small things that
+// decide the size of later buffers, never pixel data.
+class Blackboard {
+ public:
+  template <class T>
+  void put(const std::string& key, T value) { values_[key] = std::move(value); }
+  template <class T>
+  const T& get(const std::string& key) const {
+    const auto found = values_.find(key);
+    if (found == values_.end()) throw std::logic_error("blackboard has no '" + key + "'");
+    return std::any_cast<const T&>(found->second);
+  }
+
+ private:
+  std::map<std::string, std::any> values_;
+};
+
+class StageContext;
+
+// A stage declares what it reads and writes by name; it knows nothing of files or the command line.
+class Stage {
+ public:
+  virtual ~Stage() = default;
+  virtual std::string name() const = 0;
+  virtual std::vector<std::string> inputs() const = 0;
+  virtual std::vector<std::string> outputs() const = 0;
+  // One spec per output, asked just before the stage runs: sizes may depend on what earlier stages put on
+  // the blackboard (how many regions, how many darts).
+  virtual std::vector<BufferSpec> specs(const Blackboard& board) const = 0;
+  virtual ParameterList parameters() const { return {}; }
+  virtual void run(StageContext& context) = 0;
+};
+
+class StageContext {
+ public:
+  StageContext(Runtime& runtime, Blackboard& board, std::string stage, std::map<std::string, compute::buffer*> buffers,
+               std::vector<compute::event> wait_for)
+      : runtime_(runtime), board_(board), stage_(std::move(stage)), buffers_(std::move(buffers)),
+        wait_for_(std::move(wait_for)) {}
+
+  compute::buffer& buffer(const std::string& name);
+  Runtime& runtime() { return runtime_; }
+  compute::command_queue& queue() { return runtime_.queue(); }
+  Blackboard& board() { return board_; }
+  const std::string& stage() const { return stage_; }
+
+  compute::kernel kernel(const std::string& file, const std::string& name, const std::string& options = "");
+  // Enqueues a 1-D or 2-D range after the producers of this stage's inputs; its device time is recorded.
+  void launch(const compute::kernel& kernel, std::size_t global_x, std::size_t global_y = 0);
+  void record(const compute::event& event) { events_.push_back(event); }
+  // Times work the stage does on the host (union-find, the dart set), counted in the stage's time.
+  void host_work(const std::function<void()>& work);
+
+  const std::vector<compute::event>& events() const { return events_; }
+  double host_ms() const { return host_ms_; }
+
+ private:
+  Runtime& runtime_;
+  Blackboard& board_;
+  std::string stage_;
+  std::map<std::string, compute::buffer*> buffers_;
+  std::vector<compute::event> wait_for_;
+  std::vector<compute::event> events_;
+  double host_ms_ = 0.0;
+};
+
+class Graph {
+ public:
+  Stage& add(std::unique_ptr<Stage> stage);
+  template <class S, class... Args>
+  S& emplace(Args&&... args) {
+    return static_cast<S&>(add(std::make_unique<S>(std::forward<Args>(args)...)));
+  }
+  // Buffers the caller reads after the run; everything else is recycled once its last reader is done.
+  void keep(const std::string& buffer) { kept_.push_back(buffer); }
+
+  const std::vector<std::unique_ptr<Stage>>& stages() const { return stages_; }
+  const std::vector<std::string>& kept() const { return kept_; }
+
+ private:
+  std::vector<std::unique_ptr<Stage>> stages_;
+  std::vector<std::string> kept_;
+};
+
+struct StageTiming {
+  std::string name;
+  double device_ms = 0.0;  // summed OpenCL profiling times of the stage's commands
+  double host_ms = 0.0;    // host work the stage declared
+  double ms() const { return device_ms + host_ms; }
+};
+
+struct RunReport {
+  std::vector<StageTiming> stages;
+  double wall_ms = 0.0;
+  std::size_t peak_device_bytes = 0;
+};
+
+// Orders the graph, allocates device buffers by lifetime (a freed buffer is reused by a later one that
+// fits), chains each stage after its producers with events, and records every stage's time.
+class Executor {
+ public:
+  explicit Executor(Runtime& runtime) : runtime_(runtime) {}
+
+  // Keep every buffer alive after the run, for --dump-stages and the tests.
+  void keep_everything(bool keep) { keep_everything_ = keep; }
+
+  RunReport run(Graph& graph);
+
+  const Blackboard& board() const { return board_; }
+  compute::buffer& buffer(const std::string& name);
+  const BufferSpec& spec(const std::string& name) const;
+  std::vector<BufferSpec> retained() const;
+
+ private:
+  std::vector<Stage*> order(const Graph& graph) const;
+  compute::buffer acquire(std::size_t bytes, const std::string& name);
+  void release(const std::string& name);
+
+  Runtime& runtime_;
+  bool keep_everything_ = false;
+  Blackboard board_;
+  std::map<std::string, compute::buffer> live_;
+  std::map<std::string, BufferSpec> specs_;
+  std::multimap<std::size_t, compute::buffer> pool_;
+  std::size_t allocated_bytes_ = 0;
+  std::size_t peak_bytes_ = 0;
+};
+
+}  // namespace pastel

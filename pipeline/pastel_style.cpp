@@ -1,0 +1,87 @@
+#include "pipeline/pastel_style.hpp"
+
+#include <cmath>
+
+#include "host/error.hpp"
+#include "pipeline/stages/darts_stage.hpp"
+#include "pipeline/stages/directions_stage.hpp"
+#include "pipeline/stages/load_stage.hpp"
+#include "pipeline/stages/segment_stage.hpp"
+#include "pipeline/stages/stroke_stage.hpp"
+
+namespace pastel {
+
+namespace {
+void require(bool ok, const std::string& message) {
+  if (!ok) throw Error(message);
+}
+}  // namespace
+
+void validate(const PastelOptions& options, ImageSize size) {
+  // Edge ids are 4 per pixel in 32 bits.
+  require(size.pixels() < (std::size_t{1} << 29), "the image is too large (over 512 megapixels)");
+  require(!options.region_strokes.empty() && options.region_strokes.size() <= 256, "between 1 and 256 region presets");
+  for (const auto& stroke : options.region_strokes) validate(stroke);
+  require(!options.region_map || options.region_map->size() == size.pixels(), "the region map must match the image size");
+  require(options.etf.radius >= 1 && options.etf.radius <= 20, "--etf-radius must be in [1, 20]");
+  require(options.etf.iterations >= 0 && options.etf.iterations <= 10, "--etf-iterations must be in [0, 10]");
+  require(options.segment.sigma >= 0.1f && options.segment.sigma <= 10.0f, "--seg-sigma must be in [0.1, 10]");
+  require(options.segment.k > 0.0f && options.segment.k <= 1e6f, "--seg-k must be in (0, 1e6]");
+  require(options.segment.min_size >= 1 && options.segment.min_size <= 1000000, "--seg-min-size must be in [1, 1e6]");
+  require(options.layers >= 1 && options.layers <= 8, "--layers must be in [1, 8]");
+  require(options.coordination.strength >= 0.0f && options.coordination.strength <= 1.0f,
+          "--coordination must be in [0, 1]");
+  require(options.jitter_degrees >= 0.0f && options.jitter_degrees <= 90.0f, "--jitter must be in [0, 90]");
+  require(options.filter.intensity_sigma > 0.0f && options.filter.intensity_sigma <= 10.0f,
+          "--intensity-sigma must be in (0, 10]");
+  require(options.filter.angle_sigma_ratio > 0.0f && options.filter.angle_sigma_ratio <= 10.0f,
+          "--angle-sigma must be in (0, 10]");
+}
+
+void build_pastel_graph(Graph& graph, std::shared_ptr<const RawImage> image, const PastelOptions& options) {
+  const ImageSize size = image->size;
+  const auto rows = stroke_rows(options.region_strokes);
+  graph.emplace<LoadStage>(image, options.composite.paper_color);
+  graph.emplace<EtfStage>(size, options.etf);
+  graph.emplace<SegmentBlurStage>(size, options.segment);
+  graph.emplace<SegmentEdgesStage>(size, options.segment);
+  graph.emplace<SegmentSortStage>(size);
+  graph.emplace<SegmentUnionFindStage>(size, options.segment);
+  graph.emplace<SegmentRegionsStage>(size, options.segment);
+  graph.emplace<DirectionsStage>(size, DirectionRule::Pastel, "etf", options.flat_threshold);
+  graph.emplace<StrokeParametersStage>(size, rows, options.region_map);
+  const auto& darts = graph.emplace<DartsStage>(size, dart_layout(rows), options.seed);
+  graph.emplace<DartShapesStage>(size, darts, options.seed, options.jitter_degrees * static_cast<float>(M_PI) / 180.0f);
+  graph.emplace<ColorCoordinationStage>(size, options.layers, options.coordination, options.seed);
+  graph.emplace<BoldNoiseStage>(size, options.layers, darts);
+  graph.emplace<ThickFilterStage>(size, options.layers, options.filter);
+  graph.emplace<PaperStage>(size, options.seed);
+  graph.emplace<CompositeStage>(size, options.layers, options.composite);
+  graph.keep("picture");
+}
+
+FloatImage read_rgb(Runtime& runtime, compute::buffer& buffer, ImageSize size) {
+  std::vector<float> rgba(4 * size.pixels());
+  runtime.queue().enqueue_read_buffer(buffer, 0, rgba.size() * sizeof(float), rgba.data());
+  FloatImage picture(size, 3);
+  for (std::size_t i = 0; i < size.pixels(); ++i) {
+    for (int c = 0; c < 3; ++c) picture.data[3 * i + c] = rgba[4 * i + c];
+  }
+  return picture;
+}
+
+Rendering render_pastel(Runtime& runtime, std::shared_ptr<const RawImage> image, const PastelOptions& options,
+                        Executor* executor) {
+  validate(*image);
+  validate(options, image->size);
+  Graph graph;
+  build_pastel_graph(graph, image, options);
+  Executor local(runtime);
+  Executor& run = executor ? *executor : local;
+  Rendering rendering;
+  rendering.report = run.run(graph);
+  rendering.picture = read_rgb(runtime, run.buffer("picture"), image->size);
+  return rendering;
+}
+
+}  // namespace pastel

@@ -1,0 +1,57 @@
+#include "pipeline/presets.hpp"
+
+#include "host/error.hpp"
+
+namespace pastel {
+
+const std::vector<Preset>& presets() {
+  // Smearing rows (large S and T) get more pigment so the blended tone is solid; overlaying rows leave gaps.
+  static const std::vector<Preset> table = {
+      {"building", "Cherry: building", {35, 3, 31, 1, 15, 1.0f}},
+      {"botanical", "Cherry: botanical (overlaying)", {9, 7, 20, 1, 40, 1.0f}},
+      {"water", "Cherry: water (smearing)", {15, 2, 43, 5, 60, 1.4f}},
+      {"leaves", "Tree: leaves", {15, 5, 20, 1, 40, 1.0f}},
+      {"sky", "Tree: sky", {15, 2, 43, 1, 60, 1.2f}},
+      {"trunk", "Tree: trunk", {35, 3, 43, 1, 15, 1.0f}},
+      {"grass", "Tree: grass", {7, 3, 20, 1, 40, 1.0f}},
+      {"skin", "Casy: skin (smearing)", {2, 1, 43, 8, 35, 1.0f}},
+      {"hair", "Casy: hair (smearing)", {10, 2, 43, 8, 35, 1.4f}},
+      {"cloth", "Casy: cloth (overlaying)", {35, 3, 43, 1, 15, 1.0f}},
+      {"background", "Casy: background", {25, 4, 43, 1, 15, 1.0f}},
+      {"all-smearing", "Pear: all (smearing)", {10, 1, 50, 10, 60, 1.4f}},
+      {"label", "Shoes: label", {40, 5, 43, 1, 15, 1.0f}},
+      {"others", "Shoes: others", {5, 3, 43, 1, 15, 1.0f}},
+      {"beach-fg", "Beach: foreground", {100, 5, 43, 1, 60, 1.0f}},
+      {"beach-bg", "Beach: background", {100, 5, 43, 1, 15, 1.0f}},
+  };
+  return table;
+}
+
+const Preset& find_preset(const std::string& name) {
+  std::string known;
+  for (const auto& preset : presets()) {
+    if (preset.name == name) return preset;
+    known += (known.empty() ? "" : ", ") + preset.name;
+  }
+  throw Error("unknown preset '" + name + "' (known: " + known + ")");
+}
+
+namespace {
+void check_range(const char* what, double value, double low, double high) {
+  if (!(value >= low && value <= high)) {
+    throw Error(std::string(what) + " must be in [" + std::to_string(low).substr(0, 5) + ", " +
+                std::to_string(high).substr(0, 6) + "], got " + std::to_string(value));
+  }
+}
+}  // namespace
+
+void validate(const StrokeParams& stroke) {
+  check_range("stroke length -l", stroke.length, 1, 400);
+  check_range("stroke width -w", stroke.width, 1, 100);
+  check_range("filter length -S", stroke.along, 0, 200);
+  check_range("filter width -T", stroke.across, 0, 50);
+  check_range("angular spread --tau", stroke.spread_degrees, 0, 90);
+  check_range("density", stroke.density, 0.01, 8);
+}
+
+}  // namespace pastel

@@ -1,0 +1,53 @@
+#pragma once
+#include <array>
+#include <cstdint>
+
+#include "pipeline/graph.hpp"
+#include "pipeline/image.hpp"
+
+namespace pastel {
+
+// The procedural paper height field ("paper", mean 1/2).
+class PaperStage : public Stage {
+ public:
+  PaperStage(ImageSize size, std::uint32_t seed) : size_(size), seed_(seed) {}
+  std::string name() const override { return "paper"; }
+  std::vector<std::string> inputs() const override { return {}; }
+  std::vector<std::string> outputs() const override { return {"paper"}; }
+  std::vector<BufferSpec> specs(const Blackboard& board) const override;
+  void run(StageContext& context) override;
+
+ private:
+  ImageSize size_;
+  std::uint32_t seed_;
+};
+
+enum class Compositing { Media, Alpha };
+
+struct CompositeOptions {
+  Compositing mode = Compositing::Media;
+  std::array<float, 3> paper_color{0.96f, 0.94f, 0.88f};
+  float paper_texture = 0.12f;  // how much the paper's valleys darken bare paper
+  float grain = 0.35f;          // how much more pigment the paper's peaks catch than its valleys
+};
+
+// The layered rendering over the paper ("picture").
+class CompositeStage : public Stage {
+ public:
+  CompositeStage(ImageSize size, int layers, CompositeOptions options, std::string source = "filtered")
+      : size_(size), layers_(layers), options_(options), source_(std::move(source)) {}
+  std::string name() const override { return "composite"; }
+  std::vector<std::string> inputs() const override { return {source_, "paper"}; }
+  std::vector<std::string> outputs() const override { return {"picture"}; }
+  std::vector<BufferSpec> specs(const Blackboard& board) const override;
+  ParameterList parameters() const override;
+  void run(StageContext& context) override;
+
+ private:
+  ImageSize size_;
+  int layers_;
+  CompositeOptions options_;
+  std::string source_;
+};
+
+}  // namespace pastel

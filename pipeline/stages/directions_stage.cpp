@@ -1,0 +1,20 @@
+#include "pipeline/stages/directions_stage.hpp"
+
+#include "pipeline/stages/stage_util.hpp"
+
+namespace pastel {
+
+std::vector<BufferSpec> DirectionsStage::specs(const Blackboard&) const {
+  return {image_buffer("direction", size_, sizeof(float) * 2, View::Flow)};
+}
+
+void DirectionsStage::run(StageContext& context) {
+  const char* rule = rule_ == DirectionRule::Pastel ? "-DRULE_PASTEL" : "-DRULE_PENCIL";
+  auto kernel = context.kernel("directions.cl", "stroke_directions", rule);
+  kernel.set_args(context.buffer(field_), context.buffer("magnitude"), context.buffer("labels"),
+                  context.buffer("region-flow"), static_cast<int>(size_.pixels()), flat_threshold_,
+                  context.buffer("direction"));
+  context.launch(kernel, size_.pixels());
+}
+
+}  // namespace pastel

@@ -1,0 +1,28 @@
+#pragma once
+#include "pipeline/graph.hpp"
+#include "pipeline/image.hpp"
+
+namespace pastel {
+
+enum class DirectionRule { Pastel, Pencil };
+
+// "direction": a unit stroke direction per pixel from a per-pixel field and the region table (Sun & Huang).
+// Pastel: the field where it is defined and the pixel is not flat; pencil: the region's in coherent regions.
+class DirectionsStage : public Stage {
+ public:
+  DirectionsStage(ImageSize size, DirectionRule rule, std::string field, float flat_threshold)
+      : size_(size), rule_(rule), field_(std::move(field)), flat_threshold_(flat_threshold) {}
+  std::string name() const override { return "region-directions"; }
+  std::vector<std::string> inputs() const override { return {field_, "magnitude", "labels", "region-flow"}; }
+  std::vector<std::string> outputs() const override { return {"direction"}; }
+  std::vector<BufferSpec> specs(const Blackboard& board) const override;
+  void run(StageContext& context) override;
+
+ private:
+  ImageSize size_;
+  DirectionRule rule_;
+  std::string field_;
+  float flat_threshold_;
+};
+
+}  // namespace pastel

@@ -1,0 +1,33 @@
+#pragma once
+#include "pipeline/graph.hpp"
+#include "pipeline/image.hpp"
+
+namespace pastel {
+
+struct EtfOptions {
+  float blur_sigma = 1.0f;  // the light blur before Sobel
+  int radius = 5;
+  int iterations = 3;
+  float eta = 1.0f;
+};
+
+// Sobel gradient of the lightly blurred luminance ("gradient", "magnitude" normalized to [0,1]) and the edge
+// tangent flow ("etf": unit vectors, zero where no direction is defined).
+class EtfStage : public Stage {
+ public:
+  EtfStage(ImageSize size, EtfOptions options) : size_(size), options_(options) {}
+  std::string name() const override { return "etf"; }
+  std::vector<std::string> inputs() const override { return {"luma"}; }
+  std::vector<std::string> outputs() const override {
+    return {"gradient", "magnitude", "etf", "etf-scratch", "etf-blurred", "etf-row-max"};
+  }
+  std::vector<BufferSpec> specs(const Blackboard& board) const override;
+  ParameterList parameters() const override;
+  void run(StageContext& context) override;
+
+ private:
+  ImageSize size_;
+  EtfOptions options_;
+};
+
+}  // namespace pastel

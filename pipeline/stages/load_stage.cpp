@@ -1,0 +1,28 @@
+#include "pipeline/stages/load_stage.hpp"
+
+#include <boost/compute/types/fundamental.hpp>
+
+#include "pipeline/stages/stage_util.hpp"
+
+namespace pastel {
+
+std::vector<BufferSpec> LoadStage::specs(const Blackboard&) const {
+  return {{"source", image_->samples.size()},
+          image_buffer("rgb", image_->size, sizeof(float) * 4, View::Rgba),
+          image_buffer("luma", image_->size, sizeof(float), View::Gray)};
+}
+
+void LoadStage::run(StageContext& context) {
+  upload(context, context.buffer("source"), image_->samples);
+  const char* sample = image_->bytes_per_sample == 1 ? "uchar" : image_->bytes_per_sample == 2 ? "ushort" : "float";
+  const char* scale = image_->bytes_per_sample == 1 ? "(1.0f/255.0f)" : image_->bytes_per_sample == 2 ? "(1.0f/65535.0f)" : "1.0f";
+  const std::string options = std::string("-DSAMPLE=") + sample + " -DCHANNELS=" + std::to_string(image_->channels) +
+                              " -DSAMPLE_SCALE=" + scale;
+  auto kernel = context.kernel("load.cl", "decode_image", options);
+  kernel.set_args(context.buffer("source"), image_->size.width, image_->size.height,
+                  compute::float4_(paper_color_[0], paper_color_[1], paper_color_[2], 1.0f), context.buffer("rgb"),
+                  context.buffer("luma"));
+  context.launch(kernel, static_cast<std::size_t>(image_->size.width), static_cast<std::size_t>(image_->size.height));
+}
+
+}  // namespace pastel

@@ -1,0 +1,26 @@
+#pragma once
+#include <array>
+#include <memory>
+
+#include "pipeline/graph.hpp"
+#include "pipeline/image.hpp"
+
+namespace pastel {
+
+// Uploads decoded samples and turns them into float RGBA ("rgb") and luminance ("luma").
+class LoadStage : public Stage {
+ public:
+  LoadStage(std::shared_ptr<const RawImage> image, std::array<float, 3> paper_color)
+      : image_(std::move(image)), paper_color_(paper_color) {}
+  std::string name() const override { return "load"; }
+  std::vector<std::string> inputs() const override { return {}; }
+  std::vector<std::string> outputs() const override { return {"source", "rgb", "luma"}; }
+  std::vector<BufferSpec> specs(const Blackboard& board) const override;
+  void run(StageContext& context) override;
+
+ private:
+  std::shared_ptr<const RawImage> image_;
+  std::array<float, 3> paper_color_;
+};
+
+}  // namespace pastel

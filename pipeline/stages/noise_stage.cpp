@@ -1,0 +1,59 @@
+#include "pipeline/stages/noise_stage.hpp"
+
+#include "pipeline/stages/stage_util.hpp"
+
+namespace pastel {
+
+namespace {
+std::size_t dart_count(const Blackboard& board) { return board.get<std::uint32_t>("dart_count"); }
+}  // namespace
+
+std::vector<BufferSpec> DartShapesStage::specs(const Blackboard& board) const {
+  return {{"dart-shape", dart_count(board) * sizeof(float) * 4}, {"dart-size", dart_count(board) * sizeof(float) * 4}};
+}
+
+void DartShapesStage::run(StageContext& context) {
+  const auto count = static_cast<cl_uint>(dart_count(context.board()));
+  auto kernel = context.kernel("darts.cl", "dart_shapes", darts_.defines());
+  kernel.set_args(context.buffer("dart-ids"), count, context.buffer("dart-positions"),
+                  static_cast<cl_uint>(darts_.per_tile()),
+                  darts_.tiles_x(), size_.width, context.buffer("param-labels"), context.buffer("strokes"),
+                  context.buffer("direction"), seed_, jitter_, context.buffer("dart-shape"), context.buffer("dart-size"));
+  context.launch(kernel, count);
+}
+
+std::vector<BufferSpec> ColorCoordinationStage::specs(const Blackboard& board) const {
+  return {{"dart-color", dart_count(board) * sizeof(float) * 4}};
+}
+
+ParameterList ColorCoordinationStage::parameters() const {
+  return {{"strength", std::to_string(options_.strength)},
+          {"darker", options_.darker ? "true" : "false"},
+          {"saturated_on_top", options_.saturated_on_top ? "true" : "false"},
+          {"layers", std::to_string(layers_)}};
+}
+
+void ColorCoordinationStage::run(StageContext& context) {
+  const auto count = static_cast<cl_uint>(dart_count(context.board()));
+  std::string defines = "-DLAYERS=" + std::to_string(layers_);
+  if (options_.darker) defines += " -DDARKER";
+  if (!options_.saturated_on_top) defines += " -DSATURATED_BELOW";
+  auto kernel = context.kernel("noise.cl", "coordinate_colors", defines);
+  kernel.set_args(context.buffer("dart-ids"), context.buffer("dart-shape"), count, context.buffer("rgb"), size_.width,
+                  seed_, options_.strength, context.buffer("dart-color"));
+  context.launch(kernel, count);
+}
+
+std::vector<BufferSpec> BoldNoiseStage::specs(const Blackboard&) const {
+  return {image_buffer("noise", size_, sizeof(float) * 4, View::Layers, layers_)};
+}
+
+void BoldNoiseStage::run(StageContext& context) {
+  auto kernel = context.kernel("noise.cl", "deposit_bold_noise", "-DLAYERS=" + std::to_string(layers_));
+  kernel.set_args(context.buffer("dart-shape"), context.buffer("dart-size"), context.buffer("dart-color"),
+                  context.buffer("cell-ranges"), darts_.cell(), darts_.cells_x(), darts_.cells_y(), size_.width, size_.height,
+                  context.buffer("noise"));
+  context.launch(kernel, static_cast<std::size_t>(size_.width), static_cast<std::size_t>(size_.height));
+}
+
+}  // namespace pastel

@@ -1,0 +1,71 @@
+#pragma once
+#include <cstdint>
+
+#include "pipeline/graph.hpp"
+#include "pipeline/image.hpp"
+#include "pipeline/stages/darts_stage.hpp"
+
+namespace pastel {
+
+// Each kept dart's rectangle: centre, orientation (stroke direction plus a seeded Gaussian jitter), size.
+class DartShapesStage : public Stage {
+ public:
+  DartShapesStage(ImageSize size, const DartsStage& darts, std::uint32_t seed, float jitter_radians)
+      : size_(size), darts_(darts), seed_(seed), jitter_(jitter_radians) {}
+  std::string name() const override { return "dart-shapes"; }
+  std::vector<std::string> inputs() const override {
+    return {"dart-ids", "dart-positions", "param-labels", "strokes", "direction"};
+  }
+  std::vector<std::string> outputs() const override { return {"dart-shape", "dart-size"}; }
+  std::vector<BufferSpec> specs(const Blackboard& board) const override;
+  void run(StageContext& context) override;
+
+ private:
+  ImageSize size_;
+  const DartsStage& darts_;
+  std::uint32_t seed_;
+  float jitter_;
+};
+
+struct ColorCoordination {
+  float strength = 1.0f;  // probability that a dart's colour is coordinated at all
+  bool darker = false;    // the reversed rule: channels go to 0, E = c^2
+  bool saturated_on_top = true;
+};
+
+// Stochastic colour coordination (eqs. 2-3) and the layer of each dart by saturation ("dart-color").
+class ColorCoordinationStage : public Stage {
+ public:
+  ColorCoordinationStage(ImageSize size, int layers, ColorCoordination options, std::uint32_t seed)
+      : size_(size), layers_(layers), options_(options), seed_(seed) {}
+  std::string name() const override { return "color-coordination"; }
+  std::vector<std::string> inputs() const override { return {"dart-ids", "dart-shape", "rgb"}; }
+  std::vector<std::string> outputs() const override { return {"dart-color"}; }
+  std::vector<BufferSpec> specs(const Blackboard& board) const override;
+  ParameterList parameters() const override;
+  void run(StageContext& context) override;
+
+ private:
+  ImageSize size_;
+  int layers_;
+  ColorCoordination options_;
+  std::uint32_t seed_;
+};
+
+// Anti-aliased deposition of the rectangles into `layers` premultiplied planes ("noise": (d c, d)).
+class BoldNoiseStage : public Stage {
+ public:
+  BoldNoiseStage(ImageSize size, int layers, const DartsStage& darts) : size_(size), layers_(layers), darts_(darts) {}
+  std::string name() const override { return "bold-noise"; }
+  std::vector<std::string> inputs() const override { return {"dart-shape", "dart-size", "dart-color", "cell-ranges"}; }
+  std::vector<std::string> outputs() const override { return {"noise"}; }
+  std::vector<BufferSpec> specs(const Blackboard& board) const override;
+  void run(StageContext& context) override;
+
+ private:
+  ImageSize size_;
+  int layers_;
+  const DartsStage& darts_;
+};
+
+}  // namespace pastel

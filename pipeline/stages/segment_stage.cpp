@@ -1,0 +1,133 @@
+#include "pipeline/stages/segment_stage.hpp"
+
+#include <memory>
+
+#include "pipeline/region_statistics.hpp"
+#include "pipeline/stages/stage_util.hpp"
+
+namespace pastel {
+
+namespace {
+// Chunks of the radix sort: enough to keep every core of a CPU or the compute units of a GPU busy,
+// few enough that the digit-major histogram (256 x chunks) stays small.
+constexpr std::size_t kSortChunks = 256;
+
+std::size_t edge_count(ImageSize size) { return 4 * size.pixels(); }
+}  // namespace
+
+std::vector<BufferSpec> SegmentBlurStage::specs(const Blackboard&) const {
+  return {image_buffer("segment-blurred", size_, sizeof(float) * 4, View::Rgba),
+          image_buffer("segment-blur-scratch", size_, sizeof(float) * 4)};
+}
+
+void SegmentBlurStage::run(StageContext& context) {
+  // The blur runs on the 0..1 colour; the edge kernel scales differences to 0..255 units.
+  gaussian_blur(context, context.buffer("rgb"), context.buffer("segment-blur-scratch"),
+                context.buffer("segment-blurred"), size_, options_.sigma, "float4");
+}
+
+std::vector<BufferSpec> SegmentEdgesStage::specs(const Blackboard&) const {
+  return {{"edge-keys", edge_count(size_) * sizeof(cl_uint)}, {"edge-ids", edge_count(size_) * sizeof(cl_uint)}};
+}
+
+void SegmentEdgesStage::run(StageContext& context) {
+  auto kernel = context.kernel("segment.cl", "edge_keys");
+  kernel.set_args(context.buffer("segment-blurred"), size_.width, size_.height, 255.0f * options_.key_scale,
+                  context.buffer("edge-keys"), context.buffer("edge-ids"));
+  context.launch(kernel, static_cast<std::size_t>(size_.width), static_cast<std::size_t>(size_.height));
+}
+
+std::vector<BufferSpec> SegmentSortStage::specs(const Blackboard&) const {
+  const std::size_t bytes = edge_count(size_) * sizeof(cl_uint);
+  return {{"sorted-keys", bytes},
+          {"sorted-ids", bytes},
+          {"sort-scratch-keys", bytes},
+          {"sort-scratch-ids", bytes},
+          {"sort-histogram", 256 * kSortChunks * sizeof(cl_uint)}};
+}
+
+void SegmentSortStage::run(StageContext& context) {
+  const auto count = static_cast<cl_uint>(edge_count(size_));
+  const auto chunk = static_cast<cl_uint>((count + kSortChunks - 1) / kSortChunks);
+  auto& histogram = context.buffer("sort-histogram");
+  auto histogram_kernel = context.kernel("segment.cl", "radix_histogram");
+  auto scan_kernel = context.kernel("segment.cl", "exclusive_scan_serial");
+  auto scatter_kernel = context.kernel("segment.cl", "radix_scatter");
+  compute::buffer* keys_in = &context.buffer("edge-keys");
+  compute::buffer* ids_in = &context.buffer("edge-ids");
+  compute::buffer* keys_out = &context.buffer("sort-scratch-keys");
+  compute::buffer* ids_out = &context.buffer("sort-scratch-ids");
+  for (cl_uint shift : {0u, 8u}) {
+    if (shift == 8u) {
+      keys_out = &context.buffer("sorted-keys");
+      ids_out = &context.buffer("sorted-ids");
+    }
+    histogram_kernel.set_args(*keys_in, count, chunk, shift, histogram);
+    context.launch(histogram_kernel, kSortChunks);
+    scan_kernel.set_args(histogram, static_cast<cl_uint>(256 * kSortChunks));
+    context.launch(scan_kernel, 1);
+    scatter_kernel.set_args(*keys_in, *ids_in, count, chunk, shift, histogram, *keys_out, *ids_out);
+    context.launch(scatter_kernel, kSortChunks);
+    keys_in = keys_out;
+    ids_in = ids_out;
+  }
+}
+
+std::vector<BufferSpec> SegmentUnionFindStage::specs(const Blackboard&) const {
+  return {image_buffer("labels", size_, sizeof(cl_uint), View::Labels)};
+}
+
+void SegmentUnionFindStage::run(StageContext& context) {
+  const auto keys = download<std::uint32_t>(context, context.buffer("sorted-keys"), edge_count(size_));
+  const auto ids = download<std::uint32_t>(context, context.buffer("sorted-ids"), edge_count(size_));
+  auto labels = std::make_shared<std::vector<std::uint32_t>>();
+  std::uint32_t region_count = 0;
+  context.host_work([&] {
+    *labels = felzenszwalb_from_sorted_edges(keys, ids, size_.width, size_.height, options_, &region_count);
+  });
+  upload(context, context.buffer("labels"), *labels);
+  context.board().put("region_count", region_count);
+  context.board().put("labels", std::shared_ptr<const std::vector<std::uint32_t>>(labels));
+}
+
+std::vector<BufferSpec> SegmentRegionsStage::specs(const Blackboard& board) const {
+  const auto regions = board.get<std::uint32_t>("region_count");
+  return {{"region-color", regions * sizeof(float) * 4},
+          {"region-flow", regions * sizeof(float) * 4},
+          image_buffer("boundaries", size_, 1, View::Mask)};
+}
+
+void SegmentRegionsStage::run(StageContext& context) {
+  auto boundary = context.kernel("segment.cl", "region_boundaries");
+  boundary.set_args(context.buffer("labels"), size_.width, size_.height, context.buffer("boundaries"));
+  context.launch(boundary, static_cast<std::size_t>(size_.width), static_cast<std::size_t>(size_.height));
+
+  const auto region_count = context.board().get<std::uint32_t>("region_count");
+  const auto& labels = *context.board().get<std::shared_ptr<const std::vector<std::uint32_t>>>("labels");
+  const auto rgb = download<float>(context, context.buffer("rgb"), 4 * size_.pixels());
+  const auto luma = download<float>(context, context.buffer("luma"), size_.pixels());
+  const auto gradient = download<float>(context, context.buffer("gradient"), 2 * size_.pixels());
+  auto table = std::make_shared<RegionTable>();
+  std::vector<float> color(4 * static_cast<std::size_t>(region_count));
+  std::vector<float> flow(4 * static_cast<std::size_t>(region_count));
+  context.host_work([&] {
+    *table = region_statistics(labels, region_count, size_, rgb, luma, gradient, options_);
+    for (std::uint32_t r = 0; r < region_count; ++r) {
+      const auto& region = table->regions[r];
+      const std::size_t o = 4 * static_cast<std::size_t>(r);
+      color[o] = region.mean_rgb[0];
+      color[o + 1] = region.mean_rgb[1];
+      color[o + 2] = region.mean_rgb[2];
+      color[o + 3] = region.mean_luma;
+      flow[o] = region.direction[0];
+      flow[o + 1] = region.direction[1];
+      flow[o + 2] = region.spread;
+      flow[o + 3] = region.coherent ? 1.0f : 0.0f;
+    }
+  });
+  upload(context, context.buffer("region-color"), color);
+  upload(context, context.buffer("region-flow"), flow);
+  context.board().put("regions", std::shared_ptr<const RegionTable>(table));
+}
+
+}  // namespace pastel

@@ -1,0 +1,91 @@
+#pragma once
+#include "pipeline/graph.hpp"
+#include "pipeline/image.hpp"
+#include "pipeline/regions.hpp"
+
+namespace pastel {
+
+// Felzenszwalb-Huttenlocher segmentation as five stages, so each step is timed and dumped on its own.
+
+// "rgb" -> "segment-blurred": Gaussian σ of the colour in 0..255 units.
+class SegmentBlurStage : public Stage {
+ public:
+  SegmentBlurStage(ImageSize size, SegmentOptions options) : size_(size), options_(options) {}
+  std::string name() const override { return "segment-blur"; }
+  std::vector<std::string> inputs() const override { return {"rgb"}; }
+  std::vector<std::string> outputs() const override { return {"segment-blurred", "segment-blur-scratch"}; }
+  std::vector<BufferSpec> specs(const Blackboard& board) const override;
+  ParameterList parameters() const override { return {{"sigma", std::to_string(options_.sigma)}}; }
+  void run(StageContext& context) override;
+
+ private:
+  ImageSize size_;
+  SegmentOptions options_;
+};
+
+// "segment-blurred" -> "edge-keys", "edge-ids": 4 edges per pixel, quantized weights.
+class SegmentEdgesStage : public Stage {
+ public:
+  SegmentEdgesStage(ImageSize size, SegmentOptions options) : size_(size), options_(options) {}
+  std::string name() const override { return "segment-edges"; }
+  std::vector<std::string> inputs() const override { return {"segment-blurred"}; }
+  std::vector<std::string> outputs() const override { return {"edge-keys", "edge-ids"}; }
+  std::vector<BufferSpec> specs(const Blackboard& board) const override;
+  void run(StageContext& context) override;
+
+ private:
+  ImageSize size_;
+  SegmentOptions options_;
+};
+
+// Stable two-pass 8-bit LSD radix sort of the 16-bit keys, carrying the edge ids.
+class SegmentSortStage : public Stage {
+ public:
+  explicit SegmentSortStage(ImageSize size) : size_(size) {}
+  std::string name() const override { return "segment-sort"; }
+  std::vector<std::string> inputs() const override { return {"edge-keys", "edge-ids"}; }
+  std::vector<std::string> outputs() const override {
+    return {"sorted-keys", "sorted-ids", "sort-scratch-keys", "sort-scratch-ids", "sort-histogram"};
+  }
+  std::vector<BufferSpec> specs(const Blackboard& board) const override;
+  void run(StageContext& context) override;
+
+ private:
+  ImageSize size_;
+};
+
+// Union-find over the sorted edges on the host, then the min-size pass and compact labels ("labels").
+class SegmentUnionFindStage : public Stage {
+ public:
+  SegmentUnionFindStage(ImageSize size, SegmentOptions options) : size_(size), options_(options) {}
+  std::string name() const override { return "segment-union-find"; }
+  std::vector<std::string> inputs() const override { return {"sorted-keys", "sorted-ids"}; }
+  std::vector<std::string> outputs() const override { return {"labels"}; }
+  std::vector<BufferSpec> specs(const Blackboard& board) const override;
+  ParameterList parameters() const override {
+    return {{"k", std::to_string(options_.k)}, {"min_size", std::to_string(options_.min_size)}};
+  }
+  void run(StageContext& context) override;
+
+ private:
+  ImageSize size_;
+  SegmentOptions options_;
+};
+
+// The region table (host "regions" on the blackboard; "region-color" and "region-flow" for kernels) and the
+// boundary mask ("boundaries").
+class SegmentRegionsStage : public Stage {
+ public:
+  SegmentRegionsStage(ImageSize size, SegmentOptions options) : size_(size), options_(options) {}
+  std::string name() const override { return "segment-regions"; }
+  std::vector<std::string> inputs() const override { return {"labels", "rgb", "luma", "gradient"}; }
+  std::vector<std::string> outputs() const override { return {"region-color", "region-flow", "boundaries"}; }
+  std::vector<BufferSpec> specs(const Blackboard& board) const override;
+  void run(StageContext& context) override;
+
+ private:
+  ImageSize size_;
+  SegmentOptions options_;
+};
+
+}  // namespace pastel

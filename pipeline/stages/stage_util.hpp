@@ -1,0 +1,41 @@
+#pragma once
+#include <boost/compute/buffer.hpp>
+#include <string>
+#include <vector>
+
+#include "pipeline/graph.hpp"
+#include "pipeline/image.hpp"
+
+namespace pastel {
+
+inline BufferSpec image_buffer(const std::string& name, ImageSize size, std::size_t bytes_per_pixel,
+                               View view = View::None, int planes = 1) {
+  return {name, size.pixels() * bytes_per_pixel * static_cast<std::size_t>(planes), view, size.width, size.height,
+          planes};
+}
+
+// Blocking, so `values` may go out of scope right after.
+template <class T>
+void upload(StageContext& context, compute::buffer& buffer, const std::vector<T>& values) {
+  if (values.empty()) return;
+  context.record(context.queue().enqueue_write_buffer(buffer, 0, values.size() * sizeof(T), values.data()));
+}
+
+template <class T>
+std::vector<T> download(StageContext& context, compute::buffer& buffer, std::size_t count) {
+  std::vector<T> values(count);
+  if (count == 0) return values;
+  context.record(context.queue().enqueue_read_buffer_async(buffer, 0, count * sizeof(T), values.data()));
+  context.queue().finish();
+  return values;
+}
+
+// scipy.ndimage's default truncation (4 sigma), so the segmentation blur matches scikit-image.
+int gaussian_radius(float sigma);
+std::vector<float> gaussian_weights(float sigma);
+
+// Separable Gaussian of `source` into `target`, through `scratch`; pixel_type is "float" or "float4".
+void gaussian_blur(StageContext& context, compute::buffer& source, compute::buffer& scratch, compute::buffer& target,
+                   ImageSize size, float sigma, const std::string& pixel_type);
+
+}  // namespace pastel
