@@ -50,10 +50,11 @@ void build_pastel_graph(Graph& graph, std::shared_ptr<const RawImage> image, con
   graph.emplace<SegmentRegionsStage>(size, options.segment);
   graph.emplace<DirectionsStage>(size, DirectionRule::Pastel, "etf", options.flat_threshold);
   graph.emplace<StrokeParametersStage>(size, rows, options.region_map);
-  const auto& darts = graph.emplace<DartsStage>(size, dart_layout(rows), options.seed);
-  graph.emplace<DartShapesStage>(size, darts, options.seed, options.jitter_degrees * static_cast<float>(M_PI) / 180.0f);
+  const auto grid = dart_grid(size.width, size.height, dart_layout(rows));
+  graph.emplace<DartsStage>(size, grid, options.seed);
+  graph.emplace<DartShapesStage>(size, grid, options.seed, options.jitter_degrees * static_cast<float>(M_PI) / 180.0f);
   graph.emplace<ColorCoordinationStage>(size, options.layers, options.coordination, options.seed);
-  graph.emplace<BoldNoiseStage>(size, options.layers, darts);
+  graph.emplace<BoldNoiseStage>(size, options.layers, grid);
   graph.emplace<ThickFilterStage>(size, options.layers, options.filter);
   graph.emplace<PaperStage>(size, options.seed);
   graph.emplace<CompositeStage>(size, options.layers, options.composite);

@@ -30,4 +30,18 @@ DartLayout dart_layout(const std::vector<StrokeRow>& rows) {
   return layout;
 }
 
+DartGrid dart_grid(int width, int height, DartLayout layout) {
+  DartGrid grid;
+  grid.layout = layout;
+  grid.tiles_x = (width + layout.tile - 1) / layout.tile;
+  grid.tiles_y = (height + layout.tile - 1) / layout.tile;
+  grid.cells_x = (width + layout.cell - 1) / layout.cell;
+  grid.cells_y = (height + layout.cell - 1) / layout.cell;
+  return grid;
+}
+
+std::string DartGrid::defines() const {
+  return "-DTILE=" + std::to_string(layout.tile) + " -DCELL=" + std::to_string(layout.cell);
+}
+
 }  // namespace pastel

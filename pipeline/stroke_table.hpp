@@ -1,5 +1,7 @@
 #pragma once
 #include <array>
+#include <cstddef>
+#include <string>
 #include <vector>
 
 #include "pipeline/presets.hpp"
@@ -23,7 +25,20 @@ struct DartLayout {
   int cell = 4;  // a power of two at least the largest reach, so a pixel only looks at its 3x3 cells
 };
 
+// The layout over one image: how many tiles and cells cover it. Candidate id = tile * per_tile + j.
+struct DartGrid {
+  DartLayout layout;
+  int tiles_x = 1, tiles_y = 1;
+  int cells_x = 1, cells_y = 1;
+  std::size_t candidates() const {
+    return static_cast<std::size_t>(tiles_x) * static_cast<std::size_t>(tiles_y) * static_cast<std::size_t>(layout.per_tile);
+  }
+  // The -D defines of the kernels that read the layout.
+  std::string defines() const;
+};
+
 std::vector<StrokeRow> stroke_rows(const std::vector<StrokeParams>& strokes);
 DartLayout dart_layout(const std::vector<StrokeRow>& rows);
+DartGrid dart_grid(int width, int height, DartLayout layout);
 
 }  // namespace pastel

@@ -1,1 +1,28 @@
+find_package(GTest REQUIRED)
 
+add_executable(pastel_tests
+  support.cpp
+  oracles.cpp
+  test_graph.cpp
+  test_load.cpp
+  test_etf.cpp
+  test_segmentation.cpp
+  test_directions.cpp
+  test_darts.cpp
+  test_bold_noise.cpp
+  test_color_coordination.cpp
+  test_thick_filter.cpp
+  test_composite.cpp
+  test_style.cpp
+  test_cli.cpp)
+target_include_directories(pastel_tests PRIVATE ${PROJECT_SOURCE_DIR})
+# Test arithmetic mixes ints, floats and doubles on purpose; the library keeps -Wconversion.
+target_compile_options(pastel_tests PRIVATE -Wno-conversion)
+target_link_libraries(pastel_tests PRIVATE pastel_io GTest::gtest GTest::gtest_main)
+target_compile_definitions(pastel_tests PRIVATE
+  PASTEL_CLI="$<TARGET_FILE:pastel>"
+  PASTEL_EXAMPLES="${PROJECT_SOURCE_DIR}/examples")
+add_dependencies(pastel_tests pastel)
+
+include(GoogleTest)
+gtest_discover_tests(pastel_tests DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 900)

@@ -8,32 +8,28 @@
 
 namespace pastel {
 
-std::string DartsStage::defines() const {
-  return "-DTILE=" + std::to_string(layout_.tile) + " -DCELL=" + std::to_string(layout_.cell);
-}
-
 ParameterList DartsStage::parameters() const {
-  return {{"per_tile", std::to_string(layout_.per_tile)},
-          {"tile", std::to_string(layout_.tile)},
-          {"cell", std::to_string(layout_.cell)},
+  return {{"per_tile", std::to_string(grid_.layout.per_tile)},
+          {"tile", std::to_string(grid_.layout.tile)},
+          {"cell", std::to_string(grid_.layout.cell)},
           {"seed", std::to_string(seed_)}};
 }
 
 std::vector<BufferSpec> DartsStage::specs(const Blackboard&) const {
-  const auto per_tile = static_cast<std::size_t>(layout_.per_tile);
-  const auto cells_per_tile = static_cast<std::size_t>(layout_.tile / layout_.cell) * (layout_.tile / layout_.cell);
+  const auto per_tile = static_cast<std::size_t>(grid_.layout.per_tile);
+  const auto cells_per_tile = static_cast<std::size_t>(grid_.layout.tile / grid_.layout.cell) * (grid_.layout.tile / grid_.layout.cell);
   return {{"dart-positions", per_tile * sizeof(float) * 2},
           {"dart-ranks", per_tile * sizeof(cl_uint)},
           {"dart-cell-first", (cells_per_tile + 1) * sizeof(cl_uint)},
-          {"dart-keep", (candidates() + 1) * sizeof(cl_uint)},
-          {"dart-slots", (candidates() + 1) * sizeof(cl_uint)},
-          {"dart-ids", candidates() * sizeof(cl_uint)},
-          {"cell-ranges", static_cast<std::size_t>(cells_x()) * cells_y() * sizeof(cl_uint) * 2}};
+          {"dart-keep", (grid_.candidates() + 1) * sizeof(cl_uint)},
+          {"dart-slots", (grid_.candidates() + 1) * sizeof(cl_uint)},
+          {"dart-ids", grid_.candidates() * sizeof(cl_uint)},
+          {"cell-ranges", static_cast<std::size_t>(grid_.cells_x) * grid_.cells_y * sizeof(cl_uint) * 2}};
 }
 
 void DartsStage::run(StageContext& context) {
   const DartSet* set = nullptr;
-  context.host_work([&] { set = &dart_set(layout_.per_tile, layout_.tile, layout_.cell, seed_); });
+  context.host_work([&] { set = &dart_set(grid_.layout.per_tile, grid_.layout.tile, grid_.layout.cell, seed_); });
   std::vector<float> positions;
   positions.reserve(2 * set->positions.size());
   for (const auto& p : set->positions) positions.insert(positions.end(), {p[0], p[1]});
@@ -43,10 +39,10 @@ void DartsStage::run(StageContext& context) {
 
   auto& keep = context.buffer("dart-keep");
   auto& slots = context.buffer("dart-slots");
-  const auto total = candidates();
-  auto keep_kernel = context.kernel("darts.cl", "keep_darts", defines());
+  const auto total = grid_.candidates();
+  auto keep_kernel = context.kernel("darts.cl", "keep_darts", grid_.defines());
   keep_kernel.set_args(context.buffer("dart-positions"), context.buffer("dart-ranks"),
-                       static_cast<cl_uint>(layout_.per_tile), tiles_x(), size_.width, size_.height,
+                       static_cast<cl_uint>(grid_.layout.per_tile), grid_.tiles_x, size_.width, size_.height,
                        context.buffer("param-labels"), context.buffer("strokes"), keep);
   context.launch(keep_kernel, total);
   // The extra slot after the last candidate receives the total count from the scan.
@@ -62,13 +58,13 @@ void DartsStage::run(StageContext& context) {
   context.record(context.queue().enqueue_read_buffer(slots, total * sizeof(cl_uint), sizeof(cl_uint), &count));
   context.board().put("dart_count", static_cast<std::uint32_t>(count));
 
-  auto compact = context.kernel("darts.cl", "compact_darts", defines());
+  auto compact = context.kernel("darts.cl", "compact_darts", grid_.defines());
   compact.set_args(keep, slots, context.buffer("dart-ids"));
   context.launch(compact, total);
-  auto ranges = context.kernel("darts.cl", "cell_ranges", defines());
-  ranges.set_args(slots, context.buffer("dart-cell-first"), static_cast<cl_uint>(layout_.per_tile), tiles_x(),
-                  cells_x(), cells_y(), context.buffer("cell-ranges"));
-  context.launch(ranges, static_cast<std::size_t>(cells_x()), static_cast<std::size_t>(cells_y()));
+  auto ranges = context.kernel("darts.cl", "cell_ranges", grid_.defines());
+  ranges.set_args(slots, context.buffer("dart-cell-first"), static_cast<cl_uint>(grid_.layout.per_tile), grid_.tiles_x,
+                  grid_.cells_x, grid_.cells_y, context.buffer("cell-ranges"));
+  context.launch(ranges, static_cast<std::size_t>(grid_.cells_x), static_cast<std::size_t>(grid_.cells_y));
 }
 
 }  // namespace pastel

@@ -12,7 +12,7 @@ namespace pastel {
 // kept darts ("cell-ranges"). "dart-positions" is the tile's point set, for the stages after.
 class DartsStage : public Stage {
  public:
-  DartsStage(ImageSize size, DartLayout layout, std::uint32_t seed) : size_(size), layout_(layout), seed_(seed) {}
+  DartsStage(ImageSize size, DartGrid grid, std::uint32_t seed) : size_(size), grid_(grid), seed_(seed) {}
   std::string name() const override { return "darts"; }
   std::vector<std::string> inputs() const override { return {"param-labels", "strokes"}; }
   std::vector<std::string> outputs() const override {
@@ -22,19 +22,9 @@ class DartsStage : public Stage {
   ParameterList parameters() const override;
   void run(StageContext& context) override;
 
-  int tiles_x() const { return (size_.width + layout_.tile - 1) / layout_.tile; }
-  int tiles_y() const { return (size_.height + layout_.tile - 1) / layout_.tile; }
-  int cells_x() const { return (size_.width + layout_.cell - 1) / layout_.cell; }
-  int cells_y() const { return (size_.height + layout_.cell - 1) / layout_.cell; }
-  int per_tile() const { return layout_.per_tile; }
-  int cell() const { return layout_.cell; }
-  std::size_t candidates() const { return static_cast<std::size_t>(tiles_x()) * tiles_y() * layout_.per_tile; }
-  // Kernel defines shared by every stage that reads the dart layout.
-  std::string defines() const;
-
  private:
   ImageSize size_;
-  DartLayout layout_;
+  DartGrid grid_;
   std::uint32_t seed_;
 };
 

@@ -14,10 +14,10 @@ std::vector<BufferSpec> DartShapesStage::specs(const Blackboard& board) const {
 
 void DartShapesStage::run(StageContext& context) {
   const auto count = static_cast<cl_uint>(dart_count(context.board()));
-  auto kernel = context.kernel("darts.cl", "dart_shapes", darts_.defines());
+  auto kernel = context.kernel("darts.cl", "dart_shapes", grid_.defines());
   kernel.set_args(context.buffer("dart-ids"), count, context.buffer("dart-positions"),
-                  static_cast<cl_uint>(darts_.per_tile()),
-                  darts_.tiles_x(), size_.width, context.buffer("param-labels"), context.buffer("strokes"),
+                  static_cast<cl_uint>(grid_.layout.per_tile),
+                  grid_.tiles_x, size_.width, context.buffer("param-labels"), context.buffer("strokes"),
                   context.buffer("direction"), seed_, jitter_, context.buffer("dart-shape"), context.buffer("dart-size"));
   context.launch(kernel, count);
 }
@@ -51,7 +51,7 @@ std::vector<BufferSpec> BoldNoiseStage::specs(const Blackboard&) const {
 void BoldNoiseStage::run(StageContext& context) {
   auto kernel = context.kernel("noise.cl", "deposit_bold_noise", "-DLAYERS=" + std::to_string(layers_));
   kernel.set_args(context.buffer("dart-shape"), context.buffer("dart-size"), context.buffer("dart-color"),
-                  context.buffer("cell-ranges"), darts_.cell(), darts_.cells_x(), darts_.cells_y(), size_.width, size_.height,
+                  context.buffer("cell-ranges"), grid_.layout.cell, grid_.cells_x, grid_.cells_y, size_.width, size_.height,
                   context.buffer("noise"));
   context.launch(kernel, static_cast<std::size_t>(size_.width), static_cast<std::size_t>(size_.height));
 }

@@ -3,15 +3,15 @@
 
 #include "pipeline/graph.hpp"
 #include "pipeline/image.hpp"
-#include "pipeline/stages/darts_stage.hpp"
+#include "pipeline/stroke_table.hpp"
 
 namespace pastel {
 
 // Each kept dart's rectangle: centre, orientation (stroke direction plus a seeded Gaussian jitter), size.
 class DartShapesStage : public Stage {
  public:
-  DartShapesStage(ImageSize size, const DartsStage& darts, std::uint32_t seed, float jitter_radians)
-      : size_(size), darts_(darts), seed_(seed), jitter_(jitter_radians) {}
+  DartShapesStage(ImageSize size, DartGrid grid, std::uint32_t seed, float jitter_radians)
+      : size_(size), grid_(grid), seed_(seed), jitter_(jitter_radians) {}
   std::string name() const override { return "dart-shapes"; }
   std::vector<std::string> inputs() const override {
     return {"dart-ids", "dart-positions", "param-labels", "strokes", "direction"};
@@ -22,13 +22,13 @@ class DartShapesStage : public Stage {
 
  private:
   ImageSize size_;
-  const DartsStage& darts_;
+  DartGrid grid_;
   std::uint32_t seed_;
   float jitter_;
 };
 
 struct ColorCoordination {
-  float strength = 1.0f;  // probability that a dart's colour is coordinated at all
+  float strength = 0.5f;  // probability that a dart's colour is coordinated at all
   bool darker = false;    // the reversed rule: channels go to 0, E = c^2
   bool saturated_on_top = true;
 };
@@ -55,7 +55,7 @@ class ColorCoordinationStage : public Stage {
 // Anti-aliased deposition of the rectangles into `layers` premultiplied planes ("noise": (d c, d)).
 class BoldNoiseStage : public Stage {
  public:
-  BoldNoiseStage(ImageSize size, int layers, const DartsStage& darts) : size_(size), layers_(layers), darts_(darts) {}
+  BoldNoiseStage(ImageSize size, int layers, DartGrid grid) : size_(size), layers_(layers), grid_(grid) {}
   std::string name() const override { return "bold-noise"; }
   std::vector<std::string> inputs() const override { return {"dart-shape", "dart-size", "dart-color", "cell-ranges"}; }
   std::vector<std::string> outputs() const override { return {"noise"}; }
@@ -65,7 +65,7 @@ class BoldNoiseStage : public Stage {
  private:
   ImageSize size_;
   int layers_;
-  const DartsStage& darts_;
+  DartGrid grid_;
 };
 
 }  // namespace pastel

@@ -1,0 +1,274 @@
+#include "tests/oracles.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numeric>
+
+namespace pastel::oracle {
+
+void decode(const std::vector<double>& samples, int channels, double max, ImageSize size,
+            const std::array<double, 3>& paper, std::vector<double>& rgba, std::vector<double>& luma) {
+  rgba.assign(4 * size.pixels(), 1.0);
+  luma.assign(size.pixels(), 0.0);
+  for (std::size_t i = 0; i < size.pixels(); ++i) {
+    const double* p = &samples[i * channels];
+    double rgb[3];
+    if (channels == 1) {
+      rgb[0] = rgb[1] = rgb[2] = p[0] / max;
+    } else {
+      rgb[0] = p[2] / max;
+      rgb[1] = p[1] / max;
+      rgb[2] = p[0] / max;
+    }
+    if (channels == 4) {
+      const double a = std::clamp(p[3] / max, 0.0, 1.0);
+      for (int c = 0; c < 3; ++c) rgb[c] = a * rgb[c] + (1 - a) * paper[c];
+    }
+    for (int c = 0; c < 3; ++c) rgba[4 * i + c] = std::clamp(rgb[c], 0.0, 1.0);
+    luma[i] = 0.299 * rgba[4 * i] + 0.587 * rgba[4 * i + 1] + 0.114 * rgba[4 * i + 2];
+  }
+}
+
+std::vector<double> gaussian_blur(const std::vector<double>& image, ImageSize size, int channels, double sigma) {
+  const int radius = static_cast<int>(4.0 * sigma + 0.5);
+  std::vector<double> weights(2 * radius + 1);
+  for (int k = -radius; k <= radius; ++k) weights[k + radius] = std::exp(-0.5 * k * k / (sigma * sigma));
+  const double total = std::accumulate(weights.begin(), weights.end(), 0.0);
+  for (auto& w : weights) w /= total;
+  const auto reflect = [](int i, int n) {
+    while (i < 0 || i >= n) i = i < 0 ? -i - 1 : 2 * n - i - 1;
+    return i;
+  };
+  const int w = size.width, h = size.height;
+  std::vector<double> rows(image.size()), out(image.size());
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      for (int c = 0; c < channels; ++c) {
+        double sum = 0;
+        for (int k = -radius; k <= radius; ++k) sum += weights[k + radius] * image[(y * w + reflect(x + k, w)) * channels + c];
+        rows[(y * w + x) * channels + c] = sum;
+      }
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      for (int c = 0; c < channels; ++c) {
+        double sum = 0;
+        for (int k = -radius; k <= radius; ++k) sum += weights[k + radius] * rows[(reflect(y + k, h) * w + x) * channels + c];
+        out[(y * w + x) * channels + c] = sum;
+      }
+  return out;
+}
+
+std::vector<double> sobel(const std::vector<double>& luma, ImageSize size) {
+  const int w = size.width, h = size.height;
+  const auto at = [&](int x, int y) { return luma[std::clamp(y, 0, h - 1) * w + std::clamp(x, 0, w - 1)]; };
+  std::vector<double> g(2 * size.pixels());
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      double gx = 0, gy = 0;
+      for (int d = -1; d <= 1; ++d) {
+        const double weight = d == 0 ? 2.0 : 1.0;
+        gx += weight * (at(x + 1, y + d) - at(x - 1, y + d));
+        gy += weight * (at(x + d, y + 1) - at(x + d, y - 1));
+      }
+      g[2 * (y * w + x)] = gx;
+      g[2 * (y * w + x) + 1] = gy;
+    }
+  return g;
+}
+
+std::vector<Vec2> edge_tangent_flow(const std::vector<double>& gradient, ImageSize size, int radius, int iterations,
+                                    double eta) {
+  const int w = size.width, h = size.height;
+  std::vector<Vec2> t(size.pixels());
+  std::vector<double> mag(size.pixels());
+  double max_mag = 0;
+  for (std::size_t i = 0; i < size.pixels(); ++i) {
+    const double gx = gradient[2 * i], gy = gradient[2 * i + 1];
+    mag[i] = std::hypot(gx, gy);
+    max_mag = std::max(max_mag, mag[i]);
+    t[i] = mag[i] > 0 ? Vec2{-gy / mag[i], gx / mag[i]} : Vec2{0, 0};
+  }
+  for (auto& m : mag) m = max_mag > 0 ? m / max_mag : 0;
+  for (int it = 0; it < iterations; ++it) {
+    std::vector<Vec2> next(size.pixels());
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        const Vec2 tx = t[y * w + x];
+        Vec2 sum{0, 0};
+        for (int dy = -radius; dy <= radius; ++dy)
+          for (int dx = -radius; dx <= radius; ++dx) {
+            const int xx = x + dx, yy = y + dy;
+            if (xx < 0 || yy < 0 || xx >= w || yy >= h || dx * dx + dy * dy >= radius * radius) continue;
+            const Vec2 ty = t[yy * w + xx];
+            const double d = tx[0] * ty[0] + tx[1] * ty[1];
+            const double phi = d > 0 ? 1.0 : (d < 0 ? -1.0 : 0.0);
+            const double wm = 0.5 * (1 + std::tanh(eta * (mag[yy * w + xx] - mag[y * w + x])));
+            const double wd = std::fabs(d);
+            sum[0] += phi * wm * wd * ty[0];
+            sum[1] += phi * wm * wd * ty[1];
+          }
+        const double len = std::hypot(sum[0], sum[1]);
+        next[y * w + x] = len > 1e-20 ? Vec2{sum[0] / len, sum[1] / len} : Vec2{0, 0};
+      }
+    t = next;
+  }
+  return t;
+}
+
+namespace {
+struct Forest {
+  std::vector<std::uint32_t> parent, size;
+  std::vector<double> internal;
+  explicit Forest(std::size_t n) : parent(n), size(n, 1), internal(n, 0) { std::iota(parent.begin(), parent.end(), 0u); }
+  std::uint32_t root(std::uint32_t x) {
+    while (parent[x] != x) x = parent[x];
+    return x;
+  }
+  void merge(std::uint32_t a, std::uint32_t b, double weight) {
+    parent[b] = a;
+    size[a] += size[b];
+    internal[a] = weight;
+  }
+};
+}  // namespace
+
+Segmentation felzenszwalb(const std::vector<float>& blurred, ImageSize size, double k, int min_size,
+                          double key_scale) {
+  const int w = size.width, h = size.height;
+  const int dx[4] = {1, 1, 0, -1}, dy[4] = {0, 1, 1, 1};
+  Segmentation result;
+  result.keys.assign(4 * size.pixels(), 0xffffu);
+  std::vector<std::array<std::uint32_t, 2>> ends(4 * size.pixels());
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      for (int d = 0; d < 4; ++d) {
+        const int nx = x + dx[d], ny = y + dy[d];
+        const std::size_t e = 4 * static_cast<std::size_t>(y * w + x) + d;
+        if (nx < 0 || nx >= w || ny >= h) continue;
+        // Same float arithmetic as the device, so the keys agree bit for bit.
+        float d2 = 0;
+        for (int c = 0; c < 3; ++c) {
+          const float diff = blurred[4 * (ny * w + nx) + c] - blurred[4 * (y * w + x) + c];
+          d2 += diff * diff;
+        }
+        const float scale = static_cast<float>(255.0 * key_scale);
+        result.keys[e] = std::min(static_cast<std::uint32_t>(std::sqrt(d2) * scale + 0.5f), 0xfffeu);
+        ends[e] = {static_cast<std::uint32_t>(y * w + x), static_cast<std::uint32_t>(ny * w + nx)};
+      }
+  result.order.resize(result.keys.size());
+  std::iota(result.order.begin(), result.order.end(), 0u);
+  std::stable_sort(result.order.begin(), result.order.end(),
+                   [&](std::uint32_t a, std::uint32_t b) { return result.keys[a] < result.keys[b]; });
+  Forest forest(size.pixels());
+  for (auto e : result.order) {
+    if (result.keys[e] == 0xffffu) break;
+    const auto a = forest.root(ends[e][0]), b = forest.root(ends[e][1]);
+    if (a == b) continue;
+    const double weight = result.keys[e] / key_scale;
+    if (weight < std::min(forest.internal[a] + k / forest.size[a], forest.internal[b] + k / forest.size[b])) {
+      forest.merge(a, b, weight);
+    }
+  }
+  for (auto e : result.order) {
+    if (result.keys[e] == 0xffffu) break;
+    const auto a = forest.root(ends[e][0]), b = forest.root(ends[e][1]);
+    if (a != b && (forest.size[a] < static_cast<std::uint32_t>(min_size) || forest.size[b] < static_cast<std::uint32_t>(min_size))) {
+      forest.merge(a, b, result.keys[e] / key_scale);
+    }
+  }
+  std::map<std::uint32_t, std::uint32_t> names;
+  result.labels.resize(size.pixels());
+  for (std::size_t i = 0; i < size.pixels(); ++i) {
+    const auto r = forest.root(static_cast<std::uint32_t>(i));
+    const auto found = names.emplace(r, static_cast<std::uint32_t>(names.size())).first;
+    result.labels[i] = found->second;
+  }
+  result.regions = static_cast<std::uint32_t>(names.size());
+  return result;
+}
+
+bool same_partition(const std::vector<std::uint32_t>& a, const std::vector<std::uint32_t>& b) {
+  if (a.size() != b.size()) return false;
+  std::map<std::uint32_t, std::uint32_t> forward, backward;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (forward.emplace(a[i], b[i]).first->second != b[i]) return false;
+    if (backward.emplace(b[i], a[i]).first->second != a[i]) return false;
+  }
+  return true;
+}
+
+double pixel_rectangle_overlap(int px, int py, Vec2 c, double angle, double hl, double hw) {
+  // The rectangle as a polygon, clipped by x >= px, x <= px+1, y >= py, y <= py+1.
+  const Vec2 u{std::cos(angle), std::sin(angle)}, v{-std::sin(angle), std::cos(angle)};
+  std::vector<Vec2> poly;
+  for (auto [a, b] : {std::pair{-1, -1}, std::pair{1, -1}, std::pair{1, 1}, std::pair{-1, 1}}) {
+    poly.push_back({c[0] + a * hl * u[0] + b * hw * v[0], c[1] + a * hl * u[1] + b * hw * v[1]});
+  }
+  const auto clip = [](const std::vector<Vec2>& in, int axis, double bound, bool keep_above) {
+    std::vector<Vec2> out;
+    for (std::size_t i = 0; i < in.size(); ++i) {
+      const Vec2 p = in[i], q = in[(i + 1) % in.size()];
+      const bool p_in = keep_above ? p[axis] >= bound : p[axis] <= bound;
+      const bool q_in = keep_above ? q[axis] >= bound : q[axis] <= bound;
+      if (p_in) out.push_back(p);
+      if (p_in != q_in) {
+        const double t = (bound - p[axis]) / (q[axis] - p[axis]);
+        out.push_back({p[0] + t * (q[0] - p[0]), p[1] + t * (q[1] - p[1])});
+      }
+    }
+    return out;
+  };
+  poly = clip(poly, 0, px, true);
+  poly = clip(poly, 0, px + 1.0, false);
+  poly = clip(poly, 1, py, true);
+  poly = clip(poly, 1, py + 1.0, false);
+  double area = 0;
+  for (std::size_t i = 0; i < poly.size(); ++i) {
+    const Vec2 p = poly[i], q = poly[(i + 1) % poly.size()];
+    area += p[0] * q[1] - q[0] * p[1];
+  }
+  return 0.5 * std::fabs(area);
+}
+
+std::vector<double> thick_filter(const std::vector<float>& noise, int planes, const std::vector<float>& luma,
+                                 const std::vector<float>& direction, ImageSize size, const StrokeRow& row,
+                                 double angle_step, double angle_sigma_ratio, double intensity_sigma) {
+  const int w = size.width, h = size.height;
+  const std::size_t pixels = size.pixels();
+  std::vector<double> out(4 * pixels * planes, 0.0);
+  const int angles = row.spread_radians > 0 ? 2 * static_cast<int>(std::ceil(row.spread_radians / angle_step)) + 1 : 1;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const std::size_t i = static_cast<std::size_t>(y) * w + x;
+      const double base = std::atan2(direction[2 * i + 1], direction[2 * i]);
+      std::vector<double> acc(4 * planes, 0.0);
+      double total = 0;
+      for (int a = 0; a < angles; ++a) {
+        const double theta = angles > 1 ? -row.spread_radians + 2 * row.spread_radians * a / (angles - 1) : 0.0;
+        const double sigma1 = angle_sigma_ratio * row.spread_radians;
+        const double wa = angles > 1 ? std::exp(-theta * theta / (2 * sigma1 * sigma1)) : 1.0;
+        const double cs = std::cos(base + theta), sn = std::sin(base + theta);
+        for (int s = -row.along; s <= row.along; ++s)
+          for (int t = -row.across; t <= row.across; ++t) {
+            const int sx = static_cast<int>(std::floor(x + s * cs - t * sn + 0.5));
+            const int sy = static_cast<int>(std::floor(y + s * sn + t * cs + 0.5));
+            if (sx < 0 || sy < 0 || sx >= w || sy >= h) continue;
+            const std::size_t j = static_cast<std::size_t>(sy) * w + sx;
+            const double dl = luma[i] - luma[j];
+            const double weight = wa * std::exp(-dl * dl / (2 * intensity_sigma * intensity_sigma));
+            total += weight;
+            for (int p = 0; p < planes; ++p)
+              for (int c = 0; c < 4; ++c) acc[4 * p + c] += weight * noise[4 * (p * pixels + j) + c];
+          }
+      }
+      for (int p = 0; p < planes; ++p) {
+        const double d = total > 0 ? acc[4 * p + 3] / total : 0.0;
+        for (int c = 0; c < 3; ++c) out[4 * (p * pixels + i) + c] = d > 1e-6 ? acc[4 * p + c] / total / d : 0.0;
+        out[4 * (p * pixels + i) + 3] = d;
+      }
+    }
+  return out;
+}
+
+}  // namespace pastel::oracle

@@ -1,0 +1,62 @@
+#include "tests/support.hpp"
+
+#include <cstdlib>
+#include <memory>
+
+namespace pastel::test {
+
+Runtime& runtime() {
+  static std::unique_ptr<Runtime> shared;
+  if (!shared) {
+    const char* spec = std::getenv("PASTEL_TEST_DEVICE");
+    shared = std::make_unique<Runtime>(std::string(spec ? spec : ""));
+  }
+  return *shared;
+}
+
+namespace {
+std::uint32_t fresh_seed() {
+  if (const char* pinned = std::getenv("PASTEL_TEST_SEED")) return static_cast<std::uint32_t>(std::strtoul(pinned, nullptr, 10));
+  return std::random_device{}();
+}
+}  // namespace
+
+Fresh::Fresh()
+    : seed_(fresh_seed()),
+      engine_(seed_),
+      trace_(__FILE__, __LINE__, "random inputs from PASTEL_TEST_SEED=" + std::to_string(seed_)) {}
+
+std::vector<float> Fresh::floats(std::size_t n, float lo, float hi) {
+  std::vector<float> values(n);
+  for (auto& v : values) v = uniform(lo, hi);
+  return values;
+}
+
+std::vector<std::string> HostBuffers::outputs() const {
+  std::vector<std::string> names;
+  for (const auto& entry : buffers_) names.push_back(entry.name);
+  return names;
+}
+
+std::vector<BufferSpec> HostBuffers::specs(const Blackboard&) const {
+  std::vector<BufferSpec> specs;
+  for (const auto& entry : buffers_) specs.push_back({entry.name, entry.bytes.size()});
+  return specs;
+}
+
+void HostBuffers::run(StageContext& context) {
+  for (const auto& entry : buffers_) {
+    if (entry.bytes.empty()) continue;
+    context.record(context.queue().enqueue_write_buffer(context.buffer(entry.name), 0, entry.bytes.size(), entry.bytes.data()));
+  }
+  for (const auto& put : board_values_) put(context.board());
+}
+
+Executor run_all(Graph& graph) {
+  Executor executor(runtime());
+  executor.keep_everything(true);
+  executor.run(graph);
+  return executor;
+}
+
+}  // namespace pastel::test

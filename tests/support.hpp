@@ -1,0 +1,80 @@
+#pragma once
+// What every test shares: one OpenCL runtime (device, context, queue, program cache) for the whole run,
+// a stage that hands host data to a graph, and fresh random inputs whose seed is printed on failure.
+#include <gtest/gtest.h>
+
+#include <any>
+#include <cstring>
+#include <functional>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "host/device.hpp"
+#include "pipeline/graph.hpp"
+#include "pipeline/image.hpp"
+
+namespace pastel::test {
+
+// The device named by PASTEL_TEST_DEVICE, else the default choice (PoCL's CPU device on CI).
+Runtime& runtime();
+
+// A fresh generator per test; the seed goes into the failure message so a failure can be replayed
+// (PASTEL_TEST_SEED pins it).
+class Fresh {
+ public:
+  Fresh();
+  std::mt19937& engine() { return engine_; }
+  float uniform(float lo = 0.0f, float hi = 1.0f) { return std::uniform_real_distribution<float>(lo, hi)(engine_); }
+  int integer(int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(engine_); }
+  std::vector<float> floats(std::size_t n, float lo = 0.0f, float hi = 1.0f);
+  std::uint32_t seed() const { return seed_; }
+
+ private:
+  std::uint32_t seed_;
+  std::mt19937 engine_;
+  ::testing::ScopedTrace trace_;
+};
+
+// Outputs host vectors under buffer names (and values on the blackboard) so one stage can be run alone.
+class HostBuffers : public Stage {
+ public:
+  template <class T>
+  HostBuffers& add(const std::string& name, const std::vector<T>& values) {
+    std::vector<unsigned char> bytes(values.size() * sizeof(T));
+    if (!bytes.empty()) std::memcpy(bytes.data(), values.data(), bytes.size());
+    buffers_.push_back({name, std::move(bytes)});
+    return *this;
+  }
+  template <class T>
+  HostBuffers& put(const std::string& key, T value) {
+    board_values_.push_back([key, value](Blackboard& board) { board.put(key, value); });
+    return *this;
+  }
+  std::string name() const override { return "host-buffers"; }
+  std::vector<std::string> inputs() const override { return {}; }
+  std::vector<std::string> outputs() const override;
+  std::vector<BufferSpec> specs(const Blackboard& board) const override;
+  void run(StageContext& context) override;
+
+ private:
+  struct Entry {
+    std::string name;
+    std::vector<unsigned char> bytes;
+  };
+  std::vector<Entry> buffers_;
+  std::vector<std::function<void(Blackboard&)>> board_values_;
+};
+
+template <class T>
+std::vector<T> read(Executor& executor, const std::string& name) {
+  auto& buffer = executor.buffer(name);
+  std::vector<T> values(executor.spec(name).bytes / sizeof(T));
+  if (!values.empty()) runtime().queue().enqueue_read_buffer(buffer, 0, values.size() * sizeof(T), values.data());
+  return values;
+}
+
+// Runs `graph` keeping every buffer.
+Executor run_all(Graph& graph);
+
+}  // namespace pastel::test
