@@ -1,1 +1,174 @@
+// Bold noise: anti-aliased coverage of oriented rectangles against an exact polygon-clipping oracle, the
+// premultiplied accumulation against a brute-force sum, and the pastel paper's Fig. 7 experiment.
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "pipeline/stages/darts_stage.hpp"
+#include "pipeline/stages/directions_stage.hpp"
+#include "pipeline/stages/noise_stage.hpp"
+#include "pipeline/stages/stroke_stage.hpp"
+#include "tests/oracles.hpp"
 #include "tests/support.hpp"
+
+namespace pastel::test {
+namespace {
+
+struct Dart {
+  double x, y, angle, half_length, half_width;
+  float r, g, b;
+  int layer;
+};
+
+// Deposits `darts` with the bold-noise stage, binning them by cell as the dart stage would.
+std::vector<float> deposit(std::vector<Dart> darts, ImageSize size, int layers, int cell) {
+  DartLayout layout;
+  layout.cell = cell;
+  const auto grid = dart_grid(size.width, size.height, layout);
+  const auto cell_of = [&](const Dart& d) {
+    return static_cast<int>(d.y) / cell * grid.cells_x + static_cast<int>(d.x) / cell;
+  };
+  std::stable_sort(darts.begin(), darts.end(), [&](const Dart& a, const Dart& b) { return cell_of(a) < cell_of(b); });
+  std::vector<float> shape, extent, colour;
+  std::vector<std::uint32_t> ranges(2 * static_cast<std::size_t>(grid.cells_x * grid.cells_y), 0);
+  for (std::size_t k = 0; k < darts.size(); ++k) {
+    const auto& d = darts[k];
+    shape.insert(shape.end(), {static_cast<float>(d.x), static_cast<float>(d.y), static_cast<float>(std::cos(d.angle)),
+                               static_cast<float>(std::sin(d.angle))});
+    const float reach = static_cast<float>(std::hypot(d.half_length, d.half_width) + 0.7072);
+    extent.insert(extent.end(), {static_cast<float>(d.half_length), static_cast<float>(d.half_width), reach, 0.0f});
+    colour.insert(colour.end(), {d.r, d.g, d.b, static_cast<float>(d.layer)});
+    ranges[2 * cell_of(d) + 1] = static_cast<std::uint32_t>(k + 1);
+  }
+  for (int c = 0; c < grid.cells_x * grid.cells_y; ++c) {
+    ranges[2 * c] = c == 0 ? 0 : std::max(ranges[2 * (c - 1) + 1], ranges[2 * c]);
+    ranges[2 * c + 1] = std::max(ranges[2 * c + 1], ranges[2 * c]);
+  }
+  Graph graph;
+  graph.emplace<HostBuffers>().add("dart-shape", shape).add("dart-size", extent).add("dart-color", colour).add("cell-ranges", ranges);
+  graph.emplace<BoldNoiseStage>(size, layers, grid);
+  auto executor = run_all(graph);
+  return read<float>(executor, "noise");
+}
+
+TEST(BoldNoise, CoverageOfOneRectangleMatchesExactClipping) {
+  Fresh fresh;
+  const ImageSize size{48, 40};
+  for (int trial = 0; trial < 20; ++trial) {
+    Dart d{fresh.uniform(12, 36), fresh.uniform(12, 28), fresh.uniform(-3.2f, 3.2f), fresh.uniform(0.3f, 9.0f),
+           fresh.uniform(0.2f, 3.0f), 0.2f, 0.4f, 0.6f, 0};
+    const auto noise = deposit({d}, size, 1, 16);
+    double mass = 0;
+    for (int y = 0; y < size.height; ++y)
+      for (int x = 0; x < size.width; ++x) {
+        const double want = oracle::pixel_rectangle_overlap(x, y, {d.x, d.y}, d.angle, d.half_length, d.half_width);
+        const float got = noise[4 * (y * size.width + x) + 3];
+        ASSERT_NEAR(got, want, 2e-5) << "pixel " << x << "," << y << " trial " << trial;
+        mass += got;
+      }
+    // The coverages of a rectangle inside the image add up to its area.
+    EXPECT_NEAR(mass, 4 * d.half_length * d.half_width, 1e-3 * (1 + 4 * d.half_length * d.half_width));
+  }
+}
+
+TEST(BoldNoise, OverlapsAccumulatePremultipliedPerLayer) {
+  Fresh fresh;
+  const ImageSize size{45, 33};
+  const int layers = 3;
+  std::vector<Dart> darts;
+  for (int i = 0; i < 120; ++i) {
+    darts.push_back({fresh.uniform(0, 45), fresh.uniform(0, 33), fresh.uniform(-3.2f, 3.2f), fresh.uniform(0.5f, 7.0f),
+                     fresh.uniform(0.3f, 2.0f), fresh.uniform(), fresh.uniform(), fresh.uniform(), fresh.integer(0, layers - 1)});
+  }
+  const auto noise = deposit(darts, size, layers, 8);
+  for (int y = 0; y < size.height; ++y)
+    for (int x = 0; x < size.width; ++x) {
+      for (int l = 0; l < layers; ++l) {
+        double sum = 0, r = 0, g = 0, b = 0;
+        for (const auto& d : darts) {
+          if (d.layer != l) continue;
+          const double delta = oracle::pixel_rectangle_overlap(x, y, {d.x, d.y}, d.angle, d.half_length, d.half_width);
+          sum += delta;
+          r += delta * d.r;
+          g += delta * d.g;
+          b += delta * d.b;
+        }
+        const double density = std::min(1.0, sum);
+        const float* got = &noise[4 * (l * size.pixels() + y * size.width + x)];
+        ASSERT_NEAR(got[3], density, 1e-4);
+        if (sum > 1e-3) {
+          ASSERT_NEAR(got[0], density * r / sum, 1e-4);
+          ASSERT_NEAR(got[1], density * g / sum, 1e-4);
+          ASSERT_NEAR(got[2], density * b / sum, 1e-4);
+        }
+      }
+    }
+}
+
+// Counts of filled pixels under every horizontal window of n pixels.
+std::vector<int> window_counts(const std::vector<bool>& filled, ImageSize size, int n) {
+  std::vector<int> counts;
+  for (int y = 0; y < size.height; ++y)
+    for (int x = 0; x + n <= size.width; ++x) {
+      int count = 0;
+      for (int k = 0; k < n; ++k) count += filled[y * size.width + x + k];
+      counts.push_back(count);
+    }
+  return counts;
+}
+
+double standard_deviation(const std::vector<int>& values) {
+  const double mean = std::accumulate(values.begin(), values.end(), 0.0) / values.size();
+  double var = 0;
+  for (int v : values) var += (v - mean) * (v - mean);
+  return std::sqrt(var / values.size());
+}
+
+TEST(BoldNoise, PaperFigure7BoldNoiseClustersWherePointNoiseAverages) {
+  // Fig. 7: half the pixels filled by point noise or by bold noise, counted under a linear kernel of
+  // n = 42 along the strokes. Point noise counts cluster at n/2; bold noise spreads over 0..n.
+  Fresh fresh;
+  const ImageSize size{256, 128};
+  const int n = 42;
+  std::vector<bool> point(size.pixels());
+  for (std::size_t i = 0; i < size.pixels(); ++i) point[i] = fresh.uniform() < 0.5f;
+
+  std::vector<StrokeParams> strokes(1);
+  strokes[0].length = 35;
+  strokes[0].width = 2;
+  strokes[0].density = 0.7f;  // about half the area covered once rectangles overlap
+  const auto rows = stroke_rows(strokes);
+  const auto grid = dart_grid(size.width, size.height, dart_layout(rows));
+  std::vector<float> horizontal(2 * size.pixels(), 0.0f), rgb(4 * size.pixels(), 0.5f), magnitude(size.pixels(), 1.0f);
+  for (std::size_t i = 0; i < size.pixels(); ++i) horizontal[2 * i] = 1.0f;
+  Graph graph;
+  graph.emplace<HostBuffers>().add("direction", horizontal).add("rgb", rgb);
+  graph.emplace<StrokeParametersStage>(size, rows, nullptr);
+  graph.emplace<DartsStage>(size, grid, fresh.seed());
+  graph.emplace<DartShapesStage>(size, grid, fresh.seed(), 0.0f);
+  graph.emplace<ColorCoordinationStage>(size, 1, ColorCoordination{0.0f, false, true}, fresh.seed());
+  graph.emplace<BoldNoiseStage>(size, 1, grid);
+  auto executor = run_all(graph);
+  const auto noise = read<float>(executor, "noise");
+  std::vector<bool> bold(size.pixels());
+  std::size_t filled = 0;
+  for (std::size_t i = 0; i < size.pixels(); ++i) filled += bold[i] = noise[4 * i + 3] >= 0.5f;
+  EXPECT_NEAR(static_cast<double>(filled) / size.pixels(), 0.5, 0.12);
+
+  const auto point_counts = window_counts(point, size, n);
+  const auto bold_counts = window_counts(bold, size, n);
+  const auto share = [](const std::vector<int>& counts, int lo, int hi) {
+    return static_cast<double>(std::count_if(counts.begin(), counts.end(), [&](int c) { return c >= lo && c <= hi; })) /
+           counts.size();
+  };
+  // Binomial(42, 1/2): standard deviation 3.2, so 21 ± 7 holds 97% of windows.
+  EXPECT_GT(share(point_counts, n / 2 - 7, n / 2 + 7), 0.95);
+  EXPECT_LT(standard_deviation(point_counts), 4.0);
+  // Bold noise: a spread far wider than the binomial, with many windows near empty and near full.
+  EXPECT_GT(standard_deviation(bold_counts), 3.0 * standard_deviation(point_counts));
+  EXPECT_GT(share(bold_counts, 0, n / 6), 0.1);
+  EXPECT_GT(share(bold_counts, n - n / 6, n), 0.1);
+}
+
+}  // namespace
+}  // namespace pastel::test

@@ -1,1 +1,82 @@
+// Layered rendering: the participating-media closed form of §5.2, alpha blending, the paper.
+#include <cmath>
+
+#include "pipeline/stages/composite_stage.hpp"
 #include "tests/support.hpp"
+
+namespace pastel::test {
+namespace {
+
+std::vector<float> composite(const std::vector<float>& filtered, const std::vector<float>& paper, ImageSize size,
+                             int layers, CompositeOptions options) {
+  Graph graph;
+  graph.emplace<HostBuffers>().add("filtered", filtered).add("paper", paper);
+  graph.emplace<CompositeStage>(size, layers, options);
+  auto executor = run_all(graph);
+  return read<float>(executor, "picture");
+}
+
+TEST(Composite, ThreeLayersMatchThePapersClosedForm) {
+  Fresh fresh;
+  const ImageSize size{17, 11};
+  const auto n = size.pixels();
+  std::vector<float> filtered = fresh.floats(4 * n * 3), paper = fresh.floats(n);
+  for (const auto mode : {Compositing::Media, Compositing::Alpha}) {
+    CompositeOptions options;
+    options.mode = mode;
+    options.paper_color = {0, 0, 0};  // the paper's expansion has no paper term
+    options.grain = 0;
+    const auto got = composite(filtered, paper, size, 3, options);
+    for (std::size_t i = 0; i < n; ++i) {
+      const float* l1 = &filtered[4 * i];
+      const float* l2 = &filtered[4 * (n + i)];
+      const float* l3 = &filtered[4 * (2 * n + i)];
+      const double d1 = l1[3], d2 = l2[3], d3 = l3[3];
+      for (int c = 0; c < 3; ++c) {
+        const double want = mode == Compositing::Media
+            ? d3 * l3[c] + std::pow(1 - d3, 2) * d2 * l2[c] + std::pow(1 - d3, 2) * std::pow(1 - d2, 2) * d1 * l1[c]
+            : d3 * l3[c] + (1 - d3) * d2 * l2[c] + (1 - d3) * (1 - d2) * d1 * l1[c];
+        ASSERT_NEAR(got[4 * i + c], want, 1e-5);
+      }
+    }
+  }
+}
+
+TEST(Composite, BarePaperShowsWhereNoPigmentLies) {
+  Fresh fresh;
+  const ImageSize size{9, 7};
+  const auto n = size.pixels();
+  std::vector<float> filtered(4 * n * 2, 0.0f), paper = fresh.floats(n);
+  CompositeOptions options;
+  options.paper_color = {fresh.uniform(), fresh.uniform(), fresh.uniform()};
+  options.paper_texture = fresh.uniform(0, 0.5f);
+  const auto got = composite(filtered, paper, size, 2, options);
+  for (std::size_t i = 0; i < n; ++i)
+    for (int c = 0; c < 3; ++c) {
+      ASSERT_NEAR(got[4 * i + c], options.paper_color[c] * (1 - options.paper_texture * (1 - paper[i])), 1e-5);
+    }
+}
+
+TEST(Composite, PaperHeightIsSeededAndCentred) {
+  Fresh fresh;
+  const ImageSize size{128, 96};
+  const auto height = [&](std::uint32_t seed) {
+    Graph graph;
+    graph.emplace<PaperStage>(size, seed);
+    auto executor = run_all(graph);
+    return read<float>(executor, "paper");
+  };
+  const auto a = height(fresh.seed());
+  EXPECT_EQ(a, height(fresh.seed()));
+  EXPECT_NE(a, height(fresh.seed() + 1));
+  double mean = 0;
+  for (float v : a) {
+    ASSERT_GE(v, 0.0f);
+    ASSERT_LE(v, 1.0f);
+    mean += v;
+  }
+  EXPECT_NEAR(mean / a.size(), 0.5, 0.05);
+}
+
+}  // namespace
+}  // namespace pastel::test

@@ -1,1 +1,129 @@
+// The whole pastel style: determinism, every input format, tiny images, per-region presets.
+#include <cmath>
+#include <cstring>
+
+#include "host/error.hpp"
+#include "pipeline/pastel_style.hpp"
 #include "tests/support.hpp"
+
+namespace pastel::test {
+namespace {
+
+std::shared_ptr<RawImage> synthetic_photo(Fresh& fresh, ImageSize size, int channels, int bytes) {
+  auto image = std::make_shared<RawImage>();
+  image->size = size;
+  image->channels = channels;
+  image->bytes_per_sample = bytes;
+  image->samples.resize(size.pixels() * channels * bytes);
+  const double max = bytes == 1 ? 255 : 65535;
+  for (int y = 0; y < size.height; ++y)
+    for (int x = 0; x < size.width; ++x)
+      for (int c = 0; c < channels; ++c) {
+        // A red disc (channel 2: samples are BGR) on a gradient, plus noise: edges, flat parts, texture.
+        const double disc = std::hypot(x - size.width / 2.0, y - size.height / 2.0) < size.height / 3.0 ? 0.6 : 0.0;
+        double v = std::clamp(0.2 + 0.3 * x / size.width + disc * (c == 2) + 0.05 * fresh.uniform(), 0.0, 1.0);
+        if (c == 3) v = 1.0;
+        const std::size_t at = (static_cast<std::size_t>(y) * size.width + x) * channels + c;
+        if (bytes == 1) {
+          image->samples[at] = static_cast<unsigned char>(std::lround(v * max));
+        } else {
+          const auto s = static_cast<std::uint16_t>(std::lround(v * max));
+          std::memcpy(&image->samples[2 * at], &s, 2);
+        }
+      }
+  return image;
+}
+
+PastelOptions small_options() {
+  PastelOptions options;
+  options.region_strokes = {find_preset("building").stroke};
+  options.region_strokes[0].along = 8;  // keep the test fast
+  return options;
+}
+
+TEST(PastelStyle, SameSeedSameImageOtherSeedOtherImage) {
+  Fresh fresh;
+  const auto image = synthetic_photo(fresh, {96, 64}, 3, 1);
+  auto options = small_options();
+  options.seed = fresh.seed();
+  const auto a = render_pastel(runtime(), image, options).picture;
+  const auto b = render_pastel(runtime(), image, options).picture;
+  options.seed ^= 0x1234567u;
+  const auto c = render_pastel(runtime(), image, options).picture;
+  EXPECT_EQ(a.data, b.data);
+  EXPECT_NE(a.data, c.data);
+}
+
+TEST(PastelStyle, RendersEveryFormatAndTinySizes) {
+  Fresh fresh;
+  for (ImageSize size : {ImageSize{1, 1}, ImageSize{2, 3}, ImageSize{17, 9}, ImageSize{300, 5}}) {
+    for (auto [channels, bytes] : {std::pair{1, 1}, std::pair{3, 1}, std::pair{4, 1}, std::pair{3, 2}, std::pair{4, 2}}) {
+      const auto image = synthetic_photo(fresh, size, channels, bytes);
+      const auto rendering = render_pastel(runtime(), image, small_options());
+      ASSERT_EQ(rendering.picture.data.size(), 3 * size.pixels());
+      for (float v : rendering.picture.data) {
+        ASSERT_TRUE(std::isfinite(v));
+        ASSERT_GE(v, 0.0f);
+        ASSERT_LE(v, 1.0f);
+      }
+    }
+  }
+}
+
+TEST(PastelStyle, PigmentFollowsThePhotograph) {
+  // The red disc must come out redder than its surroundings: the colours come from the picture.
+  Fresh fresh;
+  const ImageSize size{120, 90};
+  const auto image = synthetic_photo(fresh, size, 3, 1);
+  const auto picture = render_pastel(runtime(), image, small_options()).picture;
+  double inside = 0, outside = 0;
+  int n_in = 0, n_out = 0;
+  for (int y = 0; y < size.height; ++y)
+    for (int x = 0; x < size.width; ++x) {
+      const double r = std::hypot(x - 60.0, y - 45.0);
+      const double redness = picture.at(x, y, 0) - picture.at(x, y, 2);
+      if (r < 20) inside += redness, ++n_in;
+      if (r > 40) outside += redness, ++n_out;
+    }
+  EXPECT_GT(inside / n_in, outside / n_out + 0.2);
+}
+
+TEST(PastelStyle, RegionMapSelectsEachRegionsPreset) {
+  Fresh fresh;
+  const ImageSize size{80, 60};
+  const auto image = synthetic_photo(fresh, size, 3, 1);
+  auto options = small_options();
+  options.region_strokes.push_back(find_preset("skin").stroke);
+  options.region_strokes[1].along = 6;
+  auto map = std::make_shared<std::vector<unsigned char>>(size.pixels(), 0);
+  for (int y = 0; y < size.height; ++y)
+    for (int x = 40; x < size.width; ++x) (*map)[y * size.width + x] = 1;
+  options.region_map = map;
+  Executor executor(runtime());
+  executor.keep_everything(true);
+  render_pastel(runtime(), image, options, &executor);
+  EXPECT_EQ(read<unsigned char>(executor, "param-labels"), *map);
+  // Tiny skin darts (2 x 1) on the right are many more than building darts (35 x 3) on the left.
+  const auto count = executor.board().get<std::uint32_t>("dart_count");
+  const auto shapes = read<float>(executor, "dart-shape");
+  std::size_t right = 0;
+  for (std::uint32_t k = 0; k < count; ++k) right += shapes[4 * k] >= 40.0f;
+  EXPECT_GT(right, 10 * (count - right));
+}
+
+TEST(PastelStyle, RejectsOutOfRangeOptions) {
+  Fresh fresh;
+  const auto image = synthetic_photo(fresh, {16, 16}, 3, 1);
+  auto options = small_options();
+  options.layers = 0;
+  EXPECT_THROW(render_pastel(runtime(), image, options), Error);
+  options = small_options();
+  options.region_strokes[0].length = 0;
+  EXPECT_THROW(render_pastel(runtime(), image, options), Error);
+  options = small_options();
+  options.region_map = std::make_shared<std::vector<unsigned char>>(3, 0);
+  EXPECT_THROW(render_pastel(runtime(), image, options), Error);
+}
+
+}  // namespace
+}  // namespace pastel::test

@@ -1,1 +1,185 @@
+// The exact thick filter (eq. 4) against a double-precision oracle, its limits, and the paper's Fig. 13.
+#include <algorithm>
+#include <cmath>
+
+#include "pipeline/stages/thick_filter_stage.hpp"
+#include "pipeline/stroke_table.hpp"
+#include "tests/oracles.hpp"
 #include "tests/support.hpp"
+
+namespace pastel::test {
+namespace {
+
+struct FilterInputs {
+  ImageSize size;
+  std::vector<float> noise, luma, direction;
+  int planes;
+};
+
+FilterInputs random_inputs(Fresh& fresh, ImageSize size, int planes) {
+  FilterInputs in{size, {}, fresh.floats(size.pixels()), {}, planes};
+  for (std::size_t i = 0; i < size.pixels() * planes; ++i) {
+    const float d = fresh.uniform() < 0.3f ? 0.0f : fresh.uniform();
+    in.noise.insert(in.noise.end(), {d * fresh.uniform(), d * fresh.uniform(), d * fresh.uniform(), d});
+  }
+  // A smoothly turning direction field, as ETF gives.
+  for (int y = 0; y < size.height; ++y)
+    for (int x = 0; x < size.width; ++x) {
+      const float a = 0.15f * x + 0.1f * y;
+      in.direction.insert(in.direction.end(), {std::cos(a), std::sin(a)});
+    }
+  return in;
+}
+
+std::vector<float> run_filter(const FilterInputs& in, const StrokeParams& stroke, const ThickFilterOptions& options) {
+  Graph graph;
+  graph.emplace<HostBuffers>()
+      .add("noise", in.noise)
+      .add("luma", in.luma)
+      .add("direction", in.direction)
+      .add("param-labels", std::vector<unsigned char>(in.size.pixels(), 0))
+      .add("strokes", stroke_rows({stroke}))
+      .add("labels", std::vector<std::uint32_t>(in.size.pixels(), 0));
+  graph.emplace<ThickFilterStage>(in.size, in.planes, options);
+  auto executor = run_all(graph);
+  return read<float>(executor, "filtered");
+}
+
+TEST(ThickFilter, MatchesTheOracleOnRandomInputs) {
+  Fresh fresh;
+  for (int trial = 0; trial < 4; ++trial) {
+    const ImageSize size{fresh.integer(1, 37), fresh.integer(1, 23)};
+    const int planes = fresh.integer(1, 3);
+    const auto in = random_inputs(fresh, size, planes);
+    StrokeParams stroke;
+    stroke.along = fresh.integer(0, 9);
+    stroke.across = trial == 0 ? 0 : fresh.integer(0, 3);
+    stroke.spread_degrees = trial == 0 ? 0.0f : fresh.uniform(0.0f, 50.0f);
+    ThickFilterOptions options;
+    options.intensity_sigma = fresh.uniform(0.05f, 1.0f);
+    const auto got = run_filter(in, stroke, options);
+    const auto want = oracle::thick_filter(in.noise, planes, in.luma, in.direction, size,
+                                           {stroke.along, stroke.across, stroke.spread_degrees * M_PI / 180.0},
+                                           options.angle_step_degrees * M_PI / 180.0, options.angle_sigma_ratio,
+                                           options.intensity_sigma);
+    // Nearest sampling: a float position within 1e-6 of a half pixel may round the other way than the
+    // double one, moving one sample of hundreds; everything else agrees to float precision.
+    std::size_t close = 0, values = 0;
+    for (std::size_t i = 0; i < want.size(); ++i) {
+      if (want[i / 4 * 4 + 3] < 1e-3) continue;  // colour of (almost) empty pixels is undefined
+      ++values;
+      close += std::fabs(got[i] - want[i]) < 1e-4;
+      ASSERT_NEAR(got[i], want[i], 0.05) << "value " << i;
+    }
+    EXPECT_GE(close, values * 99 / 100) << "trial " << trial;
+  }
+}
+
+TEST(ThickFilter, AConstantFieldStaysConstant) {
+  Fresh fresh;
+  const ImageSize size{30, 20};
+  auto in = random_inputs(fresh, size, 2);
+  const float d = fresh.uniform(0.1f, 1.0f), r = fresh.uniform();
+  for (std::size_t i = 0; i < in.noise.size(); i += 4) {
+    in.noise[i] = d * r;
+    in.noise[i + 1] = d * r;
+    in.noise[i + 2] = d * r;
+    in.noise[i + 3] = d;
+  }
+  StrokeParams stroke;
+  stroke.along = 7;
+  stroke.across = 2;
+  stroke.spread_degrees = 30;
+  const auto got = run_filter(in, stroke, {});
+  for (std::size_t i = 0; i < got.size(); i += 4) {
+    ASSERT_NEAR(got[i], r, 1e-5);
+    ASSERT_NEAR(got[i + 3], d, 1e-5);
+  }
+}
+
+TEST(ThickFilter, SharpBoundariesNeverMixRegions) {
+  Fresh fresh;
+  const ImageSize size{24, 16};
+  auto in = random_inputs(fresh, size, 1);
+  std::vector<std::uint32_t> labels(size.pixels());
+  for (int y = 0; y < size.height; ++y)
+    for (int x = 0; x < size.width; ++x) {
+      labels[y * size.width + x] = x < 12 ? 0 : 1;
+      const float v = x < 12 ? 0.2f : 0.9f;
+      for (int c = 0; c < 4; ++c) in.noise[4 * (y * size.width + x) + c] = c == 3 ? 1.0f : v;
+    }
+  StrokeParams stroke;
+  stroke.along = 8;
+  stroke.across = 3;
+  stroke.spread_degrees = 40;
+  ThickFilterOptions options;
+  options.sharp_boundaries = true;
+  Graph graph;
+  graph.emplace<HostBuffers>()
+      .add("noise", in.noise).add("luma", in.luma).add("direction", in.direction)
+      .add("param-labels", std::vector<unsigned char>(size.pixels(), 0)).add("strokes", stroke_rows({stroke}))
+      .add("labels", labels);
+  graph.emplace<ThickFilterStage>(size, 1, options);
+  auto executor = run_all(graph);
+  const auto got = read<float>(executor, "filtered");
+  for (int y = 0; y < size.height; ++y)
+    for (int x = 0; x < size.width; ++x) ASSERT_NEAR(got[4 * (y * size.width + x)], x < 12 ? 0.2f : 0.9f, 1e-5);
+}
+
+// Fig. 13: the 5x5 max - min of a thick-filtered stroke patch sits near zero; a thin filter's does not.
+TEST(ThickFilter, PaperFigure13ThickSmearsFarSmootherThanThin) {
+  Fresh fresh;
+  const ImageSize size{96, 96};
+  FilterInputs in{size, {}, std::vector<float>(size.pixels(), 0.5f), {}, 1};
+  // Bold-noise-like input: horizontal runs of random length and tone, with gaps.
+  in.noise.assign(4 * size.pixels(), 0.0f);
+  for (int y = 0; y < size.height; ++y) {
+    for (int x = 0; x < size.width;) {
+      const int run = fresh.integer(4, 30);
+      const float tone = fresh.uniform(0.2f, 0.9f);
+      const bool filled = fresh.uniform() < 0.6f;
+      for (int k = 0; k < run && x < size.width; ++k, ++x) {
+        if (!filled) continue;
+        for (int c = 0; c < 3; ++c) in.noise[4 * (y * size.width + x) + c] = tone;
+        in.noise[4 * (y * size.width + x) + 3] = 1.0f;
+      }
+    }
+  }
+  in.direction.assign(2 * size.pixels(), 0.0f);
+  for (std::size_t i = 0; i < size.pixels(); ++i) in.direction[2 * i] = 1.0f;
+  const auto spread_of = [&](const std::vector<float>& filtered) {
+    // The rendered tone over white paper, in 0..255, then the mean 5x5 max - min over the inner patch.
+    std::vector<double> tone(size.pixels());
+    for (std::size_t i = 0; i < size.pixels(); ++i) {
+      const double d = filtered[4 * i + 3];
+      tone[i] = 255.0 * (d * filtered[4 * i] + (1 - d) * (1 - d));
+    }
+    double sum = 0;
+    int count = 0;
+    for (int y = 20; y < size.height - 20; ++y)
+      for (int x = 20; x < size.width - 20; ++x) {
+        double lo = 1e9, hi = -1e9;
+        for (int dy = -2; dy <= 2; ++dy)
+          for (int dx = -2; dx <= 2; ++dx) {
+            lo = std::min(lo, tone[(y + dy) * size.width + x + dx]);
+            hi = std::max(hi, tone[(y + dy) * size.width + x + dx]);
+          }
+        sum += hi - lo;
+        ++count;
+      }
+    return sum / count;
+  };
+  StrokeParams thin;
+  thin.along = 15;
+  thin.across = 0;
+  thin.spread_degrees = 0;
+  StrokeParams thick = thin;
+  thick.across = 8;
+  thick.spread_degrees = 35;
+  const double thin_spread = spread_of(run_filter(in, thin, {}));
+  const double thick_spread = spread_of(run_filter(in, thick, {}));
+  EXPECT_LT(thick_spread, 0.4 * thin_spread) << "thick " << thick_spread << " thin " << thin_spread;
+}
+
+}  // namespace
+}  // namespace pastel::test
