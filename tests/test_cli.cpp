@@ -1,1 +1,167 @@
-#include "tests/support.hpp"
+// The command-line tool as a user meets it: good renders, listings, and every kind of bad input giving a
+// one-line error, a non-zero exit and no output file.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <set>
+#include <sstream>
+#include <sys/wait.h>
+#include <unistd.h>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int status;
+  std::string out, err;
+};
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("pastel-cli-" + std::to_string(::getpid()) + "-" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    // A small synthesized photo keeps every render quick.
+    cv::Mat photo(48, 64, CV_8UC3);
+    for (int y = 0; y < photo.rows; ++y)
+      for (int x = 0; x < photo.cols; ++x) photo.at<cv::Vec3b>(y, x) = cv::Vec3b(x * 4, y * 5, (x + y) * 2);
+    cv::imwrite(path("photo.png"), photo);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+
+  Result run(const std::string& arguments) const {
+    const std::string out = path("stdout.txt"), err = path("stderr.txt");
+    const std::string command = std::string(PASTEL_CLI) + " " + arguments + " >" + out + " 2>" + err;
+    const int raw = std::system(command.c_str());
+    const auto slurp = [](const std::string& file) {
+      std::ifstream in(file);
+      std::stringstream text;
+      text << in.rdbuf();
+      return text.str();
+    };
+    return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, slurp(out), slurp(err)};
+  }
+
+  // A refused command: non-zero, one line on stderr, and nothing left in the folder but what was there.
+  void expect_refused(const std::string& arguments, const std::string& reason) {
+    std::set<std::string> before;
+    for (const auto& entry : fs::directory_iterator(dir_)) before.insert(entry.path().filename().string());
+    const auto result = run(arguments);
+    EXPECT_NE(result.status, 0) << arguments;
+    EXPECT_EQ(std::count(result.err.begin(), result.err.end(), '\n'), 1) << arguments << ": " << result.err;
+    EXPECT_NE(result.err.find(reason), std::string::npos) << arguments << ": " << result.err;
+    for (const auto& entry : fs::directory_iterator(dir_)) {
+      const auto name = entry.path().filename().string();
+      if (name == "stdout.txt" || name == "stderr.txt") continue;
+      EXPECT_TRUE(before.count(name)) << arguments << " left " << name;
+    }
+  }
+
+  fs::path dir_;
+};
+
+TEST_F(Cli, RendersTheBundledSampleAndLeavesTheInputAlone) {
+  const std::string sample = std::string(PASTEL_EXAMPLES) + "/coffee.png";
+  const auto before = fs::last_write_time(sample);
+  const auto size = fs::file_size(sample);
+  const auto result = run("render " + sample + " -o " + path("coffee-pastel.png") + " -S 10 --profile " + path("p.json"));
+  ASSERT_EQ(result.status, 0) << result.err;
+  const cv::Mat out = cv::imread(path("coffee-pastel.png"));
+  EXPECT_EQ(out.cols, 600);
+  EXPECT_EQ(out.rows, 400);
+  EXPECT_EQ(fs::last_write_time(sample), before);
+  EXPECT_EQ(fs::file_size(sample), size);
+  std::ifstream profile(path("p.json"));
+  const auto json = nlohmann::json::parse(profile);
+  EXPECT_TRUE(json.contains("device"));
+  EXPECT_GT(json.at("total_ms").get<double>(), 0.0);
+  std::set<std::string> names;
+  for (const auto& stage : json.at("stages")) {
+    names.insert(stage.at("name").get<std::string>());
+    EXPECT_GE(stage.at("ms").get<double>(), 0.0);
+  }
+  for (const char* name : {"load", "etf", "segment-blur", "segment-edges", "segment-sort", "segment-union-find",
+                           "segment-regions", "region-directions", "darts", "bold-noise", "color-coordination",
+                           "thick-filter", "paper", "composite"}) {
+    EXPECT_TRUE(names.count(name)) << name;
+  }
+}
+
+TEST_F(Cli, DumpsEveryStageWithLabelsAs16Bit) {
+  const auto result = run("render " + path("photo.png") + " -o " + path("out.png") + " --dump-stages " + path("dump"));
+  ASSERT_EQ(result.status, 0) << result.err;
+  const cv::Mat labels = cv::imread(path("dump/labels.png"), cv::IMREAD_UNCHANGED);
+  EXPECT_EQ(labels.depth(), CV_16U);
+  for (const char* name : {"etf.png", "direction.png", "boundaries.png", "noise-0-density.png", "noise-1-color.png",
+                           "filtered-0-density.png", "filtered-1-color.png", "paper.png", "picture.png"}) {
+    EXPECT_TRUE(fs::exists(path("dump/") + name)) << name;
+  }
+}
+
+TEST_F(Cli, AppliesAPresetPerRegionOfALabelMap) {
+  cv::Mat map(48, 64, CV_8UC3, cv::Scalar(0, 0, 255));
+  map(cv::Rect(32, 0, 32, 48)).setTo(cv::Scalar(255, 0, 0));
+  cv::imwrite(path("map.png"), map);
+  std::ofstream(path("map.json")) << R"({"#ff0000": "sky", "#0000ff": {"preset": "water", "l": 20}})";
+  const auto result = run("render " + path("photo.png") + " -o " + path("out.png") + " --regions " + path("map.png") +
+                          " --region-presets " + path("map.json"));
+  EXPECT_EQ(result.status, 0) << result.err;
+  EXPECT_TRUE(fs::exists(path("out.png")));
+  std::ofstream(path("bad.json")) << R"({"#ff0000": "no-such-preset"})";
+  expect_refused("render " + path("photo.png") + " -o " + path("x.png") + " --regions " + path("map.png") +
+                     " --region-presets " + path("bad.json"),
+                 "unknown preset");
+  cv::imwrite(path("small-map.png"), cv::Mat(10, 10, CV_8UC3, cv::Scalar(0, 0, 255)));
+  expect_refused("render " + path("photo.png") + " -o " + path("x.png") + " --regions " + path("small-map.png") +
+                     " --region-presets " + path("map.json"),
+                 "region map is 10x10");
+}
+
+TEST_F(Cli, ListsPresetsAndDevices) {
+  const auto presets = run("presets");
+  ASSERT_EQ(presets.status, 0);
+  for (const char* name : {"building", "botanical", "water", "leaves", "sky", "trunk", "grass", "skin", "hair", "cloth",
+                           "background", "all-smearing", "label", "others", "beach-fg", "beach-bg"}) {
+    EXPECT_NE(presets.out.find(name), std::string::npos) << name;
+  }
+  const auto devices = run("devices");
+  ASSERT_EQ(devices.status, 0) << devices.err;
+  EXPECT_NE(devices.out.find("0: "), std::string::npos);
+}
+
+TEST_F(Cli, RefusesBadInputsCleanly) {
+  const std::string photo = path("photo.png");
+  const std::string out = " -o " + path("out.png");
+  std::ofstream(path("notes.txt")) << "not an image";
+  std::ofstream(path("empty.png")).close();
+  expect_refused("render " + path("missing.png") + out, "does not exist");
+  expect_refused("render " + path("notes.txt") + out, "not an image");
+  expect_refused("render " + path("empty.png") + out, "not an image");
+  expect_refused("render " + dir_.string() + out, "is a folder");
+  expect_refused("render " + photo + out + " --device-memory-limit 0.05", "more memory than device");
+  expect_refused("render " + photo + out + " --preset nope", "unknown preset 'nope'");
+  expect_refused("render " + photo + out + " --device no-such-device", "no OpenCL device matches");
+  expect_refused("render " + photo + out + " --device 99", "out of range");
+  expect_refused("render " + photo + out + " --style watercolour", "unknown style");
+  expect_refused("render " + photo + out + " -l 0", "stroke length");
+  expect_refused("render " + photo + out + " --tau 400", "angular spread");
+  expect_refused("render " + photo + out + " --layers 99", "--layers");
+  expect_refused("render " + photo + out + " --seg-k -5", "--seg-k");
+  expect_refused("render " + photo + out + " --composite screen", "--composite");
+  expect_refused("render " + photo + out + " -S lots", "--along = lots");
+  expect_refused("render " + photo + " -o " + photo, "is the input");
+  expect_refused("render " + photo + " -o " + path("no/such/folder/out.png"), "does not exist");
+  expect_refused("render " + photo + " -o " + path("out.xyz"), "unknown image type");
+  expect_refused("render " + photo, "--output");
+}
+
+}  // namespace
