@@ -1,1 +1,7 @@
+find_package(benchmark REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs ximgproc photo)
 
+add_executable(pastel_bench bench_pastel.cpp)
+target_include_directories(pastel_bench PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(pastel_bench PRIVATE pastel_io benchmark::benchmark ${OpenCV_LIBS})
+target_compile_definitions(pastel_bench PRIVATE PASTEL_EXAMPLES="${PROJECT_SOURCE_DIR}/examples")

@@ -6,12 +6,14 @@
  * with θ over `angle_count` evenly spaced angles in [-τ, τ] and N sampled at the nearest pixel.
  * Samples outside the image, or (with -D SHARP_BOUNDARIES) in another segmentation region, are skipped.
  * It filters all LAYERS planes of premultiplied noise (d c, d) with the same weights and writes
- * (C, D) = (conv(d c) / conv(d), conv(d)) per plane. strokes[region] = (l, w, S, T, tau, ...). */
+ * (C, D) = (conv(d c) / conv(d), conv(d)) per plane. strokes[region] = (l, w, S, T, tau, ...).
+ * G_σ2 comes from a table of INTENSITY_STEPS + 1 samples over |ΔI| in [0, 1], linearly interpolated
+ * (error about 1e-6 of the weight): an exp per sample cost half the filter's time. */
 
 __kernel void thick_filter(__global const float4* noise, __global const float* luma, __global const float2* direction,
                            __global const uchar* param_labels, __global const float8* strokes,
                            __global const uint* labels, int width, int height, float angle_step,
-                           float angle_sigma_ratio, float intensity_sigma, __global float4* filtered) {
+                           float angle_sigma_ratio, __constant float* intensity_weight, __global float4* filtered) {
   const int x = get_global_id(0);
   const int y = get_global_id(1);
   if (x >= width || y >= height) return;
@@ -22,7 +24,6 @@ __kernel void thick_filter(__global const float4* noise, __global const float* l
   const float spread = stroke.s4;
   const int angle_count = spread > 0.0f ? 2 * (int)ceil(spread / angle_step) + 1 : 1;
   const float angle_sigma = angle_sigma_ratio * spread;
-  const float inv_two_intensity_var = 0.5f / (intensity_sigma * intensity_sigma);
   const float centre_luma = luma[i];
 #ifdef SHARP_BOUNDARIES
   const uint own_label = labels[i];
@@ -49,8 +50,9 @@ __kernel void thick_filter(__global const float4* noise, __global const float* l
 #ifdef SHARP_BOUNDARIES
         if (labels[j] != own_label) continue;
 #endif
-        const float dl = centre_luma - luma[j];
-        const float w = angle_weight * exp(-dl * dl * inv_two_intensity_var);
+        const float u = fmin(fabs(centre_luma - luma[j]), 1.0f) * (float)INTENSITY_STEPS;
+        const int k = min((int)u, INTENSITY_STEPS - 1);
+        const float w = angle_weight * mix(intensity_weight[k], intensity_weight[k + 1], u - (float)k);
         total += w;
         for (int l = 0; l < LAYERS; ++l) acc[l] += w * noise[l * pixels + j];
       }

@@ -25,15 +25,19 @@ compute::kernel StageContext::kernel(const std::string& file, const std::string&
   return runtime_.programs().kernel(file, name, options);
 }
 
-void StageContext::launch(const compute::kernel& kernel, std::size_t global_x, std::size_t global_y) {
+void StageContext::launch(const compute::kernel& kernel, std::size_t global_x, std::size_t global_y, std::size_t local_x,
+                          std::size_t local_y) {
   if (global_x == 0) return;
-  const std::size_t global[2] = {global_x, global_y == 0 ? 1 : global_y};
+  const auto round_up = [](std::size_t n, std::size_t m) { return m == 0 ? n : (n + m - 1) / m * m; };
+  const std::size_t local[2] = {local_x, local_y == 0 ? 1 : local_y};
+  const std::size_t global[2] = {round_up(global_x, local_x), round_up(global_y == 0 ? 1 : global_y, local[1])};
   const cl_uint dims = global_y == 0 ? 1 : 2;
+  const std::size_t* local_size = local_x == 0 ? nullptr : local;
   std::vector<cl_event> waits;
   for (const auto& event : wait_for_) waits.push_back(event.get());
   cl_event raw = nullptr;
   const cl_int status =
-      clEnqueueNDRangeKernel(queue().get(), kernel.get(), dims, nullptr, global, nullptr,
+      clEnqueueNDRangeKernel(queue().get(), kernel.get(), dims, nullptr, global, local_size,
                              static_cast<cl_uint>(waits.size()), waits.empty() ? nullptr : waits.data(), &raw);
   if (status != CL_SUCCESS) throw_opencl_error(stage_, "clEnqueueNDRangeKernel(" + kernel.name() + ")", status);
   events_.emplace_back(raw, false);

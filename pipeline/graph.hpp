@@ -77,7 +77,10 @@ class StageContext {
 
   compute::kernel kernel(const std::string& file, const std::string& name, const std::string& options = "");
   // Enqueues a 1-D or 2-D range after the producers of this stage's inputs; its device time is recorded.
-  void launch(const compute::kernel& kernel, std::size_t global_x, std::size_t global_y = 0);
+  // A local size of 0 lets the driver choose; otherwise the global size is rounded up to a multiple of it
+  // (kernels check their bounds).
+  void launch(const compute::kernel& kernel, std::size_t global_x, std::size_t global_y = 0, std::size_t local_x = 0,
+              std::size_t local_y = 0);
   void record(const compute::event& event) { events_.push_back(event); }
   // Times work the stage does on the host (union-find, the dart set), counted in the stage's time.
   void host_work(const std::function<void()>& work);

@@ -2,6 +2,7 @@
 
 #include "pipeline/stages/stage_util.hpp"
 
+
 namespace pastel {
 
 std::vector<BufferSpec> EtfStage::specs(const Blackboard&) const {
@@ -10,7 +11,8 @@ std::vector<BufferSpec> EtfStage::specs(const Blackboard&) const {
           image_buffer("etf", size_, sizeof(float) * 2, View::Flow),
           image_buffer("etf-scratch", size_, sizeof(float) * 2),
           image_buffer("etf-blurred", size_, sizeof(float)),
-          {"etf-row-max", (static_cast<std::size_t>(size_.height) + 1) * sizeof(float)}};
+          {"etf-row-max", (static_cast<std::size_t>(size_.height) + 1) * sizeof(float)},
+          image_buffer("etf-decay", size_, sizeof(float))};
 }
 
 ParameterList EtfStage::parameters() const {
@@ -45,11 +47,12 @@ void EtfStage::run(StageContext& context) {
   // With an odd number of iterations the first lands in "etf-scratch", so the last lands in "etf".
   compute::buffer* current = options_.iterations % 2 == 0 ? &etf : &scratch;
   compute::buffer* next = options_.iterations % 2 == 0 ? &scratch : &etf;
-  initialize.set_args(context.buffer("gradient"), magnitude, row_max, size_.height, count, *current);
+  auto& decay = context.buffer("etf-decay");
+  initialize.set_args(context.buffer("gradient"), magnitude, row_max, size_.height, count, options_.eta, *current, decay);
   context.launch(initialize, size_.pixels());
   auto iterate = context.kernel("etf.cl", "etf_iterate");
   for (int i = 0; i < options_.iterations; ++i) {
-    iterate.set_args(*current, magnitude, size_.width, size_.height, options_.radius, options_.eta, *next);
+    iterate.set_args(*current, decay, size_.width, size_.height, options_.radius, *next);
     context.launch(iterate, w, h);
     std::swap(current, next);
   }

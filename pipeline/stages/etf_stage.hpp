@@ -19,7 +19,7 @@ class EtfStage : public Stage {
   std::string name() const override { return "etf"; }
   std::vector<std::string> inputs() const override { return {"luma"}; }
   std::vector<std::string> outputs() const override {
-    return {"gradient", "magnitude", "etf", "etf-scratch", "etf-blurred", "etf-row-max"};
+    return {"gradient", "magnitude", "etf", "etf-scratch", "etf-blurred", "etf-row-max", "etf-decay"};
   }
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
   ParameterList parameters() const override;

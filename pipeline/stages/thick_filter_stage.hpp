@@ -21,7 +21,7 @@ class ThickFilterStage : public Stage {
   std::vector<std::string> inputs() const override {
     return {source_, "luma", "direction", "param-labels", "strokes", "labels"};
   }
-  std::vector<std::string> outputs() const override { return {target_}; }
+  std::vector<std::string> outputs() const override { return {target_, "thick-filter-weights"}; }
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
   ParameterList parameters() const override;
   void run(StageContext& context) override;

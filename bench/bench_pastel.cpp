@@ -1,0 +1,103 @@
+// Performance clients: each stage and the whole pastel style at 512x512, 1024x678 and 1920x1080, with
+// OpenCV ximgproc's GraphSegmentation measured in the same run as the baseline for our segmentation.
+// Times are device time per stage from the executor's OpenCL profiling (plus declared host work).
+#include <benchmark/benchmark.h>
+
+#include <map>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/ximgproc/segmentation.hpp>
+
+#include "apps/image_io.hpp"
+#include "pipeline/pastel_style.hpp"
+
+namespace {
+
+using namespace pastel;
+
+Runtime& bench_runtime() {
+  static Runtime runtime(std::getenv("PASTEL_DEVICE") ? std::getenv("PASTEL_DEVICE") : "");
+  return runtime;
+}
+
+// The bundled sample resized to the benchmark size (a photograph: real edges, texture and flat parts).
+const cv::Mat& sample_bgr(int width, int height) {
+  static std::map<std::pair<int, int>, cv::Mat> cache;
+  auto& mat = cache[{width, height}];
+  if (mat.empty()) {
+    const cv::Mat source = cv::imread(std::string(PASTEL_EXAMPLES) + "/coffee.png", cv::IMREAD_COLOR);
+    cv::resize(source, mat, cv::Size(width, height), 0, 0, cv::INTER_AREA);
+  }
+  return mat;
+}
+
+std::shared_ptr<const RawImage> sample(int width, int height) {
+  const cv::Mat& mat = sample_bgr(width, height);
+  auto image = std::make_shared<RawImage>();
+  image->size = {width, height};
+  image->channels = 3;
+  image->bytes_per_sample = 1;
+  image->samples.assign(mat.datastart, mat.dataend);
+  return image;
+}
+
+PastelOptions building() {
+  PastelOptions options;
+  options.region_strokes = {find_preset("building").stroke};
+  return options;
+}
+
+// Runs the whole style; reports the wall time of the run and every stage's time as a counter.
+void BM_PastelStyle(benchmark::State& state) {
+  const auto image = sample(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+  const auto options = building();
+  render_pastel(bench_runtime(), image, options);  // compile and cache the kernels outside the timing
+  std::map<std::string, double> stage_ms;
+  for (auto _ : state) {
+    const auto rendering = render_pastel(bench_runtime(), image, options);
+    state.SetIterationTime(rendering.report.wall_ms / 1000.0);
+    for (const auto& stage : rendering.report.stages) stage_ms[stage.name] += stage.ms();
+  }
+  for (const auto& [name, ms] : stage_ms) {
+    state.counters[name + "_ms"] = benchmark::Counter(ms, benchmark::Counter::kAvgIterations);
+  }
+  state.counters["megapixels"] = static_cast<double>(image->size.pixels()) / 1e6;
+}
+
+// Only the segmentation stages, timed as the sum of their stage times.
+void BM_Segmentation(benchmark::State& state) {
+  const auto image = sample(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+  const auto options = building();
+  render_pastel(bench_runtime(), image, options);
+  for (auto _ : state) {
+    const auto rendering = render_pastel(bench_runtime(), image, options);
+    double ms = 0;
+    for (const auto& stage : rendering.report.stages) {
+      if (stage.name.rfind("segment-", 0) == 0) ms += stage.ms();
+    }
+    state.SetIterationTime(ms / 1000.0);
+  }
+}
+
+void BM_OpenCVGraphSegmentation(benchmark::State& state) {
+  const cv::Mat& bgr = sample_bgr(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+  auto segmentation = cv::ximgproc::segmentation::createGraphSegmentation(0.8, 500, 50);
+  cv::Mat labels;
+  for (auto _ : state) {
+    const auto start = std::chrono::steady_clock::now();
+    segmentation->processImage(bgr, labels);
+    state.SetIterationTime(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  }
+}
+
+void sizes(benchmark::internal::Benchmark* bench) {
+  bench->Args({512, 512})->Args({1024, 678})->Args({1920, 1080})->UseManualTime()->Unit(benchmark::kMillisecond);
+}
+
+BENCHMARK(BM_PastelStyle)->Apply(sizes)->Iterations(3);
+BENCHMARK(BM_Segmentation)->Apply(sizes)->Iterations(3);
+BENCHMARK(BM_OpenCVGraphSegmentation)->Apply(sizes)->Iterations(3);
+
+}  // namespace
+
+BENCHMARK_MAIN();
