@@ -10,6 +10,7 @@
 
 #include "apps/image_io.hpp"
 #include "pipeline/pastel_style.hpp"
+#include "pipeline/stages/load_stage.hpp"
 
 namespace {
 
@@ -64,19 +65,24 @@ void BM_PastelStyle(benchmark::State& state) {
   state.counters["megapixels"] = static_cast<double>(image->size.pixels()) / 1e6;
 }
 
-// Only the segmentation stages, timed as the sum of their stage times.
+// Only the segmentation stages (after decoding and the Sobel gradient the region table needs), timed as the
+// sum of their stage times.
 void BM_Segmentation(benchmark::State& state) {
   const auto image = sample(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
-  const auto options = building();
-  render_pastel(bench_runtime(), image, options);
-  for (auto _ : state) {
-    const auto rendering = render_pastel(bench_runtime(), image, options);
+  const auto run = [&] {
+    Graph graph;
+    graph.emplace<LoadStage>(image, std::array<float, 3>{1, 1, 1});
+    graph.emplace<EtfStage>(image->size, EtfOptions{1.0f, 5, 0, 1.0f});
+    add_segmentation(graph, image->size, SegmentOptions{});
+    Executor executor(bench_runtime());
     double ms = 0;
-    for (const auto& stage : rendering.report.stages) {
+    for (const auto& stage : executor.run(graph).stages) {
       if (stage.name.rfind("segment-", 0) == 0) ms += stage.ms();
     }
-    state.SetIterationTime(ms / 1000.0);
-  }
+    return ms;
+  };
+  run();
+  for (auto _ : state) state.SetIterationTime(run() / 1000.0);
 }
 
 void BM_OpenCVGraphSegmentation(benchmark::State& state) {
@@ -94,9 +100,10 @@ void sizes(benchmark::internal::Benchmark* bench) {
   bench->Args({512, 512})->Args({1024, 678})->Args({1920, 1080})->UseManualTime()->Unit(benchmark::kMillisecond);
 }
 
-BENCHMARK(BM_PastelStyle)->Apply(sizes)->Iterations(3);
-BENCHMARK(BM_Segmentation)->Apply(sizes)->Iterations(3);
-BENCHMARK(BM_OpenCVGraphSegmentation)->Apply(sizes)->Iterations(3);
+// One iteration per repetition: bench/report.py asks for several repetitions and prints their median.
+BENCHMARK(BM_PastelStyle)->Apply(sizes)->Iterations(1);
+BENCHMARK(BM_Segmentation)->Apply(sizes)->Iterations(1);
+BENCHMARK(BM_OpenCVGraphSegmentation)->Apply(sizes)->Iterations(1);
 
 }  // namespace
 

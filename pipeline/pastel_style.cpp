@@ -38,16 +38,20 @@ void validate(const PastelOptions& options, ImageSize size) {
           "--angle-sigma must be in (0, 10]");
 }
 
+void add_segmentation(Graph& graph, ImageSize size, const SegmentOptions& options) {
+  graph.emplace<SegmentBlurStage>(size, options);
+  graph.emplace<SegmentEdgesStage>(size, options);
+  graph.emplace<SegmentSortStage>(size);
+  graph.emplace<SegmentUnionFindStage>(size, options);
+  graph.emplace<SegmentRegionsStage>(size, options);
+}
+
 void build_pastel_graph(Graph& graph, std::shared_ptr<const RawImage> image, const PastelOptions& options) {
   const ImageSize size = image->size;
   const auto rows = stroke_rows(options.region_strokes);
   graph.emplace<LoadStage>(image, options.composite.paper_color);
   graph.emplace<EtfStage>(size, options.etf);
-  graph.emplace<SegmentBlurStage>(size, options.segment);
-  graph.emplace<SegmentEdgesStage>(size, options.segment);
-  graph.emplace<SegmentSortStage>(size);
-  graph.emplace<SegmentUnionFindStage>(size, options.segment);
-  graph.emplace<SegmentRegionsStage>(size, options.segment);
+  add_segmentation(graph, size, options.segment);
   graph.emplace<DirectionsStage>(size, DirectionRule::Pastel, "etf", options.flat_threshold);
   graph.emplace<StrokeParametersStage>(size, rows, options.region_map);
   const auto grid = dart_grid(size.width, size.height, dart_layout(rows));

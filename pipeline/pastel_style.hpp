@@ -33,6 +33,10 @@ struct PastelOptions {
 // Throws pastel::Error for options out of range.
 void validate(const PastelOptions& options, ImageSize size);
 
+// Felzenszwalb-Huttenlocher segmentation of "rgb" into "labels", the region table and "boundaries"; the
+// region table also needs "gradient" (from the ETF stage).
+void add_segmentation(Graph& graph, ImageSize size, const SegmentOptions& options);
+
 // The color-pastel graph: load, ETF, segmentation, region directions, darts, bold noise, colour
 // coordination, thick filter, paper and layered compositing; "picture" is kept.
 void build_pastel_graph(Graph& graph, std::shared_ptr<const RawImage> image, const PastelOptions& options);
