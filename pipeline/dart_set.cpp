@@ -5,7 +5,6 @@
 #include <map>
 #include <mutex>
 #include <numeric>
-#include <queue>
 #include <tuple>
 
 #include "pipeline/rng.hpp"
@@ -21,8 +20,13 @@ class TorusGrid {
       : points_(points), tile_(tile) {
     side_ = std::max(1, static_cast<int>(tile / radius));
     bucket_ = tile / static_cast<float>(side_);
-    buckets_.resize(static_cast<std::size_t>(side_) * side_);
-    for (int i : alive) buckets_[index(points[i])].push_back(i);
+    // Buckets as one array ordered by bucket (a counting sort), first_[b] .. first_[b + 1].
+    first_.assign(static_cast<std::size_t>(side_) * side_ + 1, 0);
+    for (int i : alive) first_[index(points[i]) + 1]++;
+    for (std::size_t b = 1; b < first_.size(); ++b) first_[b] += first_[b - 1];
+    members_.resize(alive.size());
+    std::vector<std::size_t> next(first_.begin(), first_.end() - 1);
+    for (int i : alive) members_[next[index(points[i])]++] = i;
   }
 
   template <class F>
@@ -36,21 +40,23 @@ class TorusGrid {
       for (int dx = 0; dx < span; ++dx) {
         const int cx = ((bx - reach + dx) % side_ + side_) % side_;
         const int cy = ((by - reach + dy) % side_ + side_) % side_;
-        for (int j : buckets_[static_cast<std::size_t>(cy) * side_ + cx]) {
+        const std::size_t b = static_cast<std::size_t>(cy) * side_ + cx;
+        for (std::size_t m = first_[b]; m < first_[b + 1]; ++m) {
+          const int j = members_[m];
           if (j == i) continue;
-          const float d = distance(p, points_[j]);
-          if (d < radius) visit(j, d);
+          const float d2 = squared_distance(p, points_[j]);
+          if (d2 < radius * radius) visit(j, std::sqrt(d2));
         }
       }
     }
   }
 
-  float distance(const Point& a, const Point& b) const {
+  float squared_distance(const Point& a, const Point& b) const {
     float dx = std::fabs(a[0] - b[0]);
     float dy = std::fabs(a[1] - b[1]);
     dx = std::min(dx, tile_ - dx);
     dy = std::min(dy, tile_ - dy);
-    return std::sqrt(dx * dx + dy * dy);
+    return dx * dx + dy * dy;
   }
 
  private:
@@ -61,7 +67,56 @@ class TorusGrid {
   float tile_;
   int side_ = 1;
   float bucket_ = 1.0f;
-  std::vector<std::vector<int>> buckets_;
+  std::vector<std::size_t> first_;
+  std::vector<int> members_;
+};
+
+// A binary max-heap of point indices by weight (ties: the larger index first, for determinism) that
+// supports lowering a member's weight in place: elimination only ever lowers weights.
+class WeightHeap {
+ public:
+  WeightHeap(const std::vector<int>& members, const std::vector<double>& weight) : weight_(weight), heap_(members) {
+    slot_.assign(weight.size(), -1);
+    for (std::size_t k = 0; k < heap_.size(); ++k) slot_[heap_[k]] = static_cast<int>(k);
+    for (std::size_t k = heap_.size() / 2; k-- > 0;) sift_down(k);
+  }
+  bool empty() const { return heap_.empty(); }
+  int pop() {
+    const int top = heap_.front();
+    move(heap_.size() - 1, 0);
+    heap_.pop_back();
+    slot_[top] = -1;
+    if (!heap_.empty()) sift_down(0);
+    return top;
+  }
+  // Call after weight[i] went down.
+  void lowered(int i) {
+    if (slot_[i] >= 0) sift_down(static_cast<std::size_t>(slot_[i]));
+  }
+
+ private:
+  bool above(int a, int b) const { return weight_[a] > weight_[b] || (weight_[a] == weight_[b] && a > b); }
+  void move(std::size_t from, std::size_t to) {
+    heap_[to] = heap_[from];
+    slot_[heap_[to]] = static_cast<int>(to);
+  }
+  void sift_down(std::size_t k) {
+    const int item = heap_[k];
+    for (;;) {
+      std::size_t child = 2 * k + 1;
+      if (child >= heap_.size()) break;
+      if (child + 1 < heap_.size() && above(heap_[child + 1], heap_[child])) ++child;
+      if (!above(heap_[child], item)) break;
+      move(child, k);
+      k = child;
+    }
+    heap_[k] = item;
+    slot_[item] = static_cast<int>(k);
+  }
+
+  const std::vector<double>& weight_;
+  std::vector<int> heap_;
+  std::vector<int> slot_;
 };
 
 // Removes points from `alive` until `target` remain, the most crowded first (Yuksel's weights
@@ -74,8 +129,10 @@ std::vector<int> eliminate(const std::vector<Point>& points, std::vector<int>& a
   const float radius = 2.0f * r_max;
   TorusGrid grid(points, alive, tile, radius);
   const auto weight_of = [&](float d) {
-    const float clamped = std::max(d, 2.0f * r_min);
-    return std::pow(1.0f - clamped / radius, 8.0f);
+    const float x = 1.0f - std::max(d, 2.0f * r_min) / radius;
+    const float x2 = x * x;
+    const float x4 = x2 * x2;
+    return x4 * x4;
   };
 
   std::vector<double> weight(points.size(), 0.0);
@@ -86,23 +143,18 @@ std::vector<int> eliminate(const std::vector<Point>& points, std::vector<int>& a
       if (!removed[j]) weight[i] += weight_of(d);
     });
   }
-  // Max-heap on (weight, index); stale entries are skipped when popped.
-  using Entry = std::pair<double, int>;
-  std::priority_queue<Entry> heap;
-  for (int i : alive) heap.emplace(weight[i], i);
+  WeightHeap heap(alive, weight);
   std::vector<int> order;
   std::size_t remaining = alive.size();
   while (remaining > target && !heap.empty()) {
-    const auto [w, i] = heap.top();
-    heap.pop();
-    if (removed[i] || w != weight[i]) continue;
+    const int i = heap.pop();
     removed[i] = 1;
     --remaining;
     order.push_back(i);
     grid.for_neighbours(i, radius, [&](int j, float d) {
       if (removed[j]) return;
       weight[j] -= weight_of(d);
-      heap.emplace(weight[j], j);
+      heap.lowered(j);
     });
   }
   alive.erase(std::remove_if(alive.begin(), alive.end(), [&](int i) { return removed[i] != 0; }), alive.end());
@@ -120,6 +172,11 @@ std::vector<Point> progressive_poisson_sequence(int count, float tile, std::uint
     candidates[i] = {tile * rng::pastel_uniform(seed, PASTEL_STREAM_DART_CANDIDATE, 2 * c),
                      tile * rng::pastel_uniform(seed, PASTEL_STREAM_DART_CANDIDATE, 2 * c + 1)};
   }
+  // Neighbours close in memory too: order the candidates along rows of 4-pixel bands first.
+  std::stable_sort(candidates.begin(), candidates.end(), [](const Point& a, const Point& b) {
+    const int ba = static_cast<int>(a[1] / 4.0f), bb = static_cast<int>(b[1] / 4.0f);
+    return ba != bb ? ba < bb : a[0] < b[0];
+  });
   std::vector<int> alive(candidates.size());
   std::iota(alive.begin(), alive.end(), 0);
   eliminate(candidates, alive, n, tile);

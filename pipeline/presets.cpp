@@ -7,22 +7,22 @@ namespace pastel {
 const std::vector<Preset>& presets() {
   // Smearing rows (large S and T) get more pigment so the blended tone is solid; overlaying rows leave gaps.
   static const std::vector<Preset> table = {
-      {"building", "Cherry: building", {35, 3, 31, 1, 15, 1.5f}},
-      {"botanical", "Cherry: botanical (overlaying)", {9, 7, 20, 1, 40, 1.5f}},
-      {"water", "Cherry: water (smearing)", {15, 2, 43, 5, 60, 2.0f}},
-      {"leaves", "Tree: leaves", {15, 5, 20, 1, 40, 1.5f}},
-      {"sky", "Tree: sky", {15, 2, 43, 1, 60, 1.8f}},
-      {"trunk", "Tree: trunk", {35, 3, 43, 1, 15, 1.5f}},
-      {"grass", "Tree: grass", {7, 3, 20, 1, 40, 1.5f}},
-      {"skin", "Casy: skin (smearing)", {2, 1, 43, 8, 35, 1.5f}},
-      {"hair", "Casy: hair (smearing)", {10, 2, 43, 8, 35, 2.0f}},
-      {"cloth", "Casy: cloth (overlaying)", {35, 3, 43, 1, 15, 1.5f}},
-      {"background", "Casy: background", {25, 4, 43, 1, 15, 1.5f}},
-      {"all-smearing", "Pear: all (smearing)", {10, 1, 50, 10, 60, 2.0f}},
-      {"label", "Shoes: label", {40, 5, 43, 1, 15, 1.5f}},
-      {"others", "Shoes: others", {5, 3, 43, 1, 15, 1.5f}},
-      {"beach-fg", "Beach: foreground", {100, 5, 43, 1, 60, 1.5f}},
-      {"beach-bg", "Beach: background", {100, 5, 43, 1, 15, 1.5f}},
+      {"building", "Cherry: building", {35, 3, 31, 1, 15, 2.5f}},
+      {"botanical", "Cherry: botanical (overlaying)", {9, 7, 20, 1, 40, 2.5f}},
+      {"water", "Cherry: water (smearing)", {15, 2, 43, 5, 60, 3.0f}},
+      {"leaves", "Tree: leaves", {15, 5, 20, 1, 40, 2.5f}},
+      {"sky", "Tree: sky", {15, 2, 43, 1, 60, 3.0f}},
+      {"trunk", "Tree: trunk", {35, 3, 43, 1, 15, 2.5f}},
+      {"grass", "Tree: grass", {7, 3, 20, 1, 40, 2.5f}},
+      {"skin", "Casy: skin (smearing)", {2, 1, 43, 8, 35, 2.5f}},
+      {"hair", "Casy: hair (smearing)", {10, 2, 43, 8, 35, 3.0f}},
+      {"cloth", "Casy: cloth (overlaying)", {35, 3, 43, 1, 15, 2.5f}},
+      {"background", "Casy: background", {25, 4, 43, 1, 15, 2.5f}},
+      {"all-smearing", "Pear: all (smearing)", {10, 1, 50, 10, 60, 3.0f}},
+      {"label", "Shoes: label", {40, 5, 43, 1, 15, 2.5f}},
+      {"others", "Shoes: others", {5, 3, 43, 1, 15, 2.5f}},
+      {"beach-fg", "Beach: foreground", {100, 5, 43, 1, 60, 2.5f}},
+      {"beach-bg", "Beach: background", {100, 5, 43, 1, 15, 2.5f}},
   };
   return table;
 }

@@ -13,7 +13,7 @@ struct StrokeParams {
   int along = 31;
   int across = 1;
   float spread_degrees = 15.0f;
-  float density = 1.5f;
+  float density = 2.5f;
 };
 
 struct Preset {

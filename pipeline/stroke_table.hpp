@@ -14,9 +14,9 @@ struct alignas(32) StrokeRow {
   std::array<float, 8> values;
 };
 
-// Darts per pixel are capped so the dart set stays small; past one rectangle per two pixels more darts only
+// Darts per pixel are capped so the dart set stays small; past one rectangle per pixel more darts only
 // add overlap that min(1, Σδ) discards anyway.
-constexpr float kMaxDartsPerPixel = 0.5f;
+constexpr float kMaxDartsPerPixel = 1.0f;
 constexpr int kDartTile = 256;
 
 struct DartLayout {
