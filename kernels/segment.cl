@@ -2,10 +2,11 @@
  *
  * Edge e = 4*p + d joins pixel p = y*width+x to its neighbour in direction d: 0 right, 1 down-right,
  * 2 down, 3 down-left (8-connected, each pair once). Its key is the RGB Euclidean distance (0..255 units)
- * quantized to 1/KEY_SCALE and rounded; edges leaving the image get NO_EDGE and sort last. Sorting the
- * keys stably orders edges by (weight, edge index), the documented tie rule. */
+ * quantized to 1/key_scale and rounded into 24 bits; edges leaving the image get NO_EDGE and sort last.
+ * Sorting the keys stably orders edges by (weight, edge index), the documented tie rule. Coarser keys
+ * (1/128 of a step in 16 bits) flip near-tied merges that cascade: scikit-image's partition needs ~1/8192. */
 
-#define NO_EDGE 0xffffu
+#define NO_EDGE 0xffffffu
 
 __kernel void edge_keys(__global const float4* blurred, int width, int height, float key_scale,
                         __global uint* keys, __global uint* ids) {

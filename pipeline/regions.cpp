@@ -35,7 +35,7 @@ class DisjointSets {
   std::vector<float> internal_;
 };
 
-constexpr std::uint32_t kNoEdge = 0xffffu;
+constexpr std::uint32_t kNoEdge = 0xffffffu;
 constexpr int kOffsets[4][2] = {{1, 0}, {1, 1}, {0, 1}, {-1, 1}};
 
 }  // namespace

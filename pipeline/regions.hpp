@@ -28,7 +28,7 @@ struct SegmentOptions {
   float sigma = 0.8f;
   float k = 500.0f;
   int min_size = 50;
-  float key_scale = 128.0f;         // edge weights are quantized to 1/key_scale of an 8-bit step
+  float key_scale = 16384.0f;       // edge weights are quantized to 1/key_scale of an 8-bit step (24-bit keys)
   float variation_threshold = 0.7f;  // Sun & Huang's T
   float default_angle_degrees = 45.0f;
 };

@@ -138,7 +138,7 @@ Segmentation felzenszwalb(const std::vector<float>& blurred, ImageSize size, dou
   const int w = size.width, h = size.height;
   const int dx[4] = {1, 1, 0, -1}, dy[4] = {0, 1, 1, 1};
   Segmentation result;
-  result.keys.assign(4 * size.pixels(), 0xffffu);
+  result.keys.assign(4 * size.pixels(), 0xffffffu);
   std::vector<std::array<std::uint32_t, 2>> ends(4 * size.pixels());
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x)
@@ -153,7 +153,7 @@ Segmentation felzenszwalb(const std::vector<float>& blurred, ImageSize size, dou
           d2 += diff * diff;
         }
         const float scale = static_cast<float>(255.0 * key_scale);
-        result.keys[e] = std::min(static_cast<std::uint32_t>(std::sqrt(d2) * scale + 0.5f), 0xfffeu);
+        result.keys[e] = std::min(static_cast<std::uint32_t>(std::sqrt(d2) * scale + 0.5f), 0xfffffeu);
         ends[e] = {static_cast<std::uint32_t>(y * w + x), static_cast<std::uint32_t>(ny * w + nx)};
       }
   result.order.resize(result.keys.size());
@@ -162,7 +162,7 @@ Segmentation felzenszwalb(const std::vector<float>& blurred, ImageSize size, dou
                    [&](std::uint32_t a, std::uint32_t b) { return result.keys[a] < result.keys[b]; });
   Forest forest(size.pixels());
   for (auto e : result.order) {
-    if (result.keys[e] == 0xffffu) break;
+    if (result.keys[e] == 0xffffffu) break;
     const auto a = forest.root(ends[e][0]), b = forest.root(ends[e][1]);
     if (a == b) continue;
     const double weight = result.keys[e] / key_scale;
@@ -171,7 +171,7 @@ Segmentation felzenszwalb(const std::vector<float>& blurred, ImageSize size, dou
     }
   }
   for (auto e : result.order) {
-    if (result.keys[e] == 0xffffu) break;
+    if (result.keys[e] == 0xffffffu) break;
     const auto a = forest.root(ends[e][0]), b = forest.root(ends[e][1]);
     if (a != b && (forest.size[a] < static_cast<std::uint32_t>(min_size) || forest.size[b] < static_cast<std::uint32_t>(min_size))) {
       forest.merge(a, b, result.keys[e] / key_scale);

@@ -29,7 +29,7 @@ std::vector<Vec2> edge_tangent_flow(const std::vector<double>& gradient, ImageSi
 // the partition can be compared exactly): 8-connected edges keyed by round(255 · key_scale · |Δrgb|),
 // std::stable_sort by key, strict `<` merges, min-size pass, labels in raster order of first pixel.
 struct Segmentation {
-  std::vector<std::uint32_t> keys;      // per edge 4p + d, 0xffff for edges leaving the image
+  std::vector<std::uint32_t> keys;      // per edge 4p + d, 0xffffff for edges leaving the image
   std::vector<std::uint32_t> order;     // edge ids sorted
   std::vector<std::uint32_t> labels;
   std::uint32_t regions = 0;

@@ -53,15 +53,14 @@ void SegmentSortStage::run(StageContext& context) {
   auto histogram_kernel = context.kernel("segment.cl", "radix_histogram");
   auto scan_kernel = context.kernel("segment.cl", "exclusive_scan_serial");
   auto scatter_kernel = context.kernel("segment.cl", "radix_scatter");
+  // Three passes: edges -> sorted -> scratch -> sorted.
   compute::buffer* keys_in = &context.buffer("edge-keys");
   compute::buffer* ids_in = &context.buffer("edge-ids");
-  compute::buffer* keys_out = &context.buffer("sort-scratch-keys");
-  compute::buffer* ids_out = &context.buffer("sort-scratch-ids");
-  for (cl_uint shift : {0u, 8u}) {
-    if (shift == 8u) {
-      keys_out = &context.buffer("sorted-keys");
-      ids_out = &context.buffer("sorted-ids");
-    }
+  compute::buffer* keys_out = &context.buffer("sorted-keys");
+  compute::buffer* ids_out = &context.buffer("sorted-ids");
+  compute::buffer* keys_spare = &context.buffer("sort-scratch-keys");
+  compute::buffer* ids_spare = &context.buffer("sort-scratch-ids");
+  for (cl_uint shift : {0u, 8u, 16u}) {
     histogram_kernel.set_args(*keys_in, count, chunk, shift, histogram);
     context.launch(histogram_kernel, kSortChunks);
     scan_kernel.set_args(histogram, static_cast<cl_uint>(256 * kSortChunks));
@@ -70,6 +69,8 @@ void SegmentSortStage::run(StageContext& context) {
     context.launch(scatter_kernel, kSortChunks);
     keys_in = keys_out;
     ids_in = ids_out;
+    std::swap(keys_out, keys_spare);
+    std::swap(ids_out, ids_spare);
   }
 }
 

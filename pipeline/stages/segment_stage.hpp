@@ -38,7 +38,7 @@ class SegmentEdgesStage : public Stage {
   SegmentOptions options_;
 };
 
-// Stable two-pass 8-bit LSD radix sort of the 16-bit keys, carrying the edge ids.
+// Stable three-pass 8-bit LSD radix sort of the 24-bit keys, carrying the edge ids.
 class SegmentSortStage : public Stage {
  public:
   explicit SegmentSortStage(ImageSize size) : size_(size) {}
