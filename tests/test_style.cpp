@@ -127,3 +127,30 @@ TEST(PastelStyle, RejectsOutOfRangeOptions) {
 
 }  // namespace
 }  // namespace pastel::test
+
+namespace pastel::test {
+namespace {
+
+TEST(PastelStyle, EveryDeviceRendersTheSamePicture) {
+  // `./bootstrap test` exposes PoCL's "basic" (one thread) and "pthread" devices, so thread count and
+  // scheduling differ while the seed is the same.
+  const auto devices = list_devices();
+  if (devices.size() < 2) GTEST_SKIP() << "only one OpenCL device; run with POCL_DEVICES=\"pthread basic\"";
+  Fresh fresh;
+  const auto image = synthetic_photo(fresh, {70, 50}, 3, 1);
+  auto options = small_options();
+  options.seed = fresh.seed();
+  Runtime first(devices[0].device);
+  const auto reference = render_pastel(first, image, options).picture;
+  for (std::size_t d = 1; d < devices.size(); ++d) {
+    Runtime other(devices[d].device);
+    const auto picture = render_pastel(other, image, options).picture;
+    // Bit for bit on PoCL; other drivers may round transcendental functions differently in the last place.
+    std::size_t close = 0;
+    for (std::size_t i = 0; i < picture.data.size(); ++i) close += std::fabs(picture.data[i] - reference.data[i]) < 1e-3f;
+    EXPECT_GE(close, picture.data.size() * 999 / 1000) << devices[d].device.name();
+  }
+}
+
+}  // namespace
+}  // namespace pastel::test
