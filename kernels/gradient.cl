@@ -9,26 +9,16 @@ inline int reflect_index(int i, int n) {
   return i;
 }
 
-__kernel void blur_rows(__global const PIXEL* src, __global PIXEL* dst, int width, int height,
-                        __constant float* weights, int radius) {
+/* One pass of the separable blur along x (axis 0) or y (axis 1). */
+__kernel void blur_pass(__global const PIXEL* src, __global PIXEL* dst, int width, int height,
+                        __constant float* weights, int radius, int axis) {
   const int x = get_global_id(0);
   const int y = get_global_id(1);
   if (x >= width || y >= height) return;
   PIXEL sum = (PIXEL)(0.0f);
   for (int k = -radius; k <= radius; ++k) {
-    sum += weights[k + radius] * src[y * width + reflect_index(x + k, width)];
-  }
-  dst[y * width + x] = sum;
-}
-
-__kernel void blur_columns(__global const PIXEL* src, __global PIXEL* dst, int width, int height,
-                           __constant float* weights, int radius) {
-  const int x = get_global_id(0);
-  const int y = get_global_id(1);
-  if (x >= width || y >= height) return;
-  PIXEL sum = (PIXEL)(0.0f);
-  for (int k = -radius; k <= radius; ++k) {
-    sum += weights[k + radius] * src[reflect_index(y + k, height) * width + x];
+    const int j = axis == 0 ? y * width + reflect_index(x + k, width) : reflect_index(y + k, height) * width + x;
+    sum += weights[k + radius] * src[j];
   }
   dst[y * width + x] = sum;
 }

@@ -26,12 +26,12 @@ void gaussian_blur(StageContext& context, compute::buffer& source, compute::buff
   upload(context, weight_buffer, weights);
   const int radius = gaussian_radius(sigma);
   const std::string options = "-DPIXEL=" + pixel_type;
-  auto rows = context.kernel("gradient.cl", "blur_rows", options);
-  rows.set_args(source, scratch, size.width, size.height, weight_buffer, radius);
-  context.launch(rows, static_cast<std::size_t>(size.width), static_cast<std::size_t>(size.height));
-  auto columns = context.kernel("gradient.cl", "blur_columns", options);
-  columns.set_args(scratch, target, size.width, size.height, weight_buffer, radius);
-  context.launch(columns, static_cast<std::size_t>(size.width), static_cast<std::size_t>(size.height));
+  auto pass = context.kernel("gradient.cl", "blur_pass", options);
+  pass.set_args(source, scratch, size.width, size.height, weight_buffer, radius, 0);
+  context.launch(pass, static_cast<std::size_t>(size.width), static_cast<std::size_t>(size.height));
+  // Arguments are captured at enqueue, so the same kernel object serves the second pass.
+  pass.set_args(scratch, target, size.width, size.height, weight_buffer, radius, 1);
+  context.launch(pass, static_cast<std::size_t>(size.width), static_cast<std::size_t>(size.height));
 }
 
 }  // namespace pastel
