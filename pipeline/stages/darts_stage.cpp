@@ -33,9 +33,9 @@ void DartsStage::run(StageContext& context) {
   std::vector<float> positions;
   positions.reserve(2 * set->positions.size());
   for (const auto& p : set->positions) positions.insert(positions.end(), {p[0], p[1]});
-  upload(context, context.buffer("dart-positions"), positions);
-  upload(context, context.buffer("dart-ranks"), set->ranks);
-  upload(context, context.buffer("dart-cell-first"), set->cell_first);
+  upload(context, "dart-positions", positions);
+  upload(context, "dart-ranks", set->ranks);
+  upload(context, "dart-cell-first", set->cell_first);
 
   auto& keep = context.buffer("dart-keep");
   auto& slots = context.buffer("dart-slots");

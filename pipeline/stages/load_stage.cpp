@@ -13,7 +13,7 @@ std::vector<BufferSpec> LoadStage::specs(const Blackboard&) const {
 }
 
 void LoadStage::run(StageContext& context) {
-  upload(context, context.buffer("source"), image_->samples);
+  upload(context, "source", image_->samples);
   const char* sample = image_->bytes_per_sample == 1 ? "uchar" : image_->bytes_per_sample == 2 ? "ushort" : "float";
   const char* scale = image_->bytes_per_sample == 1 ? "(1.0f/255.0f)" : image_->bytes_per_sample == 2 ? "(1.0f/65535.0f)" : "1.0f";
   const std::string options = std::string("-DSAMPLE=") + sample + " -DCHANNELS=" + std::to_string(image_->channels) +

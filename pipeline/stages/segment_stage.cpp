@@ -79,14 +79,14 @@ std::vector<BufferSpec> SegmentUnionFindStage::specs(const Blackboard&) const {
 }
 
 void SegmentUnionFindStage::run(StageContext& context) {
-  const auto keys = download<std::uint32_t>(context, context.buffer("sorted-keys"), edge_count(size_));
-  const auto ids = download<std::uint32_t>(context, context.buffer("sorted-ids"), edge_count(size_));
+  const auto keys = download<std::uint32_t>(context, "sorted-keys", edge_count(size_));
+  const auto ids = download<std::uint32_t>(context, "sorted-ids", edge_count(size_));
   auto labels = std::make_shared<std::vector<std::uint32_t>>();
   std::uint32_t region_count = 0;
   context.host_work([&] {
     *labels = felzenszwalb_from_sorted_edges(keys, ids, size_.width, size_.height, options_, &region_count);
   });
-  upload(context, context.buffer("labels"), *labels);
+  upload(context, "labels", *labels);
   context.board().put("region_count", region_count);
   context.board().put("labels", std::shared_ptr<const std::vector<std::uint32_t>>(labels));
 }
@@ -105,9 +105,9 @@ void SegmentRegionsStage::run(StageContext& context) {
 
   const auto region_count = context.board().get<std::uint32_t>("region_count");
   const auto& labels = *context.board().get<std::shared_ptr<const std::vector<std::uint32_t>>>("labels");
-  const auto rgb = download<float>(context, context.buffer("rgb"), 4 * size_.pixels());
-  const auto luma = download<float>(context, context.buffer("luma"), size_.pixels());
-  const auto gradient = download<float>(context, context.buffer("gradient"), 2 * size_.pixels());
+  const auto rgb = download<float>(context, "rgb", 4 * size_.pixels());
+  const auto luma = download<float>(context, "luma", size_.pixels());
+  const auto gradient = download<float>(context, "gradient", 2 * size_.pixels());
   auto table = std::make_shared<RegionTable>();
   std::vector<float> color(4 * static_cast<std::size_t>(region_count));
   std::vector<float> flow(4 * static_cast<std::size_t>(region_count));
@@ -126,8 +126,8 @@ void SegmentRegionsStage::run(StageContext& context) {
       flow[o + 3] = region.coherent ? 1.0f : 0.0f;
     }
   });
-  upload(context, context.buffer("region-color"), color);
-  upload(context, context.buffer("region-flow"), flow);
+  upload(context, "region-color", color);
+  upload(context, "region-flow", flow);
   context.board().put("regions", std::shared_ptr<const RegionTable>(table));
 }
 

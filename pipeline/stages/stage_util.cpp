@@ -23,7 +23,7 @@ void gaussian_blur(StageContext& context, compute::buffer& source, compute::buff
                    ImageSize size, float sigma, const std::string& pixel_type) {
   const auto weights = gaussian_weights(sigma);
   compute::buffer weight_buffer(context.runtime().context(), weights.size() * sizeof(float));
-  upload(context, weight_buffer, weights);
+  context.record(context.queue().enqueue_write_buffer(weight_buffer, 0, weights.size() * sizeof(float), weights.data()));
   const int radius = gaussian_radius(sigma);
   const std::string options = "-DPIXEL=" + pixel_type;
   auto pass = context.kernel("gradient.cl", "blur_pass", options);

@@ -1,8 +1,10 @@
 #pragma once
 #include <boost/compute/buffer.hpp>
+#include <boost/compute/exception/opencl_error.hpp>
 #include <string>
 #include <vector>
 
+#include "host/error.hpp"
 #include "pipeline/graph.hpp"
 #include "pipeline/image.hpp"
 
@@ -14,19 +16,26 @@ inline BufferSpec image_buffer(const std::string& name, ImageSize size, std::siz
           planes};
 }
 
-// Blocking, so `values` may go out of scope right after.
+// Blocking, so `values` may go out of scope right after. A failure names the stage, the call and the buffer.
 template <class T>
-void upload(StageContext& context, compute::buffer& buffer, const std::vector<T>& values) {
+void upload(StageContext& context, const std::string& buffer, const std::vector<T>& values) {
   if (values.empty()) return;
-  context.record(context.queue().enqueue_write_buffer(buffer, 0, values.size() * sizeof(T), values.data()));
+  try {
+    context.record(context.queue().enqueue_write_buffer(context.buffer(buffer), 0, values.size() * sizeof(T), values.data()));
+  } catch (const compute::opencl_error& error) {
+    throw_opencl_error(context.stage(), "clEnqueueWriteBuffer(" + buffer + ")", error.error_code());
+  }
 }
 
 template <class T>
-std::vector<T> download(StageContext& context, compute::buffer& buffer, std::size_t count) {
+std::vector<T> download(StageContext& context, const std::string& buffer, std::size_t count) {
   std::vector<T> values(count);
   if (count == 0) return values;
-  context.record(context.queue().enqueue_read_buffer_async(buffer, 0, count * sizeof(T), values.data()));
-  context.queue().finish();
+  try {
+    context.record(context.queue().enqueue_read_buffer(context.buffer(buffer), 0, count * sizeof(T), values.data()));
+  } catch (const compute::opencl_error& error) {
+    throw_opencl_error(context.stage(), "clEnqueueReadBuffer(" + buffer + ")", error.error_code());
+  }
   return values;
 }
 

@@ -9,9 +9,9 @@ std::vector<BufferSpec> StrokeParametersStage::specs(const Blackboard&) const {
 }
 
 void StrokeParametersStage::run(StageContext& context) {
-  upload(context, context.buffer("strokes"), rows_);
+  upload(context, "strokes", rows_);
   if (map_) {
-    upload(context, context.buffer("param-labels"), *map_);
+    upload(context, "param-labels", *map_);
   } else {
     const cl_uchar row_zero = 0;
     context.record(

@@ -29,7 +29,7 @@ void ThickFilterStage::run(StageContext& context) {
     const double delta = static_cast<double>(k) / kIntensitySteps;
     weights[static_cast<std::size_t>(k)] = static_cast<float>(std::exp(-delta * delta / (2.0 * sigma * sigma)));
   }
-  upload(context, context.buffer("thick-filter-weights"), weights);
+  upload(context, "thick-filter-weights", weights);
   std::string defines = "-DLAYERS=" + std::to_string(layers_) + " -DINTENSITY_STEPS=" + std::to_string(kIntensitySteps);
   if (options_.sharp_boundaries) defines += " -DSHARP_BOUNDARIES";
   auto kernel = context.kernel("thick_filter.cl", "thick_filter", defines);
