@@ -34,7 +34,8 @@ pastel_embed_kernels(pastel_kernels
   kernels/darts.cl
   kernels/noise.cl
   kernels/thick_filter.cl
-  kernels/composite.cl)
+  kernels/composite.cl
+  kernels/pencil.cl)
 
 add_library(pastel_core
   host/device.cpp
@@ -57,7 +58,8 @@ add_library(pastel_core
   pipeline/stages/noise_stage.cpp
   pipeline/stages/thick_filter_stage.cpp
   pipeline/stages/composite_stage.cpp
-  pipeline/pastel_style.cpp)
+  pipeline/stages/pencil_stage.cpp
+  pipeline/styles.cpp)
 target_include_directories(pastel_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${Boost_INCLUDE_DIRS})
 target_include_directories(pastel_core SYSTEM PUBLIC ${Boost_INCLUDE_DIRS})
 target_link_libraries(pastel_core PUBLIC OpenCL::OpenCL pastel_kernels Threads::Threads)

@@ -12,7 +12,7 @@
 #include "apps/stage_dump.hpp"
 #include "host/device.hpp"
 #include "host/error.hpp"
-#include "pipeline/pastel_style.hpp"
+#include "pipeline/styles.hpp"
 #include "pipeline/presets.hpp"
 
 namespace {
@@ -23,9 +23,11 @@ struct RenderArguments {
   std::string input;
   std::string output;
   std::string style = "pastel";
-  std::string preset = "building";
+  std::string preset;  // default: the style's own (building, charcoal, pencil, pencil-classic)
   std::optional<float> length, width, spread, density;
   std::optional<int> along, across;
+  std::optional<float> lambda1, lambda2, variation_threshold, outline;
+  std::optional<int> lic_length;
   std::string composite = "media";
   std::string saturated_on = "top";
   std::string device;
@@ -33,7 +35,7 @@ struct RenderArguments {
   std::string profile, dump_stages;
   double memory_limit_mib = 0.0;
   bool darker = false;
-  PastelOptions options;
+  StyleOptions options;
 };
 
 int list_devices_command() {
@@ -46,11 +48,18 @@ int list_devices_command() {
 }
 
 int list_presets_command() {
-  std::cout << "name           l    w    S    T    tau  density  from Table 1\n";
+  std::cout << "stroke presets (--style pastel, charcoal)\n"
+               "name           l    w    S    T    tau  density  from\n";
   for (const auto& preset : presets()) {
     const auto& s = preset.stroke;
     std::printf("%-13s %4g %4g %4d %4d %5g %6g    %s\n", preset.name.c_str(), s.length, s.width, s.along, s.across,
                 s.spread_degrees, s.density, preset.origin.c_str());
+  }
+  std::cout << "\npencil presets (--style pencil, pencil-classic)\n"
+               "name            lambda1 lambda2   T   lic  outline  from\n";
+  for (const auto& preset : pencil_presets()) {
+    std::printf("%-15s %6g %7g %5g %4d %7g    %s\n", preset.name.c_str(), preset.lambda1, preset.lambda2,
+                preset.variation_threshold, preset.lic_steps, preset.outline, preset.origin.c_str());
   }
   return 0;
 }
@@ -73,8 +82,20 @@ void write_profile(const std::string& path, const Runtime& runtime, const RunRep
   std::filesystem::rename(temporary, path);
 }
 
+// The pencil styles' parameters: the preset, then any option given on the command line.
+void apply_pencil_arguments(const RenderArguments& args, Style style, StyleOptions& options) {
+  const auto& preset = find_pencil_preset(args.preset.empty() ? (style == Style::Pencil ? "pencil" : "pencil-classic")
+                                                              : args.preset);
+  options.pencil.noise.lambda1 = args.lambda1.value_or(preset.lambda1);
+  options.pencil.noise.lambda2 = args.lambda2.value_or(preset.lambda2);
+  options.segment.variation_threshold = args.variation_threshold.value_or(preset.variation_threshold);
+  options.pencil.lic.steps = args.lic_length.value_or(preset.lic_steps);
+  options.pencil.outline = args.outline.value_or(preset.outline);
+  options.pencil.lic.sharp_boundaries = options.filter.sharp_boundaries;
+}
+
 int render_command(RenderArguments& args) {
-  if (args.style != "pastel") throw Error("unknown style '" + args.style + "' (known: pastel)");
+  const Style style = parse_style(args.style);
   check_output_path(args.output, args.input);
   if (!args.profile.empty()) check_output_path(args.profile + ".png", args.input);
   if (args.regions.empty() != args.region_presets.empty()) {
@@ -87,7 +108,11 @@ int render_command(RenderArguments& args) {
     throw Error("--saturated-on must be top or bottom, got '" + args.saturated_on + "'");
   }
   auto& options = args.options;
-  StrokeParams stroke = find_preset(args.preset).stroke;
+  const bool pencil = style == Style::Pencil || style == Style::PencilClassic;
+  if (pencil) apply_pencil_arguments(args, style, options);
+  std::string stroke_preset = style == Style::Charcoal ? "charcoal" : "building";
+  if (!pencil && !args.preset.empty()) stroke_preset = args.preset;
+  StrokeParams stroke = find_preset(stroke_preset).stroke;
   if (args.length) stroke.length = *args.length;
   if (args.width) stroke.width = *args.width;
   if (args.along) stroke.along = *args.along;
@@ -111,7 +136,7 @@ int render_command(RenderArguments& args) {
   }
   Executor executor(runtime);
   executor.keep_everything(!args.dump_stages.empty());
-  const auto rendering = render_pastel(runtime, image, options, &executor);
+  const auto rendering = render(runtime, style, image, options, &executor);
   if (!args.dump_stages.empty()) dump_stages(runtime, executor, args.dump_stages);
   save_image(args.output, rendering.picture);
   if (!args.profile.empty()) write_profile(args.profile, runtime, rendering.report);
@@ -131,8 +156,8 @@ int main(int argc, char** argv) {
   auto& o = args.options;
   render->add_option("input", args.input, "input photograph")->required();
   render->add_option("-o,--output", args.output, "output image (.png, .jpg, .tif)")->required();
-  render->add_option("--style", args.style, "rendering style (pastel)");
-  render->add_option("--preset", args.preset, "stroke preset, see `pastel presets`");
+  render->add_option("--style", args.style, "pastel, pencil, pencil-classic or charcoal");
+  render->add_option("--preset", args.preset, "the style's preset, see `pastel presets`");
   render->add_option("-l,--length", args.length, "bold noise length l (pixels)");
   render->add_option("-w,--width", args.width, "bold noise width w (pixels)");
   render->add_option("-S,--along", args.along, "thick filter half length S (pixels)");
@@ -156,6 +181,16 @@ int main(int argc, char** argv) {
   render->add_option("--angle-sigma", o.filter.angle_sigma_ratio, "thick filter sigma1 as a fraction of tau");
   render->add_flag("--sharp-boundaries", o.filter.sharp_boundaries, "never smear across segmentation boundaries");
   render->add_option("--grain", o.composite.grain, "how much more pigment the paper's peaks catch");
+  render->add_option("--lambda1", args.lambda1, "pencil: Sun & Huang's λ1 (pixels at or below their region's mean)");
+  render->add_option("--lambda2", args.lambda2, "pencil: Sun & Huang's λ2 (pixels above their region's mean)");
+  render->add_option("--noise-max", o.pencil.noise.max1, "pencil: the light noise level max1 = max2 (0..255)")
+      ->each([&o](const std::string&) { o.pencil.noise.max2 = o.pencil.noise.max1; });
+  render->add_option("--noise-min", o.pencil.noise.min1, "pencil: the dark noise level min1 = min2 (0..255; -1: the region's mean)")
+      ->each([&o](const std::string&) { o.pencil.noise.min2 = o.pencil.noise.min1; });
+  render->add_option("--variation-threshold", args.variation_threshold, "pencil: Sun & Huang's T for uniform region directions");
+  render->add_option("--lic-length", args.lic_length, "pencil: LIC steps on each side of a pixel");
+  render->add_option("--lic-step", o.pencil.lic.step, "pencil: LIC step in pixels");
+  render->add_option("--outline", args.outline, "pencil: darkness of region outlines (0: none)");
   render->add_option("--regions", args.regions, "label map: an image whose colours name regions");
   render->add_option("--region-presets", args.region_presets, "JSON from #rrggbb to preset (or preset + overrides)");
   render->add_option("--profile", args.profile, "write per-stage times as JSON");

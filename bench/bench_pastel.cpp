@@ -9,7 +9,7 @@
 #include <opencv2/ximgproc/segmentation.hpp>
 
 #include "apps/image_io.hpp"
-#include "pipeline/pastel_style.hpp"
+#include "pipeline/styles.hpp"
 #include "pipeline/stages/load_stage.hpp"
 
 namespace {
@@ -42,8 +42,8 @@ std::shared_ptr<const RawImage> sample(int width, int height) {
   return image;
 }
 
-PastelOptions building() {
-  PastelOptions options;
+StyleOptions building() {
+  StyleOptions options;
   options.region_strokes = {find_preset("building").stroke};
   return options;
 }
@@ -52,10 +52,10 @@ PastelOptions building() {
 void BM_PastelStyle(benchmark::State& state) {
   const auto image = sample(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
   const auto options = building();
-  render_pastel(bench_runtime(), image, options);  // compile and cache the kernels outside the timing
+  render(bench_runtime(), Style::Pastel, image, options);  // compile and cache the kernels outside the timing
   std::map<std::string, double> stage_ms;
   for (auto _ : state) {
-    const auto rendering = render_pastel(bench_runtime(), image, options);
+    const auto rendering = render(bench_runtime(), Style::Pastel, image, options);
     state.SetIterationTime(rendering.report.wall_ms / 1000.0);
     for (const auto& stage : rendering.report.stages) stage_ms[stage.name] += stage.ms();
   }

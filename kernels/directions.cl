@@ -4,21 +4,28 @@
  * or has no texture at all (then the direction is the default angle).
  *
  * -D RULE_PASTEL: the ETF where it is defined and the pixel is not flat, the region's direction elsewhere.
- * -D RULE_PENCIL: the region's direction in coherent regions, the pixel's own elsewhere. */
+ * -D RULE_PENCIL: the region's direction in coherent regions, the pixel's own elsewhere.
+ * -D RULE_CLASSIC (Mao et al.'s LIC filter): one direction per region, its dominant one where it is
+ * coherent, a seeded random one where it is not. */
 
 __kernel void stroke_directions(__global const float2* own_field, __global const float* magnitude,
                                 __global const uint* labels, __global const float4* region_flow, int count,
-                                float flat_threshold, __global float2* direction) {
+                                float flat_threshold, uint seed, __global float2* direction) {
   const int i = get_global_id(0);
   if (i >= count) return;
   const float4 region = region_flow[labels[i]];
   const float2 own = own_field[i];
   const bool defined = dot(own, own) > 0.25f;
   const bool coherent = (((int)region.w) & 1) != 0;
+#if defined(RULE_CLASSIC)
+  const float angle = 3.14159265f * pastel_uniform(seed, PASTEL_STREAM_REGION_ANGLE, labels[i]);
+  direction[i] = coherent ? region.xy : (float2)(cos(angle), sin(angle));
+#else
 #if defined(RULE_PASTEL)
   const bool use_region = !defined || (magnitude[i] < flat_threshold && coherent);
 #else
   const bool use_region = !defined || coherent;
 #endif
   direction[i] = use_region ? region.xy : own;
+#endif
 }

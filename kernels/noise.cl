@@ -5,7 +5,8 @@
 /* Stochastic colour coordination (eqs. 2-3): with probability `strength`, one γ per dart turns every channel
  * c_k with γ <= c_k into 1 (lighter; E = 2c - c²), or with -D DARKER every channel with γ >= c_k into 0
  * (E = c²). The dart then goes to a layer by the saturation of its final colour: LAYERS equal bands of
- * saturation, the most saturated band on top unless -D SATURATED_BELOW. colour[k] = (r, g, b, layer). */
+ * saturation, the most saturated band on top unless -D SATURATED_BELOW. colour[k] = (r, g, b, layer).
+ * -D MONOCHROME samples the luminance instead of the colour (charcoal). */
 __kernel void coordinate_colors(__global const uint* dart_ids, __global const float4* shape, uint count,
                                 __global const float4* rgb, int width, uint seed, float strength,
                                 __global float4* color) {
@@ -14,6 +15,9 @@ __kernel void coordinate_colors(__global const uint* dart_ids, __global const fl
   const uint id = dart_ids[k];
   const float2 p = shape[k].xy;
   float3 c = rgb[(int)p.y * width + (int)p.x].xyz;
+#ifdef MONOCHROME
+  c = (float3)(0.299f * c.x + 0.587f * c.y + 0.114f * c.z);
+#endif
   if (pastel_uniform(seed, PASTEL_STREAM_DART_COORDINATE, id) < strength) {
     const float gamma = pastel_uniform(seed, PASTEL_STREAM_DART_GAMMA, id);
 #ifdef DARKER

@@ -15,6 +15,8 @@
 #define PASTEL_STREAM_DART_GAMMA 3u
 #define PASTEL_STREAM_DART_COORDINATE 4u
 #define PASTEL_STREAM_PAPER 5u
+#define PASTEL_STREAM_PENCIL_NOISE 6u
+#define PASTEL_STREAM_REGION_ANGLE 7u
 #define PASTEL_STREAM_TEST 99u
 
 /* A 32-bit avalanche mix (the "lowbias32" constants). */

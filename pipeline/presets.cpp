@@ -23,8 +23,29 @@ const std::vector<Preset>& presets() {
       {"others", "Shoes: others", {5, 3, 43, 1, 15, 2.5f}},
       {"beach-fg", "Beach: foreground", {100, 5, 43, 1, 60, 2.5f}},
       {"beach-bg", "Beach: background", {100, 5, 43, 1, 15, 2.5f}},
+      // Not in Table 1: the charcoal of Fig. 19/23, broad sticks, short smear.
+      {"charcoal", "Fig. 19/23: charcoal (ours)", {25, 5, 20, 2, 20, 2.5f}},
   };
   return table;
+}
+
+const std::vector<PencilPreset>& pencil_presets() {
+  static const std::vector<PencilPreset> table = {
+      {"pencil", "Sun & Huang defaults: λ1 0.7, λ2 0.3, T 0.7", 0.7f, 0.3f, 0.7f, 15, 0.3f},
+      {"pencil-classic", "Mao et al.'s LIC filter (noise ∝ intensity)", 0.7f, 0.3f, 0.7f, 15, 0.3f},
+      {"pencil-long", "long strokes, light outlines", 0.7f, 0.3f, 0.7f, 30, 0.3f},
+      {"pencil-dark", "denser graphite (λ1 0.9, λ2 0.5), firm outlines", 0.9f, 0.5f, 0.7f, 15, 0.8f},
+  };
+  return table;
+}
+
+const PencilPreset& find_pencil_preset(const std::string& name) {
+  std::string known;
+  for (const auto& preset : pencil_presets()) {
+    if (preset.name == name) return preset;
+    known += (known.empty() ? "" : ", ") + preset.name;
+  }
+  throw Error("unknown pencil preset '" + name + "' (known: " + known + ")");
 }
 
 const Preset& find_preset(const std::string& name) {

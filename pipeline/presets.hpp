@@ -22,7 +22,21 @@ struct Preset {
   StrokeParams stroke;
 };
 
+// Parameters of the pencil styles: Sun & Huang's noise λ1, λ2 and variation threshold T, the LIC half
+// length in steps of one pixel, and the outline darkness.
+struct PencilPreset {
+  std::string name;
+  std::string origin;
+  float lambda1 = 0.7f;
+  float lambda2 = 0.3f;
+  float variation_threshold = 0.7f;
+  int lic_steps = 15;
+  float outline = 0.5f;
+};
+
 const std::vector<Preset>& presets();
+const std::vector<PencilPreset>& pencil_presets();
+const PencilPreset& find_pencil_preset(const std::string& name);
 // Throws pastel::Error naming the known presets when `name` is not one of them.
 const Preset& find_preset(const std::string& name);
 // Throws pastel::Error for parameters outside the supported ranges.

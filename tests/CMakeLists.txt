@@ -13,6 +13,7 @@ add_executable(pastel_tests
   test_color_coordination.cpp
   test_thick_filter.cpp
   test_composite.cpp
+  test_pencil.cpp
   test_style.cpp
   test_cli.cpp)
 target_include_directories(pastel_tests PRIVATE ${PROJECT_SOURCE_DIR})

@@ -272,3 +272,64 @@ std::vector<double> thick_filter(const std::vector<float>& noise, int planes, co
 }
 
 }  // namespace pastel::oracle
+
+namespace pastel::oracle {
+
+namespace {
+double bilinear(const std::vector<float>& image, ImageSize size, double x, double y) {
+  x = std::clamp(x, 0.0, size.width - 1.0);
+  y = std::clamp(y, 0.0, size.height - 1.0);
+  const int x0 = std::min(static_cast<int>(x), std::max(size.width - 2, 0));
+  const int y0 = std::min(static_cast<int>(y), std::max(size.height - 2, 0));
+  const int x1 = std::min(x0 + 1, size.width - 1), y1 = std::min(y0 + 1, size.height - 1);
+  const double fx = x - x0, fy = y - y0;
+  const auto at = [&](int xx, int yy) { return static_cast<double>(image[static_cast<std::size_t>(yy) * size.width + xx]); };
+  return (1 - fy) * ((1 - fx) * at(x0, y0) + fx * at(x1, y0)) + fy * ((1 - fx) * at(x0, y1) + fx * at(x1, y1));
+}
+}  // namespace
+
+std::vector<double> line_integral_convolution(const std::vector<float>& noise, const std::vector<float>& field,
+                                              ImageSize size, int steps, double step) {
+  std::vector<double> out(size.pixels());
+  for (int y = 0; y < size.height; ++y)
+    for (int x = 0; x < size.width; ++x) {
+      const std::size_t i = static_cast<std::size_t>(y) * size.width + x;
+      double sum = noise[i];
+      int count = 1;
+      for (int direction : {-1, 1}) {
+        double px = x, py = y;
+        double vx = direction * field[2 * i], vy = direction * field[2 * i + 1];
+        for (int k = 0; k < steps; ++k) {
+          if (vx * vx + vy * vy < 0.25) break;
+          px += step * vx;
+          py += step * vy;
+          if (px < -0.5 || py < -0.5 || px > size.width - 0.5 || py > size.height - 0.5) break;
+          sum += bilinear(noise, size, px, py);
+          ++count;
+          // The field at the new point: each corner turned to agree with the current direction.
+          const double cx = std::clamp(px, 0.0, size.width - 1.0), cy = std::clamp(py, 0.0, size.height - 1.0);
+          const int x0 = std::min(static_cast<int>(cx), std::max(size.width - 2, 0));
+          const int y0 = std::min(static_cast<int>(cy), std::max(size.height - 2, 0));
+          const int x1 = std::min(x0 + 1, size.width - 1), y1 = std::min(y0 + 1, size.height - 1);
+          const double fx = cx - x0, fy = cy - y0;
+          double nx = 0, ny = 0;
+          const std::pair<int, int> corners[4] = {{x0, y0}, {x1, y0}, {x0, y1}, {x1, y1}};
+          const double weights[4] = {(1 - fx) * (1 - fy), fx * (1 - fy), (1 - fx) * fy, fx * fy};
+          for (int c = 0; c < 4; ++c) {
+            const std::size_t j = static_cast<std::size_t>(corners[c].second) * size.width + corners[c].first;
+            double ux = field[2 * j], uy = field[2 * j + 1];
+            if (ux * vx + uy * vy < 0) ux = -ux, uy = -uy;
+            nx += weights[c] * ux;
+            ny += weights[c] * uy;
+          }
+          const double len = std::hypot(nx, ny);
+          vx = len > 1e-6 ? nx / len : 0.0;
+          vy = len > 1e-6 ? ny / len : 0.0;
+        }
+      }
+      out[i] = sum / count;
+    }
+  return out;
+}
+
+}  // namespace pastel::oracle

@@ -54,3 +54,12 @@ std::vector<double> thick_filter(const std::vector<float>& noise, int planes, co
                                  double angle_step, double angle_sigma_ratio, double intensity_sigma);
 
 }  // namespace pastel::oracle
+
+namespace pastel::oracle {
+
+// Line integral convolution as Cabral & Leedom: box average over the streamline traced `steps` steps of
+// `step` each way, bilinear noise, sign-aligned bilinear field, stopping at the border or a vanishing field.
+std::vector<double> line_integral_convolution(const std::vector<float>& noise, const std::vector<float>& field,
+                                              ImageSize size, int steps, double step);
+
+}  // namespace pastel::oracle

@@ -107,6 +107,21 @@ TEST_F(Cli, DumpsEveryStageWithLabelsAs16Bit) {
   }
 }
 
+TEST_F(Cli, RendersEveryStyleAndDumpsItsStages) {
+  for (const char* style : {"pastel", "pencil", "pencil-classic", "charcoal"}) {
+    const auto result = run("render " + path("photo.png") + " -o " + path(std::string(style) + ".png") + " --style " +
+                            style + " --dump-stages " + path(std::string("dump-") + style));
+    ASSERT_EQ(result.status, 0) << style << ": " << result.err;
+    EXPECT_EQ(cv::imread(path(std::string(style) + ".png")).cols, 64) << style;
+  }
+  for (const char* name : {"pencil-noise.png", "direction.png", "lic.png", "outlines.png", "labels.png",
+                           "pencil-layer-0-density.png", "paper.png", "picture.png"}) {
+    EXPECT_TRUE(fs::exists(path("dump-pencil/") + name)) << name;
+  }
+  EXPECT_TRUE(fs::exists(path("dump-charcoal/noise-0-density.png")));
+  EXPECT_FALSE(fs::exists(path("dump-charcoal/noise-1-density.png"))) << "charcoal has one layer";
+}
+
 TEST_F(Cli, AppliesAPresetPerRegionOfALabelMap) {
   cv::Mat map(48, 64, CV_8UC3, cv::Scalar(0, 0, 255));
   map(cv::Rect(32, 0, 32, 48)).setTo(cv::Scalar(255, 0, 0));
@@ -130,7 +145,8 @@ TEST_F(Cli, ListsPresetsAndDevices) {
   const auto presets = run("presets");
   ASSERT_EQ(presets.status, 0);
   for (const char* name : {"building", "botanical", "water", "leaves", "sky", "trunk", "grass", "skin", "hair", "cloth",
-                           "background", "all-smearing", "label", "others", "beach-fg", "beach-bg"}) {
+                           "background", "all-smearing", "label", "others", "beach-fg", "beach-bg", "charcoal",
+                           "pencil", "pencil-classic", "pencil-long", "pencil-dark"}) {
     EXPECT_NE(presets.out.find(name), std::string::npos) << name;
   }
   const auto devices = run("devices");
@@ -151,7 +167,10 @@ TEST_F(Cli, RefusesBadInputsCleanly) {
   expect_refused("render " + photo + out + " --preset nope", "unknown preset 'nope'");
   expect_refused("render " + photo + out + " --device no-such-device", "no OpenCL device matches");
   expect_refused("render " + photo + out + " --device 99", "out of range");
-  expect_refused("render " + photo + out + " --style watercolour", "unknown style");
+  expect_refused("render " + photo + out + " --style watercolour", "unknown style 'watercolour' (known: pastel, pencil");
+  expect_refused("render " + photo + out + " --style pencil --lambda1 2", "--lambda1");
+  expect_refused("render " + photo + out + " --style pencil --preset building", "unknown pencil preset");
+  expect_refused("render " + photo + out + " --style pencil --lic-length -3", "--lic-length");
   expect_refused("render " + photo + out + " -l 0", "stroke length");
   expect_refused("render " + photo + out + " --tau 400", "angular spread");
   expect_refused("render " + photo + out + " --layers 99", "--layers");

@@ -3,7 +3,7 @@
 #include <cstring>
 
 #include "host/error.hpp"
-#include "pipeline/pastel_style.hpp"
+#include "pipeline/styles.hpp"
 #include "tests/support.hpp"
 
 namespace pastel::test {
@@ -34,8 +34,8 @@ std::shared_ptr<RawImage> synthetic_photo(Fresh& fresh, ImageSize size, int chan
   return image;
 }
 
-PastelOptions small_options() {
-  PastelOptions options;
+StyleOptions small_options() {
+  StyleOptions options;
   options.region_strokes = {find_preset("building").stroke};
   options.region_strokes[0].along = 8;  // keep the test fast
   return options;
@@ -46,10 +46,10 @@ TEST(PastelStyle, SameSeedSameImageOtherSeedOtherImage) {
   const auto image = synthetic_photo(fresh, {96, 64}, 3, 1);
   auto options = small_options();
   options.seed = fresh.seed();
-  const auto a = render_pastel(runtime(), image, options).picture;
-  const auto b = render_pastel(runtime(), image, options).picture;
+  const auto a = render(runtime(), Style::Pastel, image, options).picture;
+  const auto b = render(runtime(), Style::Pastel, image, options).picture;
   options.seed ^= 0x1234567u;
-  const auto c = render_pastel(runtime(), image, options).picture;
+  const auto c = render(runtime(), Style::Pastel, image, options).picture;
   EXPECT_EQ(a.data, b.data);
   EXPECT_NE(a.data, c.data);
 }
@@ -59,7 +59,7 @@ TEST(PastelStyle, RendersEveryFormatAndTinySizes) {
   for (ImageSize size : {ImageSize{1, 1}, ImageSize{2, 3}, ImageSize{17, 9}, ImageSize{300, 5}}) {
     for (auto [channels, bytes] : {std::pair{1, 1}, std::pair{3, 1}, std::pair{4, 1}, std::pair{3, 2}, std::pair{4, 2}}) {
       const auto image = synthetic_photo(fresh, size, channels, bytes);
-      const auto rendering = render_pastel(runtime(), image, small_options());
+      const auto rendering = render(runtime(), Style::Pastel, image, small_options());
       ASSERT_EQ(rendering.picture.data.size(), 3 * size.pixels());
       for (float v : rendering.picture.data) {
         ASSERT_TRUE(std::isfinite(v));
@@ -75,7 +75,7 @@ TEST(PastelStyle, PigmentFollowsThePhotograph) {
   Fresh fresh;
   const ImageSize size{120, 90};
   const auto image = synthetic_photo(fresh, size, 3, 1);
-  const auto picture = render_pastel(runtime(), image, small_options()).picture;
+  const auto picture = render(runtime(), Style::Pastel, image, small_options()).picture;
   double inside = 0, outside = 0;
   int n_in = 0, n_out = 0;
   for (int y = 0; y < size.height; ++y)
@@ -101,7 +101,7 @@ TEST(PastelStyle, RegionMapSelectsEachRegionsPreset) {
   options.region_map = map;
   Executor executor(runtime());
   executor.keep_everything(true);
-  render_pastel(runtime(), image, options, &executor);
+  render(runtime(), Style::Pastel, image, options, &executor);
   EXPECT_EQ(read<unsigned char>(executor, "param-labels"), *map);
   // Tiny skin darts (2 x 1) on the right are many more than building darts (35 x 3) on the left.
   const auto count = executor.board().get<std::uint32_t>("dart_count");
@@ -116,13 +116,13 @@ TEST(PastelStyle, RejectsOutOfRangeOptions) {
   const auto image = synthetic_photo(fresh, {16, 16}, 3, 1);
   auto options = small_options();
   options.layers = 0;
-  EXPECT_THROW(render_pastel(runtime(), image, options), Error);
+  EXPECT_THROW(render(runtime(), Style::Pastel, image, options), Error);
   options = small_options();
   options.region_strokes[0].length = 0;
-  EXPECT_THROW(render_pastel(runtime(), image, options), Error);
+  EXPECT_THROW(render(runtime(), Style::Pastel, image, options), Error);
   options = small_options();
   options.region_map = std::make_shared<std::vector<unsigned char>>(3, 0);
-  EXPECT_THROW(render_pastel(runtime(), image, options), Error);
+  EXPECT_THROW(render(runtime(), Style::Pastel, image, options), Error);
 }
 
 }  // namespace
@@ -141,10 +141,10 @@ TEST(PastelStyle, EveryDeviceRendersTheSamePicture) {
   auto options = small_options();
   options.seed = fresh.seed();
   Runtime first(devices[0].device);
-  const auto reference = render_pastel(first, image, options).picture;
+  const auto reference = render(first, Style::Pastel, image, options).picture;
   for (std::size_t d = 1; d < devices.size(); ++d) {
     Runtime other(devices[d].device);
-    const auto picture = render_pastel(other, image, options).picture;
+    const auto picture = render(other, Style::Pastel, image, options).picture;
     // Bit for bit on PoCL; other drivers may round transcendental functions differently in the last place.
     std::size_t close = 0;
     for (std::size_t i = 0; i < picture.data.size(); ++i) close += std::fabs(picture.data[i] - reference.data[i]) < 1e-3f;

@@ -9,10 +9,12 @@ std::vector<BufferSpec> DirectionsStage::specs(const Blackboard&) const {
 }
 
 void DirectionsStage::run(StageContext& context) {
-  const char* rule = rule_ == DirectionRule::Pastel ? "-DRULE_PASTEL" : "-DRULE_PENCIL";
+  const char* rule = rule_ == DirectionRule::Pastel   ? "-DRULE_PASTEL"
+                     : rule_ == DirectionRule::Pencil ? "-DRULE_PENCIL"
+                                                      : "-DRULE_CLASSIC";
   auto kernel = context.kernel("directions.cl", "stroke_directions", rule);
   kernel.set_args(context.buffer(field_), context.buffer("magnitude"), context.buffer("labels"),
-                  context.buffer("region-flow"), static_cast<int>(size_.pixels()), flat_threshold_,
+                  context.buffer("region-flow"), static_cast<int>(size_.pixels()), flat_threshold_, seed_,
                   context.buffer("direction"));
   context.launch(kernel, size_.pixels());
 }

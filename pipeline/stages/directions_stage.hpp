@@ -1,17 +1,20 @@
 #pragma once
+#include <cstdint>
+
 #include "pipeline/graph.hpp"
 #include "pipeline/image.hpp"
 
 namespace pastel {
 
-enum class DirectionRule { Pastel, Pencil };
+enum class DirectionRule { Pastel, Pencil, Classic };
 
 // "direction": a unit stroke direction per pixel from a per-pixel field and the region table (Sun & Huang).
-// Pastel: the field where it is defined and the pixel is not flat; pencil: the region's in coherent regions.
+// Pastel: the field where it is defined and the pixel is not flat; pencil: the region's in coherent regions;
+// classic: one per region, a seeded random one where the region has no dominant direction.
 class DirectionsStage : public Stage {
  public:
-  DirectionsStage(ImageSize size, DirectionRule rule, std::string field, float flat_threshold)
-      : size_(size), rule_(rule), field_(std::move(field)), flat_threshold_(flat_threshold) {}
+  DirectionsStage(ImageSize size, DirectionRule rule, std::string field, float flat_threshold, std::uint32_t seed = 1)
+      : size_(size), rule_(rule), field_(std::move(field)), flat_threshold_(flat_threshold), seed_(seed) {}
   std::string name() const override { return "region-directions"; }
   std::vector<std::string> inputs() const override { return {field_, "magnitude", "labels", "region-flow"}; }
   std::vector<std::string> outputs() const override { return {"direction"}; }
@@ -23,6 +26,7 @@ class DirectionsStage : public Stage {
   DirectionRule rule_;
   std::string field_;
   float flat_threshold_;
+  std::uint32_t seed_;
 };
 
 }  // namespace pastel

@@ -30,6 +30,7 @@ ParameterList ColorCoordinationStage::parameters() const {
   return {{"strength", std::to_string(options_.strength)},
           {"darker", options_.darker ? "true" : "false"},
           {"saturated_on_top", options_.saturated_on_top ? "true" : "false"},
+          {"monochrome", options_.monochrome ? "true" : "false"},
           {"layers", std::to_string(layers_)}};
 }
 
@@ -38,6 +39,7 @@ void ColorCoordinationStage::run(StageContext& context) {
   std::string defines = "-DLAYERS=" + std::to_string(layers_);
   if (options_.darker) defines += " -DDARKER";
   if (!options_.saturated_on_top) defines += " -DSATURATED_BELOW";
+  if (options_.monochrome) defines += " -DMONOCHROME";
   auto kernel = context.kernel("noise.cl", "coordinate_colors", defines);
   kernel.set_args(context.buffer("dart-ids"), context.buffer("dart-shape"), count, context.buffer("rgb"), size_.width,
                   seed_, options_.strength, context.buffer("dart-color"));

@@ -31,6 +31,7 @@ struct ColorCoordination {
   float strength = 0.5f;  // probability that a dart's colour is coordinated at all
   bool darker = false;    // the reversed rule: channels go to 0, E = c^2
   bool saturated_on_top = true;
+  bool monochrome = false;  // darts take the luminance of their colour (charcoal)
 };
 
 // Stochastic colour coordination (eqs. 2-3) and the layer of each dart by saturation ("dart-color").

@@ -1,4 +1,4 @@
-#include "pipeline/pastel_style.hpp"
+#include "pipeline/styles.hpp"
 
 #include <cmath>
 
@@ -7,6 +7,7 @@
 #include "pipeline/stages/directions_stage.hpp"
 #include "pipeline/stages/load_stage.hpp"
 #include "pipeline/stages/segment_stage.hpp"
+#include "pipeline/stages/pencil_stage.hpp"
 #include "pipeline/stages/stroke_stage.hpp"
 
 namespace pastel {
@@ -17,7 +18,15 @@ void require(bool ok, const std::string& message) {
 }
 }  // namespace
 
-void validate(const PastelOptions& options, ImageSize size) {
+Style parse_style(const std::string& name) {
+  if (name == "pastel") return Style::Pastel;
+  if (name == "pencil") return Style::Pencil;
+  if (name == "pencil-classic") return Style::PencilClassic;
+  if (name == "charcoal") return Style::Charcoal;
+  throw Error("unknown style '" + name + "' (known: pastel, pencil, pencil-classic, charcoal)");
+}
+
+void validate(const StyleOptions& options, ImageSize size) {
   // Edge ids are 4 per pixel in 32 bits.
   require(size.pixels() < (std::size_t{1} << 29), "the image is too large (over 512 megapixels)");
   require(!options.region_strokes.empty() && options.region_strokes.size() <= 256, "between 1 and 256 region presets");
@@ -36,6 +45,16 @@ void validate(const PastelOptions& options, ImageSize size) {
           "--intensity-sigma must be in (0, 10]");
   require(options.filter.angle_sigma_ratio > 0.0f && options.filter.angle_sigma_ratio <= 10.0f,
           "--angle-sigma must be in (0, 10]");
+  const auto& pencil = options.pencil;
+  require(pencil.noise.lambda1 >= 0.0f && pencil.noise.lambda1 <= 1.0f, "--lambda1 must be in [0, 1]");
+  require(pencil.noise.lambda2 >= 0.0f && pencil.noise.lambda2 <= 1.0f, "--lambda2 must be in [0, 1]");
+  for (float level : {pencil.noise.max1, pencil.noise.max2}) require(level >= 0.0f && level <= 255.0f, "--noise-max must be in [0, 255]");
+  for (float level : {pencil.noise.min1, pencil.noise.min2}) require(level <= 255.0f, "--noise-min must be at most 255 (negative: the region mean)");
+  require(pencil.lic.steps >= 0 && pencil.lic.steps <= 200, "--lic-length must be in [0, 200]");
+  require(pencil.lic.step > 0.05f && pencil.lic.step <= 4.0f, "--lic-step must be in (0.05, 4]");
+  require(pencil.outline >= 0.0f && pencil.outline <= 1.0f, "--outline must be in [0, 1]");
+  require(options.segment.variation_threshold >= 0.0f && options.segment.variation_threshold <= 1.0f,
+          "--variation-threshold must be in [0, 1]");
 }
 
 void add_segmentation(Graph& graph, ImageSize size, const SegmentOptions& options) {
@@ -46,7 +65,7 @@ void add_segmentation(Graph& graph, ImageSize size, const SegmentOptions& option
   graph.emplace<SegmentRegionsStage>(size, options);
 }
 
-void build_pastel_graph(Graph& graph, std::shared_ptr<const RawImage> image, const PastelOptions& options) {
+void build_pastel_graph(Graph& graph, std::shared_ptr<const RawImage> image, const StyleOptions& options) {
   const ImageSize size = image->size;
   const auto rows = stroke_rows(options.region_strokes);
   graph.emplace<LoadStage>(image, options.composite.paper_color);
@@ -65,6 +84,54 @@ void build_pastel_graph(Graph& graph, std::shared_ptr<const RawImage> image, con
   graph.keep("picture");
 }
 
+void build_pencil_graph(Graph& graph, std::shared_ptr<const RawImage> image, const StyleOptions& options,
+                        bool classic) {
+  const ImageSize size = image->size;
+  graph.emplace<LoadStage>(image, options.composite.paper_color);
+  // No ETF iterations: the per-pixel field is the Sobel tangent itself, as the paper has it.
+  EtfOptions sobel = options.etf;
+  sobel.iterations = 0;
+  graph.emplace<EtfStage>(size, sobel);
+  add_segmentation(graph, size, options.segment);
+  graph.emplace<DirectionsStage>(size, classic ? DirectionRule::Classic : DirectionRule::Pencil, "etf", 0.0f,
+                                 options.seed);
+  PencilNoiseOptions noise = options.pencil.noise;
+  noise.rule = classic ? NoiseRule::Classic : NoiseRule::Region;
+  graph.emplace<PencilNoiseStage>(size, noise, options.seed);
+  graph.emplace<LicStage>(size, options.pencil.lic);
+  graph.emplace<OutlinesStage>(size, options.pencil.outline);
+  graph.emplace<PencilLayerStage>(size, options.pencil.graphite);
+  graph.emplace<PaperStage>(size, options.seed);
+  CompositeOptions composite = options.composite;
+  // Graphite darkens the paper in proportion to its density: the tone follows the LIC result linearly.
+  composite.mode = Compositing::Alpha;
+  graph.emplace<CompositeStage>(size, 1, composite, "pencil-layer");
+  graph.keep("picture");
+}
+
+StyleOptions charcoal_options(StyleOptions options) {
+  options.layers = 1;
+  options.coordination.monochrome = true;
+  options.coordination.darker = true;
+  options.composite.mode = Compositing::Media;
+  return options;
+}
+
+void build_graph(Graph& graph, Style style, std::shared_ptr<const RawImage> image, const StyleOptions& options) {
+  switch (style) {
+    case Style::Pastel:
+      build_pastel_graph(graph, std::move(image), options);
+      break;
+    case Style::Charcoal:
+      build_pastel_graph(graph, std::move(image), charcoal_options(options));
+      break;
+    case Style::Pencil:
+    case Style::PencilClassic:
+      build_pencil_graph(graph, std::move(image), options, style == Style::PencilClassic);
+      break;
+  }
+}
+
 FloatImage read_rgb(Runtime& runtime, compute::buffer& buffer, ImageSize size) {
   std::vector<float> rgba(4 * size.pixels());
   runtime.queue().enqueue_read_buffer(buffer, 0, rgba.size() * sizeof(float), rgba.data());
@@ -75,12 +142,12 @@ FloatImage read_rgb(Runtime& runtime, compute::buffer& buffer, ImageSize size) {
   return picture;
 }
 
-Rendering render_pastel(Runtime& runtime, std::shared_ptr<const RawImage> image, const PastelOptions& options,
-                        Executor* executor) {
+Rendering render(Runtime& runtime, Style style, std::shared_ptr<const RawImage> image, const StyleOptions& options,
+                 Executor* executor) {
   validate(*image);
   validate(options, image->size);
   Graph graph;
-  build_pastel_graph(graph, image, options);
+  build_graph(graph, style, image, options);
   Executor local(runtime);
   Executor& run = executor ? *executor : local;
   Rendering rendering;

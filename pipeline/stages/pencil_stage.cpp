@@ -1,0 +1,65 @@
+#include "pipeline/stages/pencil_stage.hpp"
+
+#include <boost/compute/types/fundamental.hpp>
+
+#include "pipeline/stages/stage_util.hpp"
+
+namespace pastel {
+
+std::vector<BufferSpec> PencilNoiseStage::specs(const Blackboard&) const {
+  return {image_buffer("pencil-noise", size_, sizeof(float), View::Gray)};
+}
+
+ParameterList PencilNoiseStage::parameters() const {
+  return {{"rule", options_.rule == NoiseRule::Region ? "region" : "classic"},
+          {"lambda1", std::to_string(options_.lambda1)},
+          {"lambda2", std::to_string(options_.lambda2)}};
+}
+
+void PencilNoiseStage::run(StageContext& context) {
+  auto kernel = context.kernel("pencil.cl", "pencil_noise",
+                               options_.rule == NoiseRule::Region ? "-DRULE_REGION" : "-DRULE_CLASSIC");
+  kernel.set_args(context.buffer("luma"), context.buffer("labels"), context.buffer("region-color"),
+                  static_cast<int>(size_.pixels()), seed_, options_.lambda1, options_.lambda2, options_.max1,
+                  options_.max2, options_.min1, options_.min2, context.buffer("pencil-noise"));
+  context.launch(kernel, size_.pixels());
+}
+
+std::vector<BufferSpec> LicStage::specs(const Blackboard&) const {
+  return {image_buffer("lic", size_, sizeof(float), View::Gray)};
+}
+
+ParameterList LicStage::parameters() const {
+  return {{"steps", std::to_string(options_.steps)}, {"step", std::to_string(options_.step)}};
+}
+
+void LicStage::run(StageContext& context) {
+  auto kernel = context.kernel("pencil.cl", "line_integral_convolution",
+                               options_.sharp_boundaries ? "-DSHARP_BOUNDARIES" : "");
+  kernel.set_args(context.buffer("pencil-noise"), context.buffer("direction"), context.buffer("labels"), size_.width,
+                  size_.height, options_.steps, options_.step, context.buffer("lic"));
+  context.launch(kernel, static_cast<std::size_t>(size_.width), static_cast<std::size_t>(size_.height));
+}
+
+std::vector<BufferSpec> OutlinesStage::specs(const Blackboard&) const {
+  return {image_buffer("outlines", size_, sizeof(float), View::Gray)};
+}
+
+void OutlinesStage::run(StageContext& context) {
+  auto kernel = context.kernel("pencil.cl", "outlines");
+  kernel.set_args(context.buffer("boundaries"), size_.width, size_.height, strength_, context.buffer("outlines"));
+  context.launch(kernel, static_cast<std::size_t>(size_.width), static_cast<std::size_t>(size_.height));
+}
+
+std::vector<BufferSpec> PencilLayerStage::specs(const Blackboard&) const {
+  return {image_buffer("pencil-layer", size_, sizeof(float) * 4, View::Layers, 1)};
+}
+
+void PencilLayerStage::run(StageContext& context) {
+  auto kernel = context.kernel("pencil.cl", "pencil_layer");
+  kernel.set_args(context.buffer("lic"), context.buffer("outlines"), static_cast<int>(size_.pixels()),
+                  compute::float4_(graphite_[0], graphite_[1], graphite_[2], 1.0f), context.buffer("pencil-layer"));
+  context.launch(kernel, size_.pixels());
+}
+
+}  // namespace pastel

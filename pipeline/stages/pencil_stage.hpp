@@ -1,0 +1,92 @@
+#pragma once
+#include <array>
+#include <cstdint>
+
+#include "pipeline/graph.hpp"
+#include "pipeline/image.hpp"
+
+namespace pastel {
+
+enum class NoiseRule { Region, Classic };
+
+// Sun & Huang's region-based white noise; values in 0..255 units, a negative min means the region's mean.
+struct PencilNoiseOptions {
+  NoiseRule rule = NoiseRule::Region;
+  float lambda1 = 0.7f;
+  float lambda2 = 0.3f;
+  float max1 = 255.0f, max2 = 255.0f;
+  float min1 = -1.0f, min2 = -1.0f;
+};
+
+// "pencil-noise": white noise whose chance of white follows the pixel's intensity (classic) or the region
+// rule of Sun & Huang §4.2 (thresholds from the region mean "region-color".w).
+class PencilNoiseStage : public Stage {
+ public:
+  PencilNoiseStage(ImageSize size, PencilNoiseOptions options, std::uint32_t seed)
+      : size_(size), options_(options), seed_(seed) {}
+  std::string name() const override { return "pencil-noise"; }
+  std::vector<std::string> inputs() const override { return {"luma", "labels", "region-color"}; }
+  std::vector<std::string> outputs() const override { return {"pencil-noise"}; }
+  std::vector<BufferSpec> specs(const Blackboard& board) const override;
+  ParameterList parameters() const override;
+  void run(StageContext& context) override;
+
+ private:
+  ImageSize size_;
+  PencilNoiseOptions options_;
+  std::uint32_t seed_;
+};
+
+struct LicOptions {
+  int steps = 15;      // per side: the kernel spans 2 steps + 1 samples
+  float step = 1.0f;   // pixels
+  bool sharp_boundaries = false;
+};
+
+// "lic": line integral convolution of "pencil-noise" along the curved streamlines of "direction".
+class LicStage : public Stage {
+ public:
+  LicStage(ImageSize size, LicOptions options) : size_(size), options_(options) {}
+  std::string name() const override { return "lic"; }
+  std::vector<std::string> inputs() const override { return {"pencil-noise", "direction", "labels"}; }
+  std::vector<std::string> outputs() const override { return {"lic"}; }
+  std::vector<BufferSpec> specs(const Blackboard& board) const override;
+  ParameterList parameters() const override;
+  void run(StageContext& context) override;
+
+ private:
+  ImageSize size_;
+  LicOptions options_;
+};
+
+// "outlines": the segmentation boundaries as pencil lines of `strength` (0: none).
+class OutlinesStage : public Stage {
+ public:
+  OutlinesStage(ImageSize size, float strength) : size_(size), strength_(strength) {}
+  std::string name() const override { return "outlines"; }
+  std::vector<std::string> inputs() const override { return {"boundaries"}; }
+  std::vector<std::string> outputs() const override { return {"outlines"}; }
+  std::vector<BufferSpec> specs(const Blackboard& board) const override;
+  void run(StageContext& context) override;
+
+ private:
+  ImageSize size_;
+  float strength_;
+};
+
+// "pencil-layer": the graphite layer (colour, density) the composite stage lays over the paper.
+class PencilLayerStage : public Stage {
+ public:
+  PencilLayerStage(ImageSize size, std::array<float, 3> graphite) : size_(size), graphite_(graphite) {}
+  std::string name() const override { return "pencil-layer"; }
+  std::vector<std::string> inputs() const override { return {"lic", "outlines"}; }
+  std::vector<std::string> outputs() const override { return {"pencil-layer"}; }
+  std::vector<BufferSpec> specs(const Blackboard& board) const override;
+  void run(StageContext& context) override;
+
+ private:
+  ImageSize size_;
+  std::array<float, 3> graphite_;
+};
+
+}  // namespace pastel

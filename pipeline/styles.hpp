@@ -1,0 +1,84 @@
+#pragma once
+#include <array>
+#include <cstdint>
+#include <string>
+#include <memory>
+#include <vector>
+
+#include "pipeline/graph.hpp"
+#include "pipeline/image.hpp"
+#include "pipeline/presets.hpp"
+#include "pipeline/regions.hpp"
+#include "pipeline/stages/composite_stage.hpp"
+#include "pipeline/stages/etf_stage.hpp"
+#include "pipeline/stages/noise_stage.hpp"
+#include "pipeline/stages/pencil_stage.hpp"
+#include "pipeline/stages/thick_filter_stage.hpp"
+
+namespace pastel {
+
+enum class Style { Pastel, Pencil, PencilClassic, Charcoal };
+
+// Parses "pastel", "pencil", "pencil-classic" or "charcoal"; throws pastel::Error naming them otherwise.
+Style parse_style(const std::string& name);
+
+struct PencilOptions {
+  PencilNoiseOptions noise;
+  LicOptions lic;
+  float outline = 0.5f;  // darkness of region outlines; 0 draws none
+  std::array<float, 3> graphite{0.09f, 0.09f, 0.11f};
+};
+
+// Everything any style reads; each style uses its part (the pencil styles ignore the stroke presets).
+struct StyleOptions {
+  // One row per parameter region; row 0 is used wherever the region map does not say otherwise.
+  std::vector<StrokeParams> region_strokes{StrokeParams{}};
+  // Per pixel, the row of region_strokes it uses; null means row 0 everywhere.
+  std::shared_ptr<const std::vector<unsigned char>> region_map;
+  EtfOptions etf;
+  SegmentOptions segment;
+  float flat_threshold = 0.03f;  // normalized gradient under which a pixel takes its region's direction
+  int layers = 2;
+  ColorCoordination coordination;
+  float jitter_degrees = 6.0f;
+  ThickFilterOptions filter;
+  CompositeOptions composite;
+  PencilOptions pencil;
+  std::uint32_t seed = 1;
+};
+
+// Throws pastel::Error for options out of range.
+void validate(const StyleOptions& options, ImageSize size);
+
+// Felzenszwalb-Huttenlocher segmentation of "rgb" into "labels", the region table and "boundaries"; the
+// region table also needs "gradient" (from the ETF stage).
+void add_segmentation(Graph& graph, ImageSize size, const SegmentOptions& options);
+
+// The color-pastel graph: load, ETF, segmentation, region directions, darts, bold noise, colour
+// coordination, thick filter, paper and layered compositing; "picture" is kept. Charcoal is this graph with
+// charcoal_options() applied.
+void build_pastel_graph(Graph& graph, std::shared_ptr<const RawImage> image, const StyleOptions& options);
+
+// The pencil graph (Sun & Huang, or with `classic` the LIC filter of Mao et al. it improves on): load, Sobel
+// tangents, segmentation, region directions, white noise, LIC, outlines, the graphite layer, paper and
+// compositing; "picture" is kept.
+void build_pencil_graph(Graph& graph, std::shared_ptr<const RawImage> image, const StyleOptions& options, bool classic);
+
+// Charcoal (pastel paper Fig. 19/23): monochrome darker bold noise on one layer.
+StyleOptions charcoal_options(StyleOptions options);
+
+void build_graph(Graph& graph, Style style, std::shared_ptr<const RawImage> image, const StyleOptions& options);
+
+struct Rendering {
+  FloatImage picture;  // RGB in [0,1]
+  RunReport report;
+};
+
+// Runs the style's graph on `runtime`; pass an executor to keep its buffers (stage dumps, tests).
+Rendering render(Runtime& runtime, Style style, std::shared_ptr<const RawImage> image, const StyleOptions& options,
+                 Executor* executor = nullptr);
+
+// Reads an RGBA float buffer of `size` back as RGB.
+FloatImage read_rgb(Runtime& runtime, compute::buffer& buffer, ImageSize size);
+
+}  // namespace pastel

@@ -1,0 +1,324 @@
+// The pencil styles' stages against oracles and closed forms, the orientation rules, tone reproduction.
+#include <cmath>
+#include <map>
+
+#include "pipeline/rng.hpp"
+#include "pipeline/stages/composite_stage.hpp"
+#include "pipeline/stages/pencil_stage.hpp"
+#include "pipeline/styles.hpp"
+#include "tests/oracles.hpp"
+#include "tests/support.hpp"
+
+namespace pastel::test {
+namespace {
+
+struct NoiseRun {
+  std::vector<float> noise;
+};
+
+std::vector<float> run_noise(const std::vector<float>& luma, const std::vector<std::uint32_t>& labels,
+                             const std::vector<float>& region_color, ImageSize size, PencilNoiseOptions options,
+                             std::uint32_t seed) {
+  Graph graph;
+  graph.emplace<HostBuffers>().add("luma", luma).add("labels", labels).add("region-color", region_color);
+  graph.emplace<PencilNoiseStage>(size, options, seed);
+  auto executor = run_all(graph);
+  return read<float>(executor, "pencil-noise");
+}
+
+TEST(PencilNoise, MatchesTheFormulaPixelByPixel) {
+  Fresh fresh;
+  const ImageSize size{41, 29};
+  const std::uint32_t regions = 6;
+  std::vector<float> luma = fresh.floats(size.pixels()), region_color(4 * regions);
+  std::vector<std::uint32_t> labels(size.pixels());
+  for (auto& l : labels) l = static_cast<std::uint32_t>(fresh.integer(0, regions - 1));
+  for (std::uint32_t r = 0; r < regions; ++r) region_color[4 * r + 3] = fresh.uniform();
+  PencilNoiseOptions options;
+  options.lambda1 = fresh.uniform();
+  options.lambda2 = fresh.uniform();
+  options.max2 = 200.0f;
+  options.min2 = 30.0f;  // min1 stays "the region mean"
+  for (const auto rule : {NoiseRule::Region, NoiseRule::Classic}) {
+    options.rule = rule;
+    const auto noise = run_noise(luma, labels, region_color, size, options, fresh.seed());
+    for (std::size_t i = 0; i < size.pixels(); ++i) {
+      const float intensity = 255.0f * luma[i];
+      const float p = rng::pastel_uniform(fresh.seed(), PASTEL_STREAM_PENCIL_NOISE, static_cast<std::uint32_t>(i));
+      float want;
+      if (rule == NoiseRule::Classic) {
+        want = p < intensity / 255.0f ? 1.0f : 0.0f;
+      } else {
+        const float mean = 255.0f * region_color[4 * labels[i] + 3];
+        const float dark = 1.0f - intensity / 255.0f;
+        const bool lower = intensity <= mean;
+        const float threshold = (lower ? options.lambda1 : options.lambda2) * dark * dark;
+        want = (p > threshold ? (lower ? 255.0f : 200.0f) : (lower ? mean : 30.0f)) / 255.0f;
+      }
+      ASSERT_NEAR(noise[i], want, 1e-6) << i;
+    }
+  }
+}
+
+TEST(PencilNoise, WhiteFractionPerRegionMatchesTheProbability) {
+  // Monte Carlo: in each region half the pixels sit below the region mean and half above; the share of
+  // white pixels must be 1 - λ_j (1 - I/255)^2 for each half, within four binomial standard errors.
+  Fresh fresh;
+  const ImageSize size{200, 200};
+  const std::uint32_t regions = 4;
+  std::vector<float> luma(size.pixels()), region_color(4 * regions);
+  std::vector<std::uint32_t> labels(size.pixels());
+  std::vector<std::array<float, 2>> levels(regions);
+  for (std::uint32_t r = 0; r < regions; ++r) {
+    const float low = fresh.uniform(0.05f, 0.45f), high = fresh.uniform(0.55f, 0.95f);
+    levels[r] = {low, high};
+    region_color[4 * r + 3] = 0.5f * (low + high);
+  }
+  for (std::size_t i = 0; i < size.pixels(); ++i) {
+    labels[i] = static_cast<std::uint32_t>(i % regions);
+    luma[i] = levels[labels[i]][(i / regions) % 2];
+  }
+  PencilNoiseOptions options;
+  options.min1 = options.min2 = 0.0f;  // so white is unambiguous
+  const auto noise = run_noise(luma, labels, region_color, size, options, fresh.seed());
+  std::map<std::pair<std::uint32_t, int>, std::pair<double, double>> tally;  // (white, total)
+  for (std::size_t i = 0; i < size.pixels(); ++i) {
+    auto& t = tally[{labels[i], static_cast<int>((i / regions) % 2)}];
+    t.first += noise[i] == 1.0f;
+    t.second += 1;
+  }
+  for (const auto& [key, t] : tally) {
+    const double intensity = levels[key.first][key.second];
+    const double lambda = key.second == 0 ? options.lambda1 : options.lambda2;
+    const double p_white = 1.0 - lambda * (1.0 - intensity) * (1.0 - intensity);
+    EXPECT_NEAR(t.first / t.second, p_white, 4.0 * std::sqrt(p_white * (1 - p_white) / t.second) + 1e-9);
+  }
+}
+
+std::vector<float> run_lic(const std::vector<float>& noise, const std::vector<float>& field, ImageSize size,
+                           LicOptions options) {
+  Graph graph;
+  graph.emplace<HostBuffers>().add("pencil-noise", noise).add("direction", field).add("labels", std::vector<std::uint32_t>(size.pixels(), 0));
+  graph.emplace<LicStage>(size, options);
+  auto executor = run_all(graph);
+  return read<float>(executor, "lic");
+}
+
+TEST(Lic, MatchesTheOracleOnCurvedFields) {
+  Fresh fresh;
+  for (ImageSize size : {ImageSize{1, 1}, ImageSize{3, 7}, ImageSize{45, 37}}) {
+    const auto noise = fresh.floats(size.pixels());
+    std::vector<float> field;
+    const float a = fresh.uniform(0.02f, 0.2f), b = fresh.uniform(0.02f, 0.2f);
+    for (int y = 0; y < size.height; ++y)
+      for (int x = 0; x < size.width; ++x) {
+        const float angle = a * x + b * y;  // streamlines that curve
+        field.insert(field.end(), {std::cos(angle), std::sin(angle)});
+      }
+    LicOptions options;
+    options.steps = fresh.integer(1, 20);
+    options.step = fresh.uniform(0.5f, 1.5f);
+    const auto got = run_lic(noise, field, size, options);
+    const auto want = oracle::line_integral_convolution(noise, field, size, options.steps, options.step);
+    // Float positions drift from the double ones by ~1e-6 px per step; where a streamline grazes the
+    // border one may take a sample the other stops before.
+    std::size_t close = 0;
+    for (std::size_t i = 0; i < want.size(); ++i) close += std::fabs(got[i] - want[i]) < 1e-4;
+    EXPECT_GE(close, want.size() * 99 / 100);
+  }
+}
+
+TEST(Lic, ConstantFieldIsABoxFilterAlongIt) {
+  Fresh fresh;
+  const ImageSize size{37, 23};
+  const auto noise = fresh.floats(size.pixels());
+  const int steps = fresh.integer(1, 12);
+  for (const bool horizontal : {true, false}) {
+    std::vector<float> field;
+    for (std::size_t i = 0; i < size.pixels(); ++i) field.insert(field.end(), {horizontal ? 1.0f : 0.0f, horizontal ? 0.0f : -1.0f});
+    const auto got = run_lic(noise, field, size, {steps, 1.0f, false});
+    for (int y = 0; y < size.height; ++y)
+      for (int x = 0; x < size.width; ++x) {
+        double sum = 0;
+        int count = 0;
+        for (int k = -steps; k <= steps; ++k) {
+          const int xx = horizontal ? x + k : x, yy = horizontal ? y : y + k;
+          if (xx < 0 || yy < 0 || xx >= size.width || yy >= size.height) continue;
+          sum += noise[yy * size.width + xx];
+          ++count;
+        }
+        ASSERT_NEAR(got[y * size.width + x], sum / count, 1e-5) << x << "," << y;
+      }
+  }
+  // A diagonal field: the box average of bilinear samples at x + k (cos, sin).
+  std::vector<float> diagonal;
+  const float angle = fresh.uniform(0.1f, 1.4f);
+  for (std::size_t i = 0; i < size.pixels(); ++i) diagonal.insert(diagonal.end(), {std::cos(angle), std::sin(angle)});
+  const auto got = run_lic(noise, diagonal, size, {steps, 1.0f, false});
+  const auto want = oracle::line_integral_convolution(noise, diagonal, size, steps, 1.0);
+  for (std::size_t i = 0; i < want.size(); ++i) ASSERT_NEAR(got[i], want[i], 1e-4);
+}
+
+TEST(PencilLayer, OutlinesAndGraphiteFollowTheirFormulas) {
+  Fresh fresh;
+  const ImageSize size{23, 17};
+  std::vector<unsigned char> boundary(size.pixels());
+  for (auto& b : boundary) b = fresh.uniform() < 0.2f ? 1 : 0;
+  const auto lic = fresh.floats(size.pixels());
+  const float strength = fresh.uniform();
+  Graph graph;
+  graph.emplace<HostBuffers>().add("boundaries", boundary).add("lic", lic);
+  graph.emplace<OutlinesStage>(size, strength);
+  graph.emplace<PencilLayerStage>(size, std::array<float, 3>{0.1f, 0.2f, 0.3f});
+  auto executor = run_all(graph);
+  const auto outline = read<float>(executor, "outlines");
+  const auto layer = read<float>(executor, "pencil-layer");
+  for (int y = 0; y < size.height; ++y)
+    for (int x = 0; x < size.width; ++x) {
+      double sum = 0, total = 0;
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          if (x + dx < 0 || y + dy < 0 || x + dx >= size.width || y + dy >= size.height) continue;
+          const double w = (2 - std::abs(dx)) * (2 - std::abs(dy));
+          sum += w * boundary[(y + dy) * size.width + x + dx];
+          total += w;
+        }
+      const std::size_t i = static_cast<std::size_t>(y) * size.width + x;
+      const double want_outline = strength * std::min(1.0, 2 * sum / total);
+      ASSERT_NEAR(outline[i], want_outline, 1e-6);
+      ASSERT_NEAR(layer[4 * i + 3], 1.0 - lic[i] * (1.0 - want_outline), 1e-6);
+      ASSERT_NEAR(layer[4 * i + 1], 0.2f, 1e-7);
+    }
+}
+
+TEST(Paper, PigmentCatchesOnThePeaksInProportionToTheDeviation) {
+  Fresh fresh;
+  const ImageSize size{19, 13};
+  const auto paper = fresh.floats(size.pixels());
+  std::vector<float> layer;
+  for (std::size_t i = 0; i < size.pixels(); ++i) layer.insert(layer.end(), {0.0f, 0.0f, 0.0f, fresh.uniform(0.1f, 0.7f)});
+  CompositeOptions options;
+  options.mode = Compositing::Alpha;
+  options.paper_color = {1, 1, 1};
+  options.paper_texture = 0;
+  options.grain = fresh.uniform(0.1f, 0.5f);
+  Graph graph;
+  graph.emplace<HostBuffers>().add("filtered", layer).add("paper", paper);
+  graph.emplace<CompositeStage>(size, 1, options);
+  auto executor = run_all(graph);
+  const auto picture = read<float>(executor, "picture");
+  for (std::size_t i = 0; i < size.pixels(); ++i) {
+    const double density = std::clamp(static_cast<double>(layer[4 * i + 3]) * (1 + options.grain * (2.0 * paper[i] - 1)), 0.0, 1.0);
+    ASSERT_NEAR(picture[4 * i], 1.0 - density, 1e-6);
+  }
+}
+
+std::shared_ptr<RawImage> gray_image(ImageSize size, const std::function<double(int, int)>& value) {
+  auto image = std::make_shared<RawImage>();
+  image->size = size;
+  image->channels = 1;
+  image->bytes_per_sample = 1;
+  for (int y = 0; y < size.height; ++y)
+    for (int x = 0; x < size.width; ++x) image->samples.push_back(static_cast<unsigned char>(std::lround(255 * value(x, y))));
+  return image;
+}
+
+TEST(PencilStyle, OrientationRulePicksTheRegionMeanExactlyBelowTheThreshold) {
+  Fresh fresh;
+  // Stripes at two angles in two halves, plus noise in a third part: coherent and incoherent regions.
+  const ImageSize size{120, 80};
+  const double a1 = fresh.uniform(0.0f, 3.0f), a2 = a1 + 1.2;
+  // Three parts of distinct brightness so the segmentation keeps them apart.
+  const auto image = gray_image(size, [&](int x, int y) {
+    if (x < 40) return 0.2 + 0.08 * std::sin(0.9 * (x * std::cos(a1) + y * std::sin(a1)));
+    if (x < 80) return 0.5 + 0.08 * std::sin(0.9 * (x * std::cos(a2) + y * std::sin(a2)));
+    return static_cast<double>(fresh.uniform(0.7f, 1.0f));
+  });
+  for (const auto style : {Style::Pencil, Style::PencilClassic}) {
+    Executor executor(runtime());
+    executor.keep_everything(true);
+    StyleOptions options;
+    render(runtime(), style, image, options, &executor);
+    const auto& table = *executor.board().get<std::shared_ptr<const RegionTable>>("regions");
+    const auto labels = read<std::uint32_t>(executor, "labels");
+    const auto direction = read<float>(executor, "direction");
+    const auto own = read<float>(executor, "etf");
+    std::size_t coherent_pixels = 0;
+    std::map<std::uint32_t, std::pair<float, float>> seen;
+    for (std::size_t i = 0; i < size.pixels(); ++i) {
+      const auto& region = table.regions[labels[i]];
+      ASSERT_EQ(region.coherent, region.spread <= options.segment.variation_threshold);
+      const float dx = direction[2 * i], dy = direction[2 * i + 1];
+      if (region.coherent) {
+        ++coherent_pixels;
+        ASSERT_EQ(dx, region.direction[0]);
+        ASSERT_EQ(dy, region.direction[1]);
+      } else if (style == Style::Pencil) {
+        const bool defined = own[2 * i] != 0.0f || own[2 * i + 1] != 0.0f;
+        if (defined) {
+          ASSERT_EQ(dx, own[2 * i]);
+          ASSERT_EQ(dy, own[2 * i + 1]);
+        }
+      } else {
+        // Classic: one direction for the whole incoherent region.
+        const auto found = seen.emplace(labels[i], std::make_pair(dx, dy)).first->second;
+        ASSERT_EQ(found.first, dx);
+        ASSERT_EQ(found.second, dy);
+      }
+    }
+    EXPECT_GT(coherent_pixels, size.pixels() / 3) << "the striped halves are coherent";
+  }
+}
+
+TEST(PencilStyle, ToneRisesWithTheInput) {
+  // A smooth horizontal ramp: the low-passed output luminance must rise from left to right.
+  const ImageSize size{256, 48};
+  const auto image = gray_image(size, [&](int x, int) { return 0.05 + 0.9 * x / (size.width - 1.0); });
+  for (const auto style : {Style::Pencil, Style::PencilClassic}) {
+    StyleOptions options;
+    options.pencil.outline = 0.0f;  // seams between regions are drawn lines, not tone
+    const auto picture = render(runtime(), style, image, options).picture;
+    std::vector<double> column(size.width, 0.0);
+    for (int y = 0; y < size.height; ++y)
+      for (int x = 0; x < size.width; ++x) {
+        const std::size_t i = 3 * (static_cast<std::size_t>(y) * size.width + x);
+        column[x] += (0.299 * picture.data[i] + 0.587 * picture.data[i + 1] + 0.114 * picture.data[i + 2]) / size.height;
+      }
+    // Low pass: the mean of 32-column windows, compared window to window.
+    std::vector<double> window;
+    for (int x0 = 0; x0 + 32 <= size.width; x0 += 32) {
+      double sum = 0;
+      for (int x = x0; x < x0 + 32; ++x) sum += column[x];
+      window.push_back(sum / 32);
+    }
+    for (std::size_t k = 1; k < window.size(); ++k) {
+      EXPECT_GT(window[k], window[k - 1]) << (style == Style::Pencil ? "pencil" : "pencil-classic") << " window " << k;
+    }
+  }
+}
+
+TEST(CharcoalStyle, DepositsMonochromeDarkerPigmentOnOneLayer) {
+  Fresh fresh;
+  auto image = std::make_shared<RawImage>();
+  image->size = {64, 48};
+  image->channels = 3;
+  image->bytes_per_sample = 1;
+  for (std::size_t i = 0; i < 3 * image->size.pixels(); ++i) image->samples.push_back(static_cast<unsigned char>(fresh.integer(0, 255)));
+  Executor executor(runtime());
+  executor.keep_everything(true);
+  StyleOptions options;
+  options.region_strokes = {find_preset("charcoal").stroke};
+  render(runtime(), Style::Charcoal, image, options, &executor);
+  EXPECT_EQ(executor.spec("noise").planes, 1);
+  const auto colours = read<float>(executor, "dart-color");
+  const auto count = executor.board().get<std::uint32_t>("dart_count");
+  ASSERT_GT(count, 0u);
+  for (std::uint32_t k = 0; k < count; ++k) {
+    ASSERT_EQ(colours[4 * k], colours[4 * k + 1]);
+    ASSERT_EQ(colours[4 * k], colours[4 * k + 2]);
+    ASSERT_EQ(colours[4 * k + 3], 0.0f);
+  }
+}
+
+}  // namespace
+}  // namespace pastel::test
