@@ -26,7 +26,7 @@ struct RenderArguments {
   std::string preset;  // default: the style's own (building, charcoal, pencil, pencil-classic)
   std::optional<float> length, width, spread, density;
   std::optional<int> along, across;
-  std::optional<float> lambda1, lambda2, variation_threshold, outline;
+  std::optional<float> lambda1, lambda2, variation_threshold, outline, noise_min;
   std::optional<int> lic_length;
   std::string composite = "media";
   std::string saturated_on = "top";
@@ -55,11 +55,11 @@ int list_presets_command() {
     std::printf("%-13s %4g %4g %4d %4d %5g %6g    %s\n", preset.name.c_str(), s.length, s.width, s.along, s.across,
                 s.spread_degrees, s.density, preset.origin.c_str());
   }
-  std::cout << "\npencil presets (--style pencil, pencil-classic)\n"
-               "name            lambda1 lambda2   T   lic  outline  from\n";
+  std::cout << "\npencil presets (--style pencil, pencil-classic; min -1 is the region's mean)\n"
+               "name            lambda1 lambda2  min    T   lic  outline  from\n";
   for (const auto& preset : pencil_presets()) {
-    std::printf("%-15s %6g %7g %5g %4d %7g    %s\n", preset.name.c_str(), preset.lambda1, preset.lambda2,
-                preset.variation_threshold, preset.lic_steps, preset.outline, preset.origin.c_str());
+    std::printf("%-15s %6g %7g %5g %4g %4d %7g    %s\n", preset.name.c_str(), preset.lambda1, preset.lambda2,
+                preset.noise_min, preset.variation_threshold, preset.lic_steps, preset.outline, preset.origin.c_str());
   }
   return 0;
 }
@@ -89,6 +89,7 @@ void apply_pencil_arguments(const RenderArguments& args, Style style, StyleOptio
   options.pencil.noise.lambda1 = args.lambda1.value_or(preset.lambda1);
   options.pencil.noise.lambda2 = args.lambda2.value_or(preset.lambda2);
   options.segment.variation_threshold = args.variation_threshold.value_or(preset.variation_threshold);
+  options.pencil.noise.min1 = options.pencil.noise.min2 = args.noise_min.value_or(preset.noise_min);
   options.pencil.lic.steps = args.lic_length.value_or(preset.lic_steps);
   options.pencil.outline = args.outline.value_or(preset.outline);
   options.pencil.lic.sharp_boundaries = options.filter.sharp_boundaries;
@@ -185,8 +186,7 @@ int main(int argc, char** argv) {
   render->add_option("--lambda2", args.lambda2, "pencil: Sun & Huang's λ2 (pixels above their region's mean)");
   render->add_option("--noise-max", o.pencil.noise.max1, "pencil: the light noise level max1 = max2 (0..255)")
       ->each([&o](const std::string&) { o.pencil.noise.max2 = o.pencil.noise.max1; });
-  render->add_option("--noise-min", o.pencil.noise.min1, "pencil: the dark noise level min1 = min2 (0..255; -1: the region's mean)")
-      ->each([&o](const std::string&) { o.pencil.noise.min2 = o.pencil.noise.min1; });
+  render->add_option("--noise-min", args.noise_min, "pencil: the dark noise level min1 = min2 (0..255; -1: the region's mean)");
   render->add_option("--variation-threshold", args.variation_threshold, "pencil: Sun & Huang's T for uniform region directions");
   render->add_option("--lic-length", args.lic_length, "pencil: LIC steps on each side of a pixel");
   render->add_option("--lic-step", o.pencil.lic.step, "pencil: LIC step in pixels");

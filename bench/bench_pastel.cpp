@@ -1,11 +1,13 @@
-// Performance clients: each stage and the whole pastel style at 512x512, 1024x678 and 1920x1080, with
-// OpenCV ximgproc's GraphSegmentation measured in the same run as the baseline for our segmentation.
+// Performance clients: each stage and each style at 512x512, 1024x678 and 1920x1080, with the peers measured
+// in the same run: OpenCV ximgproc's GraphSegmentation for our segmentation, OpenCV's pencilSketch for the
+// pencil styles.
 // Times are device time per stage from the executor's OpenCL profiling (plus declared host work).
 #include <benchmark/benchmark.h>
 
 #include <map>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <opencv2/photo.hpp>
 #include <opencv2/ximgproc/segmentation.hpp>
 
 #include "apps/image_io.hpp"
@@ -48,14 +50,16 @@ StyleOptions building() {
   return options;
 }
 
-// Runs the whole style; reports the wall time of the run and every stage's time as a counter.
-void BM_PastelStyle(benchmark::State& state) {
+// Runs a whole style with its default preset; reports the wall time of the run and every stage's time as a
+// counter.
+void BM_Style(benchmark::State& state, Style style) {
   const auto image = sample(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
-  const auto options = building();
-  render(bench_runtime(), Style::Pastel, image, options);  // compile and cache the kernels outside the timing
+  auto options = building();
+  if (style == Style::Charcoal) options.region_strokes = {find_preset("charcoal").stroke};
+  render(bench_runtime(), style, image, options);  // compile and cache the kernels outside the timing
   std::map<std::string, double> stage_ms;
   for (auto _ : state) {
-    const auto rendering = render(bench_runtime(), Style::Pastel, image, options);
+    const auto rendering = render(bench_runtime(), style, image, options);
     state.SetIterationTime(rendering.report.wall_ms / 1000.0);
     for (const auto& stage : rendering.report.stages) stage_ms[stage.name] += stage.ms();
   }
@@ -96,12 +100,27 @@ void BM_OpenCVGraphSegmentation(benchmark::State& state) {
   }
 }
 
+// OpenCV's pencil filter with the parameters a user would take from its documentation.
+void BM_OpenCVPencilSketch(benchmark::State& state) {
+  const cv::Mat& bgr = sample_bgr(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+  cv::Mat gray, colour;
+  for (auto _ : state) {
+    const auto start = std::chrono::steady_clock::now();
+    cv::pencilSketch(bgr, gray, colour, 60.0f, 0.07f, 0.05f);
+    state.SetIterationTime(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  }
+}
+
 void sizes(benchmark::internal::Benchmark* bench) {
   bench->Args({512, 512})->Args({1024, 678})->Args({1920, 1080})->UseManualTime()->Unit(benchmark::kMillisecond);
 }
 
 // One iteration per repetition: bench/report.py asks for several repetitions and prints their median.
-BENCHMARK(BM_PastelStyle)->Apply(sizes)->Iterations(1);
+BENCHMARK_CAPTURE(BM_Style, pastel, Style::Pastel)->Apply(sizes)->Iterations(1);
+BENCHMARK_CAPTURE(BM_Style, pencil, Style::Pencil)->Apply(sizes)->Iterations(1);
+BENCHMARK_CAPTURE(BM_Style, pencil_classic, Style::PencilClassic)->Apply(sizes)->Iterations(1);
+BENCHMARK_CAPTURE(BM_Style, charcoal, Style::Charcoal)->Apply(sizes)->Iterations(1);
+BENCHMARK(BM_OpenCVPencilSketch)->Apply(sizes)->Iterations(1);
 BENCHMARK(BM_Segmentation)->Apply(sizes)->Iterations(1);
 BENCHMARK(BM_OpenCVGraphSegmentation)->Apply(sizes)->Iterations(1);
 

@@ -96,7 +96,8 @@ __kernel void line_integral_convolution(__global const float* noise, __global co
   lic[y * width + x] = sum / (float)count;
 }
 
-/* Region outlines: `strength` times the boundary mask softened by a 3x3 tent, so outlines are not jagged. */
+/* Region outlines: `strength` times the boundary mask filtered by a 3x3 tent, so outlines are thin and not
+ * jagged (the mask marks both sides of a boundary). */
 __kernel void outlines(__global const uchar* boundary, int width, int height, float strength,
                        __global float* outline) {
   const int x = get_global_id(0);
@@ -111,7 +112,7 @@ __kernel void outlines(__global const uchar* boundary, int width, int height, fl
       sum += w * (float)boundary[yy * width + xx];
       total += w;
     }
-  outline[y * width + x] = strength * fmin(1.0f, 2.0f * sum / total);
+  outline[y * width + x] = strength * sum / total;
 }
 
 /* The graphite layer for compositing: colour `graphite`, density D = 1 - tone (1 - outline), where tone is

@@ -31,10 +31,10 @@ const std::vector<Preset>& presets() {
 
 const std::vector<PencilPreset>& pencil_presets() {
   static const std::vector<PencilPreset> table = {
-      {"pencil", "Sun & Huang defaults: λ1 0.7, λ2 0.3, T 0.7", 0.7f, 0.3f, 0.7f, 15, 0.3f},
-      {"pencil-classic", "Mao et al.'s LIC filter (noise ∝ intensity)", 0.7f, 0.3f, 0.7f, 15, 0.3f},
-      {"pencil-long", "long strokes, light outlines", 0.7f, 0.3f, 0.7f, 30, 0.3f},
-      {"pencil-dark", "denser graphite (λ1 0.9, λ2 0.5), firm outlines", 0.9f, 0.5f, 0.7f, 15, 0.8f},
+      {"pencil", "Sun & Huang defaults: λ1 0.7, λ2 0.3, max 255, min R_i, T 0.7", 0.7f, 0.3f, -1.0f, 0.7f, 15, 0.5f},
+      {"pencil-classic", "Mao et al.'s LIC filter (noise white with p = I/255)", 0.7f, 0.3f, -1.0f, 0.7f, 15, 0.5f},
+      {"pencil-long", "Sun & Huang, long strokes", 0.7f, 0.3f, -1.0f, 0.7f, 30, 0.4f},
+      {"pencil-dark", "Sun & Huang with min 0 and λ1 0.9, λ2 0.5: the photo's contrast", 0.9f, 0.5f, 0.0f, 0.7f, 15, 0.6f},
   };
   return table;
 }

@@ -22,13 +22,15 @@ struct Preset {
   StrokeParams stroke;
 };
 
-// Parameters of the pencil styles: Sun & Huang's noise λ1, λ2 and variation threshold T, the LIC half
-// length in steps of one pixel, and the outline darkness.
+// Parameters of the pencil styles: Sun & Huang's noise λ1, λ2, the dark noise level (negative: the region's
+// mean, the paper's default) and variation threshold T, the LIC half length in steps of one pixel, and the
+// outline darkness.
 struct PencilPreset {
   std::string name;
   std::string origin;
   float lambda1 = 0.7f;
   float lambda2 = 0.3f;
+  float noise_min = -1.0f;
   float variation_threshold = 0.7f;
   int lic_steps = 15;
   float outline = 0.5f;

@@ -184,7 +184,7 @@ TEST(PencilLayer, OutlinesAndGraphiteFollowTheirFormulas) {
           total += w;
         }
       const std::size_t i = static_cast<std::size_t>(y) * size.width + x;
-      const double want_outline = strength * std::min(1.0, 2 * sum / total);
+      const double want_outline = strength * sum / total;
       ASSERT_NEAR(outline[i], want_outline, 1e-6);
       ASSERT_NEAR(layer[4 * i + 3], 1.0 - lic[i] * (1.0 - want_outline), 1e-6);
       ASSERT_NEAR(layer[4 * i + 1], 0.2f, 1e-7);
