@@ -1,6 +1,7 @@
 // Layered rendering: the participating-media closed form of §5.2, alpha blending, the paper.
 #include <cmath>
 
+#include "pipeline/rng.hpp"
 #include "pipeline/stages/composite_stage.hpp"
 #include "tests/support.hpp"
 
@@ -57,6 +58,26 @@ TEST(Composite, BarePaperShowsWhereNoPigmentLies) {
     }
 }
 
+// The paper's value noise, written out plainly.
+double paper_oracle(std::uint32_t seed, int x, int y) {
+  const auto lattice = [&](std::uint32_t octave, int ix, int iy) {
+    return static_cast<double>(rng::pastel_uniform(
+        seed, PASTEL_STREAM_PAPER,
+        rng::pastel_mix(octave * 0x632be5abu ^ static_cast<std::uint32_t>(ix)) ^ (static_cast<std::uint32_t>(iy) * 0x85ebca6bu)));
+  };
+  const auto noise = [&](std::uint32_t octave, double px, double py, double scale) {
+    const double gx = px / scale, gy = py / scale;
+    const int ix = static_cast<int>(std::floor(gx)), iy = static_cast<int>(std::floor(gy));
+    double fx = gx - ix, fy = gy - iy;
+    fx = fx * fx * (3 - 2 * fx);
+    fy = fy * fy * (3 - 2 * fy);
+    const double top = lattice(octave, ix, iy) * (1 - fx) + lattice(octave, ix + 1, iy) * fx;
+    const double bottom = lattice(octave, ix, iy + 1) * (1 - fx) + lattice(octave, ix + 1, iy + 1) * fx;
+    return top * (1 - fy) + bottom * fy;
+  };
+  return 0.6 * noise(1, x * 0.8, y, 2.0) + 0.4 * noise(2, x * 0.7, y, 9.0);
+}
+
 TEST(Composite, PaperHeightIsSeededAndCentred) {
   Fresh fresh;
   const ImageSize size{128, 96};
@@ -67,6 +88,8 @@ TEST(Composite, PaperHeightIsSeededAndCentred) {
     return read<float>(executor, "paper");
   };
   const auto a = height(fresh.seed());
+  for (int y = 0; y < size.height; ++y)
+    for (int x = 0; x < size.width; ++x) ASSERT_NEAR(a[y * size.width + x], paper_oracle(fresh.seed(), x, y), 1e-5);
   EXPECT_EQ(a, height(fresh.seed()));
   EXPECT_NE(a, height(fresh.seed() + 1));
   double mean = 0;

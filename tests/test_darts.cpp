@@ -3,6 +3,8 @@
 #include <set>
 
 #include "pipeline/dart_set.hpp"
+#include "pipeline/rng.hpp"
+#include "pipeline/stages/noise_stage.hpp"
 #include "pipeline/stages/darts_stage.hpp"
 #include "pipeline/stages/stroke_stage.hpp"
 #include "tests/support.hpp"
@@ -149,6 +151,65 @@ TEST(Darts, CellRangesPartitionTheKeptDartsByCell) {
       }
     }
   for (int o : owner) ASSERT_NE(o, -1) << "dart in no cell";
+}
+
+}  // namespace
+}  // namespace pastel::test
+
+namespace pastel::test {
+namespace {
+
+TEST(Darts, ShapesTakeCentreDirectionJitterAndSizeFromTheirRegion) {
+  Fresh fresh;
+  const ImageSize size{300, 140};
+  std::vector<StrokeParams> strokes(2);
+  strokes[0].length = 12; strokes[0].width = 3;
+  strokes[1].length = 30; strokes[1].width = 5;
+  std::vector<unsigned char> map(size.pixels());
+  std::vector<float> direction(2 * size.pixels());
+  for (int y = 0; y < size.height; ++y)
+    for (int x = 0; x < size.width; ++x) {
+      const std::size_t i = static_cast<std::size_t>(y) * size.width + x;
+      map[i] = y < 70 ? 0 : 1;
+      const float a = 0.02f * x - 0.03f * y;
+      direction[2 * i] = std::cos(a);
+      direction[2 * i + 1] = std::sin(a);
+    }
+  const auto rows = stroke_rows(strokes);
+  const auto grid = dart_grid(size.width, size.height, dart_layout(rows));
+  const float jitter = fresh.uniform(0.0f, 0.5f);
+  Graph graph;
+  graph.emplace<HostBuffers>().add("direction", direction);
+  graph.emplace<StrokeParametersStage>(size, rows, std::make_shared<const std::vector<unsigned char>>(map));
+  graph.emplace<DartsStage>(size, grid, fresh.seed());
+  graph.emplace<DartShapesStage>(size, grid, fresh.seed(), jitter);
+  auto executor = run_all(graph);
+  const auto count = executor.board().get<std::uint32_t>("dart_count");
+  const auto ids = read<std::uint32_t>(executor, "dart-ids");
+  const auto shape = read<float>(executor, "dart-shape");
+  const auto extent = read<float>(executor, "dart-size");
+  const auto& set = dart_set(grid.layout.per_tile, grid.layout.tile, grid.layout.cell, fresh.seed());
+  ASSERT_GT(count, 100u);
+  for (std::uint32_t k = 0; k < count; ++k) {
+    const auto id = ids[k];
+    const auto tile = id / grid.layout.per_tile;
+    const auto& p = set.positions[id % grid.layout.per_tile];
+    const double x = static_cast<double>(tile % grid.tiles_x) * grid.layout.tile + p[0];
+    const double y = static_cast<double>(tile / grid.tiles_x) * grid.layout.tile + p[1];
+    ASSERT_NEAR(shape[4 * k], x, 1e-4);
+    ASSERT_NEAR(shape[4 * k + 1], y, 1e-4);
+    const std::size_t pixel = static_cast<std::size_t>(y) * size.width + static_cast<std::size_t>(x);
+    const double u1 = rng::pastel_uniform(fresh.seed(), PASTEL_STREAM_DART_ANGLE, 2 * id);
+    const double u2 = rng::pastel_uniform(fresh.seed(), PASTEL_STREAM_DART_ANGLE, 2 * id + 1);
+    const double angle = std::atan2(direction[2 * pixel + 1], direction[2 * pixel]) +
+                         jitter * std::sqrt(-2 * std::log(u1)) * std::cos(2 * M_PI * u2);
+    ASSERT_NEAR(shape[4 * k + 2], std::cos(angle), 1e-4);
+    ASSERT_NEAR(shape[4 * k + 3], std::sin(angle), 1e-4);
+    const auto& row = rows[map[pixel]].values;
+    ASSERT_EQ(extent[4 * k], 0.5f * row[0]);
+    ASSERT_EQ(extent[4 * k + 1], 0.5f * row[1]);
+    ASSERT_EQ(extent[4 * k + 2], row[7]);
+  }
 }
 
 }  // namespace
