@@ -26,6 +26,7 @@ add_compile_definitions(CL_TARGET_OPENCL_VERSION=120 BOOST_COMPUTE_USE_CPP11)
 
 pastel_embed_kernels(pastel_kernels
   kernels/rng.h
+  kernels/kubelka_munk.h
   kernels/load.cl
   kernels/gradient.cl
   kernels/etf.cl
@@ -35,7 +36,8 @@ pastel_embed_kernels(pastel_kernels
   kernels/noise.cl
   kernels/thick_filter.cl
   kernels/composite.cl
-  kernels/pencil.cl)
+  kernels/pencil.cl
+  kernels/colored_pencil.cl)
 
 add_library(pastel_core
   host/device.cpp
@@ -44,6 +46,7 @@ add_library(pastel_core
   pipeline/graph.cpp
   pipeline/image.cpp
   pipeline/presets.cpp
+  pipeline/palette.cpp
   pipeline/regions.cpp
   pipeline/region_statistics.cpp
   pipeline/dart_set.cpp
@@ -59,6 +62,7 @@ add_library(pastel_core
   pipeline/stages/thick_filter_stage.cpp
   pipeline/stages/composite_stage.cpp
   pipeline/stages/pencil_stage.cpp
+  pipeline/stages/colored_pencil_stage.cpp
   pipeline/styles.cpp)
 target_include_directories(pastel_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${Boost_INCLUDE_DIRS})
 target_include_directories(pastel_core SYSTEM PUBLIC ${Boost_INCLUDE_DIRS})

@@ -13,6 +13,7 @@
 #include "host/device.hpp"
 #include "host/error.hpp"
 #include "pipeline/styles.hpp"
+#include "pipeline/palette.hpp"
 #include "pipeline/presets.hpp"
 
 namespace {
@@ -29,6 +30,12 @@ struct RenderArguments {
   std::optional<float> lambda1, lambda2, variation_threshold, outline, noise_min;
   std::optional<int> lic_length;
   std::string composite = "media";
+  std::string palette = "artist-24";
+  std::string boundaries = "soft";
+  std::vector<float> transparencies;
+  std::optional<float> hatch;
+  bool fit_gamut = false;
+  std::string km_mode = "coverage";
   std::string saturated_on = "top";
   std::string device;
   std::string regions, region_presets;
@@ -60,6 +67,18 @@ int list_presets_command() {
   for (const auto& preset : pencil_presets()) {
     std::printf("%-15s %6g %7g %5g %4g %4d %7g    %s\n", preset.name.c_str(), preset.lambda1, preset.lambda2,
                 preset.noise_min, preset.variation_threshold, preset.lic_steps, preset.outline, preset.origin.c_str());
+  }
+  return 0;
+}
+
+int list_palettes_command() {
+  for (const auto& palette : builtin_palettes()) {
+    std::cout << palette.name << " (" << palette.pencils.size() << " pencils)\n";
+    for (const auto& pencil : palette.pencils) {
+      std::printf("  #%02x%02x%02x  %s\n", static_cast<int>(pencil.srgb[0] * 255 + 0.5f),
+                  static_cast<int>(pencil.srgb[1] * 255 + 0.5f), static_cast<int>(pencil.srgb[2] * 255 + 0.5f),
+                  pencil.name.c_str());
+    }
   }
   return 0;
 }
@@ -123,6 +142,21 @@ int render_command(RenderArguments& args) {
   validate(stroke);
   options.region_strokes = {stroke};
   options.composite.mode = args.composite == "alpha" ? Compositing::Alpha : Compositing::Media;
+  if (args.boundaries != "soft" && args.boundaries != "sharp") {
+    throw Error("--boundaries must be soft or sharp, got '" + args.boundaries + "'");
+  }
+  if (style == Style::ColoredPencil) {
+    options.colored.palette = load_palette(args.palette);
+    options.colored.sharp_boundaries = args.boundaries == "sharp";
+    if (args.hatch) options.colored.hatch_degrees = *args.hatch;
+    if (!args.transparencies.empty()) options.colored.search.transparencies = args.transparencies;
+    if (args.lic_length) options.colored.lic.steps = *args.lic_length;
+    options.colored.search.fit_gamut = args.fit_gamut;
+    if (args.km_mode != "coverage" && args.km_mode != "thickness") {
+      throw Error("--km-mode must be coverage or thickness, got '" + args.km_mode + "'");
+    }
+    options.colored.composite.density_is_thickness = args.km_mode == "thickness";
+  }
   options.coordination.darker = args.darker;
   options.coordination.saturated_on_top = args.saturated_on == "top";
 
@@ -151,13 +185,14 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   auto* devices = app.add_subcommand("devices", "list OpenCL platforms and devices");
   auto* preset_list = app.add_subcommand("presets", "list the stroke presets (the pastel paper's Table 1)");
+  auto* palette_list = app.add_subcommand("palettes", "list the built-in pencil sets (colored-pencil)");
   auto* render = app.add_subcommand("render", "render an image");
 
   RenderArguments args;
   auto& o = args.options;
   render->add_option("input", args.input, "input photograph")->required();
   render->add_option("-o,--output", args.output, "output image (.png, .jpg, .tif)")->required();
-  render->add_option("--style", args.style, "pastel, pencil, pencil-classic or charcoal");
+  render->add_option("--style", args.style, "pastel, pencil, pencil-classic, charcoal or colored-pencil");
   render->add_option("--preset", args.preset, "the style's preset, see `pastel presets`");
   render->add_option("-l,--length", args.length, "bold noise length l (pixels)");
   render->add_option("-w,--width", args.width, "bold noise width w (pixels)");
@@ -191,6 +226,12 @@ int main(int argc, char** argv) {
   render->add_option("--lic-length", args.lic_length, "pencil: LIC steps on each side of a pixel");
   render->add_option("--lic-step", o.pencil.lic.step, "pencil: LIC step in pixels");
   render->add_option("--outline", args.outline, "pencil: darkness of region outlines (0: none)");
+  render->add_option("--palette", args.palette, "colored-pencil: a built-in pencil set or a GIMP .gpl file");
+  render->add_option("--hatch-angle", args.hatch, "colored-pencil: top strokes against bottom ones (0 parallel, 90 cross)");
+  render->add_option("--boundaries", args.boundaries, "colored-pencil: soft or sharp (strokes never cross regions)");
+  render->add_option("--km-mode", args.km_mode, "colored-pencil: stroke density as covered share (coverage) or KM thickness");
+  render->add_flag("--fit-gamut", args.fit_gamut, "colored-pencil: fit the whole sRGB range into each pencil pair's gamut");
+  render->add_option("--transparency", args.transparencies, "colored-pencil: transparencies the search tries")->delimiter(',');
   render->add_option("--regions", args.regions, "label map: an image whose colours name regions");
   render->add_option("--region-presets", args.region_presets, "JSON from #rrggbb to preset (or preset + overrides)");
   render->add_option("--profile", args.profile, "write per-stage times as JSON");
@@ -210,6 +251,7 @@ int main(int argc, char** argv) {
   try {
     if (*devices) return list_devices_command();
     if (*preset_list) return list_presets_command();
+    if (*palette_list) return list_palettes_command();
     if (*render) return render_command(args);
   } catch (const std::exception& error) {
     std::cerr << "pastel: error: " << error.what() << "\n";

@@ -22,7 +22,9 @@ compute::program& ProgramCache::program(const std::string& file, const std::stri
   const auto key = std::make_pair(file, options);
   if (auto found = programs_.find(key); found != programs_.end()) return found->second;
 
-  const std::string source = std::string(kernel_source("rng.h")) + "\n" + kernel_source(file);
+  // The headers shared with the host go before every program.
+  const std::string source =
+      std::string(kernel_source("rng.h")) + "\n" + kernel_source("kubelka_munk.h") + "\n" + kernel_source(file);
   auto program = compute::program::create_with_source(source, context_);
   const std::string build_options = "-cl-std=CL1.2 " + options;
   try {

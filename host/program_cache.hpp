@@ -9,7 +9,8 @@
 namespace pastel {
 
 // Builds each (kernel file, options) program once per context from the sources embedded at build time.
-// Every program is prefixed with rng.h, the counter-based generator the host shares with the kernels.
+// Every program is prefixed with the headers the host shares with the kernels: rng.h (the counter-based
+// generator) and kubelka_munk.h (colour maths).
 class ProgramCache {
  public:
   explicit ProgramCache(const boost::compute::context& context) : context_(context) {}

@@ -6,11 +6,13 @@
  * -D RULE_PASTEL: the ETF where it is defined and the pixel is not flat, the region's direction elsewhere.
  * -D RULE_PENCIL: the region's direction in coherent regions, the pixel's own elsewhere.
  * -D RULE_CLASSIC (Mao et al.'s LIC filter): one direction per region, its dominant one where it is
- * coherent, a seeded random one where it is not. */
+ * coherent, a seeded random one where it is not.
+ * The result is then turned by the rotation (cos, sin). */
 
 __kernel void stroke_directions(__global const float2* own_field, __global const float* magnitude,
                                 __global const uint* labels, __global const float4* region_flow, int count,
-                                float flat_threshold, uint seed, __global float2* direction) {
+                                float flat_threshold, uint seed, float rotate_cos, float rotate_sin,
+                                __global float2* direction) {
   const int i = get_global_id(0);
   if (i >= count) return;
   const float4 region = region_flow[labels[i]];
@@ -19,13 +21,15 @@ __kernel void stroke_directions(__global const float2* own_field, __global const
   const bool coherent = (((int)region.w) & 1) != 0;
 #if defined(RULE_CLASSIC)
   const float angle = 3.14159265f * pastel_uniform(seed, PASTEL_STREAM_REGION_ANGLE, labels[i]);
-  direction[i] = coherent ? region.xy : (float2)(cos(angle), sin(angle));
+  const float2 d = coherent ? region.xy : (float2)(cos(angle), sin(angle));
 #else
 #if defined(RULE_PASTEL)
   const bool use_region = !defined || (magnitude[i] < flat_threshold && coherent);
 #else
   const bool use_region = !defined || coherent;
 #endif
-  direction[i] = use_region ? region.xy : own;
+  const float2 d = use_region ? region.xy : own;
 #endif
+  /* An exact identity when the rotation is zero, so the rules above are reproduced bit for bit. */
+  direction[i] = rotate_sin == 0.0f ? d : (float2)(rotate_cos * d.x - rotate_sin * d.y, rotate_sin * d.x + rotate_cos * d.y);
 }

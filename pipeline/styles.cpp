@@ -23,7 +23,8 @@ Style parse_style(const std::string& name) {
   if (name == "pencil") return Style::Pencil;
   if (name == "pencil-classic") return Style::PencilClassic;
   if (name == "charcoal") return Style::Charcoal;
-  throw Error("unknown style '" + name + "' (known: pastel, pencil, pencil-classic, charcoal)");
+  if (name == "colored-pencil") return Style::ColoredPencil;
+  throw Error("unknown style '" + name + "' (known: pastel, pencil, pencil-classic, charcoal, colored-pencil)");
 }
 
 void validate(const StyleOptions& options, ImageSize size) {
@@ -53,6 +54,12 @@ void validate(const StyleOptions& options, ImageSize size) {
   require(pencil.lic.steps >= 0 && pencil.lic.steps <= 200, "--lic-length must be in [0, 200]");
   require(pencil.lic.step > 0.05f && pencil.lic.step <= 4.0f, "--lic-step must be in (0.05, 4]");
   require(pencil.outline >= 0.0f && pencil.outline <= 1.0f, "--outline must be in [0, 1]");
+  const auto& colored = options.colored;
+  require(colored.palette.pencils.size() >= 2 && colored.palette.pencils.size() <= 64, "a palette needs 2 to 64 colours");
+  require(!colored.search.transparencies.empty(), "at least one transparency");
+  for (float t : colored.search.transparencies) require(t > 0.0f && t < 1.0f, "--transparency values must be in (0, 1)");
+  require(colored.hatch_degrees >= -180.0f && colored.hatch_degrees <= 180.0f, "--hatch-angle must be in [-180, 180]");
+  require(colored.lic.steps >= 0 && colored.lic.steps <= 200, "--lic-length must be in [0, 200]");
   require(options.segment.variation_threshold >= 0.0f && options.segment.variation_threshold <= 1.0f,
           "--variation-threshold must be in [0, 1]");
 }
@@ -109,6 +116,33 @@ void build_pencil_graph(Graph& graph, std::shared_ptr<const RawImage> image, con
   graph.keep("picture");
 }
 
+void build_colored_pencil_graph(Graph& graph, std::shared_ptr<const RawImage> image, const StyleOptions& options) {
+  const ImageSize size = image->size;
+  const auto& colored = options.colored;
+  graph.emplace<LoadStage>(image, colored.composite.paper_color);
+  EtfOptions sobel = options.etf;
+  sobel.iterations = 0;
+  graph.emplace<EtfStage>(size, sobel);
+  add_segmentation(graph, size, options.segment);
+  // Bottom strokes: the texture direction, or a random one per region without one; top strokes turned.
+  graph.emplace<DirectionsStage>(size, DirectionRule::Classic, "etf", 0.0f, options.seed);
+  graph.emplace<DirectionsStage>(size, DirectionRule::Classic, "etf", 0.0f, options.seed, "direction-top",
+                                 colored.hatch_degrees * static_cast<float>(M_PI) / 180.0f);
+  graph.emplace<ColorSearchStage>(size, colored.palette, colored.search);
+  graph.emplace<PencilDensitiesStage>(size, colored.search.fit_gamut);
+  PencilNoiseOptions noise;
+  noise.rule = NoiseRule::Classic;
+  graph.emplace<PencilNoiseStage>(size, noise, options.seed ^ 0x0b0770e5u, "tone-bottom", "noise-bottom");
+  graph.emplace<PencilNoiseStage>(size, noise, options.seed ^ 0x70b0770eu, "tone-top", "noise-top");
+  LicOptions lic = colored.lic;
+  lic.sharp_boundaries = colored.sharp_boundaries;
+  graph.emplace<LicStage>(size, lic, "noise-bottom", "direction", "lic-bottom");
+  graph.emplace<LicStage>(size, lic, "noise-top", "direction-top", "lic-top");
+  graph.emplace<PaperStage>(size, options.seed);
+  graph.emplace<KmCompositeStage>(size, colored.palette, colored.composite);
+  graph.keep("picture");
+}
+
 StyleOptions charcoal_options(StyleOptions options) {
   options.layers = 1;
   options.coordination.monochrome = true;
@@ -128,6 +162,9 @@ void build_graph(Graph& graph, Style style, std::shared_ptr<const RawImage> imag
     case Style::Pencil:
     case Style::PencilClassic:
       build_pencil_graph(graph, std::move(image), options, style == Style::PencilClassic);
+      break;
+    case Style::ColoredPencil:
+      build_colored_pencil_graph(graph, std::move(image), options);
       break;
   }
 }

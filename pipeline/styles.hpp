@@ -12,14 +12,17 @@
 #include "pipeline/stages/composite_stage.hpp"
 #include "pipeline/stages/etf_stage.hpp"
 #include "pipeline/stages/noise_stage.hpp"
+#include "pipeline/palette.hpp"
+#include "pipeline/stages/colored_pencil_stage.hpp"
 #include "pipeline/stages/pencil_stage.hpp"
 #include "pipeline/stages/thick_filter_stage.hpp"
 
 namespace pastel {
 
-enum class Style { Pastel, Pencil, PencilClassic, Charcoal };
+enum class Style { Pastel, Pencil, PencilClassic, Charcoal, ColoredPencil };
 
-// Parses "pastel", "pencil", "pencil-classic" or "charcoal"; throws pastel::Error naming them otherwise.
+// Parses "pastel", "pencil", "pencil-classic", "charcoal" or "colored-pencil"; throws pastel::Error naming
+// them otherwise.
 Style parse_style(const std::string& name);
 
 struct PencilOptions {
@@ -27,6 +30,15 @@ struct PencilOptions {
   LicOptions lic;
   float outline = 0.5f;  // darkness of region outlines; 0 draws none
   std::array<float, 3> graphite{0.09f, 0.09f, 0.11f};
+};
+
+struct ColoredPencilOptions {
+  Palette palette = find_palette("artist-24");
+  ColorSearchOptions search;
+  float hatch_degrees = 90.0f;  // top strokes against the bottom ones: 0 parallel, 90 cross-hatched
+  bool sharp_boundaries = false;
+  LicOptions lic{12, 1.0f, false};
+  KmCompositeOptions composite;
 };
 
 // Everything any style reads; each style uses its part (the pencil styles ignore the stroke presets).
@@ -44,6 +56,7 @@ struct StyleOptions {
   ThickFilterOptions filter;
   CompositeOptions composite;
   PencilOptions pencil;
+  ColoredPencilOptions colored;
   std::uint32_t seed = 1;
 };
 
@@ -63,6 +76,10 @@ void build_pastel_graph(Graph& graph, std::shared_ptr<const RawImage> image, con
 // tangents, segmentation, region directions, white noise, LIC, outlines, the graphite layer, paper and
 // compositing; "picture" is kept.
 void build_pencil_graph(Graph& graph, std::shared_ptr<const RawImage> image, const StyleOptions& options, bool classic);
+
+// Colored pencil (Yamamoto, Mao & Imamiya): segmentation, the best pencil pair per region, per-pixel
+// densities, white noise and LIC per layer (the top one at the hatching angle), paper, Kubelka-Munk.
+void build_colored_pencil_graph(Graph& graph, std::shared_ptr<const RawImage> image, const StyleOptions& options);
 
 // Charcoal (pastel paper Fig. 19/23): monochrome darker bold noise on one layer.
 StyleOptions charcoal_options(StyleOptions options);

@@ -1,11 +1,13 @@
 #include "pipeline/stages/directions_stage.hpp"
 
+#include <cmath>
+
 #include "pipeline/stages/stage_util.hpp"
 
 namespace pastel {
 
 std::vector<BufferSpec> DirectionsStage::specs(const Blackboard&) const {
-  return {image_buffer("direction", size_, sizeof(float) * 2, View::Flow)};
+  return {image_buffer(output_, size_, sizeof(float) * 2, View::Flow)};
 }
 
 void DirectionsStage::run(StageContext& context) {
@@ -15,7 +17,7 @@ void DirectionsStage::run(StageContext& context) {
   auto kernel = context.kernel("directions.cl", "stroke_directions", rule);
   kernel.set_args(context.buffer(field_), context.buffer("magnitude"), context.buffer("labels"),
                   context.buffer("region-flow"), static_cast<int>(size_.pixels()), flat_threshold_, seed_,
-                  context.buffer("direction"));
+                  std::cos(rotation_), std::sin(rotation_), context.buffer(output_));
   context.launch(kernel, size_.pixels());
 }
 

@@ -7,7 +7,7 @@
 namespace pastel {
 
 std::vector<BufferSpec> PencilNoiseStage::specs(const Blackboard&) const {
-  return {image_buffer("pencil-noise", size_, sizeof(float), View::Gray)};
+  return {image_buffer(output_, size_, sizeof(float), View::Gray)};
 }
 
 ParameterList PencilNoiseStage::parameters() const {
@@ -19,14 +19,14 @@ ParameterList PencilNoiseStage::parameters() const {
 void PencilNoiseStage::run(StageContext& context) {
   auto kernel = context.kernel("pencil.cl", "pencil_noise",
                                options_.rule == NoiseRule::Region ? "-DRULE_REGION" : "-DRULE_CLASSIC");
-  kernel.set_args(context.buffer("luma"), context.buffer("labels"), context.buffer("region-color"),
+  kernel.set_args(context.buffer(tone_), context.buffer("labels"), context.buffer("region-color"),
                   static_cast<int>(size_.pixels()), seed_, options_.lambda1, options_.lambda2, options_.max1,
-                  options_.max2, options_.min1, options_.min2, context.buffer("pencil-noise"));
+                  options_.max2, options_.min1, options_.min2, context.buffer(output_));
   context.launch(kernel, size_.pixels());
 }
 
 std::vector<BufferSpec> LicStage::specs(const Blackboard&) const {
-  return {image_buffer("lic", size_, sizeof(float), View::Gray)};
+  return {image_buffer(output_, size_, sizeof(float), View::Gray)};
 }
 
 ParameterList LicStage::parameters() const {
@@ -36,8 +36,8 @@ ParameterList LicStage::parameters() const {
 void LicStage::run(StageContext& context) {
   auto kernel = context.kernel("pencil.cl", "line_integral_convolution",
                                options_.sharp_boundaries ? "-DSHARP_BOUNDARIES" : "");
-  kernel.set_args(context.buffer("pencil-noise"), context.buffer("direction"), context.buffer("labels"), size_.width,
-                  size_.height, options_.steps, options_.step, context.buffer("lic"));
+  kernel.set_args(context.buffer(noise_), context.buffer(field_), context.buffer("labels"), size_.width, size_.height,
+                  options_.steps, options_.step, context.buffer(output_));
   context.launch(kernel, static_cast<std::size_t>(size_.width), static_cast<std::size_t>(size_.height));
 }
 

@@ -20,13 +20,15 @@ struct PencilNoiseOptions {
 
 // "pencil-noise": white noise whose chance of white follows the pixel's intensity (classic) or the region
 // rule of Sun & Huang §4.2 (thresholds from the region mean "region-color".w).
+// `tone` names the intensity it follows and `output` the noise, so layered styles run one per layer.
 class PencilNoiseStage : public Stage {
  public:
-  PencilNoiseStage(ImageSize size, PencilNoiseOptions options, std::uint32_t seed)
-      : size_(size), options_(options), seed_(seed) {}
-  std::string name() const override { return "pencil-noise"; }
-  std::vector<std::string> inputs() const override { return {"luma", "labels", "region-color"}; }
-  std::vector<std::string> outputs() const override { return {"pencil-noise"}; }
+  PencilNoiseStage(ImageSize size, PencilNoiseOptions options, std::uint32_t seed, std::string tone = "luma",
+                   std::string output = "pencil-noise")
+      : size_(size), options_(options), seed_(seed), tone_(std::move(tone)), output_(std::move(output)) {}
+  std::string name() const override { return output_; }
+  std::vector<std::string> inputs() const override { return {tone_, "labels", "region-color"}; }
+  std::vector<std::string> outputs() const override { return {output_}; }
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
   ParameterList parameters() const override;
   void run(StageContext& context) override;
@@ -35,6 +37,8 @@ class PencilNoiseStage : public Stage {
   ImageSize size_;
   PencilNoiseOptions options_;
   std::uint32_t seed_;
+  std::string tone_;
+  std::string output_;
 };
 
 struct LicOptions {
@@ -43,13 +47,16 @@ struct LicOptions {
   bool sharp_boundaries = false;
 };
 
-// "lic": line integral convolution of "pencil-noise" along the curved streamlines of "direction".
+// "lic": line integral convolution of "pencil-noise" along the curved streamlines of "direction" (other
+// names for layered styles).
 class LicStage : public Stage {
  public:
-  LicStage(ImageSize size, LicOptions options) : size_(size), options_(options) {}
-  std::string name() const override { return "lic"; }
-  std::vector<std::string> inputs() const override { return {"pencil-noise", "direction", "labels"}; }
-  std::vector<std::string> outputs() const override { return {"lic"}; }
+  LicStage(ImageSize size, LicOptions options, std::string noise = "pencil-noise", std::string field = "direction",
+           std::string output = "lic")
+      : size_(size), options_(options), noise_(std::move(noise)), field_(std::move(field)), output_(std::move(output)) {}
+  std::string name() const override { return output_; }
+  std::vector<std::string> inputs() const override { return {noise_, field_, "labels"}; }
+  std::vector<std::string> outputs() const override { return {output_}; }
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
   ParameterList parameters() const override;
   void run(StageContext& context) override;
@@ -57,6 +64,7 @@ class LicStage : public Stage {
  private:
   ImageSize size_;
   LicOptions options_;
+  std::string noise_, field_, output_;
 };
 
 // "outlines": the segmentation boundaries as pencil lines of `strength` (0: none).

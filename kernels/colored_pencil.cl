@@ -1,0 +1,112 @@
+/* Colored pencil (Yamamoto, Mao & Imamiya): the exhaustive search for each region's best pair of pencils,
+ * the per-pixel densities, and the Kubelka-Munk composite of the two stroke layers over the paper.
+ *
+ * palette[c] = sRGB of pencil c. A candidate is (region, first, second, transparency); its gamut has the
+ * paper (white, as the paper assumes) and the two pencils as primaries and their KM overlap (unit thickness
+ * each) as the fourth. Pixels map onto the gamut as they are (their XYZ projected along Y x S), or with -D FIT_GAMUT
+ * after the sRGB cube's luminance and separation ranges are moved linearly into the gamut's. */
+
+inline pastel_ranges source_ranges(pastel_duotone g) {
+#ifdef FIT_GAMUT
+  return pastel_display_ranges(g);
+#else
+  return pastel_gamut_ranges(g);
+#endif
+}
+
+inline pastel_vec3 xyz_of(float4 srgb) { return pastel_srgb_to_xyz(pastel_vec3_make(srgb.x, srgb.y, srgb.z)); }
+inline pastel_vec3 rgb_of(float4 c) { return pastel_vec3_make(c.x, c.y, c.z); }
+
+/* errors[((region * colours + first) * colours + second) * transparencies + t] = the sum over the region's
+ * samples of the expected squared XYZ error of the low-passed drawing (pastel_lowpass_error).
+ * first == second is no pair and scores infinity. */
+__kernel void pair_errors(__global const float4* samples, __global const uint2* region_samples, int regions,
+                          __global const float4* palette, int colours, __global const float* transparencies,
+                          int transparency_count, float variance_weight, __global float* errors) {
+  const int id = get_global_id(0);
+  if (id >= regions * colours * colours * transparency_count) return;
+  const int t = id % transparency_count;
+  const int second = (id / transparency_count) % colours;
+  const int first = (id / (transparency_count * colours)) % colours;
+  const int region = id / (transparency_count * colours * colours);
+  if (first == second) {
+    errors[id] = INFINITY;
+    return;
+  }
+  const pastel_duotone g = pastel_pair_gamut(rgb_of(palette[first]), rgb_of(palette[second]), transparencies[t]);
+  const pastel_ranges target = pastel_gamut_ranges(g);
+  const pastel_ranges source = source_ranges(g);
+  const uint2 range = region_samples[region];
+  float error = 0.0f;
+  for (uint k = range.x; k < range.x + range.y; ++k) {
+    const pastel_vec3 c = rgb_of(samples[k]);
+    float a1, a2;
+    pastel_map_to_gamut(g, source, target, c, &a1, &a2);
+    error += pastel_lowpass_error(g, a1, a2, c, variance_weight);
+  }
+  errors[id] = error;
+}
+
+/* gamuts[5 r ..] = the region's winning gamut (g0, g1, g2, g12, separation) in the search's order and
+ * pairs[r].w = 1 when its bottom pencil is the gamut's second colour. tone = 1 - density per layer, what the
+ * white-noise stage reads: white where no pigment goes. */
+inline pastel_duotone region_gamut(__global const float4* gamuts, uint region) {
+  __global const float4* g = gamuts + 5 * region;
+  pastel_duotone d;
+  d.g0 = rgb_of(g[0]);
+  d.g1 = rgb_of(g[1]);
+  d.g2 = rgb_of(g[2]);
+  d.g12 = rgb_of(g[3]);
+  d.separation = rgb_of(g[4]);
+  return d;
+}
+
+__kernel void pencil_densities(__global const float4* rgb, __global const uint* labels, int count,
+                               __global const float4* gamuts, __global const float4* pairs,
+                               __global float* tone_bottom, __global float* tone_top) {
+  const int i = get_global_id(0);
+  if (i >= count) return;
+  const uint region = labels[i];
+  const pastel_duotone g = region_gamut(gamuts, region);
+  float a1, a2;
+  pastel_map_to_gamut(g, source_ranges(g), pastel_gamut_ranges(g), xyz_of(rgb[i]), &a1, &a2);
+  const bool swapped = pairs[region].w != 0.0f;
+  tone_bottom[i] = 1.0f - (swapped ? a2 : a1);
+  tone_top[i] = 1.0f - (swapped ? a1 : a2);
+}
+
+/* The two stroke layers, density d = 1 - LIC tone, with more pigment on the paper's peaks.
+ * Coverage (default): d is the share of the pixel a layer's strokes cover, as in the search's model: the
+ * Neugebauer mix of bare paper, each pencil over it and both (primaries[4 r ..], linear RGB, computed with
+ * Kubelka-Munk at full stroke thickness). -D KM_THICKNESS: d is the thickness of each layer, composited
+ * with Kubelka-Munk per pixel (pigments[4 r ..] = K and S of the bottom pencil, then of the top one). */
+__kernel void km_composite(__global const float* lic_bottom, __global const float* lic_top, __global const float* paper,
+                           __global const uint* labels, int count, __global const float4* primaries,
+                           __global const float4* pigments, float paper_texture, float grain, float thickness,
+                           __global float4* out) {
+  const int i = get_global_id(0);
+  if (i >= count) return;
+  const uint region = labels[i];
+  const float h = paper[i];
+  const float catch_ = 1.0f + grain * (2.0f * h - 1.0f);
+  const float d_bottom = clamp((1.0f - lic_bottom[i]) * catch_, 0.0f, 1.0f);
+  const float d_top = clamp((1.0f - lic_top[i]) * catch_, 0.0f, 1.0f);
+  const float shade = 1.0f - paper_texture * (1.0f - h);
+  __global const float4* p = primaries + 4 * region;
+#ifdef KM_THICKNESS
+  __global const float4* k = pigments + 4 * region;
+  pastel_km_pigment bottom, top;
+  bottom.k = rgb_of(k[0]);
+  bottom.s = rgb_of(k[1]);
+  top.k = rgb_of(k[2]);
+  top.s = rgb_of(k[3]);
+  const pastel_vec3 ground = pastel_scale(rgb_of(p[0]), shade);
+  const pastel_vec3 r = pastel_km_two_layers(top, thickness * d_top, bottom, thickness * d_bottom, ground);
+#else
+  const pastel_vec3 r = pastel_add(
+      pastel_add(pastel_scale(rgb_of(p[0]), shade * (1.0f - d_bottom) * (1.0f - d_top)),
+                 pastel_scale(rgb_of(p[1]), d_bottom * (1.0f - d_top))),
+      pastel_add(pastel_scale(rgb_of(p[2]), (1.0f - d_bottom) * d_top), pastel_scale(rgb_of(p[3]), d_bottom * d_top)));
+#endif
+  out[i] = (float4)(pastel_linear_to_srgb(r.x), pastel_linear_to_srgb(r.y), pastel_linear_to_srgb(r.z), 1.0f);
+}

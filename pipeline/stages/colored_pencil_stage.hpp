@@ -1,0 +1,97 @@
+#pragma once
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "pipeline/graph.hpp"
+#include "pipeline/image.hpp"
+#include "pipeline/palette.hpp"
+
+namespace pastel {
+
+// One region's pencils: the bottom layer's (the one with more total density) and the top layer's.
+struct PencilPair {
+  int bottom = 0;
+  int top = 1;
+  float transparency = 0.5f;
+  bool swapped = false;  // the bottom pencil is the gamut's second colour
+  float error = 0.0f;    // the search's error over the region's samples
+};
+
+struct ColorSearchOptions {
+  std::vector<float> transparencies{0.3f, 0.6f};
+  int samples_per_region = 256;
+  bool fit_gamut = false;  // move the sRGB cube's ranges into each gamut's before projecting
+  float variance_weight = 0.0f;  // 0: the paper's criterion; see pastel_lowpass_error
+  // Per segmentation region, the pencils it may use (indices into the palette); empty: all of them.
+  // A region with exactly two allowed pencils and one transparency is a fixed pair.
+  std::vector<std::vector<int>> allowed;
+};
+
+// The best pair of pencils for every region: an exhaustive search on the device over every ordered pair
+// and transparency ("pencil-errors"), the winner per region on the host ("pencil-pairs": bottom, top,
+// transparency, swapped; "pencil-gamuts": its gamut; "pencil_pairs" on the blackboard).
+class ColorSearchStage : public Stage {
+ public:
+  ColorSearchStage(ImageSize size, Palette palette, ColorSearchOptions options)
+      : size_(size), palette_(std::move(palette)), options_(std::move(options)) {}
+  std::string name() const override { return "color-search"; }
+  std::vector<std::string> inputs() const override { return {"rgb", "labels"}; }
+  std::vector<std::string> outputs() const override {
+    return {"palette", "pencil-samples", "pencil-region-samples", "pencil-transparencies", "pencil-errors",
+            "pencil-pairs", "pencil-gamuts"};
+  }
+  std::vector<BufferSpec> specs(const Blackboard& board) const override;
+  ParameterList parameters() const override;
+  void run(StageContext& context) override;
+
+ private:
+  ImageSize size_;
+  Palette palette_;
+  ColorSearchOptions options_;
+};
+
+// Each pixel's two densities on its region's gamut, as tones (1 - density) for the noise stages.
+class PencilDensitiesStage : public Stage {
+ public:
+  PencilDensitiesStage(ImageSize size, bool fit_gamut) : size_(size), fit_gamut_(fit_gamut) {}
+  std::string name() const override { return "pencil-densities"; }
+  std::vector<std::string> inputs() const override { return {"rgb", "labels", "pencil-gamuts", "pencil-pairs"}; }
+  std::vector<std::string> outputs() const override { return {"tone-bottom", "tone-top"}; }
+  std::vector<BufferSpec> specs(const Blackboard& board) const override;
+  void run(StageContext& context) override;
+
+ private:
+  ImageSize size_;
+  bool fit_gamut_;
+};
+
+struct KmCompositeOptions {
+  std::array<float, 3> paper_color{0.97f, 0.96f, 0.93f};
+  float paper_texture = 0.1f;
+  float grain = 0.3f;
+  float thickness = 1.0f;  // the KM thickness of a full stroke
+  // Stroke density as the share of the pixel covered (the search's model), or as layer thickness (the
+  // paper's wording, darker and dominated by the top pencil).
+  bool density_is_thickness = false;
+};
+
+// The Kubelka-Munk composite of the two LIC stroke layers over the paper ("picture"), from each region's
+// pencils: KM primaries ("pencil-primaries") or pigments ("pencil-pigments") computed on the host.
+class KmCompositeStage : public Stage {
+ public:
+  KmCompositeStage(ImageSize size, Palette palette, KmCompositeOptions options)
+      : size_(size), palette_(std::move(palette)), options_(options) {}
+  std::string name() const override { return "km-composite"; }
+  std::vector<std::string> inputs() const override { return {"lic-bottom", "lic-top", "paper", "labels", "pencil-pairs"}; }
+  std::vector<std::string> outputs() const override { return {"picture", "pencil-primaries", "pencil-pigments"}; }
+  std::vector<BufferSpec> specs(const Blackboard& board) const override;
+  void run(StageContext& context) override;
+
+ private:
+  ImageSize size_;
+  Palette palette_;
+  KmCompositeOptions options_;
+};
+
+}  // namespace pastel
