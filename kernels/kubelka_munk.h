@@ -56,15 +56,16 @@ PASTEL_FN void pastel_km_coefficients(float r_white, float r_black, float* k, fl
   *k = scattering * (a - 1.0f);
 }
 
-/* Reflectance and transmittance of a layer of thickness d. */
+/* Reflectance and transmittance of a layer of thickness d: R = sinh(bSd) / (a sinh(bSd) + b cosh(bSd)),
+ * T = b / (a sinh(bSd) + b cosh(bSd)), written with e = exp(-2bSd) so thick layers do not overflow. */
 PASTEL_FN void pastel_km_layer(float k, float s, float d, float* r, float* t) {
   const float a = (s + k) / s;
   const float b = sqrt(fmax(a * a - 1.0f, 1e-12f));
-  const float bsd = b * s * d;
-  const float sh = sinh(bsd);
-  const float denominator = a * sh + b * cosh(bsd);
-  *r = sh / denominator;
-  *t = b / denominator;
+  const float x = b * s * d;
+  const float e = exp(-2.0f * x);
+  const float denominator = a * (1.0f - e) + b * (1.0f + e);
+  *r = (1.0f - e) / denominator;
+  *t = 2.0f * b * exp(-x) / denominator;
 }
 
 /* Layer 1 on top of layer 2. */
