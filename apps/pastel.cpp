@@ -20,6 +20,8 @@ namespace {
 
 using namespace pastel;
 
+constexpr float kColoredPencilSegmentK = 100.0f;
+
 struct RenderArguments {
   std::string input;
   std::string output;
@@ -35,6 +37,7 @@ struct RenderArguments {
   std::vector<float> transparencies;
   std::optional<float> hatch;
   bool fit_gamut = false;
+  bool seg_k_given = false;
   std::string km_mode = "coverage";
   std::string saturated_on = "top";
   std::string device;
@@ -152,6 +155,8 @@ int render_command(RenderArguments& args) {
     if (!args.transparencies.empty()) options.colored.search.transparencies = args.transparencies;
     if (args.lic_length) options.colored.lic.steps = *args.lic_length;
     options.colored.search.fit_gamut = args.fit_gamut;
+    // One pair of pencils per region wants colour-homogeneous regions, as the paper's colour segmentation.
+    if (!args.seg_k_given) options.segment.k = kColoredPencilSegmentK;
     if (args.km_mode != "coverage" && args.km_mode != "thickness") {
       throw Error("--km-mode must be coverage or thickness, got '" + args.km_mode + "'");
     }
@@ -240,6 +245,7 @@ int main(int argc, char** argv) {
 
   try {
     app.parse(argc, argv);
+    args.seg_k_given = render->count("--seg-k") > 0;
   } catch (const CLI::CallForHelp& help) {
     return app.exit(help);
   } catch (const CLI::CallForAllHelp& help) {

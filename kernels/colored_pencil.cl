@@ -17,12 +17,23 @@ inline pastel_ranges source_ranges(pastel_duotone g) {
 inline pastel_vec3 xyz_of(float4 srgb) { return pastel_srgb_to_xyz(pastel_vec3_make(srgb.x, srgb.y, srgb.z)); }
 inline pastel_vec3 rgb_of(float4 c) { return pastel_vec3_make(c.x, c.y, c.z); }
 
+inline pastel_duotone region_gamut(__global const float4* gamuts, uint region) {
+  __global const float4* g = gamuts + 5 * region;
+  pastel_duotone d;
+  d.g0 = rgb_of(g[0]);
+  d.g1 = rgb_of(g[1]);
+  d.g2 = rgb_of(g[2]);
+  d.g12 = rgb_of(g[3]);
+  d.separation = rgb_of(g[4]);
+  return d;
+}
+
 /* errors[((region * colours + first) * colours + second) * transparencies + t] = the sum over the region's
  * samples of the expected squared XYZ error of the low-passed drawing (pastel_lowpass_error).
  * first == second is no pair and scores infinity. */
 __kernel void pair_errors(__global const float4* samples, __global const uint2* region_samples, int regions,
-                          __global const float4* palette, int colours, __global const float* transparencies,
-                          int transparency_count, float variance_weight, __global float* errors) {
+                          __global const float4* pair_gamuts, int colours, int transparency_count,
+                          float variance_weight, __global float* errors) {
   const int id = get_global_id(0);
   if (id >= regions * colours * colours * transparency_count) return;
   const int t = id % transparency_count;
@@ -33,7 +44,8 @@ __kernel void pair_errors(__global const float4* samples, __global const uint2* 
     errors[id] = INFINITY;
     return;
   }
-  const pastel_duotone g = pastel_pair_gamut(rgb_of(palette[first]), rgb_of(palette[second]), transparencies[t]);
+  /* Gamuts depend only on (first, second, transparency): the host computes each once. */
+  const pastel_duotone g = region_gamut(pair_gamuts, (uint)((first * colours + second) * transparency_count + t));
   const pastel_ranges target = pastel_gamut_ranges(g);
   const pastel_ranges source = source_ranges(g);
   const uint2 range = region_samples[region];
@@ -50,17 +62,6 @@ __kernel void pair_errors(__global const float4* samples, __global const uint2* 
 /* gamuts[5 r ..] = the region's winning gamut (g0, g1, g2, g12, separation) in the search's order and
  * pairs[r].w = 1 when its bottom pencil is the gamut's second colour. tone = 1 - density per layer, what the
  * white-noise stage reads: white where no pigment goes. */
-inline pastel_duotone region_gamut(__global const float4* gamuts, uint region) {
-  __global const float4* g = gamuts + 5 * region;
-  pastel_duotone d;
-  d.g0 = rgb_of(g[0]);
-  d.g1 = rgb_of(g[1]);
-  d.g2 = rgb_of(g[2]);
-  d.g12 = rgb_of(g[3]);
-  d.separation = rgb_of(g[4]);
-  return d;
-}
-
 __kernel void pencil_densities(__global const float4* rgb, __global const uint* labels, int count,
                                __global const float4* gamuts, __global const float4* pairs,
                                __global float* tone_bottom, __global float* tone_top) {

@@ -19,10 +19,9 @@ std::vector<BufferSpec> ColorSearchStage::specs(const Blackboard& board) const {
   const std::size_t regions = board.get<std::uint32_t>("region_count");
   const std::size_t colours = palette_.pencils.size();
   const std::size_t candidates = regions * colours * colours * options_.transparencies.size();
-  return {{"palette", colours * sizeof(float) * 4},
+  return {{"pencil-pair-gamuts", colours * colours * options_.transparencies.size() * 5 * sizeof(float) * 4},
           {"pencil-samples", regions * static_cast<std::size_t>(options_.samples_per_region) * sizeof(float) * 4},
           {"pencil-region-samples", regions * sizeof(cl_uint) * 2},
-          {"pencil-transparencies", options_.transparencies.size() * sizeof(float)},
           {"pencil-errors", candidates * sizeof(float)},
           {"pencil-pairs", regions * sizeof(float) * 4},
           {"pencil-gamuts", regions * 5 * sizeof(float) * 4}};
@@ -59,19 +58,27 @@ void ColorSearchStage::run(StageContext& context) {
       }
     }
   });
-  std::vector<float> palette;
-  for (const auto& pencil : palette_.pencils) palette.insert(palette.end(), {pencil.srgb[0], pencil.srgb[1], pencil.srgb[2], 1.0f});
-  upload(context, "palette", palette);
+  // Every candidate gamut, (first, second, transparency)-major: five float4 (g0, g1, g2, g12, separation).
+  std::vector<float> gamuts;
+  context.host_work([&] {
+    for (int first = 0; first < colours; ++first)
+      for (int second = 0; second < colours; ++second)
+        for (int t = 0; t < transparencies; ++t) {
+          const auto g = km::pastel_pair_gamut(vec(palette_.pencils[first].srgb), vec(palette_.pencils[second].srgb),
+                                               options_.transparencies[static_cast<std::size_t>(t)]);
+          for (const auto& part : {g.g0, g.g1, g.g2, g.g12, g.separation}) gamuts.insert(gamuts.end(), {part.x, part.y, part.z, 0.0f});
+        }
+  });
+  upload(context, "pencil-pair-gamuts", gamuts);
   upload(context, "pencil-samples", samples);
   upload(context, "pencil-region-samples", region_samples);
-  upload(context, "pencil-transparencies", options_.transparencies);
 
   const std::size_t candidates = static_cast<std::size_t>(regions) * colours * colours * transparencies;
   const char* defines = options_.fit_gamut ? "-DFIT_GAMUT" : "";
   auto kernel = context.kernel("colored_pencil.cl", "pair_errors", defines);
   kernel.set_args(context.buffer("pencil-samples"), context.buffer("pencil-region-samples"), static_cast<int>(regions),
-                  context.buffer("palette"), colours, context.buffer("pencil-transparencies"), transparencies,
-                  options_.variance_weight, context.buffer("pencil-errors"));
+                  context.buffer("pencil-pair-gamuts"), colours, transparencies, options_.variance_weight,
+                  context.buffer("pencil-errors"));
   context.launch(kernel, candidates);
   const auto errors = download<float>(context, "pencil-errors", candidates);
 

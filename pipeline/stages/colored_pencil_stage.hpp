@@ -20,7 +20,7 @@ struct PencilPair {
 
 struct ColorSearchOptions {
   std::vector<float> transparencies{0.3f, 0.6f};
-  int samples_per_region = 256;
+  int samples_per_region = 64;
   bool fit_gamut = false;  // move the sRGB cube's ranges into each gamut's before projecting
   float variance_weight = 0.0f;  // 0: the paper's criterion; see pastel_lowpass_error
   // Per segmentation region, the pencils it may use (indices into the palette); empty: all of them.
@@ -38,8 +38,8 @@ class ColorSearchStage : public Stage {
   std::string name() const override { return "color-search"; }
   std::vector<std::string> inputs() const override { return {"rgb", "labels"}; }
   std::vector<std::string> outputs() const override {
-    return {"palette", "pencil-samples", "pencil-region-samples", "pencil-transparencies", "pencil-errors",
-            "pencil-pairs", "pencil-gamuts"};
+    return {"pencil-pair-gamuts", "pencil-samples", "pencil-region-samples", "pencil-errors", "pencil-pairs",
+            "pencil-gamuts"};
   }
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
   ParameterList parameters() const override;
