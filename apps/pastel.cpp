@@ -74,6 +74,13 @@ int list_presets_command() {
   return 0;
 }
 
+int pencil_index(const Palette& palette, const std::string& name) {
+  for (std::size_t i = 0; i < palette.pencils.size(); ++i) {
+    if (palette.pencils[i].name == name) return static_cast<int>(i);
+  }
+  throw Error("palette '" + palette.name + "' has no pencil named '" + name + "' (see `pastel palettes`)");
+}
+
 int list_palettes_command() {
   for (const auto& palette : builtin_palettes()) {
     std::cout << palette.name << " (" << palette.pencils.size() << " pencils)\n";
@@ -173,6 +180,14 @@ int render_command(RenderArguments& args) {
     for (const auto& row : assignment.rows) validate(row);
     options.region_strokes = assignment.rows;
     options.region_map = assignment.map;
+    if (style == Style::ColoredPencil) {
+      options.colored.search.region_map = assignment.map;
+      for (const auto& names : assignment.pencils) {
+        std::vector<int> indices;
+        for (const auto& name : names) indices.push_back(pencil_index(options.colored.palette, name));
+        options.colored.search.allowed_by_row.push_back(indices);
+      }
+    }
   }
   Executor executor(runtime);
   executor.keep_everything(!args.dump_stages.empty());

@@ -21,12 +21,12 @@ std::uint32_t parse_color(const std::string& text) {
   return value;
 }
 
-StrokeParams stroke_from_json(const nlohmann::json& entry) {
+StrokeParams stroke_from_json(const nlohmann::json& entry, const StrokeParams& fallback) {
   if (entry.is_string()) return find_preset(entry.get<std::string>()).stroke;
-  if (!entry.is_object() || !entry.contains("preset")) {
-    throw Error("a region entry must be a preset name or an object with \"preset\"");
+  if (!entry.is_object() || (!entry.contains("preset") && !entry.contains("pencils"))) {
+    throw Error("a region entry must be a preset name or an object with \"preset\" or \"pencils\"");
   }
-  StrokeParams stroke = find_preset(entry.at("preset").get<std::string>()).stroke;
+  StrokeParams stroke = entry.contains("preset") ? find_preset(entry.at("preset").get<std::string>()).stroke : fallback;
   const auto number = [&](const char* key, auto& field) {
     if (entry.contains(key)) field = entry.at(key).get<std::decay_t<decltype(field)>>();
   };
@@ -55,13 +55,20 @@ RegionAssignment load_region_map(const std::string& map_path, const std::string&
 
   RegionAssignment assignment;
   assignment.rows.push_back(fallback);
+  assignment.pencils.emplace_back();
   std::map<std::uint32_t, unsigned char> row_of_color;
   try {
     for (const auto& [color, entry] : document.items()) {
       if (assignment.rows.size() >= 256) throw Error("at most 255 region colours are supported");
       const auto key = parse_color(color);
       row_of_color[key] = static_cast<unsigned char>(assignment.rows.size());
-      assignment.rows.push_back(stroke_from_json(entry));
+      assignment.rows.push_back(stroke_from_json(entry, fallback));
+      std::vector<std::string> pencils;
+      if (entry.is_object() && entry.contains("pencils")) pencils = entry.at("pencils").get<std::vector<std::string>>();
+      if (entry.is_object() && entry.contains("pencils") && pencils.size() < 2) {
+        throw Error("region " + color + ": \"pencils\" needs at least two names");
+      }
+      assignment.pencils.push_back(pencils);
     }
   } catch (const nlohmann::json::exception& error) {
     throw Error("region presets '" + json_path + "': " + std::string(error.what()));

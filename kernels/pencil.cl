@@ -63,7 +63,8 @@ inline float2 sample_direction(__global const float2* field, int width, int heig
 
 /* Line integral convolution (Cabral & Leedom): the box average of the noise over the streamline through
  * the pixel, traced `steps` steps of `step` pixels each way. The streamline stops at the image border, where
- * the field vanishes, and (-D SHARP_BOUNDARIES) where it would enter another region. */
+ * the field vanishes, and (-D SHARP_BOUNDARIES) where it would enter another region; noise is sampled
+ * bilinearly, or at the nearest pixel with sharp boundaries so nothing crosses them. */
 __kernel void line_integral_convolution(__global const float* noise, __global const float2* field,
                                         __global const uint* labels, int width, int height, int steps, float step,
                                         __global float* lic) {
@@ -84,11 +85,14 @@ __kernel void line_integral_convolution(__global const float* noise, __global co
       p += step * v;
       if (p.x < -0.5f || p.y < -0.5f || p.x > (float)width - 0.5f || p.y > (float)height - 0.5f) break;
 #ifdef SHARP_BOUNDARIES
+      /* The nearest pixel, whose region was checked: a bilinear sample would mix in the neighbour across. */
       const int nx = clamp((int)floor(p.x + 0.5f), 0, width - 1);
       const int ny = clamp((int)floor(p.y + 0.5f), 0, height - 1);
       if (labels[ny * width + nx] != own_label) break;
-#endif
+      sum += noise[ny * width + nx];
+#else
       sum += sample_scalar(noise, width, height, p);
+#endif
       ++count;
       v = sample_direction(field, width, height, p, v);
     }

@@ -108,7 +108,7 @@ TEST_F(Cli, DumpsEveryStageWithLabelsAs16Bit) {
 }
 
 TEST_F(Cli, RendersEveryStyleAndDumpsItsStages) {
-  for (const char* style : {"pastel", "pencil", "pencil-classic", "charcoal"}) {
+  for (const char* style : {"pastel", "pencil", "pencil-classic", "charcoal", "colored-pencil"}) {
     const auto result = run("render " + path("photo.png") + " -o " + path(std::string(style) + ".png") + " --style " +
                             style + " --dump-stages " + path(std::string("dump-") + style));
     ASSERT_EQ(result.status, 0) << style << ": " << result.err;
@@ -120,6 +120,36 @@ TEST_F(Cli, RendersEveryStyleAndDumpsItsStages) {
   }
   EXPECT_TRUE(fs::exists(path("dump-charcoal/noise-0-density.png")));
   EXPECT_FALSE(fs::exists(path("dump-charcoal/noise-1-density.png"))) << "charcoal has one layer";
+}
+
+TEST_F(Cli, ColoredPencilTakesPalettesHatchingBoundariesAndUserPairs) {
+  std::ofstream(path("garden.gpl")) << "GIMP Palette\nName: garden\n255 0 0 poppy\n0 128 0 leaf\n250 220 40 sun\n";
+  for (const std::string& extra : std::vector<std::string>{"--palette basic-12 --hatch-angle 0",
+                                                            "--palette " + path("garden.gpl") + " --boundaries sharp",
+                                                            "--km-mode thickness --transparency 0.2,0.5,0.8 --fit-gamut"}) {
+    const auto result = run("render " + path("photo.png") + " -o " + path("cp.png") + " --style colored-pencil " + extra);
+    EXPECT_EQ(result.status, 0) << extra << ": " << result.err;
+  }
+  cv::Mat map(48, 64, CV_8UC3, cv::Scalar(0, 0, 255));
+  cv::imwrite(path("map.png"), map);
+  std::ofstream(path("pair.json")) << R"({"#ff0000": {"pencils": ["crimson", "lemon yellow"]}})";
+  const auto paired = run("render " + path("photo.png") + " -o " + path("cp2.png") + " --style colored-pencil --regions " +
+                          path("map.png") + " --region-presets " + path("pair.json"));
+  EXPECT_EQ(paired.status, 0) << paired.err;
+  std::ofstream(path("badpair.json")) << R"({"#ff0000": {"pencils": ["crimson", "unobtainium"]}})";
+  expect_refused("render " + path("photo.png") + " -o " + path("x.png") + " --style colored-pencil --regions " +
+                     path("map.png") + " --region-presets " + path("badpair.json"),
+                 "no pencil named 'unobtainium'");
+  std::ofstream(path("broken.gpl")) << "GIMP Palette\n12 34\n";
+  expect_refused("render " + path("photo.png") + " -o " + path("x.png") + " --style colored-pencil --palette " + path("broken.gpl"),
+                 "line 2: expected 'R G B name'");
+  expect_refused("render " + path("photo.png") + " -o " + path("x.png") + " --style colored-pencil --palette nope",
+                 "unknown palette 'nope'");
+  expect_refused("render " + path("photo.png") + " -o " + path("x.png") + " --style colored-pencil --boundaries fuzzy",
+                 "--boundaries");
+  const auto palettes = run("palettes");
+  EXPECT_EQ(palettes.status, 0);
+  EXPECT_NE(palettes.out.find("artist-24 (24 pencils)"), std::string::npos);
 }
 
 TEST_F(Cli, AppliesAPresetPerRegionOfALabelMap) {

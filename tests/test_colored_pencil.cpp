@@ -2,6 +2,7 @@
 // pair search against a brute-force oracle, and the GIMP palette reader.
 #include <cmath>
 #include <limits>
+#include <set>
 #include <sstream>
 
 #include "host/error.hpp"
@@ -125,11 +126,27 @@ TEST(ColorSearch, FindsThePairARegionWasPaintedWithAndAgreesWithBruteForce) {
   std::vector<float> rgb(4 * size.pixels(), 1.0f);
   std::vector<std::uint32_t> labels(size.pixels());
   std::vector<std::vector<km::pastel_vec3>> painted(regions);
-  for (int r = 0; r < regions; ++r) {
+  // Pairs whose gamut surface folds map some colours back to another point; paint only from pairs whose
+  // colours all come back, so the painted pair is the unique exact fit.
+  const auto round_trips = [&](int first, int second, int t) {
+    const auto g = km::pastel_pair_gamut(srgb(palette.pencils[first]), srgb(palette.pencils[second]), transparencies[t]);
+    const auto ranges = km::pastel_gamut_ranges(g);
+    for (float a1 = 0; a1 <= 1.0f; a1 += 0.125f)
+      for (float a2 = 0; a2 <= 1.0f; a2 += 0.125f) {
+        const auto c = km::pastel_neugebauer(g, a1, a2);
+        float b1, b2;
+        km::pastel_map_to_gamut(g, ranges, ranges, c, &b1, &b2);
+        const auto d = km::pastel_sub(km::pastel_neugebauer(g, b1, b2), c);
+        if (km::pastel_dot(d, d) > 1e-10f) return false;
+      }
+    return true;
+  };
+  while (static_cast<int>(truth.size()) < regions) {
     const int first = fresh.integer(0, 11);
     int second = fresh.integer(0, 10);
     second += second >= first;
-    truth.push_back({first, second, fresh.integer(0, 1)});
+    const int t = fresh.integer(0, 1);
+    if (round_trips(first, second, t)) truth.push_back({first, second, t});
   }
   for (std::size_t i = 0; i < size.pixels(); ++i) {
     const int r = static_cast<int>((i % size.width) / 16);
@@ -163,8 +180,8 @@ TEST(ColorSearch, FindsThePairARegionWasPaintedWithAndAgreesWithBruteForce) {
     EXPECT_EQ(first, want.bottom) << "region " << r;
     EXPECT_EQ(second, want.top) << "region " << r;
     EXPECT_EQ(got.transparency, want.transparency) << "region " << r;
-    // The painted pair reproduces its region (up to 8-bit-free float rounding), so it is optimal.
-    EXPECT_LT(got.error / painted[r].size(), 1e-6) << "region " << r;
+    // The painted pair reproduces its region to float rounding, so it is the optimum.
+    EXPECT_LT(got.error / painted[r].size(), 1e-7) << "region " << r;
     EXPECT_TRUE((first == truth[r][0] && second == truth[r][1]) || (first == truth[r][1] && second == truth[r][0]))
         << "region " << r << ": got " << palette.pencils[first].name << " + " << palette.pencils[second].name
         << ", painted with " << palette.pencils[truth[r][0]].name << " + " << palette.pencils[truth[r][1]].name;
@@ -205,6 +222,38 @@ TEST(Palettes, ReadsGimpPalettesAndRejectsMalformedOnes) {
   refused("GIMP Palette\n0 0 300 too blue\n1 1 1 x\n", "line 2: components must be in 0..255");
   refused("GIMP Palette\n0 0 0 only one\n", "fewer than two");
   EXPECT_THROW(read_gpl("/no/such/file.gpl"), Error);
+}
+
+}  // namespace
+}  // namespace pastel::test
+
+namespace pastel::test {
+namespace {
+
+TEST(ColorSearch, KeepsTheUsersPairWhereTheRegionMapNamesOne) {
+  Fresh fresh;
+  const Palette palette = find_palette("artist-24");
+  const ImageSize size{40, 20};
+  std::vector<float> rgb(4 * size.pixels(), 1.0f);
+  std::vector<std::uint32_t> labels(size.pixels());
+  auto map = std::make_shared<std::vector<unsigned char>>(size.pixels(), 0);
+  for (std::size_t i = 0; i < size.pixels(); ++i) {
+    const bool right = i % size.width >= 20;
+    labels[i] = right ? 1 : 0;
+    (*map)[i] = right ? 1 : 0;
+    for (int c = 0; c < 3; ++c) rgb[4 * i + c] = fresh.uniform(0.2f, 0.8f);
+  }
+  ColorSearchOptions options;
+  options.region_map = map;
+  options.allowed_by_row = {{}, {4, 0}};  // row 1: scarlet and lemon yellow, whatever the colours
+  Graph graph;
+  graph.emplace<HostBuffers>().add("rgb", rgb).add("labels", labels).put("region_count", std::uint32_t{2})
+      .put("labels", std::shared_ptr<const std::vector<std::uint32_t>>(std::make_shared<std::vector<std::uint32_t>>(labels)));
+  graph.emplace<ColorSearchStage>(size, palette, options);
+  auto executor = run_all(graph);
+  const auto& pairs = *executor.board().get<std::shared_ptr<const std::vector<PencilPair>>>("pencil_pairs");
+  const std::set<int> chosen{pairs[1].bottom, pairs[1].top};
+  EXPECT_EQ(chosen, (std::set<int>{0, 4}));
 }
 
 }  // namespace

@@ -159,6 +159,24 @@ TEST(Lic, ConstantFieldIsABoxFilterAlongIt) {
   for (std::size_t i = 0; i < want.size(); ++i) ASSERT_NEAR(got[i], want[i], 1e-4);
 }
 
+TEST(Lic, SharpBoundariesKeepStreamlinesInsideTheirRegion) {
+  const ImageSize size{30, 20};
+  std::vector<float> noise(size.pixels()), field;
+  std::vector<std::uint32_t> labels(size.pixels());
+  for (std::size_t i = 0; i < size.pixels(); ++i) {
+    const bool left = i % size.width < 15;
+    labels[i] = left ? 0 : 1;
+    noise[i] = left ? 0.0f : 1.0f;
+    field.insert(field.end(), {0.8f, 0.6f});  // streamlines that run across the boundary
+  }
+  Graph graph;
+  graph.emplace<HostBuffers>().add("pencil-noise", noise).add("direction", field).add("labels", labels);
+  graph.emplace<LicStage>(size, LicOptions{10, 1.0f, true});
+  auto executor = run_all(graph);
+  const auto lic = read<float>(executor, "lic");
+  for (std::size_t i = 0; i < size.pixels(); ++i) ASSERT_EQ(lic[i], noise[i]) << i;
+}
+
 TEST(PencilLayer, OutlinesAndGraphiteFollowTheirFormulas) {
   Fresh fresh;
   const ImageSize size{23, 17};

@@ -82,13 +82,25 @@ void ColorSearchStage::run(StageContext& context) {
   context.launch(kernel, candidates);
   const auto errors = download<float>(context, "pencil-errors", candidates);
 
+  // Each segmentation region takes the pencils of the user row most of its pixels are in.
+  std::vector<std::vector<int>> allowed(regions);
+  if (options_.region_map) {
+    context.host_work([&] {
+      for (std::uint32_t r = 0; r < regions; ++r) {
+        std::vector<std::size_t> votes(256, 0);
+        for (auto i : members[r]) votes[(*options_.region_map)[i]]++;
+        const auto row = static_cast<std::size_t>(std::max_element(votes.begin(), votes.end()) - votes.begin());
+        if (row < options_.allowed_by_row.size()) allowed[r] = options_.allowed_by_row[row];
+      }
+    });
+  }
   auto pairs = std::make_shared<std::vector<PencilPair>>(regions);
   std::vector<float> pair_table(4 * static_cast<std::size_t>(regions));
   std::vector<float> gamut_table(20 * static_cast<std::size_t>(regions));
   context.host_work([&] {
     for (std::uint32_t r = 0; r < regions; ++r) {
-      const auto& allowed = r < options_.allowed.size() ? options_.allowed[r] : std::vector<int>{};
-      const auto permitted = [&](int c) { return allowed.empty() || std::find(allowed.begin(), allowed.end(), c) != allowed.end(); };
+      const auto& mine = allowed[r];
+      const auto permitted = [&](int c) { return mine.empty() || std::find(mine.begin(), mine.end(), c) != mine.end(); };
       float best = std::numeric_limits<float>::infinity();
       int best_first = 0, best_second = 1, best_t = 0;
       // The first minimum in (first, second, transparency) order: ties go to the lowest indices.

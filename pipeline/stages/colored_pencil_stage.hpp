@@ -1,6 +1,7 @@
 #pragma once
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "pipeline/graph.hpp"
@@ -23,9 +24,10 @@ struct ColorSearchOptions {
   int samples_per_region = 64;
   bool fit_gamut = false;  // move the sRGB cube's ranges into each gamut's before projecting
   float variance_weight = 0.0f;  // 0: the paper's criterion; see pastel_lowpass_error
-  // Per segmentation region, the pencils it may use (indices into the palette); empty: all of them.
-  // A region with exactly two allowed pencils and one transparency is a fixed pair.
-  std::vector<std::vector<int>> allowed;
+  // With a user region map (per pixel, a row): per row, the pencils (palette indices) its segmentation
+  // regions may use; empty: all. Two pencils fix the pair; the search still picks order and transparency.
+  std::shared_ptr<const std::vector<unsigned char>> region_map;
+  std::vector<std::vector<int>> allowed_by_row;
 };
 
 // The best pair of pencils for every region: an exhaustive search on the device over every ordered pair
