@@ -194,8 +194,9 @@ TEST(Darts, ShapesTakeCentreDirectionJitterAndSizeFromTheirRegion) {
     const auto id = ids[k];
     const auto tile = id / grid.layout.per_tile;
     const auto& p = set.positions[id % grid.layout.per_tile];
-    const double x = static_cast<double>(tile % grid.tiles_x) * grid.layout.tile + p[0];
-    const double y = static_cast<double>(tile / grid.tiles_x) * grid.layout.tile + p[1];
+    // In float, as the kernel adds them: a double sum can land on the other side of a pixel edge.
+    const float x = static_cast<float>(tile % grid.tiles_x) * static_cast<float>(grid.layout.tile) + p[0];
+    const float y = static_cast<float>(tile / grid.tiles_x) * static_cast<float>(grid.layout.tile) + p[1];
     ASSERT_NEAR(shape[4 * k], x, 1e-4);
     ASSERT_NEAR(shape[4 * k + 1], y, 1e-4);
     const std::size_t pixel = static_cast<std::size_t>(y) * size.width + static_cast<std::size_t>(x);
