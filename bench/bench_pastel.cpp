@@ -56,6 +56,7 @@ void BM_Style(benchmark::State& state, Style style) {
   const auto image = sample(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
   auto options = building();
   if (style == Style::Charcoal) options.region_strokes = {find_preset("charcoal").stroke};
+  if (style == Style::ColoredPencil) options.segment.k = 100;  // the tool's default for this style
   render(bench_runtime(), style, image, options);  // compile and cache the kernels outside the timing
   std::map<std::string, double> stage_ms;
   for (auto _ : state) {
@@ -100,6 +101,23 @@ void BM_OpenCVGraphSegmentation(benchmark::State& state) {
   }
 }
 
+// The colored-pencil search alone: every ordered pair of the 24-pencil set at two transparencies, per region
+// of the colour-homogeneous segmentation (k 100), timed as the color-search stage.
+void BM_ColorSearch(benchmark::State& state) {
+  const auto image = sample(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+  StyleOptions options;
+  options.segment.k = 100;
+  const auto search_ms = [&] {
+    const auto report = render(bench_runtime(), Style::ColoredPencil, image, options).report;
+    for (const auto& stage : report.stages) {
+      if (stage.name == "color-search") return stage.ms();
+    }
+    return 0.0;
+  };
+  search_ms();
+  for (auto _ : state) state.SetIterationTime(search_ms() / 1000.0);
+}
+
 // OpenCV's pencil filter with the parameters a user would take from its documentation.
 void BM_OpenCVPencilSketch(benchmark::State& state) {
   const cv::Mat& bgr = sample_bgr(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
@@ -121,6 +139,12 @@ BENCHMARK_CAPTURE(BM_Style, pencil, Style::Pencil)->Apply(sizes)->Iterations(1);
 BENCHMARK_CAPTURE(BM_Style, pencil_classic, Style::PencilClassic)->Apply(sizes)->Iterations(1);
 BENCHMARK_CAPTURE(BM_Style, charcoal, Style::Charcoal)->Apply(sizes)->Iterations(1);
 BENCHMARK(BM_OpenCVPencilSketch)->Apply(sizes)->Iterations(1);
+// The colored-pencil paper's picture size, and the common one.
+void colored_sizes(benchmark::internal::Benchmark* bench) {
+  bench->Args({640, 480})->Args({1024, 678})->UseManualTime()->Unit(benchmark::kMillisecond);
+}
+BENCHMARK_CAPTURE(BM_Style, colored_pencil, Style::ColoredPencil)->Apply(colored_sizes)->Iterations(1);
+BENCHMARK(BM_ColorSearch)->Apply(colored_sizes)->Iterations(1);
 BENCHMARK(BM_Segmentation)->Apply(sizes)->Iterations(1);
 BENCHMARK(BM_OpenCVGraphSegmentation)->Apply(sizes)->Iterations(1);
 

@@ -43,7 +43,7 @@ def main():
           f"median of {repetitions} repetitions; times in ms (warm: kernels compiled before timing)\n")
 
     wall = lambda name: {s: medians[(name, s)]["real_time"] for s in sizes if (name, s) in medians}
-    styles = [s for s in ("pastel", "pencil", "pencil-classic", "charcoal") if wall(s)]
+    styles = [s for s in ("pastel", "pencil", "pencil-classic", "charcoal", "colored-pencil") if wall(s)]
     print("| whole style (wall) | " + " | ".join(sizes) + " |")
     print(header)
     for style in styles:
@@ -69,6 +69,12 @@ def main():
         print(header)
         for stage in sorted(stages, key=lambda s: -max(stages[s].values())):
             print(row(stage, stages[stage], sizes))
+
+    search = wall("BM_ColorSearch")
+    if search:
+        print("\n| colored-pencil search (24 pencils, 2 transparencies, k 100) | " + " | ".join(sizes) + " |")
+        print(header)
+        print(row("color-search stage", search, sizes))
 
     ours, theirs = wall("BM_Segmentation"), wall("BM_OpenCVGraphSegmentation")
     if ours and theirs:
