@@ -69,7 +69,9 @@ km::pastel_vec3 srgb(const Pencil& pencil) { return km::pastel_vec3_make(pencil.
 TEST(Duotone, MappingInvertsInsideTheGamut) {
   Fresh fresh;
   const auto& palette = find_palette("artist-24").pencils;
-  for (int trial = 0; trial < 100; ++trial) {
+  int same_densities = 0;
+  const int trials = 200;
+  for (int trial = 0; trial < trials; ++trial) {
     const int first = fresh.integer(0, 23);
     int second = fresh.integer(0, 22);
     second += second >= first;
@@ -83,7 +85,10 @@ TEST(Duotone, MappingInvertsInsideTheGamut) {
     const auto back = km::pastel_neugebauer(g, b1, b2);
     ASSERT_NEAR(back.y, c.y, 1e-4) << palette[first].name << " + " << palette[second].name;
     ASSERT_NEAR(km::pastel_dot(back, g.separation), km::pastel_dot(c, g.separation), 1e-4);
+    same_densities += std::fabs(b1 - a1) < 1e-3f && std::fabs(b2 - a2) < 1e-3f;
   }
+  // Only a folded surface has a second solution; for almost every pair the densities come back.
+  EXPECT_GE(same_densities, trials * 9 / 10);
 }
 
 // The search, brute force in plain loops over the same samples.
