@@ -26,37 +26,43 @@ __kernel void pencil_noise(__global const float* luma, __global const uint* labe
 #endif
 }
 
-/* Bilinear sample of a scalar image, pixel centres at integer coordinates, clamped at the border. */
-inline float sample_scalar(__global const float* image, int width, int height, float2 p) {
+/* The four pixels around p (centres at integer coordinates, clamped at the border) and p's weights. */
+typedef struct {
+  int i00, i10, i01, i11;
+  float fx, fy;
+} bilinear_cell;
+
+inline bilinear_cell cell_at(int width, int height, float2 p) {
   const float2 q = clamp(p, (float2)(0.0f), (float2)((float)(width - 1), (float)(height - 1)));
-  const int x0 = min((int)q.x, width - 2 < 0 ? 0 : width - 2);
-  const int y0 = min((int)q.y, height - 2 < 0 ? 0 : height - 2);
+  const int x0 = min((int)q.x, max(width - 2, 0));
+  const int y0 = min((int)q.y, max(height - 2, 0));
   const int x1 = min(x0 + 1, width - 1);
   const int y1 = min(y0 + 1, height - 1);
-  const float fx = q.x - (float)x0;
-  const float fy = q.y - (float)y0;
-  const float top = mix(image[y0 * width + x0], image[y0 * width + x1], fx);
-  const float bottom = mix(image[y1 * width + x0], image[y1 * width + x1], fx);
-  return mix(top, bottom, fy);
+  bilinear_cell c;
+  c.i00 = y0 * width + x0;
+  c.i10 = y0 * width + x1;
+  c.i01 = y1 * width + x0;
+  c.i11 = y1 * width + x1;
+  c.fx = q.x - (float)x0;
+  c.fy = q.y - (float)y0;
+  return c;
 }
 
-/* Bilinear sample of the direction field with each corner's sign turned to agree with `previous` first:
- * a direction and its negation are the same stroke, and averaging them raw would cancel. */
+inline float sample_scalar(__global const float* image, int width, int height, float2 p) {
+  const bilinear_cell c = cell_at(width, height, p);
+  return mix(mix(image[c.i00], image[c.i10], c.fx), mix(image[c.i01], image[c.i11], c.fx), c.fy);
+}
+
+/* The direction field at p with each corner's sign turned to agree with `previous` first: a direction and
+ * its negation are the same stroke, and averaging them raw would cancel. */
 inline float2 sample_direction(__global const float2* field, int width, int height, float2 p, float2 previous) {
-  const float2 q = clamp(p, (float2)(0.0f), (float2)((float)(width - 1), (float)(height - 1)));
-  const int x0 = min((int)q.x, width - 2 < 0 ? 0 : width - 2);
-  const int y0 = min((int)q.y, height - 2 < 0 ? 0 : height - 2);
-  const int x1 = min(x0 + 1, width - 1);
-  const int y1 = min(y0 + 1, height - 1);
-  const float fx = q.x - (float)x0;
-  const float fy = q.y - (float)y0;
-  float2 a = field[y0 * width + x0], b = field[y0 * width + x1];
-  float2 c = field[y1 * width + x0], d = field[y1 * width + x1];
+  const bilinear_cell c = cell_at(width, height, p);
+  float2 a = field[c.i00], b = field[c.i10], d = field[c.i01], e = field[c.i11];
   a = dot(a, previous) < 0.0f ? -a : a;
   b = dot(b, previous) < 0.0f ? -b : b;
-  c = dot(c, previous) < 0.0f ? -c : c;
   d = dot(d, previous) < 0.0f ? -d : d;
-  const float2 v = mix(mix(a, b, fx), mix(c, d, fx), fy);
+  e = dot(e, previous) < 0.0f ? -e : e;
+  const float2 v = mix(mix(a, b, c.fx), mix(d, e, c.fx), c.fy);
   const float len = length(v);
   return len > 1e-6f ? v / len : (float2)(0.0f);
 }

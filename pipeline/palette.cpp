@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "host/error.hpp"
+#include "pipeline/named.hpp"
 
 namespace pastel {
 
@@ -34,14 +35,7 @@ const std::vector<Palette>& builtin_palettes() {
   return palettes;
 }
 
-const Palette& find_palette(const std::string& name) {
-  std::string known;
-  for (const auto& palette : builtin_palettes()) {
-    if (palette.name == name) return palette;
-    known += (known.empty() ? "" : ", ") + palette.name;
-  }
-  throw Error("unknown palette '" + name + "' (built-in: " + known + "; or a .gpl file)");
-}
+const Palette& find_palette(const std::string& name) { return find_named(builtin_palettes(), name, "palette"); }
 
 Palette parse_gpl(std::istream& in, const std::string& source) {
   Palette palette;

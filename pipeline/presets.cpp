@@ -1,6 +1,7 @@
 #include "pipeline/presets.hpp"
 
 #include "host/error.hpp"
+#include "pipeline/named.hpp"
 
 namespace pastel {
 
@@ -40,22 +41,10 @@ const std::vector<PencilPreset>& pencil_presets() {
 }
 
 const PencilPreset& find_pencil_preset(const std::string& name) {
-  std::string known;
-  for (const auto& preset : pencil_presets()) {
-    if (preset.name == name) return preset;
-    known += (known.empty() ? "" : ", ") + preset.name;
-  }
-  throw Error("unknown pencil preset '" + name + "' (known: " + known + ")");
+  return find_named(pencil_presets(), name, "pencil preset");
 }
 
-const Preset& find_preset(const std::string& name) {
-  std::string known;
-  for (const auto& preset : presets()) {
-    if (preset.name == name) return preset;
-    known += (known.empty() ? "" : ", ") + preset.name;
-  }
-  throw Error("unknown preset '" + name + "' (known: " + known + ")");
-}
+const Preset& find_preset(const std::string& name) { return find_named(presets(), name, "preset"); }
 
 namespace {
 void check_range(const char* what, double value, double low, double high) {
