@@ -50,8 +50,10 @@ TEST(KubelkaMunk, TwoLayersComposeAsTheFormula) {
 TEST(KubelkaMunk, CoefficientsReproduceTheLooksTheyCameFrom) {
   Fresh fresh;
   for (int trial = 0; trial < 200; ++trial) {
+    // Inside the inversion's domain: reflectances above PASTEL_KM_MIN_REFLECTANCE, and transparency at least
+    // 0.15 (over black at most 85% of over white); nearer 1 the arccoth loses float precision.
     const float white = fresh.uniform(0.05f, 0.95f);
-    const float black = white * fresh.uniform(0.05f, 0.95f);
+    const float black = std::max(2.0f * PASTEL_KM_MIN_REFLECTANCE, white * fresh.uniform(0.05f, 0.85f));
     float k = 0, s = 0;
     km::pastel_km_coefficients(white, black, &k, &s);
     float r = 0, t = 0;
@@ -185,8 +187,9 @@ TEST(ColorSearch, FindsThePairARegionWasPaintedWithAndAgreesWithBruteForce) {
     EXPECT_EQ(first, want.bottom) << "region " << r;
     EXPECT_EQ(second, want.top) << "region " << r;
     EXPECT_EQ(got.transparency, want.transparency) << "region " << r;
-    // The painted pair reproduces its region to float rounding, so it is the optimum.
-    EXPECT_LT(got.error / painted[r].size(), 1e-7) << "region " << r;
+    // The painted pair reproduces its region up to the test's 4-digit XYZ-to-sRGB matrix (about 1e-7 per
+    // sample), so it is the optimum; a wrong pair costs orders of magnitude more.
+    EXPECT_LT(got.error / painted[r].size(), 1e-6) << "region " << r;
     EXPECT_TRUE((first == truth[r][0] && second == truth[r][1]) || (first == truth[r][1] && second == truth[r][0]))
         << "region " << r << ": got " << palette.pencils[first].name << " + " << palette.pencils[second].name
         << ", painted with " << palette.pencils[truth[r][0]].name << " + " << palette.pencils[truth[r][1]].name;
