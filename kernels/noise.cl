@@ -38,7 +38,7 @@ __kernel void coordinate_colors(__global const uint* dart_ids, __global const fl
 
 /* Area of the unit pixel square with corner (px, py) inside the rectangle |u| <= hl, |v| <= hw of a dart
  * centred at c with axis (cs, sn): the square, in the dart's frame, clipped against the four half-planes. */
-inline float clip_half_plane(float2* poly, int n, float2 normal, float limit, float2* out) {
+inline int clip_half_plane(float2* poly, int n, float2 normal, float limit, float2* out) {
   int m = 0;
   for (int i = 0; i < n; ++i) {
     const float2 a = poly[i];
@@ -48,7 +48,7 @@ inline float clip_half_plane(float2* poly, int n, float2 normal, float limit, fl
     if (da <= 0.0f) out[m++] = a;
     if ((da < 0.0f) != (db < 0.0f) && da != db) out[m++] = a + (b - a) * (da / (da - db));
   }
-  return (float)m;
+  return m;
 }
 
 float square_rectangle_overlap(float2 corner, float2 c, float cs, float sn, float hl, float hw) {
@@ -59,10 +59,10 @@ float square_rectangle_overlap(float2 corner, float2 c, float cs, float sn, floa
     a[i] = (float2)(q.x * cs + q.y * sn, -q.x * sn + q.y * cs);
   }
   int n = 4;
-  n = (int)clip_half_plane(a, n, (float2)(1.0f, 0.0f), hl, b);
-  n = (int)clip_half_plane(b, n, (float2)(-1.0f, 0.0f), hl, a);
-  n = (int)clip_half_plane(a, n, (float2)(0.0f, 1.0f), hw, b);
-  n = (int)clip_half_plane(b, n, (float2)(0.0f, -1.0f), hw, a);
+  n = clip_half_plane(a, n, (float2)(1.0f, 0.0f), hl, b);
+  n = clip_half_plane(b, n, (float2)(-1.0f, 0.0f), hl, a);
+  n = clip_half_plane(a, n, (float2)(0.0f, 1.0f), hw, b);
+  n = clip_half_plane(b, n, (float2)(0.0f, -1.0f), hw, a);
   float twice_area = 0.0f;
   for (int i = 0; i < n; ++i) {
     const float2 p = a[i];

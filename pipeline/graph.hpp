@@ -34,7 +34,9 @@ using ParameterList = std::vector<std::pair<std::string, std::string>>;
 class Blackboard {
  public:
   template <class T>
-  void put(const std::string& key, T value) { values_[key] = std::move(value); }
+  void put(const std::string& key, T value) {
+    values_[key] = std::move(value);
+  }
   template <class T>
   const T& get(const std::string& key) const {
     const auto found = values_.find(key);
@@ -51,22 +53,36 @@ class StageContext;
 // A stage declares what it reads and writes by name; it knows nothing of files or the command line.
 class Stage {
  public:
+  Stage(std::string name, std::vector<std::string> inputs, std::vector<std::string> outputs)
+      : name_(std::move(name)), inputs_(std::move(inputs)), outputs_(std::move(outputs)) {}
   virtual ~Stage() = default;
-  virtual std::string name() const = 0;
-  virtual std::vector<std::string> inputs() const = 0;
-  virtual std::vector<std::string> outputs() const = 0;
+  const std::string& name() const { return name_; }
+  const std::vector<std::string>& inputs() const { return inputs_; }
+  const std::vector<std::string>& outputs() const { return outputs_; }
   // One spec per output, asked just before the stage runs: sizes may depend on what earlier stages put on
   // the blackboard (how many regions, how many darts).
   virtual std::vector<BufferSpec> specs(const Blackboard& board) const = 0;
   virtual ParameterList parameters() const { return {}; }
   virtual void run(StageContext& context) = 0;
+
+ protected:
+  // For stages whose outputs are only known as they are configured (the tests' host buffers).
+  void add_output(const std::string& name) { outputs_.push_back(name); }
+
+ private:
+  std::string name_;
+  std::vector<std::string> inputs_;
+  std::vector<std::string> outputs_;
 };
 
 class StageContext {
  public:
   StageContext(Runtime& runtime, Blackboard& board, std::string stage, std::map<std::string, compute::buffer*> buffers,
                std::vector<compute::event> wait_for)
-      : runtime_(runtime), board_(board), stage_(std::move(stage)), buffers_(std::move(buffers)),
+      : runtime_(runtime),
+        board_(board),
+        stage_(std::move(stage)),
+        buffers_(std::move(buffers)),
         wait_for_(std::move(wait_for)) {}
 
   compute::buffer& buffer(const std::string& name);

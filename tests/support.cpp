@@ -32,12 +32,6 @@ std::vector<float> Fresh::floats(std::size_t n, float lo, float hi) {
   return values;
 }
 
-std::vector<std::string> HostBuffers::outputs() const {
-  std::vector<std::string> names;
-  for (const auto& entry : buffers_) names.push_back(entry.name);
-  return names;
-}
-
 std::vector<BufferSpec> HostBuffers::specs(const Blackboard&) const {
   std::vector<BufferSpec> specs;
   for (const auto& entry : buffers_) specs.push_back({entry.name, entry.bytes.size()});

@@ -39,11 +39,13 @@ class Fresh {
 // Outputs host vectors under buffer names (and values on the blackboard) so one stage can be run alone.
 class HostBuffers : public Stage {
  public:
+  HostBuffers() : Stage("host-buffers", {}, {}) {}
   template <class T>
   HostBuffers& add(const std::string& name, const std::vector<T>& values) {
     std::vector<unsigned char> bytes(values.size() * sizeof(T));
     if (!bytes.empty()) std::memcpy(bytes.data(), values.data(), bytes.size());
     buffers_.push_back({name, std::move(bytes)});
+    add_output(name);
     return *this;
   }
   template <class T>
@@ -51,9 +53,6 @@ class HostBuffers : public Stage {
     board_values_.push_back([key, value](Blackboard& board) { board.put(key, value); });
     return *this;
   }
-  std::string name() const override { return "host-buffers"; }
-  std::vector<std::string> inputs() const override { return {}; }
-  std::vector<std::string> outputs() const override;
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
   void run(StageContext& context) override;
 

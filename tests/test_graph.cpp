@@ -8,10 +8,8 @@ namespace {
 // Adds 1 to every float of `in`, writing `out` (on the host: the graph, not a kernel, is under test).
 class AddOne : public Stage {
  public:
-  AddOne(std::string in, std::string out, std::size_t n) : in_(std::move(in)), out_(std::move(out)), n_(n) {}
-  std::string name() const override { return "add-one-" + out_; }
-  std::vector<std::string> inputs() const override { return {in_}; }
-  std::vector<std::string> outputs() const override { return {out_}; }
+  AddOne(std::string in, std::string out, std::size_t n)
+      : Stage("add-one-" + out, {in}, {out}), in_(std::move(in)), out_(std::move(out)), n_(n) {}
   std::vector<BufferSpec> specs(const Blackboard&) const override { return {{out_, n_ * sizeof(float)}}; }
   void run(StageContext& context) override {
     std::vector<float> values(n_);

@@ -22,7 +22,7 @@ struct PencilPair {
 struct ColorSearchOptions {
   std::vector<float> transparencies{0.3f, 0.6f};
   int samples_per_region = 64;
-  bool fit_gamut = false;  // move the sRGB cube's ranges into each gamut's before projecting
+  bool fit_gamut = false;        // move the sRGB cube's ranges into each gamut's before projecting
   float variance_weight = 0.0f;  // 0: the paper's criterion; see pastel_lowpass_error
   // With a user region map (per pixel, a row): per row, the pencils (palette indices) its segmentation
   // regions may use; empty: all. Two pencils fix the pair; the search still picks order and transparency.
@@ -36,13 +36,12 @@ struct ColorSearchOptions {
 class ColorSearchStage : public Stage {
  public:
   ColorSearchStage(ImageSize size, Palette palette, ColorSearchOptions options)
-      : size_(size), palette_(std::move(palette)), options_(std::move(options)) {}
-  std::string name() const override { return "color-search"; }
-  std::vector<std::string> inputs() const override { return {"rgb", "labels"}; }
-  std::vector<std::string> outputs() const override {
-    return {"pencil-pair-gamuts", "pencil-samples", "pencil-region-samples", "pencil-errors", "pencil-pairs",
-            "pencil-gamuts"};
-  }
+      : Stage("color-search", {"rgb", "labels"},
+              {"pencil-pair-gamuts", "pencil-samples", "pencil-region-samples", "pencil-errors", "pencil-pairs",
+               "pencil-gamuts"}),
+        size_(size),
+        palette_(std::move(palette)),
+        options_(std::move(options)) {}
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
   ParameterList parameters() const override;
   void run(StageContext& context) override;
@@ -56,10 +55,10 @@ class ColorSearchStage : public Stage {
 // Each pixel's two densities on its region's gamut, as tones (1 - density) for the noise stages.
 class PencilDensitiesStage : public Stage {
  public:
-  PencilDensitiesStage(ImageSize size, bool fit_gamut) : size_(size), fit_gamut_(fit_gamut) {}
-  std::string name() const override { return "pencil-densities"; }
-  std::vector<std::string> inputs() const override { return {"rgb", "labels", "pencil-gamuts", "pencil-pairs"}; }
-  std::vector<std::string> outputs() const override { return {"tone-bottom", "tone-top"}; }
+  PencilDensitiesStage(ImageSize size, bool fit_gamut)
+      : Stage("pencil-densities", {"rgb", "labels", "pencil-gamuts", "pencil-pairs"}, {"tone-bottom", "tone-top"}),
+        size_(size),
+        fit_gamut_(fit_gamut) {}
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
   void run(StageContext& context) override;
 
@@ -83,10 +82,11 @@ struct KmCompositeOptions {
 class KmCompositeStage : public Stage {
  public:
   KmCompositeStage(ImageSize size, Palette palette, KmCompositeOptions options)
-      : size_(size), palette_(std::move(palette)), options_(options) {}
-  std::string name() const override { return "km-composite"; }
-  std::vector<std::string> inputs() const override { return {"lic-bottom", "lic-top", "paper", "labels", "pencil-pairs"}; }
-  std::vector<std::string> outputs() const override { return {"picture", "pencil-primaries", "pencil-pigments"}; }
+      : Stage("km-composite", {"lic-bottom", "lic-top", "paper", "labels", "pencil-pairs"},
+              {"picture", "pencil-primaries", "pencil-pigments"}),
+        size_(size),
+        palette_(std::move(palette)),
+        options_(options) {}
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
   void run(StageContext& context) override;
 

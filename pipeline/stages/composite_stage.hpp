@@ -10,10 +10,7 @@ namespace pastel {
 // The procedural paper height field ("paper", mean 1/2).
 class PaperStage : public Stage {
  public:
-  PaperStage(ImageSize size, std::uint32_t seed) : size_(size), seed_(seed) {}
-  std::string name() const override { return "paper"; }
-  std::vector<std::string> inputs() const override { return {}; }
-  std::vector<std::string> outputs() const override { return {"paper"}; }
+  PaperStage(ImageSize size, std::uint32_t seed) : Stage("paper", {}, {"paper"}), size_(size), seed_(seed) {}
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
   void run(StageContext& context) override;
 
@@ -35,10 +32,11 @@ struct CompositeOptions {
 class CompositeStage : public Stage {
  public:
   CompositeStage(ImageSize size, int layers, CompositeOptions options, std::string source = "filtered")
-      : size_(size), layers_(layers), options_(options), source_(std::move(source)) {}
-  std::string name() const override { return "composite"; }
-  std::vector<std::string> inputs() const override { return {source_, "paper"}; }
-  std::vector<std::string> outputs() const override { return {"picture"}; }
+      : Stage("composite", {source, "paper"}, {"picture"}),
+        size_(size),
+        layers_(layers),
+        options_(options),
+        source_(std::move(source)) {}
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
   ParameterList parameters() const override;
   void run(StageContext& context) override;

@@ -12,12 +12,13 @@ namespace pastel {
 // kept darts ("cell-ranges"). "dart-positions" is the tile's point set, for the stages after.
 class DartsStage : public Stage {
  public:
-  DartsStage(ImageSize size, DartGrid grid, std::uint32_t seed) : size_(size), grid_(grid), seed_(seed) {}
-  std::string name() const override { return "darts"; }
-  std::vector<std::string> inputs() const override { return {"param-labels", "strokes"}; }
-  std::vector<std::string> outputs() const override {
-    return {"dart-positions", "dart-ranks", "dart-cell-first", "dart-keep", "dart-slots", "dart-ids", "cell-ranges"};
-  }
+  DartsStage(ImageSize size, DartGrid grid, std::uint32_t seed)
+      : Stage(
+            "darts", {"param-labels", "strokes"},
+            {"dart-positions", "dart-ranks", "dart-cell-first", "dart-keep", "dart-slots", "dart-ids", "cell-ranges"}),
+        size_(size),
+        grid_(grid),
+        seed_(seed) {}
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
   ParameterList parameters() const override;
   void run(StageContext& context) override;

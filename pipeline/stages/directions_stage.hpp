@@ -16,11 +16,15 @@ class DirectionsStage : public Stage {
   // `rotation` turns every direction (the colored pencil's top layer, at a hatching angle to the bottom one).
   DirectionsStage(ImageSize size, DirectionRule rule, std::string field, float flat_threshold, std::uint32_t seed = 1,
                   std::string output = "direction", float rotation_radians = 0.0f)
-      : size_(size), rule_(rule), field_(std::move(field)), flat_threshold_(flat_threshold), seed_(seed),
-        output_(std::move(output)), rotation_(rotation_radians) {}
-  std::string name() const override { return output_ == "direction" ? "region-directions" : output_; }
-  std::vector<std::string> inputs() const override { return {field_, "magnitude", "labels", "region-flow"}; }
-  std::vector<std::string> outputs() const override { return {output_}; }
+      : Stage(output == "direction" ? "region-directions" : output, {field, "magnitude", "labels", "region-flow"},
+              {output}),
+        size_(size),
+        rule_(rule),
+        field_(std::move(field)),
+        flat_threshold_(flat_threshold),
+        seed_(seed),
+        output_(std::move(output)),
+        rotation_(rotation_radians) {}
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
   void run(StageContext& context) override;
 

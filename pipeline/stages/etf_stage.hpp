@@ -15,12 +15,11 @@ struct EtfOptions {
 // tangent flow ("etf": unit vectors, zero where no direction is defined).
 class EtfStage : public Stage {
  public:
-  EtfStage(ImageSize size, EtfOptions options) : size_(size), options_(options) {}
-  std::string name() const override { return "etf"; }
-  std::vector<std::string> inputs() const override { return {"luma"}; }
-  std::vector<std::string> outputs() const override {
-    return {"gradient", "magnitude", "etf", "etf-scratch", "etf-blurred", "etf-row-max", "etf-decay"};
-  }
+  EtfStage(ImageSize size, EtfOptions options)
+      : Stage("etf", {"luma"},
+              {"gradient", "magnitude", "etf", "etf-scratch", "etf-blurred", "etf-row-max", "etf-decay"}),
+        size_(size),
+        options_(options) {}
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
   ParameterList parameters() const override;
   void run(StageContext& context) override;

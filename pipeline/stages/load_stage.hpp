@@ -11,10 +11,7 @@ namespace pastel {
 class LoadStage : public Stage {
  public:
   LoadStage(std::shared_ptr<const RawImage> image, std::array<float, 3> paper_color)
-      : image_(std::move(image)), paper_color_(paper_color) {}
-  std::string name() const override { return "load"; }
-  std::vector<std::string> inputs() const override { return {}; }
-  std::vector<std::string> outputs() const override { return {"source", "rgb", "luma"}; }
+      : Stage("load", {}, {"source", "rgb", "luma"}), image_(std::move(image)), paper_color_(paper_color) {}
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
   void run(StageContext& context) override;
 

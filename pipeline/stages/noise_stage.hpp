@@ -11,12 +11,12 @@ namespace pastel {
 class DartShapesStage : public Stage {
  public:
   DartShapesStage(ImageSize size, DartGrid grid, std::uint32_t seed, float jitter_radians)
-      : size_(size), grid_(grid), seed_(seed), jitter_(jitter_radians) {}
-  std::string name() const override { return "dart-shapes"; }
-  std::vector<std::string> inputs() const override {
-    return {"dart-ids", "dart-positions", "param-labels", "strokes", "direction"};
-  }
-  std::vector<std::string> outputs() const override { return {"dart-shape", "dart-size"}; }
+      : Stage("dart-shapes", {"dart-ids", "dart-positions", "param-labels", "strokes", "direction"},
+              {"dart-shape", "dart-size"}),
+        size_(size),
+        grid_(grid),
+        seed_(seed),
+        jitter_(jitter_radians) {}
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
   void run(StageContext& context) override;
 
@@ -38,10 +38,11 @@ struct ColorCoordination {
 class ColorCoordinationStage : public Stage {
  public:
   ColorCoordinationStage(ImageSize size, int layers, ColorCoordination options, std::uint32_t seed)
-      : size_(size), layers_(layers), options_(options), seed_(seed) {}
-  std::string name() const override { return "color-coordination"; }
-  std::vector<std::string> inputs() const override { return {"dart-ids", "dart-shape", "rgb"}; }
-  std::vector<std::string> outputs() const override { return {"dart-color"}; }
+      : Stage("color-coordination", {"dart-ids", "dart-shape", "rgb"}, {"dart-color"}),
+        size_(size),
+        layers_(layers),
+        options_(options),
+        seed_(seed) {}
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
   ParameterList parameters() const override;
   void run(StageContext& context) override;
@@ -56,10 +57,11 @@ class ColorCoordinationStage : public Stage {
 // Anti-aliased deposition of the rectangles into `layers` premultiplied planes ("noise": (d c, d)).
 class BoldNoiseStage : public Stage {
  public:
-  BoldNoiseStage(ImageSize size, int layers, DartGrid grid) : size_(size), layers_(layers), grid_(grid) {}
-  std::string name() const override { return "bold-noise"; }
-  std::vector<std::string> inputs() const override { return {"dart-shape", "dart-size", "dart-color", "cell-ranges"}; }
-  std::vector<std::string> outputs() const override { return {"noise"}; }
+  BoldNoiseStage(ImageSize size, int layers, DartGrid grid)
+      : Stage("bold-noise", {"dart-shape", "dart-size", "dart-color", "cell-ranges"}, {"noise"}),
+        size_(size),
+        layers_(layers),
+        grid_(grid) {}
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
   void run(StageContext& context) override;
 

@@ -25,10 +25,12 @@ class PencilNoiseStage : public Stage {
  public:
   PencilNoiseStage(ImageSize size, PencilNoiseOptions options, std::uint32_t seed, std::string tone = "luma",
                    std::string output = "pencil-noise")
-      : size_(size), options_(options), seed_(seed), tone_(std::move(tone)), output_(std::move(output)) {}
-  std::string name() const override { return output_; }
-  std::vector<std::string> inputs() const override { return {tone_, "labels", "region-color"}; }
-  std::vector<std::string> outputs() const override { return {output_}; }
+      : Stage(output, {tone, "labels", "region-color"}, {output}),
+        size_(size),
+        options_(options),
+        seed_(seed),
+        tone_(std::move(tone)),
+        output_(std::move(output)) {}
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
   ParameterList parameters() const override;
   void run(StageContext& context) override;
@@ -42,8 +44,8 @@ class PencilNoiseStage : public Stage {
 };
 
 struct LicOptions {
-  int steps = 15;      // per side: the kernel spans 2 steps + 1 samples
-  float step = 1.0f;   // pixels
+  int steps = 15;     // per side: the kernel spans 2 steps + 1 samples
+  float step = 1.0f;  // pixels
   bool sharp_boundaries = false;
 };
 
@@ -53,10 +55,12 @@ class LicStage : public Stage {
  public:
   LicStage(ImageSize size, LicOptions options, std::string noise = "pencil-noise", std::string field = "direction",
            std::string output = "lic")
-      : size_(size), options_(options), noise_(std::move(noise)), field_(std::move(field)), output_(std::move(output)) {}
-  std::string name() const override { return output_; }
-  std::vector<std::string> inputs() const override { return {noise_, field_, "labels"}; }
-  std::vector<std::string> outputs() const override { return {output_}; }
+      : Stage(output, {noise, field, "labels"}, {output}),
+        size_(size),
+        options_(options),
+        noise_(std::move(noise)),
+        field_(std::move(field)),
+        output_(std::move(output)) {}
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
   ParameterList parameters() const override;
   void run(StageContext& context) override;
@@ -70,10 +74,8 @@ class LicStage : public Stage {
 // "outlines": the segmentation boundaries as pencil lines of `strength` (0: none).
 class OutlinesStage : public Stage {
  public:
-  OutlinesStage(ImageSize size, float strength) : size_(size), strength_(strength) {}
-  std::string name() const override { return "outlines"; }
-  std::vector<std::string> inputs() const override { return {"boundaries"}; }
-  std::vector<std::string> outputs() const override { return {"outlines"}; }
+  OutlinesStage(ImageSize size, float strength)
+      : Stage("outlines", {"boundaries"}, {"outlines"}), size_(size), strength_(strength) {}
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
   void run(StageContext& context) override;
 
@@ -85,10 +87,8 @@ class OutlinesStage : public Stage {
 // "pencil-layer": the graphite layer (colour, density) the composite stage lays over the paper.
 class PencilLayerStage : public Stage {
  public:
-  PencilLayerStage(ImageSize size, std::array<float, 3> graphite) : size_(size), graphite_(graphite) {}
-  std::string name() const override { return "pencil-layer"; }
-  std::vector<std::string> inputs() const override { return {"lic", "outlines"}; }
-  std::vector<std::string> outputs() const override { return {"pencil-layer"}; }
+  PencilLayerStage(ImageSize size, std::array<float, 3> graphite)
+      : Stage("pencil-layer", {"lic", "outlines"}, {"pencil-layer"}), size_(size), graphite_(graphite) {}
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
   void run(StageContext& context) override;
 

@@ -10,10 +10,8 @@ namespace pastel {
 // "rgb" -> "segment-blurred": Gaussian σ of the colour in 0..255 units.
 class SegmentBlurStage : public Stage {
  public:
-  SegmentBlurStage(ImageSize size, SegmentOptions options) : size_(size), options_(options) {}
-  std::string name() const override { return "segment-blur"; }
-  std::vector<std::string> inputs() const override { return {"rgb"}; }
-  std::vector<std::string> outputs() const override { return {"segment-blurred", "segment-blur-scratch"}; }
+  SegmentBlurStage(ImageSize size, SegmentOptions options)
+      : Stage("segment-blur", {"rgb"}, {"segment-blurred", "segment-blur-scratch"}), size_(size), options_(options) {}
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
   ParameterList parameters() const override { return {{"sigma", std::to_string(options_.sigma)}}; }
   void run(StageContext& context) override;
@@ -26,10 +24,8 @@ class SegmentBlurStage : public Stage {
 // "segment-blurred" -> "edge-keys", "edge-ids": 4 edges per pixel, quantized weights.
 class SegmentEdgesStage : public Stage {
  public:
-  SegmentEdgesStage(ImageSize size, SegmentOptions options) : size_(size), options_(options) {}
-  std::string name() const override { return "segment-edges"; }
-  std::vector<std::string> inputs() const override { return {"segment-blurred"}; }
-  std::vector<std::string> outputs() const override { return {"edge-keys", "edge-ids"}; }
+  SegmentEdgesStage(ImageSize size, SegmentOptions options)
+      : Stage("segment-edges", {"segment-blurred"}, {"edge-keys", "edge-ids"}), size_(size), options_(options) {}
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
   void run(StageContext& context) override;
 
@@ -41,12 +37,10 @@ class SegmentEdgesStage : public Stage {
 // Stable three-pass 8-bit LSD radix sort of the 24-bit keys, carrying the edge ids.
 class SegmentSortStage : public Stage {
  public:
-  explicit SegmentSortStage(ImageSize size) : size_(size) {}
-  std::string name() const override { return "segment-sort"; }
-  std::vector<std::string> inputs() const override { return {"edge-keys", "edge-ids"}; }
-  std::vector<std::string> outputs() const override {
-    return {"sorted-keys", "sorted-ids", "sort-scratch-keys", "sort-scratch-ids", "sort-histogram"};
-  }
+  explicit SegmentSortStage(ImageSize size)
+      : Stage("segment-sort", {"edge-keys", "edge-ids"},
+              {"sorted-keys", "sorted-ids", "sort-scratch-keys", "sort-scratch-ids", "sort-histogram"}),
+        size_(size) {}
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
   void run(StageContext& context) override;
 
@@ -57,10 +51,8 @@ class SegmentSortStage : public Stage {
 // Union-find over the sorted edges on the host, then the min-size pass and compact labels ("labels").
 class SegmentUnionFindStage : public Stage {
  public:
-  SegmentUnionFindStage(ImageSize size, SegmentOptions options) : size_(size), options_(options) {}
-  std::string name() const override { return "segment-union-find"; }
-  std::vector<std::string> inputs() const override { return {"sorted-keys", "sorted-ids"}; }
-  std::vector<std::string> outputs() const override { return {"labels"}; }
+  SegmentUnionFindStage(ImageSize size, SegmentOptions options)
+      : Stage("segment-union-find", {"sorted-keys", "sorted-ids"}, {"labels"}), size_(size), options_(options) {}
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
   ParameterList parameters() const override {
     return {{"k", std::to_string(options_.k)}, {"min_size", std::to_string(options_.min_size)}};
@@ -76,10 +68,10 @@ class SegmentUnionFindStage : public Stage {
 // boundary mask ("boundaries").
 class SegmentRegionsStage : public Stage {
  public:
-  SegmentRegionsStage(ImageSize size, SegmentOptions options) : size_(size), options_(options) {}
-  std::string name() const override { return "segment-regions"; }
-  std::vector<std::string> inputs() const override { return {"labels", "rgb", "luma", "gradient"}; }
-  std::vector<std::string> outputs() const override { return {"region-color", "region-flow", "boundaries"}; }
+  SegmentRegionsStage(ImageSize size, SegmentOptions options)
+      : Stage("segment-regions", {"labels", "rgb", "luma", "gradient"}, {"region-color", "region-flow", "boundaries"}),
+        size_(size),
+        options_(options) {}
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
   void run(StageContext& context) override;
 

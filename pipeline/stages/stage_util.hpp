@@ -12,7 +12,7 @@ namespace pastel {
 
 inline BufferSpec image_buffer(const std::string& name, ImageSize size, std::size_t bytes_per_pixel,
                                View view = View::None, int planes = 1) {
-  return {name, size.pixels() * bytes_per_pixel * static_cast<std::size_t>(planes), view, size.width, size.height,
+  return {name,  size.pixels() * bytes_per_pixel * static_cast<std::size_t>(planes), view, size.width, size.height,
           planes};
 }
 
@@ -21,7 +21,8 @@ template <class T>
 void upload(StageContext& context, const std::string& buffer, const std::vector<T>& values) {
   if (values.empty()) return;
   try {
-    context.record(context.queue().enqueue_write_buffer(context.buffer(buffer), 0, values.size() * sizeof(T), values.data()));
+    context.record(
+        context.queue().enqueue_write_buffer(context.buffer(buffer), 0, values.size() * sizeof(T), values.data()));
   } catch (const compute::opencl_error& error) {
     throw_opencl_error(context.stage(), "clEnqueueWriteBuffer(" + buffer + ")", error.error_code());
   }

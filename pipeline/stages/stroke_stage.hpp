@@ -11,11 +11,12 @@ namespace pastel {
 // each pixel uses; all zero without a user map).
 class StrokeParametersStage : public Stage {
  public:
-  StrokeParametersStage(ImageSize size, std::vector<StrokeRow> rows, std::shared_ptr<const std::vector<unsigned char>> map)
-      : size_(size), rows_(std::move(rows)), map_(std::move(map)) {}
-  std::string name() const override { return "stroke-parameters"; }
-  std::vector<std::string> inputs() const override { return {}; }
-  std::vector<std::string> outputs() const override { return {"strokes", "param-labels"}; }
+  StrokeParametersStage(ImageSize size, std::vector<StrokeRow> rows,
+                        std::shared_ptr<const std::vector<unsigned char>> map)
+      : Stage("stroke-parameters", {}, {"strokes", "param-labels"}),
+        size_(size),
+        rows_(std::move(rows)),
+        map_(std::move(map)) {}
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
   void run(StageContext& context) override;
 

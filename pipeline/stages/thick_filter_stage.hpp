@@ -16,12 +16,13 @@ class ThickFilterStage : public Stage {
  public:
   ThickFilterStage(ImageSize size, int layers, ThickFilterOptions options, std::string source = "noise",
                    std::string target = "filtered")
-      : size_(size), layers_(layers), options_(options), source_(std::move(source)), target_(std::move(target)) {}
-  std::string name() const override { return "thick-filter"; }
-  std::vector<std::string> inputs() const override {
-    return {source_, "luma", "direction", "param-labels", "strokes", "labels"};
-  }
-  std::vector<std::string> outputs() const override { return {target_, "thick-filter-weights"}; }
+      : Stage("thick-filter", {source, "luma", "direction", "param-labels", "strokes", "labels"},
+              {target, "thick-filter-weights"}),
+        size_(size),
+        layers_(layers),
+        options_(options),
+        source_(std::move(source)),
+        target_(std::move(target)) {}
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
   ParameterList parameters() const override;
   void run(StageContext& context) override;
