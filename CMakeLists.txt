@@ -35,6 +35,7 @@ pastel_embed_kernels(pastel_kernels
   kernels/darts.cl
   kernels/noise.cl
   kernels/thick_filter.cl
+  kernels/oriented_box.cl
   kernels/composite.cl
   kernels/pencil.cl
   kernels/colored_pencil.cl)
@@ -63,7 +64,9 @@ add_library(pastel_core
   pipeline/stages/composite_stage.cpp
   pipeline/stages/pencil_stage.cpp
   pipeline/stages/colored_pencil_stage.cpp
-  pipeline/styles.cpp)
+  pipeline/styles.cpp
+  pipeline/filter_accuracy.cpp
+  pipeline/bilateral_levels.cpp)
 target_include_directories(pastel_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${Boost_INCLUDE_DIRS})
 target_include_directories(pastel_core SYSTEM PUBLIC ${Boost_INCLUDE_DIRS})
 target_link_libraries(pastel_core PUBLIC OpenCL::OpenCL pastel_kernels Threads::Threads)

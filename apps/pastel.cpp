@@ -40,6 +40,7 @@ struct RenderArguments {
   bool seg_k_given = false;
   std::string km_mode = "coverage";
   std::string saturated_on = "top";
+  std::string filter = "fast";
   std::string device;
   std::string regions, region_presets;
   std::string profile, dump_stages;
@@ -96,7 +97,11 @@ int list_palettes_command() {
 void write_profile(const std::string& path, const Runtime& runtime, const RunReport& report) {
   nlohmann::json stages = nlohmann::json::array();
   for (const auto& stage : report.stages) {
-    stages.push_back({{"name", stage.name}, {"ms", stage.ms()}, {"device_ms", stage.device_ms}, {"host_ms", stage.host_ms}});
+    stages.push_back({{"name", stage.name},
+                      {"ms", stage.ms()},
+                      {"device_ms", stage.device_ms},
+                      {"host_ms", stage.host_ms},
+                      {"commands", stage.command_ms}});
   }
   const nlohmann::json document = {{"device", runtime.device().name()},
                                    {"stages", stages},
@@ -170,6 +175,7 @@ int render_command(RenderArguments& args) {
     options.colored.composite.density_is_thickness = args.km_mode == "thickness";
   }
   options.coordination.darker = args.darker;
+  options.filter.method = parse_filter_method(args.filter);
   options.coordination.saturated_on_top = args.saturated_on == "top";
 
   Runtime runtime(args.device);
@@ -235,7 +241,11 @@ int main(int argc, char** argv) {
   render->add_option("--jitter", o.jitter_degrees, "random perturbation of stroke angles (degrees)");
   render->add_option("--intensity-sigma", o.filter.intensity_sigma, "thick filter sigma2 on luminance");
   render->add_option("--angle-sigma", o.filter.angle_sigma_ratio, "thick filter sigma1 as a fraction of tau");
-  render->add_flag("--sharp-boundaries", o.filter.sharp_boundaries, "never smear across segmentation boundaries");
+  render->add_flag("--sharp-boundaries", o.filter.sharp_boundaries,
+                   "never smear across segmentation boundaries (uses the exact thick filter)");
+  render->add_option("--filter", args.filter, "thick filter: fast (running sums) or exact (eq. 4 sample by sample)");
+  render->add_option("--filter-orientations", o.filter.orientations, "fast thick filter: directions over 180 degrees");
+  render->add_option("--filter-bins", o.filter.intensity_bins, "fast thick filter: intensity levels of the bilateral weight");
   render->add_option("--grain", o.composite.grain, "how much more pigment the paper's peaks catch");
   render->add_option("--lambda1", args.lambda1, "pencil: Sun & Huang's λ1 (pixels at or below their region's mean)");
   render->add_option("--lambda2", args.lambda2, "pencil: Sun & Huang's λ2 (pixels above their region's mean)");

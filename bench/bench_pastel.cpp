@@ -11,6 +11,7 @@
 #include <opencv2/ximgproc/segmentation.hpp>
 
 #include "apps/image_io.hpp"
+#include "bench/raw_image.hpp"
 #include "pipeline/styles.hpp"
 #include "pipeline/stages/load_stage.hpp"
 
@@ -35,13 +36,7 @@ const cv::Mat& sample_bgr(int width, int height) {
 }
 
 std::shared_ptr<const RawImage> sample(int width, int height) {
-  const cv::Mat& mat = sample_bgr(width, height);
-  auto image = std::make_shared<RawImage>();
-  image->size = {width, height};
-  image->channels = 3;
-  image->bytes_per_sample = 1;
-  image->samples.assign(mat.datastart, mat.dataend);
-  return image;
+  return bench::raw_image(sample_bgr(width, height));
 }
 
 StyleOptions building() {

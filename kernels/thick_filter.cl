@@ -3,7 +3,8 @@
  *   C(x) = 1/V(x) Σ_θ G_σ1(θ) Σ_{s=-S..S} Σ_{t=-T..T} G_σ2(|I(x) - I(y)|) N(y),
  *   y = x + s u(θx + θ) + t u⊥(θx + θ),
  *
- * with θ over `angle_count` evenly spaced angles in [-τ, τ] and N sampled at the nearest pixel.
+ * with θ over `angle_count` evenly spaced angles in [-τ, τ] and N sampled at the nearest pixel (of a lattice
+ * shifted by sample_offset, 0 normally: other offsets measure how much the result owes to the rounding).
  * Samples outside the image, or (with -D SHARP_BOUNDARIES) in another segmentation region, are skipped.
  * It filters all LAYERS planes of premultiplied noise (d c, d) with the same weights and writes
  * (C, D) = (conv(d c) / conv(d), conv(d)) per plane. strokes[region] = (l, w, S, T, tau, ...).
@@ -13,7 +14,8 @@
 __kernel void thick_filter(__global const float4* noise, __global const float* luma, __global const float2* direction,
                            __global const uchar* param_labels, __global const float8* strokes,
                            __global const uint* labels, int width, int height, float angle_step,
-                           float angle_sigma_ratio, __constant float* intensity_weight, __global float4* filtered) {
+                           float angle_sigma_ratio, float sample_offset, __constant float* intensity_weight,
+                           __global float4* filtered) {
   const int x = get_global_id(0);
   const int y = get_global_id(1);
   if (x >= width || y >= height) return;
@@ -43,8 +45,8 @@ __kernel void thick_filter(__global const float4* noise, __global const float* l
       for (int t = -across; t <= across; ++t) {
         const float fx = (float)x + (float)s * cs - (float)t * sn;
         const float fy = (float)y + (float)s * sn + (float)t * cs;
-        const int sx = (int)floor(fx + 0.5f);
-        const int sy = (int)floor(fy + 0.5f);
+        const int sx = (int)floor(fx + 0.5f + sample_offset);
+        const int sy = (int)floor(fy + 0.5f + sample_offset);
         if (sx < 0 || sy < 0 || sx >= width || sy >= height) continue;
         const int j = sy * width + sx;
 #ifdef SHARP_BOUNDARIES

@@ -41,6 +41,7 @@ void StageContext::launch(const compute::kernel& kernel, std::size_t global_x, s
                              static_cast<cl_uint>(waits.size()), waits.empty() ? nullptr : waits.data(), &raw);
   if (status != CL_SUCCESS) throw_opencl_error(stage_, "clEnqueueNDRangeKernel(" + kernel.name() + ")", status);
   events_.emplace_back(raw, false);
+  labels_.push_back(kernel.name());
 }
 
 void StageContext::host_work(const std::function<void()>& work) {
@@ -138,6 +139,7 @@ RunReport Executor::run(Graph& graph) {
 
   std::vector<std::vector<compute::event>> events(stages.size());
   std::vector<StageTiming> timings(stages.size());
+  std::vector<std::vector<std::string>> labels(stages.size());
   for (std::size_t i = 0; i < stages.size(); ++i) {
     Stage& stage = *stages[i];
     std::map<std::string, compute::buffer*> buffers;
@@ -160,6 +162,7 @@ RunReport Executor::run(Graph& graph) {
       throw_opencl_error(stage.name(), "an OpenCL call", error.error_code());
     }
     events[i] = context.events();
+    labels[i] = context.labels();
     timings[i].name = stage.name();
     timings[i].host_ms = context.host_ms();
 
@@ -172,8 +175,10 @@ RunReport Executor::run(Graph& graph) {
 
   RunReport report;
   for (std::size_t i = 0; i < stages.size(); ++i) {
-    for (const auto& event : events[i]) {
-      timings[i].device_ms += static_cast<double>(event.duration<std::chrono::nanoseconds>().count()) / 1e6;
+    for (std::size_t e = 0; e < events[i].size(); ++e) {
+      const double ms = static_cast<double>(events[i][e].duration<std::chrono::nanoseconds>().count()) / 1e6;
+      timings[i].device_ms += ms;
+      timings[i].command_ms[labels[i][e]] += ms;
     }
   }
   report.stages = std::move(timings);

@@ -97,11 +97,16 @@ class StageContext {
   // (kernels check their bounds).
   void launch(const compute::kernel& kernel, std::size_t global_x, std::size_t global_y = 0, std::size_t local_x = 0,
               std::size_t local_y = 0);
-  void record(const compute::event& event) { events_.push_back(event); }
+  // Records a command's event; its time is reported under `label` (a launch's label is its kernel).
+  void record(const compute::event& event, const std::string& label = "transfers") {
+    events_.push_back(event);
+    labels_.push_back(label);
+  }
   // Times work the stage does on the host (union-find, the dart set), counted in the stage's time.
   void host_work(const std::function<void()>& work);
 
   const std::vector<compute::event>& events() const { return events_; }
+  const std::vector<std::string>& labels() const { return labels_; }
   double host_ms() const { return host_ms_; }
 
  private:
@@ -111,6 +116,7 @@ class StageContext {
   std::map<std::string, compute::buffer*> buffers_;
   std::vector<compute::event> wait_for_;
   std::vector<compute::event> events_;
+  std::vector<std::string> labels_;
   double host_ms_ = 0.0;
 };
 
@@ -136,6 +142,7 @@ struct StageTiming {
   std::string name;
   double device_ms = 0.0;  // summed OpenCL profiling times of the stage's commands
   double host_ms = 0.0;    // host work the stage declared
+  std::map<std::string, double> command_ms;  // device_ms by kernel ("transfers" for reads, writes, fills)
   double ms() const { return device_ms + host_ms; }
 };
 

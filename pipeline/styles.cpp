@@ -46,6 +46,11 @@ void validate(const StyleOptions& options, ImageSize size) {
           "--intensity-sigma must be in (0, 10]");
   require(options.filter.angle_sigma_ratio > 0.0f && options.filter.angle_sigma_ratio <= 10.0f,
           "--angle-sigma must be in (0, 10]");
+  require(options.filter.orientations == 0 ||
+              (options.filter.orientations >= 4 && options.filter.orientations <= kMaxFilterOrientations),
+          "--filter-orientations must be 0 (from S and T) or in [4, 64]");
+  require(options.filter.intensity_bins == 0 || (options.filter.intensity_bins >= 2 && options.filter.intensity_bins <= 16),
+          "--filter-bins must be 0 (from --intensity-sigma) or in [2, 16]");
   const auto& pencil = options.pencil;
   require(pencil.noise.lambda1 >= 0.0f && pencil.noise.lambda1 <= 1.0f, "--lambda1 must be in [0, 1]");
   require(pencil.noise.lambda2 >= 0.0f && pencil.noise.lambda2 <= 1.0f, "--lambda2 must be in [0, 1]");
@@ -85,7 +90,7 @@ void build_pastel_graph(Graph& graph, std::shared_ptr<const RawImage> image, con
   graph.emplace<DartShapesStage>(size, grid, options.seed, options.jitter_degrees * static_cast<float>(M_PI) / 180.0f);
   graph.emplace<ColorCoordinationStage>(size, options.layers, options.coordination, options.seed);
   graph.emplace<BoldNoiseStage>(size, options.layers, grid);
-  graph.emplace<ThickFilterStage>(size, options.layers, options.filter);
+  graph.emplace<ThickFilterStage>(size, options.layers, options.filter, rows);
   graph.emplace<PaperStage>(size, options.seed);
   graph.emplace<CompositeStage>(size, options.layers, options.composite);
   graph.keep("picture");

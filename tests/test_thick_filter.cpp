@@ -40,7 +40,7 @@ std::vector<float> run_filter(const FilterInputs& in, const StrokeParams& stroke
       .add("param-labels", std::vector<unsigned char>(in.size.pixels(), 0))
       .add("strokes", stroke_rows({stroke}))
       .add("labels", std::vector<std::uint32_t>(in.size.pixels(), 0));
-  graph.emplace<ThickFilterStage>(in.size, in.planes, options);
+  graph.emplace<ThickFilterStage>(in.size, in.planes, options, stroke_rows({stroke}));
   auto executor = run_all(graph);
   return read<float>(executor, "filtered");
 }
@@ -56,6 +56,7 @@ TEST(ThickFilter, MatchesTheOracleOnRandomInputs) {
     stroke.across = trial == 0 ? 0 : fresh.integer(0, 3);
     stroke.spread_degrees = trial == 0 ? 0.0f : fresh.uniform(0.0f, 50.0f);
     ThickFilterOptions options;
+    options.method = FilterMethod::Exact;
     options.intensity_sigma = fresh.uniform(0.05f, 1.0f);
     const auto got = run_filter(in, stroke, options);
     const auto want = oracle::thick_filter(in.noise, planes, in.luma, in.direction, size,
@@ -75,6 +76,8 @@ TEST(ThickFilter, MatchesTheOracleOnRandomInputs) {
   }
 }
 
+// Both methods normalize by their own weights: a constant field comes back unchanged (the fast one to its
+// half-precision storage, relative error 5e-4).
 TEST(ThickFilter, AConstantFieldStaysConstant) {
   Fresh fresh;
   const ImageSize size{30, 20};
@@ -90,10 +93,15 @@ TEST(ThickFilter, AConstantFieldStaysConstant) {
   stroke.along = 7;
   stroke.across = 2;
   stroke.spread_degrees = 30;
-  const auto got = run_filter(in, stroke, {});
-  for (std::size_t i = 0; i < got.size(); i += 4) {
-    ASSERT_NEAR(got[i], r, 1e-5);
-    ASSERT_NEAR(got[i + 3], d, 1e-5);
+  for (const auto method : {FilterMethod::Exact, FilterMethod::Fast}) {
+    ThickFilterOptions options;
+    options.method = method;
+    const float tolerance = method == FilterMethod::Exact ? 1e-5f : 1e-3f;
+    const auto got = run_filter(in, stroke, options);
+    for (std::size_t i = 0; i < got.size(); i += 4) {
+      ASSERT_NEAR(got[i], r, tolerance);
+      ASSERT_NEAR(got[i + 3], d, tolerance);
+    }
   }
 }
 
@@ -119,7 +127,7 @@ TEST(ThickFilter, SharpBoundariesNeverMixRegions) {
       .add("noise", in.noise).add("luma", in.luma).add("direction", in.direction)
       .add("param-labels", std::vector<unsigned char>(size.pixels(), 0)).add("strokes", stroke_rows({stroke}))
       .add("labels", labels);
-  graph.emplace<ThickFilterStage>(size, 1, options);
+  graph.emplace<ThickFilterStage>(size, 1, options, stroke_rows({stroke}));
   auto executor = run_all(graph);
   const auto got = read<float>(executor, "filtered");
   for (int y = 0; y < size.height; ++y)

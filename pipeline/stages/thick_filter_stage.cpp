@@ -1,28 +1,108 @@
 #include "pipeline/stages/thick_filter_stage.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <set>
+#include <utility>
 
+#include "host/error.hpp"
+#include "pipeline/bilateral_levels.hpp"
 #include "pipeline/stages/stage_util.hpp"
 
 namespace pastel {
 
 namespace {
 constexpr int kIntensitySteps = 1024;
+constexpr int kCoefficientSteps = 256;
+constexpr double kOrientationsPerAspect = 1.15;
+
+// One direction of the fast filter: its digital lines and the axis-parallel box under them.
+struct DirectionPass {
+  int k = 0;
+  bool x_major = true;
+  float slope = 0.0f;  // minor coordinate per major step
+  int half_length = 0;
+  int cross_radius = 0;
+  float count_scale = 1.0f;
+};
+
+DirectionPass direction_pass(int k, int orientations, int along, int across) {
+  const double angle = M_PI * k / orientations;
+  const double c = std::cos(angle);
+  const double s = std::sin(angle);
+  DirectionPass pass;
+  pass.k = k;
+  pass.x_major = std::abs(c) >= std::abs(s);
+  const double major = pass.x_major ? std::abs(c) : std::abs(s);
+  pass.slope = static_cast<float>(pass.x_major ? s / c : c / s);
+  // A major step is 1 / major pixels long, and the axis-parallel side is 1 / major times the box's width.
+  pass.half_length = static_cast<int>(std::lround(along * major));
+  pass.cross_radius = static_cast<int>(std::lround(across / major));
+  pass.count_scale = static_cast<float>((2.0 * along + 1) * (2.0 * across + 1) /
+                                        ((2.0 * pass.half_length + 1) * (2.0 * pass.cross_radius + 1)));
+  return pass;
+}
+}  // namespace
+
+int default_orientations(int along, int across) {
+  const double ratio = (2.0 * along + 1) / (2.0 * across + 1);
+  return std::clamp(static_cast<int>(std::lround(kOrientationsPerAspect * ratio)), 16, 48);
 }
 
+FilterMethod parse_filter_method(const std::string& name) {
+  if (name == "exact") return FilterMethod::Exact;
+  if (name == "fast") return FilterMethod::Fast;
+  throw Error("unknown thick filter '" + name + "' (exact, fast)");
+}
+
+ThickFilterStage::ThickFilterStage(ImageSize size, int layers, ThickFilterOptions options, std::vector<StrokeRow> rows,
+                                   std::string source, std::string target)
+    : Stage("thick-filter", {source, "luma", "direction", "param-labels", "strokes", "labels"},
+            {target, "thick-filter-weights", "oriented-weighted", "oriented-boxed", "oriented-shares", "oriented-coefficients", "oriented-sums"}),
+      size_(size),
+      layers_(layers),
+      options_(options),
+      rows_(std::move(rows)),
+      source_(std::move(source)),
+      target_(std::move(target)) {}
+
 std::vector<BufferSpec> ThickFilterStage::specs(const Blackboard&) const {
+  const bool fast = !exact();
+  const std::size_t plane = 4 * static_cast<std::size_t>(layers_) + 1;
+  const std::size_t vectors = (plane * static_cast<std::size_t>(levels()) + 7) / 8;
   return {image_buffer(target_, size_, sizeof(float) * 4, View::Layers, layers_),
-          {"thick-filter-weights", (kIntensitySteps + 1) * sizeof(float)}};
+          {"thick-filter-weights", (kIntensitySteps + 1) * sizeof(float)},
+          image_buffer("oriented-weighted", fast ? size_ : ImageSize{1, 1}, sizeof(cl_half) * vectors * 8),
+          image_buffer("oriented-boxed", fast ? size_ : ImageSize{1, 1}, sizeof(cl_half) * vectors * 8),
+          image_buffer("oriented-shares", fast ? size_ : ImageSize{1, 1}, sizeof(cl_half) * kMaxFilterOrientations),
+          {"oriented-coefficients", fast ? sizeof(float) * (kCoefficientSteps + 1) * static_cast<std::size_t>(levels()) : 4},
+          image_buffer("oriented-sums", fast ? size_ : ImageSize{1, 1}, sizeof(float) * plane)};
 }
 
 ParameterList ThickFilterStage::parameters() const {
-  return {{"angle_step_degrees", std::to_string(options_.angle_step_degrees)},
+  return {{"method", exact() ? "exact" : "fast"},
+          {"angle_step_degrees", std::to_string(options_.angle_step_degrees)},
           {"angle_sigma_ratio", std::to_string(options_.angle_sigma_ratio)},
           {"intensity_sigma", std::to_string(options_.intensity_sigma)},
-          {"sharp_boundaries", options_.sharp_boundaries ? "true" : "false"}};
+          {"sharp_boundaries", options_.sharp_boundaries ? "true" : "false"},
+          {"orientations", options_.orientations > 0 ? std::to_string(options_.orientations) : "per (S, T)"},
+          {"sample_offset", std::to_string(options_.sample_offset)},
+          {"intensity_bins", std::to_string(levels())}};
+}
+
+int ThickFilterStage::levels() const {
+  return options_.intensity_bins > 0 ? options_.intensity_bins : default_bilateral_levels(options_.intensity_sigma);
 }
 
 void ThickFilterStage::run(StageContext& context) {
+  if (exact()) {
+    run_exact(context);
+  } else {
+    run_fast(context);
+  }
+}
+
+void ThickFilterStage::run_exact(StageContext& context) {
   std::vector<float> weights(kIntensitySteps + 1);
   const double sigma = options_.intensity_sigma;
   for (int k = 0; k <= kIntensitySteps; ++k) {
@@ -36,8 +116,66 @@ void ThickFilterStage::run(StageContext& context) {
   kernel.set_args(context.buffer(source_), context.buffer("luma"), context.buffer("direction"),
                   context.buffer("param-labels"), context.buffer("strokes"), context.buffer("labels"), size_.width,
                   size_.height, options_.angle_step_degrees * static_cast<float>(M_PI) / 180.0f,
-                  options_.angle_sigma_ratio, context.buffer("thick-filter-weights"), context.buffer(target_));
+                  options_.angle_sigma_ratio, options_.sample_offset, context.buffer("thick-filter-weights"),
+                  context.buffer(target_));
   context.launch(kernel, static_cast<std::size_t>(size_.width), static_cast<std::size_t>(size_.height));
+}
+
+void ThickFilterStage::run_fast(StageContext& context) {
+  const std::string defines = "-DLAYERS=" + std::to_string(layers_) + " -DBINS=" +
+                              std::to_string(levels()) + " -DMAX_ORIENTATIONS=" +
+                              std::to_string(kMaxFilterOrientations) + " -DCOEFFICIENT_STEPS=" +
+                              std::to_string(kCoefficientSteps);
+  upload(context, "oriented-coefficients",
+         fit_bilateral_levels(options_.intensity_sigma, levels(), kCoefficientSteps).coefficients);
+  auto weigh = context.kernel("oriented_box.cl", "weighted_samples", defines);
+  auto box = context.kernel("oriented_box.cl", "cross_box", defines);
+  auto shares = context.kernel("oriented_box.cl", "direction_shares", defines);
+  auto accumulate = context.kernel("oriented_box.cl", "oriented_accumulate", defines);
+  auto normalize = context.kernel("oriented_box.cl", "oriented_normalize", defines);
+  auto& boxed = context.buffer("oriented-boxed");
+  auto& sums = context.buffer("oriented-sums");
+  const float zero = 0.0f;
+  context.record(context.queue().enqueue_fill_buffer(sums, &zero, sizeof(zero), 0, sums.size()));
+  const float inverse_two_sigma_squared =
+      1.0f / (2.0f * options_.intensity_sigma * options_.intensity_sigma);
+  weigh.set_args(context.buffer(source_), context.buffer("luma"), static_cast<int>(size_.pixels()),
+                 inverse_two_sigma_squared, context.buffer("oriented-weighted"));
+  context.launch(weigh, size_.pixels());
+  const float angle_step = options_.angle_step_degrees * static_cast<float>(M_PI) / 180.0f;
+
+  std::set<std::pair<int, int>> groups;
+  for (const auto& row : rows_) groups.insert({static_cast<int>(row.values[2]), static_cast<int>(row.values[3])});
+  for (const auto& [along, across] : groups) {
+    const int orientations = options_.orientations > 0 ? options_.orientations : default_orientations(along, across);
+    shares.set_args(context.buffer("direction"), context.buffer("param-labels"), context.buffer("strokes"),
+                    static_cast<int>(size_.pixels()), along, across, orientations, angle_step,
+                    options_.angle_sigma_ratio, context.buffer("oriented-shares"));
+    context.launch(shares, size_.pixels());
+    std::vector<DirectionPass> passes;
+    for (int k = 0; k < orientations; ++k) passes.push_back(direction_pass(k, orientations, along, across));
+    // Directions sharing an axis and radius share one cross box.
+    std::stable_sort(passes.begin(), passes.end(), [](const DirectionPass& a, const DirectionPass& b) {
+      return std::make_pair(a.x_major, a.cross_radius) < std::make_pair(b.x_major, b.cross_radius);
+    });
+    for (std::size_t p = 0; p < passes.size(); ++p) {
+      const DirectionPass& pass = passes[p];
+      if (p == 0 || pass.x_major != passes[p - 1].x_major || pass.cross_radius != passes[p - 1].cross_radius) {
+        const int vertical = pass.x_major ? 1 : 0;
+        box.set_args(context.buffer("oriented-weighted"), size_.width, size_.height, vertical, pass.cross_radius, boxed);
+        context.launch(box, static_cast<std::size_t>(vertical ? size_.width : size_.height), 0, 8);
+      }
+      const int majors = pass.x_major ? size_.width : size_.height;
+      const int minors = pass.x_major ? size_.height : size_.width;
+      const int extent = static_cast<int>(std::ceil(std::abs(pass.slope) * static_cast<float>(majors - 1))) + 1;
+      accumulate.set_args(boxed, context.buffer("luma"), context.buffer("oriented-shares"), size_.width, size_.height,
+                          pass.x_major ? 1 : 0, pass.slope, -extent, pass.half_length, pass.k, pass.count_scale,
+                          context.buffer("oriented-coefficients"), sums);
+      context.launch(accumulate, static_cast<std::size_t>(minors + 2 * extent), 0, 4);
+    }
+  }
+  normalize.set_args(sums, static_cast<int>(size_.pixels()), context.buffer(target_));
+  context.launch(normalize, size_.pixels());
 }
 
 }  // namespace pastel

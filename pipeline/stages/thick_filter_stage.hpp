@@ -1,36 +1,57 @@
 #pragma once
+#include <vector>
+
 #include "pipeline/graph.hpp"
 #include "pipeline/image.hpp"
+#include "pipeline/stroke_table.hpp"
 
 namespace pastel {
 
+enum class FilterMethod {
+  Exact,  // eq. 4 sample by sample: the oracle, cost (2S+1)(2T+1)·angles per pixel
+  Fast,   // running sums along discretized directions, piecewise-linear bilateral: cost independent of S, T
+};
+
+// Parses "exact" or "fast"; throws pastel::Error naming them otherwise.
+FilterMethod parse_filter_method(const std::string& name);
+
+constexpr int kMaxFilterOrientations = 64;
+
+// The fast filter's directions for a box of half length S and half width T: a thin box resolves finer
+// angles (the exact filter's few angular samples stay distinct lines), so K grows with (2S+1)/(2T+1).
+int default_orientations(int along, int across);
+
 struct ThickFilterOptions {
+  FilterMethod method = FilterMethod::Fast;
   float angle_step_degrees = 15.0f;  // angles sampled in [-τ, τ]: 2 ceil(τ / step) + 1
   float angle_sigma_ratio = 0.5f;    // σ1 = ratio · τ
   float intensity_sigma = 0.2f;      // σ2, in luminance units
-  bool sharp_boundaries = false;     // never integrate across a segmentation boundary
+  bool sharp_boundaries = false;     // never integrate across a segmentation boundary (exact method only)
+  int orientations = 0;              // fast method: directions over 180 degrees (0: per (S, T), see below)
+  float sample_offset = 0.0f;        // exact method: sub-pixel phase of the sampling lattice (see accuracy)
+  int intensity_bins = 0;            // fast method: levels of the bilateral weight (0: from σ2)
 };
 
-// The exact thick convolution filter (eq. 4) of every layer's premultiplied noise ("filtered": (C, D)).
+// The thick convolution filter (eq. 4) of every layer's premultiplied noise ("filtered": (C, D)). `rows` is
+// the stroke table the "strokes" buffer holds: the fast method runs once per distinct (S, T) in it.
 class ThickFilterStage : public Stage {
  public:
-  ThickFilterStage(ImageSize size, int layers, ThickFilterOptions options, std::string source = "noise",
-                   std::string target = "filtered")
-      : Stage("thick-filter", {source, "luma", "direction", "param-labels", "strokes", "labels"},
-              {target, "thick-filter-weights"}),
-        size_(size),
-        layers_(layers),
-        options_(options),
-        source_(std::move(source)),
-        target_(std::move(target)) {}
+  ThickFilterStage(ImageSize size, int layers, ThickFilterOptions options, std::vector<StrokeRow> rows,
+                   std::string source = "noise", std::string target = "filtered");
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
   ParameterList parameters() const override;
   void run(StageContext& context) override;
 
  private:
+  int levels() const;
+  bool exact() const { return options_.method == FilterMethod::Exact || options_.sharp_boundaries; }
+  void run_exact(StageContext& context);
+  void run_fast(StageContext& context);
+
   ImageSize size_;
   int layers_;
   ThickFilterOptions options_;
+  std::vector<StrokeRow> rows_;
   std::string source_;
   std::string target_;
 };

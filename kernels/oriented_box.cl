@@ -1,0 +1,199 @@
+/* The fast thick filter: eq. 4 rebuilt from running sums along discretized directions.
+ *
+ * Each of K directions φ_k = kπ/K gets one box per pixel, a parallelogram whose long sides run
+ * along a digital line of slope tan φ_k and whose short sides are axis-parallel (vertical for lines closer
+ * to horizontal, horizontal otherwise). That shape is separable: an axis-parallel box (`cross_box`, shared by
+ * every direction with the same axis and radius) followed by a running sum along the digital lines
+ * (`oriented_accumulate`), so its cost does not depend on S or T. The bilateral weight G_σ2(|I(x) - I(y)|)
+ * a sum over BINS Gaussians at fixed intensity levels (pipeline/bilateral_levels.hpp): every sample is
+ * weighted once per level, and each pixel mixes the levels with its own least-squares coefficients. A pixel's angular
+ * samples θx + θ_j fall between two directions and are split between them linearly.
+ *
+ * Channels per level (PLANE): the premultiplied noise of every layer (d c, d), then the weight itself.
+ * `boxed` holds a pixel's CHANNELS values together, as halves: the running sums stream them once per
+ * direction, so their size is the filter's memory traffic, and a half's relative error (5e-4) averages
+ * out over the 2S'+1 values summed. */
+
+#define PLANE (4 * LAYERS + 1)
+#define CHANNELS (BINS * PLANE)
+#define VECTORS ((CHANNELS + 7) / 8)
+#define CHUNK 32
+
+/* Every pixel's CHANNELS values, zero-padded to VECTORS float8, once: the cross boxes of all directions
+ * read them. The level weights G(b h - I) follow a geometric recurrence: two exps instead of BINS. */
+__kernel void weighted_samples(__global const float4* noise, __global const float* luma, int pixels,
+                               float inverse_two_sigma_squared, __global half* weighted) {
+  const int i = get_global_id(0);
+  if (i >= pixels) return;
+  float values[8 * VECTORS];
+  const float h = 1.0f / (float)(BINS - 1);
+  const float intensity = luma[i];
+  float w = exp(-intensity * intensity * inverse_two_sigma_squared);
+  float ratio = exp((2.0f * intensity * h - h * h) * inverse_two_sigma_squared);
+  const float ratio_step = exp(-2.0f * h * h * inverse_two_sigma_squared);
+  for (int b = 0; b < BINS; ++b) {
+    for (int l = 0; l < LAYERS; ++l) vstore4(w * noise[l * pixels + i], 0, values + b * PLANE + 4 * l);
+    values[b * PLANE + 4 * LAYERS] = w;
+    w *= ratio;
+    ratio *= ratio_step;
+  }
+  for (int c = CHANNELS; c < 8 * VECTORS; ++c) values[c] = 0.0f;
+  for (int v = 0; v < VECTORS; ++v) vstore_half8(vload8(v, values), i * VECTORS + v, weighted);
+}
+
+/* Box of radius `radius` along one axis of the weighted samples: one work-item per row (step 1) or per
+ * column (step width). */
+__kernel void cross_box(__global const half* weighted, int width, int height, int vertical, int radius,
+                        __global half* boxed) {
+  const int line = get_global_id(0);
+  const int lines = vertical ? width : height;
+  if (line >= lines) return;
+  const int count = vertical ? height : width;
+  const int step = vertical ? width : 1;
+  const int first = vertical ? line : line * width;
+  float8 sum[VECTORS];
+  for (int v = 0; v < VECTORS; ++v) sum[v] = (float8)(0.0f);
+  for (int p = 0; p < min(radius, count); ++p) {
+    const int i = first + p * step;
+    for (int v = 0; v < VECTORS; ++v) sum[v] += vload_half8(i * VECTORS + v, weighted);
+  }
+  for (int p = 0; p < count; ++p) {
+    if (p + radius < count) {
+      const int i = first + (p + radius) * step;
+      for (int v = 0; v < VECTORS; ++v) sum[v] += vload_half8(i * VECTORS + v, weighted);
+    }
+    const int i = first + p * step;
+    for (int v = 0; v < VECTORS; ++v) vstore_half8(sum[v], i * VECTORS + v, boxed);
+    if (p - radius >= 0) {
+      const int j = first + (p - radius) * step;
+      for (int v = 0; v < VECTORS; ++v) sum[v] -= vload_half8(j * VECTORS + v, weighted);
+    }
+  }
+}
+
+/* How much of each pixel's angular sum lands on each direction (planar, one plane per direction): the exact
+ * filter's samples θ_j (evenly spaced over [-τ, τ], weight G_σ1(θ_j)) at θx + θ_j, each split linearly
+ * between the two nearest directions; directions are axial (φ and φ + π are the same box). Zero outside
+ * the (S, T) group. */
+__kernel void direction_shares(__global const float2* direction, __global const uchar* param_labels,
+                               __global const float8* strokes, int pixels, int group_along, int group_across,
+                               int orientations, float angle_step, float angle_sigma_ratio, __global half* shares) {
+  const int i = get_global_id(0);
+  if (i >= pixels) return;
+  float share[MAX_ORIENTATIONS];
+  for (int k = 0; k < orientations; ++k) share[k] = 0.0f;
+  const float8 stroke = strokes[param_labels[i]];
+  if ((int)stroke.s2 == group_along && (int)stroke.s3 == group_across) {
+    const float spread = stroke.s4;
+    const int angle_count = spread > 0.0f ? 2 * (int)ceil(spread / angle_step) + 1 : 1;
+    const float angle_sigma = angle_sigma_ratio * spread;
+    const float2 dir = direction[i];
+    const float per_radian = (float)orientations / M_PI_F;
+    const float base = atan2(dir.y, dir.x) * per_radian;
+    for (int a = 0; a < angle_count; ++a) {
+      const float theta = angle_count > 1 ? -spread + (2.0f * spread) * (float)a / (float)(angle_count - 1) : 0.0f;
+      const float weight = angle_count > 1 ? exp(-theta * theta / (2.0f * angle_sigma * angle_sigma)) : 1.0f;
+      float u = base + theta * per_radian;
+      u -= (float)orientations * floor(u / (float)orientations);
+      const int lower = min((int)u, orientations - 1);
+      const float f = u - (float)lower;
+      share[lower] += (1.0f - f) * weight;
+      share[(lower + 1) % orientations] += f * weight;
+    }
+  }
+  for (int k = 0; k < orientations; ++k) vstore_half(share[k], k * pixels + i, shares);
+}
+
+/* Running sum of `boxed` over 2·half_length + 1 steps of the digital lines minor = line + round(major ·
+ * slope), one work-item per line; major is x when x_major, else y. At each pixel with a share of direction
+ * k the sum is sliced at the pixel's intensity and added to acc (planar, PLANE channels), weighted by the
+ * share and by count_scale (the exact box's sample count over this box's). */
+__kernel void oriented_accumulate(__global const half* boxed, __global const float* luma,
+                                  __global const half* shares, int width, int height, int x_major, float slope,
+                                  int first_line, int half_length, int k, float count_scale,
+                                  __constant float* coefficients, __global float* acc) {
+  const int line = first_line + (int)get_global_id(0);
+  const int majors = x_major ? width : height;
+  const int minors = x_major ? height : width;
+  const int pixels = width * height;
+  int lo = 0;
+  int hi = majors - 1;
+  if (slope != 0.0f) {
+    const float a = ((float)(-line) - 0.5f) / slope;
+    const float b = ((float)(minors - 1 - line) + 0.5f) / slope;
+    lo = max(lo, (int)floor(fmin(a, b)) - 1);
+    hi = min(hi, (int)ceil(fmax(a, b)) + 1);
+  }
+  if (lo > hi) return;
+  const int slope_fixed = (int)round(slope * 65536.0f);
+  float8 sum[VECTORS];
+#define PIXEL_AT(m, n) (x_major ? (n) * width + (m) : (m) * width + (n))
+#define MINOR_AT(m) (line + (((m) * slope_fixed + 32768) >> 16))
+#define ADD_SAMPLE(m, op)                                                                     \
+  {                                                                                           \
+    const int n_ = MINOR_AT(m);                                                               \
+    if (n_ >= 0 && n_ < minors) {                                                             \
+      const int i_ = PIXEL_AT(m, n_);                                                         \
+      for (int v = 0; v < VECTORS; ++v) sum[v] op vload_half8(i_ * VECTORS + v, boxed);      \
+    }                                                                                         \
+  }
+  /* Most pixels have no share of a given direction: the line is walked in chunks, a chunk without one
+   * is skipped, and the window is rebuilt where a needed chunk follows a skipped one. */
+  bool window_valid = false;
+  for (int start = lo; start <= hi; start += CHUNK) {
+    const int end = min(start + CHUNK - 1, hi);
+    bool needed = false;
+    for (int m = start; m <= end && !needed; ++m) {
+      const int n = MINOR_AT(m);
+      needed = n >= 0 && n < minors && vload_half(k * pixels + PIXEL_AT(m, n), shares) > 0.0f;
+    }
+    if (!needed) {
+      window_valid = false;
+      continue;
+    }
+    if (!window_valid) {
+      for (int v = 0; v < VECTORS; ++v) sum[v] = (float8)(0.0f);
+      for (int m = max(lo, start - half_length); m < min(start + half_length, hi + 1); ++m) ADD_SAMPLE(m, +=)
+      window_valid = true;
+    }
+    for (int m = start; m <= end; ++m) {
+      if (m + half_length <= hi) ADD_SAMPLE(m + half_length, +=)
+      const int n = MINOR_AT(m);
+      if (n >= 0 && n < minors) {
+        const int i = PIXEL_AT(m, n);
+        const float share = count_scale * vload_half(k * pixels + i, shares);
+        if (share > 0.0f) {
+          const float* values = (const float*)sum;
+          const float u = clamp(luma[i], 0.0f, 1.0f) * (float)COEFFICIENT_STEPS;
+          const int row = min((int)u, COEFFICIENT_STEPS - 1);
+          const float f = u - (float)row;
+          float mixed[PLANE];
+          for (int c = 0; c < PLANE; ++c) mixed[c] = 0.0f;
+          for (int b = 0; b < BINS; ++b) {
+            const float a = share * mix(coefficients[row * BINS + b], coefficients[(row + 1) * BINS + b], f);
+            for (int c = 0; c < PLANE; ++c) mixed[c] += a * values[b * PLANE + c];
+          }
+          for (int c = 0; c < PLANE; ++c) acc[c * pixels + i] += mixed[c];
+        }
+      }
+      if (m - half_length >= lo) ADD_SAMPLE(m - half_length, -=)
+    }
+  }
+#undef ADD_SAMPLE
+#undef PIXEL_AT
+#undef MINOR_AT
+}
+
+/* (C, D) per layer from the accumulated premultiplied sums, as the exact filter writes them. */
+__kernel void oriented_normalize(__global const float* acc, int pixels, __global float4* filtered) {
+  const int i = get_global_id(0);
+  if (i >= pixels) return;
+  const float total = acc[4 * LAYERS * pixels + i];
+  for (int l = 0; l < LAYERS; ++l) {
+    const float4 sum = (float4)(acc[(4 * l) * pixels + i], acc[(4 * l + 1) * pixels + i],
+                                acc[(4 * l + 2) * pixels + i], acc[(4 * l + 3) * pixels + i]);
+    const float4 m = total > 0.0f ? sum / total : (float4)(0.0f);
+    const float3 c = m.w > 1e-6f ? m.xyz / m.w : (float3)(0.0f);
+    filtered[l * pixels + i] = (float4)(c, m.w);
+  }
+}
