@@ -119,10 +119,11 @@ __kernel void oriented_accumulate(__global const half* boxed, __global const flo
   int lo = 0;
   int hi = majors - 1;
   if (slope != 0.0f) {
+    // Clamped before the conversion: a shallow slope puts these far outside the int range.
     const float a = ((float)(-line) - 0.5f) / slope;
     const float b = ((float)(minors - 1 - line) + 0.5f) / slope;
-    lo = max(lo, (int)floor(fmin(a, b)) - 1);
-    hi = min(hi, (int)ceil(fmax(a, b)) + 1);
+    lo = max(lo, (int)clamp(floor(fmin(a, b)), -2.0f, (float)majors) - 1);
+    hi = min(hi, (int)clamp(ceil(fmax(a, b)), -2.0f, (float)majors) + 1);
   }
   if (lo > hi) return;
   const int slope_fixed = (int)round(slope * 65536.0f);

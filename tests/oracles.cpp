@@ -332,4 +332,86 @@ std::vector<double> line_integral_convolution(const std::vector<float>& noise, c
   return out;
 }
 
+std::vector<double> fast_thick_filter(const std::vector<float>& noise, int planes, const std::vector<float>& luma,
+                                      const std::vector<float>& direction, ImageSize size, const StrokeRow& row,
+                                      double angle_step, double angle_sigma_ratio, double intensity_sigma,
+                                      int orientations, const BilateralLevels& levels) {
+  const int w = size.width, h = size.height;
+  const std::size_t pixels = size.pixels();
+  const int bins = levels.levels;
+  const auto level_weight = [&](int b, double y) {
+    const double d = static_cast<double>(b) / (bins - 1) - y;
+    return std::exp(-d * d / (2 * intensity_sigma * intensity_sigma));
+  };
+  std::vector<double> out(4 * pixels * planes, 0.0);
+  const int angles = row.spread_radians > 0 ? 2 * static_cast<int>(std::ceil(row.spread_radians / angle_step)) + 1 : 1;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const std::size_t i = static_cast<std::size_t>(y) * w + x;
+      std::vector<double> share(static_cast<std::size_t>(orientations), 0.0);
+      const double base = std::atan2(direction[2 * i + 1], direction[2 * i]) * orientations / M_PI;
+      for (int a = 0; a < angles; ++a) {
+        const double theta = angles > 1 ? -row.spread_radians + 2 * row.spread_radians * a / (angles - 1) : 0.0;
+        const double sigma1 = angle_sigma_ratio * row.spread_radians;
+        const double wa = angles > 1 ? std::exp(-theta * theta / (2 * sigma1 * sigma1)) : 1.0;
+        double u = base + theta * orientations / M_PI;
+        u -= orientations * std::floor(u / orientations);
+        const int lower = std::min(static_cast<int>(u), orientations - 1);
+        share[static_cast<std::size_t>(lower)] += (1 - (u - lower)) * wa;
+        share[static_cast<std::size_t>((lower + 1) % orientations)] += (u - lower) * wa;
+      }
+      // The pixel's level coefficients, interpolated between table rows as the kernel does.
+      const double v = std::clamp(static_cast<double>(luma[i]), 0.0, 1.0) * levels.steps;
+      const int table_row = std::min(static_cast<int>(v), levels.steps - 1);
+      std::vector<double> coefficient(static_cast<std::size_t>(bins));
+      for (int b = 0; b < bins; ++b) {
+        const double c0 = levels.coefficients[static_cast<std::size_t>(table_row * bins + b)];
+        const double c1 = levels.coefficients[static_cast<std::size_t>((table_row + 1) * bins + b)];
+        coefficient[static_cast<std::size_t>(b)] = c0 + (v - table_row) * (c1 - c0);
+      }
+      std::vector<double> acc(4 * planes + 1, 0.0);
+      for (int k = 0; k < orientations; ++k) {
+        if (share[static_cast<std::size_t>(k)] <= 0) continue;
+        const double angle = M_PI * k / orientations;
+        const double c = std::cos(angle), s = std::sin(angle);
+        const bool x_major = std::abs(c) >= std::abs(s);
+        const double major = x_major ? std::abs(c) : std::abs(s);
+        const double exact_slope = x_major ? s / c : c / s;
+        const float slope = std::abs(exact_slope) < 1e-9 ? 0.0f : static_cast<float>(exact_slope);
+        const int slope_fixed = static_cast<int>(std::round(slope * 65536.0f));
+        const int half = static_cast<int>(std::lround(row.along * major));
+        const int radius = static_cast<int>(std::lround(row.across / major));
+        const double scale = (2.0 * row.along + 1) * (2.0 * row.across + 1) / ((2.0 * half + 1) * (2.0 * radius + 1));
+        const int majors = x_major ? w : h, minors = x_major ? h : w;
+        const int m0 = x_major ? x : y, n0 = x_major ? y : x;
+        const auto offset = [&](int m) { return (m * slope_fixed + 32768) >> 16; };
+        const int line = n0 - offset(m0);
+        for (int m = m0 - half; m <= m0 + half; ++m) {
+          if (m < 0 || m >= majors) continue;
+          const int centre = line + offset(m);
+          if (centre < 0 || centre >= minors) continue;
+          for (int t = -radius; t <= radius; ++t) {
+            const int n = centre + t;
+            if (n < 0 || n >= minors) continue;
+            const std::size_t j = x_major ? static_cast<std::size_t>(n) * w + m : static_cast<std::size_t>(m) * w + n;
+            double weight = 0;
+            for (int b = 0; b < bins; ++b) weight += coefficient[static_cast<std::size_t>(b)] * level_weight(b, luma[j]);
+            weight *= share[static_cast<std::size_t>(k)] * scale;
+            acc[static_cast<std::size_t>(4 * planes)] += weight;
+            for (int p = 0; p < planes; ++p)
+              for (int ch = 0; ch < 4; ++ch) acc[static_cast<std::size_t>(4 * p + ch)] += weight * noise[4 * (p * pixels + j) + ch];
+          }
+        }
+      }
+      const double total = acc[static_cast<std::size_t>(4 * planes)];
+      for (int p = 0; p < planes; ++p) {
+        const double d = total > 0 ? acc[static_cast<std::size_t>(4 * p + 3)] / total : 0.0;
+        for (int ch = 0; ch < 3; ++ch)
+          out[4 * (p * pixels + i) + ch] = d > 1e-6 ? acc[static_cast<std::size_t>(4 * p + ch)] / total / d : 0.0;
+        out[4 * (p * pixels + i) + 3] = d;
+      }
+    }
+  return out;
+}
+
 }  // namespace pastel::oracle

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "pipeline/bilateral_levels.hpp"
 #include "pipeline/image.hpp"
 
 namespace pastel::oracle {
@@ -52,6 +53,15 @@ struct StrokeRow {
 std::vector<double> thick_filter(const std::vector<float>& noise, int planes, const std::vector<float>& luma,
                                  const std::vector<float>& direction, ImageSize size, const StrokeRow& row,
                                  double angle_step, double angle_sigma_ratio, double intensity_sigma);
+
+// The fast thick filter's own algorithm, sum by sum in double (no running sums): per direction k of
+// `orientations`, the parallelogram of digital-line steps (fixed-point slope, as the kernel rounds it) over
+// an axis-parallel cross extent, the least-squares level coefficients of `levels`, the pixel's angular
+// samples split between neighbouring directions, count-scaled to the exact box.
+std::vector<double> fast_thick_filter(const std::vector<float>& noise, int planes, const std::vector<float>& luma,
+                                      const std::vector<float>& direction, ImageSize size, const StrokeRow& row,
+                                      double angle_step, double angle_sigma_ratio, double intensity_sigma,
+                                      int orientations, const BilateralLevels& levels);
 
 }  // namespace pastel::oracle
 

@@ -1,7 +1,10 @@
 #include "tests/support.hpp"
 
+#include <cmath>
 #include <cstdlib>
 #include <memory>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 namespace pastel::test {
 
@@ -51,6 +54,19 @@ Executor run_all(Graph& graph) {
   executor.keep_everything(true);
   executor.run(graph);
   return executor;
+}
+
+RawImage sample_photo(int width) {
+  const cv::Mat source = cv::imread(std::string(PASTEL_EXAMPLES) + "/coffee.png", cv::IMREAD_COLOR);
+  const int height = static_cast<int>(std::lround(static_cast<double>(source.rows) * width / source.cols));
+  cv::Mat resized;
+  cv::resize(source, resized, cv::Size(width, height), 0, 0, cv::INTER_AREA);
+  RawImage image;  // channels in OpenCV's order, as load_image gives them
+  image.size = {width, height};
+  image.channels = 3;
+  image.bytes_per_sample = 1;
+  image.samples.assign(resized.datastart, resized.dataend);
+  return image;
 }
 
 }  // namespace pastel::test

@@ -76,4 +76,7 @@ std::vector<T> read(Executor& executor, const std::string& name) {
 // Runs `graph` keeping every buffer.
 Executor run_all(Graph& graph);
 
+// The bundled sample photo (examples/coffee.png) resized to `width`, 8-bit, as load_image decodes it.
+RawImage sample_photo(int width);
+
 }  // namespace pastel::test

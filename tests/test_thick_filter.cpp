@@ -1,7 +1,12 @@
-// The exact thick filter (eq. 4) against a double-precision oracle, its limits, and the paper's Fig. 13.
+// The thick filter (eq. 4): the exact method against a double-precision oracle, its limits and the paper's
+// Fig. 13; the fast method against its own oracle, and against the exact method on random inputs and the
+// sample photo for every preset, measured against the exact filter's own rounding.
 #include <algorithm>
 #include <cmath>
 
+#include "pipeline/bilateral_levels.hpp"
+#include "pipeline/filter_accuracy.hpp"
+#include "pipeline/presets.hpp"
 #include "pipeline/stages/thick_filter_stage.hpp"
 #include "pipeline/stroke_table.hpp"
 #include "tests/oracles.hpp"
@@ -187,6 +192,92 @@ TEST(ThickFilter, PaperFigure13ThickSmearsFarSmootherThanThin) {
   const double thin_spread = spread_of(run_filter(in, thin, {}));
   const double thick_spread = spread_of(run_filter(in, thick, {}));
   EXPECT_LT(thick_spread, 0.4 * thin_spread) << "thick " << thick_spread << " thin " << thin_spread;
+}
+
+
+TEST(FastThickFilter, MatchesItsOracleOnRandomInputs) {
+  Fresh fresh;
+  for (int trial = 0; trial < 6; ++trial) {
+    const ImageSize size{fresh.integer(1, 37), fresh.integer(1, 29)};
+    const int planes = fresh.integer(1, 3);
+    const auto in = random_inputs(fresh, size, planes);
+    StrokeParams stroke;
+    stroke.along = fresh.integer(0, 9);
+    stroke.across = fresh.integer(0, 3);
+    stroke.spread_degrees = trial == 0 ? 0.0f : fresh.uniform(0.0f, 50.0f);
+    ThickFilterOptions options;
+    options.intensity_sigma = fresh.uniform(0.1f, 1.0f);
+    options.orientations = fresh.integer(4, 32);
+    options.intensity_bins = fresh.integer(2, 8);
+    const auto got = run_filter(in, stroke, options);
+    const auto want = oracle::fast_thick_filter(
+        in.noise, planes, in.luma, in.direction, size, {stroke.along, stroke.across, stroke.spread_degrees * M_PI / 180.0},
+        options.angle_step_degrees * M_PI / 180.0, options.angle_sigma_ratio, options.intensity_sigma,
+        options.orientations, fit_bilateral_levels(options.intensity_sigma, options.intensity_bins));
+    // Sums are stored as halves (relative error 5e-4); colour is a ratio, so only where the density is not tiny.
+    for (std::size_t i = 0; i < want.size(); ++i) {
+      if (i % 4 != 3 && want[i / 4 * 4 + 3] < 0.05) continue;
+      ASSERT_NEAR(got[i], want[i], 2e-3) << "trial " << trial << " value " << i;
+    }
+  }
+}
+
+TEST(FastThickFilter, LevelsFitTheRangeWeight) {
+  for (const double sigma : {0.1, 0.2, 0.5}) {
+    const auto fit = fit_bilateral_levels(sigma, default_bilateral_levels(sigma));
+    double worst = 0;
+    for (int a = 0; a <= 100; ++a)
+      for (int b = 0; b <= 100; ++b) {
+        const double x = a / 100.0, y = b / 100.0;
+        const double want = std::exp(-(x - y) * (x - y) / (2 * sigma * sigma));
+        worst = std::max(worst, std::abs(approximate_range_weight(fit, sigma, x, y) - want));
+      }
+    EXPECT_LT(worst, 0.02) << "sigma " << sigma << " with " << fit.levels << " levels";
+  }
+}
+
+// Mean absolute difference of premultiplied (d c, d), in 1/255 units.
+double premultiplied_error(const std::vector<float>& got, const std::vector<float>& want) {
+  double sum = 0;
+  for (std::size_t i = 0; i < want.size(); i += 4) {
+    for (int c = 0; c < 3; ++c) sum += std::abs(got[i + c] * got[i + 3] - want[i + c] * want[i + 3]);
+    sum += std::abs(got[i + 3] - want[i + 3]);
+  }
+  return 255.0 * sum / static_cast<double>(want.size());
+}
+
+// Any discretization of eq. 4 is as good as its sampling: the exact filter itself moves by its "floor" when
+// its nearest-pixel lattice shifts by a third of a pixel. The fast one must stay within twice that of the
+// exact filter, on every preset's S, T and τ.
+TEST(FastThickFilter, EveryPresetStaysNearTheExactFilterOnRandomInputs) {
+  Fresh fresh;
+  const ImageSize size{56, 44};
+  const auto in = random_inputs(fresh, size, 1);
+  for (const auto& preset : presets()) {
+    ThickFilterOptions exact;
+    exact.method = FilterMethod::Exact;
+    ThickFilterOptions shifted = exact;
+    shifted.sample_offset = 1.0f / 3.0f;
+    const auto reference = run_filter(in, preset.stroke, exact);
+    const double floor = premultiplied_error(run_filter(in, preset.stroke, shifted), reference);
+    const double fast = premultiplied_error(run_filter(in, preset.stroke, {}), reference);
+    EXPECT_LT(fast, 2.0 * floor) << preset.name << ": fast " << fast << ", floor " << floor;
+  }
+}
+
+// The sample photo through the whole pastel style, every preset: the picture's mean absolute difference
+// per channel under 1/255 and its 99th percentile under 8/255, or both under the exact filter's own floor.
+TEST(FastThickFilter, EveryPresetDrawsTheSamplePhotoAsTheExactFilterDoes) {
+  const auto image = std::make_shared<RawImage>(sample_photo(128));
+  for (const auto& preset : presets()) {
+    StyleOptions options;
+    options.region_strokes = {preset.stroke};
+    const FilterAccuracy accuracy = compare_filters(runtime(), image, options, true);
+    for (std::size_t c = 0; c < 3; ++c) {
+      EXPECT_LT(accuracy.picture[c].mean, std::max(1.0, accuracy.floor_picture[c].mean)) << preset.name << " channel " << c;
+      EXPECT_LT(accuracy.picture[c].p99, std::max(8.0, accuracy.floor_picture[c].p99)) << preset.name << " channel " << c;
+    }
+  }
 }
 
 }  // namespace

@@ -34,7 +34,9 @@ DirectionPass direction_pass(int k, int orientations, int along, int across) {
   pass.k = k;
   pass.x_major = std::abs(c) >= std::abs(s);
   const double major = pass.x_major ? std::abs(c) : std::abs(s);
-  pass.slope = static_cast<float>(pass.x_major ? s / c : c / s);
+  const double slope = pass.x_major ? s / c : c / s;
+  // cos(π/2) is 6e-17, not 0: an axis-parallel direction gets an exactly flat line.
+  pass.slope = std::abs(slope) < 1e-9 ? 0.0f : static_cast<float>(slope);
   // A major step is 1 / major pixels long, and the axis-parallel side is 1 / major times the box's width.
   pass.half_length = static_cast<int>(std::lround(along * major));
   pass.cross_radius = static_cast<int>(std::lround(across / major));
