@@ -36,6 +36,15 @@ FilterInputs random_inputs(Fresh& fresh, ImageSize size, int planes) {
   return in;
 }
 
+// A random stroke for the oracle tests: S up to 9, T up to 3, τ up to 50 degrees (a thin line when `thin`).
+StrokeParams random_stroke(Fresh& fresh, bool thin) {
+  StrokeParams stroke;
+  stroke.along = fresh.integer(0, 9);
+  stroke.across = thin ? 0 : fresh.integer(0, 3);
+  stroke.spread_degrees = thin ? 0.0f : fresh.uniform(0.0f, 50.0f);
+  return stroke;
+}
+
 std::vector<float> run_filter(const FilterInputs& in, const StrokeParams& stroke, const ThickFilterOptions& options) {
   Graph graph;
   graph.emplace<HostBuffers>()
@@ -56,10 +65,7 @@ TEST(ThickFilter, MatchesTheOracleOnRandomInputs) {
     const ImageSize size{fresh.integer(1, 37), fresh.integer(1, 23)};
     const int planes = fresh.integer(1, 3);
     const auto in = random_inputs(fresh, size, planes);
-    StrokeParams stroke;
-    stroke.along = fresh.integer(0, 9);
-    stroke.across = trial == 0 ? 0 : fresh.integer(0, 3);
-    stroke.spread_degrees = trial == 0 ? 0.0f : fresh.uniform(0.0f, 50.0f);
+    const StrokeParams stroke = random_stroke(fresh, trial == 0);
     ThickFilterOptions options;
     options.method = FilterMethod::Exact;
     options.intensity_sigma = fresh.uniform(0.05f, 1.0f);
@@ -201,10 +207,7 @@ TEST(FastThickFilter, MatchesItsOracleOnRandomInputs) {
     const ImageSize size{fresh.integer(1, 37), fresh.integer(1, 29)};
     const int planes = fresh.integer(1, 3);
     const auto in = random_inputs(fresh, size, planes);
-    StrokeParams stroke;
-    stroke.along = fresh.integer(0, 9);
-    stroke.across = fresh.integer(0, 3);
-    stroke.spread_degrees = trial == 0 ? 0.0f : fresh.uniform(0.0f, 50.0f);
+    const StrokeParams stroke = random_stroke(fresh, trial == 0);
     ThickFilterOptions options;
     options.intensity_sigma = fresh.uniform(0.1f, 1.0f);
     options.orientations = fresh.integer(4, 32);
