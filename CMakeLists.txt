@@ -43,6 +43,7 @@ pastel_embed_kernels(pastel_kernels
 add_library(pastel_core
   host/device.cpp
   host/program_cache.cpp
+  host/binary_cache.cpp
   host/error.cpp
   pipeline/graph.cpp
   pipeline/image.cpp

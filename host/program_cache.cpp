@@ -25,8 +25,20 @@ compute::program& ProgramCache::program(const std::string& file, const std::stri
   // The headers shared with the host go before every program.
   const std::string source =
       std::string(kernel_source("rng.h")) + "\n" + kernel_source("kubelka_munk.h") + "\n" + kernel_source(file);
-  auto program = compute::program::create_with_source(source, context_);
   const std::string build_options = "-cl-std=CL1.2 " + options;
+  const compute::device device = context_.get_device();
+  const std::string disk_key = device.platform().name() + "\n" + device.platform().version() + "\n" + device.name() +
+                               "\n" + device.driver_version() + "\n" + build_options + "\n" + source;
+  if (const auto binary = disk_.load(disk_key)) {
+    try {
+      auto cached = compute::program::create_with_binary(*binary, context_);
+      cached.build(build_options);
+      return programs_.emplace(key, cached).first->second;
+    } catch (const compute::opencl_error&) {
+      // A binary the driver no longer accepts: build from source and replace it.
+    }
+  }
+  auto program = compute::program::create_with_source(source, context_);
   try {
     program.build(build_options);
   } catch (const compute::opencl_error& error) {
@@ -38,6 +50,7 @@ compute::program& ProgramCache::program(const std::string& file, const std::stri
     }
     throw Error("kernel file " + file + " failed to build (" + error.error_string() + "): " + log);
   }
+  disk_.store(disk_key, program.binary());
   return programs_.emplace(key, program).first->second;
 }
 

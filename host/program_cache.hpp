@@ -6,20 +6,26 @@
 #include <string>
 #include <utility>
 
+#include "host/binary_cache.hpp"
+
 namespace pastel {
 
 // Builds each (kernel file, options) program once per context from the sources embedded at build time.
 // Every program is prefixed with the headers the host shares with the kernels: rng.h (the counter-based
-// generator) and kubelka_munk.h (colour maths).
+// generator) and kubelka_munk.h (colour maths). Binaries are kept on disk (BinaryCache) so later processes
+// skip the compiler.
 class ProgramCache {
  public:
-  explicit ProgramCache(const boost::compute::context& context) : context_(context) {}
+  explicit ProgramCache(const boost::compute::context& context, BinaryCache disk = {})
+      : context_(context), disk_(std::move(disk)) {}
+
 
   boost::compute::program& program(const std::string& file, const std::string& options = "");
   boost::compute::kernel kernel(const std::string& file, const std::string& name, const std::string& options = "");
 
  private:
   boost::compute::context context_;
+  BinaryCache disk_;
   std::map<std::pair<std::string, std::string>, boost::compute::program> programs_;
 };
 

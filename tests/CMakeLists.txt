@@ -4,6 +4,7 @@ add_executable(pastel_tests
   support.cpp
   oracles.cpp
   test_graph.cpp
+  test_binary_cache.cpp
   test_load.cpp
   test_etf.cpp
   test_segmentation.cpp

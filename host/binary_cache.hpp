@@ -1,0 +1,28 @@
+#pragma once
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace pastel {
+
+// Program binaries on disk, so a process after the first skips the OpenCL compiler: one file per program,
+// named by a hash of its key (platform, device, driver version, build options and full source). The file
+// repeats the key, so a hash collision or a stale file reads as a miss. Files are written to a temporary
+// name and renamed, so a concurrent reader sees a whole binary or none. The folder is $PASTEL_CACHE_DIR,
+// else $XDG_CACHE_HOME/pastel, else $HOME/.cache/pastel; PASTEL_CACHE_DIR=off (or no folder) disables it.
+class BinaryCache {
+ public:
+  BinaryCache();
+  explicit BinaryCache(std::string folder) : folder_(std::move(folder)) {}
+
+  bool enabled() const { return !folder_.empty(); }
+  std::optional<std::vector<unsigned char>> load(const std::string& key) const;
+  // Failures to write are ignored: the cache only saves time.
+  void store(const std::string& key, const std::vector<unsigned char>& binary) const;
+
+ private:
+  std::string path(const std::string& key) const;
+  std::string folder_;
+};
+
+}  // namespace pastel
