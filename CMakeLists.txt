@@ -36,6 +36,7 @@ pastel_embed_kernels(pastel_kernels
   kernels/noise.cl
   kernels/thick_filter.cl
   kernels/oriented_box.cl
+  kernels/limits.cl
   kernels/composite.cl
   kernels/pencil.cl
   kernels/colored_pencil.cl)

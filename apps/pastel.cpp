@@ -41,6 +41,7 @@ struct RenderArguments {
   std::string km_mode = "coverage";
   std::string saturated_on = "top";
   std::string filter = "fast";
+  double filter_band_mib = 128.0;
   std::string device;
   std::string regions, region_presets;
   std::string profile, dump_stages;
@@ -101,7 +102,8 @@ void write_profile(const std::string& path, const Runtime& runtime, const RunRep
                       {"ms", stage.ms()},
                       {"device_ms", stage.device_ms},
                       {"host_ms", stage.host_ms},
-                      {"commands", stage.command_ms}});
+                      {"commands", stage.command_ms},
+                      {"command_counts", stage.command_count}});
   }
   const nlohmann::json document = {{"device", runtime.device().name()},
                                    {"stages", stages},
@@ -176,6 +178,7 @@ int render_command(RenderArguments& args) {
   }
   options.coordination.darker = args.darker;
   options.filter.method = parse_filter_method(args.filter);
+  options.filter.band_bytes = static_cast<std::size_t>(args.filter_band_mib * 1048576.0);
   options.coordination.saturated_on_top = args.saturated_on == "top";
 
   Runtime runtime(args.device);
@@ -246,6 +249,8 @@ int main(int argc, char** argv) {
   render->add_option("--filter", args.filter, "thick filter: fast (running sums) or exact (eq. 4 sample by sample)");
   render->add_option("--filter-orientations", o.filter.orientations, "fast thick filter: directions over 180 degrees");
   render->add_option("--filter-bins", o.filter.intensity_bins, "fast thick filter: intensity levels of the bilateral weight");
+  render->add_option("--filter-band-mib", args.filter_band_mib, "fast thick filter: working memory per band of rows (MiB)")
+      ->check(CLI::Range(1.0, 65536.0));
   render->add_option("--grain", o.composite.grain, "how much more pigment the paper's peaks catch");
   render->add_option("--lambda1", args.lambda1, "pencil: Sun & Huang's λ1 (pixels at or below their region's mean)");
   render->add_option("--lambda2", args.lambda2, "pencil: Sun & Huang's λ2 (pixels above their region's mean)");

@@ -1,6 +1,7 @@
 // Performance clients: each stage and each style at 512x512, 1024x678 and 1920x1080, with the peers measured
-// in the same run: OpenCV ximgproc's GraphSegmentation for our segmentation, OpenCV's pencilSketch for the
-// pencil styles.
+// in the same run: OpenCV ximgproc's GraphSegmentation for our segmentation, the exact thick filter for the
+// fast one, OpenCV's pencilSketch and stylization for whole-image filters; every Table 1 preset end to end;
+// and the device's own limits (streaming copy, multiply-add throughput) for the roofline.
 // Times are device time per stage from the executor's OpenCL profiling (plus declared host work).
 #include <benchmark/benchmark.h>
 
@@ -57,12 +58,94 @@ void BM_Style(benchmark::State& state, Style style) {
   for (auto _ : state) {
     const auto rendering = render(bench_runtime(), style, image, options);
     state.SetIterationTime(rendering.report.wall_ms / 1000.0);
-    for (const auto& stage : rendering.report.stages) stage_ms[stage.name] += stage.ms();
+    for (const auto& stage : rendering.report.stages) {
+      stage_ms[stage.name] += stage.ms();
+      for (const auto& [kernel, ms] : stage.command_ms) stage_ms["k." + stage.name + "." + kernel] += ms;
+    }
   }
   for (const auto& [name, ms] : stage_ms) {
     state.counters[name + "_ms"] = benchmark::Counter(ms, benchmark::Counter::kAvgIterations);
   }
   state.counters["megapixels"] = static_cast<double>(image->size.pixels()) / 1e6;
+}
+
+// Compiles (or loads) every program a style uses, on a small image, so the timed runs are warm.
+void warm_up(Style style, const StyleOptions& options) { render(bench_runtime(), style, sample(96, 64), options); }
+
+// The pastel style with one Table 1 preset (fast filter), whole: the "every preset under 1 s" target.
+void BM_Preset(benchmark::State& state, const std::string& preset) {
+  const auto image = sample(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+  StyleOptions options;
+  options.region_strokes = {find_preset(preset).stroke};
+  warm_up(Style::Pastel, options);
+  double filter_ms = 0;
+  for (auto _ : state) {
+    const auto report = render(bench_runtime(), Style::Pastel, image, options).report;
+    state.SetIterationTime(report.wall_ms / 1000.0);
+    for (const auto& stage : report.stages) filter_ms += stage.name == "thick-filter" ? stage.ms() : 0.0;
+  }
+  state.counters["thick-filter_ms"] = benchmark::Counter(filter_ms, benchmark::Counter::kAvgIterations);
+}
+
+// The thick filter stage alone (inside a pastel render), exact or fast, for one preset.
+void BM_ThickFilter(benchmark::State& state, const std::string& preset, FilterMethod method) {
+  const auto image = sample(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+  StyleOptions options;
+  options.region_strokes = {find_preset(preset).stroke};
+  options.filter.method = method;
+  warm_up(Style::Pastel, options);
+  for (auto _ : state) {
+    double ms = 0;
+    for (const auto& stage : render(bench_runtime(), Style::Pastel, image, options).report.stages) {
+      if (stage.name == "thick-filter") ms = stage.ms();
+    }
+    state.SetIterationTime(ms / 1000.0);
+  }
+}
+
+// OpenCV's edge-preserving stylization with its documented defaults (σs 60, σr 0.45).
+void BM_OpenCVStylization(benchmark::State& state) {
+  const cv::Mat& bgr = sample_bgr(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+  cv::Mat out;
+  for (auto _ : state) {
+    const auto start = std::chrono::steady_clock::now();
+    cv::stylization(bgr, out, 60.0f, 0.45f);
+    state.SetIterationTime(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  }
+}
+
+// Device time of one launch of a kernel from limits.cl.
+double launch_ms(compute::kernel& kernel, std::size_t items) {
+  auto event = bench_runtime().queue().enqueue_1d_range_kernel(kernel, 0, items, 0);
+  event.wait();
+  return static_cast<double>(event.duration<std::chrono::nanoseconds>().count()) / 1e6;
+}
+
+// Streaming bandwidth: a float4 copy of 512 MiB (past any cache), bytes read plus written.
+void BM_DeviceCopy(benchmark::State& state) {
+  const int count = 32 << 20;
+  const std::size_t bytes = sizeof(float) * 4 * static_cast<std::size_t>(count);
+  compute::buffer source(bench_runtime().context(), bytes), target(bench_runtime().context(), bytes);
+  const float zero = 0.0f;
+  bench_runtime().queue().enqueue_fill_buffer(source, &zero, sizeof(zero), 0, bytes).wait();
+  auto kernel = bench_runtime().programs().kernel("limits.cl", "stream_copy");
+  kernel.set_args(source, target, count);
+  launch_ms(kernel, static_cast<std::size_t>(count));
+  for (auto _ : state) state.SetIterationTime(launch_ms(kernel, static_cast<std::size_t>(count)) / 1000.0);
+  state.counters["GBps"] = benchmark::Counter(2.0 * static_cast<double>(bytes) * static_cast<double>(state.iterations()),
+                                              benchmark::Counter::kIsRate);
+}
+
+// Arithmetic throughput: 64 flops a round, 4096 rounds, on 65 536 work-items.
+void BM_DeviceMultiplyAdd(benchmark::State& state) {
+  const int items = 1 << 16, rounds = 4096;
+  compute::buffer out(bench_runtime().context(), sizeof(float) * items);
+  auto kernel = bench_runtime().programs().kernel("limits.cl", "multiply_add_chains");
+  kernel.set_args(rounds, 0.999f, 0.001f, out);
+  launch_ms(kernel, items);
+  for (auto _ : state) state.SetIterationTime(launch_ms(kernel, items) / 1000.0);
+  state.counters["GFLOPs"] = benchmark::Counter(64.0 * rounds * items * static_cast<double>(state.iterations()) / 1e9,
+                                                benchmark::Counter::kIsRate);
 }
 
 // Only the segmentation stages (after decoding and the Sobel gradient the region table needs), timed as the
@@ -142,6 +225,27 @@ BENCHMARK_CAPTURE(BM_Style, colored_pencil, Style::ColoredPencil)->Apply(colored
 BENCHMARK(BM_ColorSearch)->Apply(colored_sizes)->Iterations(1);
 BENCHMARK(BM_Segmentation)->Apply(sizes)->Iterations(1);
 BENCHMARK(BM_OpenCVGraphSegmentation)->Apply(sizes)->Iterations(1);
+BENCHMARK(BM_OpenCVStylization)->Apply(sizes)->Iterations(1);
+
+// Every Table 1 preset (and charcoal) end to end at 1024x678.
+const bool presets_registered = [] {
+  for (const auto& preset : presets()) {
+    benchmark::RegisterBenchmark(("BM_Preset/" + preset.name).c_str(), BM_Preset, preset.name)
+        ->Args({1024, 678})->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(1);
+  }
+  // The fast filter at every size for the representative rows; the exact one where it takes seconds, not minutes.
+  for (const std::string preset : {"building", "sky", "skin", "all-smearing"}) {
+    benchmark::RegisterBenchmark(("BM_ThickFilter/fast/" + preset).c_str(), BM_ThickFilter, preset, FilterMethod::Fast)
+        ->Apply(sizes)->Iterations(1);
+    benchmark::RegisterBenchmark(("BM_ThickFilter/exact/" + preset).c_str(), BM_ThickFilter, preset, FilterMethod::Exact)
+        ->Args({512, 512})->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(3);
+  }
+  benchmark::RegisterBenchmark("BM_ThickFilter/exact/building", BM_ThickFilter, "building", FilterMethod::Exact)
+      ->Args({1024, 678})->Args({1920, 1080})->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(3);
+  return true;
+}();
+BENCHMARK(BM_DeviceCopy)->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_DeviceMultiplyAdd)->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(1);
 
 }  // namespace
 

@@ -22,7 +22,7 @@
 /* Every pixel's CHANNELS values, zero-padded to VECTORS float8, once: the cross boxes of all directions
  * read them. The level weights G(b h - I) follow a geometric recurrence: two exps instead of BINS. */
 __kernel void weighted_samples(__global const float4* noise, __global const float* luma, int pixels,
-                               float inverse_two_sigma_squared, __global half* weighted) {
+                               int layer_stride, float inverse_two_sigma_squared, __global half* weighted) {
   const int i = get_global_id(0);
   if (i >= pixels) return;
   float values[8 * VECTORS];
@@ -32,7 +32,7 @@ __kernel void weighted_samples(__global const float4* noise, __global const floa
   float ratio = exp((2.0f * intensity * h - h * h) * inverse_two_sigma_squared);
   const float ratio_step = exp(-2.0f * h * h * inverse_two_sigma_squared);
   for (int b = 0; b < BINS; ++b) {
-    for (int l = 0; l < LAYERS; ++l) vstore4(w * noise[l * pixels + i], 0, values + b * PLANE + 4 * l);
+    for (int l = 0; l < LAYERS; ++l) vstore4(w * noise[l * layer_stride + i], 0, values + b * PLANE + 4 * l);
     values[b * PLANE + 4 * LAYERS] = w;
     w *= ratio;
     ratio *= ratio_step;
@@ -104,13 +104,14 @@ __kernel void direction_shares(__global const float2* direction, __global const 
   for (int k = 0; k < orientations; ++k) vstore_half(share[k], k * pixels + i, shares);
 }
 
-/* Running sum of `boxed` over 2·half_length + 1 steps of the digital lines minor = line + round(major ·
- * slope), one work-item per line; major is x when x_major, else y. At each pixel with a share of direction
+/* Running sum of `boxed` over 2·half_length + 1 steps of the digital lines minor = line + round((major +
+ * major_origin) · slope), one work-item per line; major is x when x_major, else y, and major_origin puts a
+ * band's rows at their place in the image, so every band draws the same lines. At each pixel with a share of direction
  * k the sum is sliced at the pixel's intensity and added to acc (planar, PLANE channels), weighted by the
  * share and by count_scale (the exact box's sample count over this box's). */
 __kernel void oriented_accumulate(__global const half* boxed, __global const float* luma,
                                   __global const half* shares, int width, int height, int x_major, float slope,
-                                  int first_line, int half_length, int k, float count_scale,
+                                  int major_origin, int first_line, int half_length, int k, float count_scale,
                                   __constant float* coefficients, __global float* acc) {
   const int line = first_line + (int)get_global_id(0);
   const int majors = x_major ? width : height;
@@ -120,8 +121,8 @@ __kernel void oriented_accumulate(__global const half* boxed, __global const flo
   int hi = majors - 1;
   if (slope != 0.0f) {
     // Clamped before the conversion: a shallow slope puts these far outside the int range.
-    const float a = ((float)(-line) - 0.5f) / slope;
-    const float b = ((float)(minors - 1 - line) + 0.5f) / slope;
+    const float a = ((float)(-line) - 0.5f) / slope - (float)major_origin;
+    const float b = ((float)(minors - 1 - line) + 0.5f) / slope - (float)major_origin;
     lo = max(lo, (int)clamp(floor(fmin(a, b)), -2.0f, (float)majors) - 1);
     hi = min(hi, (int)clamp(ceil(fmax(a, b)), -2.0f, (float)majors) + 1);
   }
@@ -129,7 +130,7 @@ __kernel void oriented_accumulate(__global const half* boxed, __global const flo
   const int slope_fixed = (int)round(slope * 65536.0f);
   float8 sum[VECTORS];
 #define PIXEL_AT(m, n) (x_major ? (n) * width + (m) : (m) * width + (n))
-#define MINOR_AT(m) (line + (((m) * slope_fixed + 32768) >> 16))
+#define MINOR_AT(m) (line + ((((m) + major_origin) * slope_fixed + 32768) >> 16))
 #define ADD_SAMPLE(m, op)                                                                     \
   {                                                                                           \
     const int n_ = MINOR_AT(m);                                                               \
@@ -185,16 +186,19 @@ __kernel void oriented_accumulate(__global const half* boxed, __global const flo
 #undef MINOR_AT
 }
 
-/* (C, D) per layer from the accumulated premultiplied sums, as the exact filter writes them. */
-__kernel void oriented_normalize(__global const float* acc, int pixels, __global float4* filtered) {
-  const int i = get_global_id(0);
-  if (i >= pixels) return;
-  const float total = acc[4 * LAYERS * pixels + i];
+/* (C, D) per layer from the accumulated premultiplied sums, as the exact filter writes them: `count` pixels
+ * of the band from `first` on, to the image from `target` on. */
+__kernel void oriented_normalize(__global const float* acc, int band_pixels, int first, int count, int target,
+                                 int pixels, __global float4* filtered) {
+  const int n = get_global_id(0);
+  if (n >= count) return;
+  const int i = first + n;
+  const float total = acc[4 * LAYERS * band_pixels + i];
   for (int l = 0; l < LAYERS; ++l) {
-    const float4 sum = (float4)(acc[(4 * l) * pixels + i], acc[(4 * l + 1) * pixels + i],
-                                acc[(4 * l + 2) * pixels + i], acc[(4 * l + 3) * pixels + i]);
+    const float4 sum = (float4)(acc[(4 * l) * band_pixels + i], acc[(4 * l + 1) * band_pixels + i],
+                                acc[(4 * l + 2) * band_pixels + i], acc[(4 * l + 3) * band_pixels + i]);
     const float4 m = total > 0.0f ? sum / total : (float4)(0.0f);
     const float3 c = m.w > 1e-6f ? m.xyz / m.w : (float3)(0.0f);
-    filtered[l * pixels + i] = (float4)(c, m.w);
+    filtered[l * pixels + target + n] = (float4)(c, m.w);
   }
 }

@@ -179,6 +179,7 @@ RunReport Executor::run(Graph& graph) {
       const double ms = static_cast<double>(events[i][e].duration<std::chrono::nanoseconds>().count()) / 1e6;
       timings[i].device_ms += ms;
       timings[i].command_ms[labels[i][e]] += ms;
+      ++timings[i].command_count[labels[i][e]];
     }
   }
   report.stages = std::move(timings);

@@ -143,6 +143,7 @@ struct StageTiming {
   double device_ms = 0.0;  // summed OpenCL profiling times of the stage's commands
   double host_ms = 0.0;    // host work the stage declared
   std::map<std::string, double> command_ms;  // device_ms by kernel ("transfers" for reads, writes, fills)
+  std::map<std::string, int> command_count;  // how many of each
   double ms() const { return device_ms + host_ms; }
 };
 

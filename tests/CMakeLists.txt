@@ -5,6 +5,7 @@ add_executable(pastel_tests
   oracles.cpp
   test_graph.cpp
   test_binary_cache.cpp
+  test_limits.cpp
   test_load.cpp
   test_etf.cpp
   test_segmentation.cpp

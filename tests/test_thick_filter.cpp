@@ -225,6 +225,23 @@ TEST(FastThickFilter, MatchesItsOracleOnRandomInputs) {
   }
 }
 
+// Bands of 8 rows (with their halo) give what one band gives: the boxes see the same samples.
+TEST(FastThickFilter, BandsOfRowsMatchTheWholeImage) {
+  Fresh fresh;
+  const ImageSize size{fresh.integer(20, 50), fresh.integer(60, 90)};
+  const auto in = random_inputs(fresh, size, 2);
+  StrokeParams stroke = random_stroke(fresh, false);
+  stroke.along = fresh.integer(3, 9);
+  ThickFilterOptions banded;
+  banded.band_bytes = 1;
+  const auto whole = run_filter(in, stroke, {});
+  const auto bands = run_filter(in, stroke, banded);
+  for (std::size_t i = 0; i < whole.size(); ++i) {
+    if (i % 4 != 3 && whole[i / 4 * 4 + 3] < 0.05f) continue;
+    ASSERT_NEAR(bands[i], whole[i], 1e-4) << "value " << i;
+  }
+}
+
 TEST(FastThickFilter, LevelsFitTheRangeWeight) {
   for (const double sigma : {0.1, 0.2, 0.5}) {
     const auto fit = fit_bilateral_levels(sigma, default_bilateral_levels(sigma));

@@ -60,7 +60,8 @@ FilterMethod parse_filter_method(const std::string& name) {
 ThickFilterStage::ThickFilterStage(ImageSize size, int layers, ThickFilterOptions options, std::vector<StrokeRow> rows,
                                    std::string source, std::string target)
     : Stage("thick-filter", {source, "luma", "direction", "param-labels", "strokes", "labels"},
-            {target, "thick-filter-weights", "oriented-weighted", "oriented-boxed", "oriented-shares", "oriented-coefficients", "oriented-sums"}),
+            {target, "thick-filter-weights", "band-noise", "band-luma", "band-direction", "band-param-labels",
+             "oriented-weighted", "oriented-boxed", "oriented-shares", "oriented-coefficients", "oriented-sums"}),
       size_(size),
       layers_(layers),
       options_(options),
@@ -68,17 +69,46 @@ ThickFilterStage::ThickFilterStage(ImageSize size, int layers, ThickFilterOption
       source_(std::move(source)),
       target_(std::move(target)) {}
 
-std::vector<BufferSpec> ThickFilterStage::specs(const Blackboard&) const {
-  const bool fast = !exact();
+std::size_t ThickFilterStage::fast_bytes_per_pixel() const {
   const std::size_t plane = 4 * static_cast<std::size_t>(layers_) + 1;
   const std::size_t vectors = (plane * static_cast<std::size_t>(levels()) + 7) / 8;
+  const std::size_t inputs = 16 * static_cast<std::size_t>(layers_) + sizeof(float) + 2 * sizeof(float) + 1;
+  return inputs + 2 * sizeof(cl_half) * vectors * 8 + sizeof(cl_half) * kMaxFilterOrientations + sizeof(float) * plane;
+}
+
+int ThickFilterStage::halo_rows() const {
+  int halo = 0;
+  for (const auto& row : rows_) {
+    const double along = row.values[2], across = row.values[3];
+    halo = std::max(halo, static_cast<int>(along + std::ceil(across * M_SQRT2)) + 2);
+  }
+  return halo;
+}
+
+int ThickFilterStage::band_rows() const {
+  const std::size_t row_bytes = fast_bytes_per_pixel() * static_cast<std::size_t>(size_.width);
+  const int fitting = static_cast<int>(options_.band_bytes / row_bytes) - 2 * halo_rows();
+  // Bands much thinner than their halo would redo most rows: never thinner than the halo (or 8 rows).
+  const int thinnest = std::max(8, halo_rows());
+  return std::clamp(fitting, thinnest, std::max(size_.height, thinnest));
+}
+
+std::vector<BufferSpec> ThickFilterStage::specs(const Blackboard&) const {
+  const std::size_t plane = 4 * static_cast<std::size_t>(layers_) + 1;
+  const std::size_t vectors = (plane * static_cast<std::size_t>(levels()) + 7) / 8;
+  const ImageSize band = exact() ? ImageSize{1, 1}
+                                 : ImageSize{size_.width, std::min(size_.height, band_rows() + 2 * halo_rows())};
   return {image_buffer(target_, size_, sizeof(float) * 4, View::Layers, layers_),
           {"thick-filter-weights", (kIntensitySteps + 1) * sizeof(float)},
-          image_buffer("oriented-weighted", fast ? size_ : ImageSize{1, 1}, sizeof(cl_half) * vectors * 8),
-          image_buffer("oriented-boxed", fast ? size_ : ImageSize{1, 1}, sizeof(cl_half) * vectors * 8),
-          image_buffer("oriented-shares", fast ? size_ : ImageSize{1, 1}, sizeof(cl_half) * kMaxFilterOrientations),
-          {"oriented-coefficients", fast ? sizeof(float) * (kCoefficientSteps + 1) * static_cast<std::size_t>(levels()) : 4},
-          image_buffer("oriented-sums", fast ? size_ : ImageSize{1, 1}, sizeof(float) * plane)};
+          image_buffer("band-noise", band, sizeof(float) * 4, View::None, layers_),
+          image_buffer("band-luma", band, sizeof(float)),
+          image_buffer("band-direction", band, sizeof(float) * 2),
+          image_buffer("band-param-labels", band, 1),
+          image_buffer("oriented-weighted", band, sizeof(cl_half) * vectors * 8),
+          image_buffer("oriented-boxed", band, sizeof(cl_half) * vectors * 8),
+          image_buffer("oriented-shares", band, sizeof(cl_half) * kMaxFilterOrientations),
+          {"oriented-coefficients", sizeof(float) * (kCoefficientSteps + 1) * static_cast<std::size_t>(levels())},
+          image_buffer("oriented-sums", band, sizeof(float) * plane)};
 }
 
 ParameterList ThickFilterStage::parameters() const {
@@ -137,47 +167,74 @@ void ThickFilterStage::run_fast(StageContext& context) {
   auto normalize = context.kernel("oriented_box.cl", "oriented_normalize", defines);
   auto& boxed = context.buffer("oriented-boxed");
   auto& sums = context.buffer("oriented-sums");
-  const float zero = 0.0f;
-  context.record(context.queue().enqueue_fill_buffer(sums, &zero, sizeof(zero), 0, sums.size()));
-  const float inverse_two_sigma_squared =
-      1.0f / (2.0f * options_.intensity_sigma * options_.intensity_sigma);
-  weigh.set_args(context.buffer(source_), context.buffer("luma"), static_cast<int>(size_.pixels()),
-                 inverse_two_sigma_squared, context.buffer("oriented-weighted"));
-  context.launch(weigh, size_.pixels());
+  const float inverse_two_sigma_squared = 1.0f / (2.0f * options_.intensity_sigma * options_.intensity_sigma);
   const float angle_step = options_.angle_step_degrees * static_cast<float>(M_PI) / 180.0f;
-
   std::set<std::pair<int, int>> groups;
   for (const auto& row : rows_) groups.insert({static_cast<int>(row.values[2]), static_cast<int>(row.values[3])});
-  for (const auto& [along, across] : groups) {
-    const int orientations = options_.orientations > 0 ? options_.orientations : default_orientations(along, across);
-    shares.set_args(context.buffer("direction"), context.buffer("param-labels"), context.buffer("strokes"),
-                    static_cast<int>(size_.pixels()), along, across, orientations, angle_step,
-                    options_.angle_sigma_ratio, context.buffer("oriented-shares"));
-    context.launch(shares, size_.pixels());
-    std::vector<DirectionPass> passes;
-    for (int k = 0; k < orientations; ++k) passes.push_back(direction_pass(k, orientations, along, across));
-    // Directions sharing an axis and radius share one cross box.
-    std::stable_sort(passes.begin(), passes.end(), [](const DirectionPass& a, const DirectionPass& b) {
-      return std::make_pair(a.x_major, a.cross_radius) < std::make_pair(b.x_major, b.cross_radius);
-    });
-    for (std::size_t p = 0; p < passes.size(); ++p) {
-      const DirectionPass& pass = passes[p];
-      if (p == 0 || pass.x_major != passes[p - 1].x_major || pass.cross_radius != passes[p - 1].cross_radius) {
-        const int vertical = pass.x_major ? 1 : 0;
-        box.set_args(context.buffer("oriented-weighted"), size_.width, size_.height, vertical, pass.cross_radius, boxed);
-        context.launch(box, static_cast<std::size_t>(vertical ? size_.width : size_.height), 0, 8);
-      }
-      const int majors = pass.x_major ? size_.width : size_.height;
-      const int minors = pass.x_major ? size_.height : size_.width;
-      const int extent = static_cast<int>(std::ceil(std::abs(pass.slope) * static_cast<float>(majors - 1))) + 1;
-      accumulate.set_args(boxed, context.buffer("luma"), context.buffer("oriented-shares"), size_.width, size_.height,
-                          pass.x_major ? 1 : 0, pass.slope, -extent, pass.half_length, pass.k, pass.count_scale,
-                          context.buffer("oriented-coefficients"), sums);
-      context.launch(accumulate, static_cast<std::size_t>(minors + 2 * extent), 0, 4);
+
+  const std::size_t width = static_cast<std::size_t>(size_.width);
+  const auto copy_rows = [&](const std::string& from, const std::string& to, std::size_t bytes_per_pixel, int planes,
+                             int top, int rows, int band_rows_held) {
+    for (int plane = 0; plane < planes; ++plane) {
+      const std::size_t source_offset = (static_cast<std::size_t>(plane) * size_.pixels() + top * width) * bytes_per_pixel;
+      const std::size_t target_offset = static_cast<std::size_t>(plane) * band_rows_held * width * bytes_per_pixel;
+      context.record(context.queue().enqueue_copy_buffer(context.buffer(from), context.buffer(to), source_offset,
+                                                         target_offset, rows * width * bytes_per_pixel));
     }
+  };
+  const int band = band_rows(), halo = halo_rows();
+  const int held_rows = std::min(size_.height, band + 2 * halo);
+  for (int first = 0; first < size_.height; first += band) {
+    const int last = std::min(size_.height, first + band);
+    const int top = std::max(0, first - halo);
+    const int rows = std::min(size_.height, last + halo) - top;
+    const int band_pixels = rows * size_.width;
+    copy_rows(source_, "band-noise", sizeof(float) * 4, layers_, top, rows, held_rows);
+    copy_rows("luma", "band-luma", sizeof(float), 1, top, rows, held_rows);
+    copy_rows("direction", "band-direction", sizeof(float) * 2, 1, top, rows, held_rows);
+    copy_rows("param-labels", "band-param-labels", 1, 1, top, rows, held_rows);
+    const float zero = 0.0f;
+    context.record(context.queue().enqueue_fill_buffer(sums, &zero, sizeof(zero), 0, sums.size()));
+    weigh.set_args(context.buffer("band-noise"), context.buffer("band-luma"), band_pixels, held_rows * size_.width,
+                   inverse_two_sigma_squared, context.buffer("oriented-weighted"));
+    context.launch(weigh, static_cast<std::size_t>(band_pixels));
+    for (const auto& [along, across] : groups) {
+      const int orientations = options_.orientations > 0 ? options_.orientations : default_orientations(along, across);
+      shares.set_args(context.buffer("band-direction"), context.buffer("band-param-labels"), context.buffer("strokes"),
+                      band_pixels, along, across, orientations, angle_step, options_.angle_sigma_ratio,
+                      context.buffer("oriented-shares"));
+      context.launch(shares, static_cast<std::size_t>(band_pixels));
+      std::vector<DirectionPass> passes;
+      for (int k = 0; k < orientations; ++k) passes.push_back(direction_pass(k, orientations, along, across));
+      // Directions sharing an axis and radius share one cross box.
+      std::stable_sort(passes.begin(), passes.end(), [](const DirectionPass& a, const DirectionPass& b) {
+        return std::make_pair(a.x_major, a.cross_radius) < std::make_pair(b.x_major, b.cross_radius);
+      });
+      for (std::size_t p = 0; p < passes.size(); ++p) {
+        const DirectionPass& pass = passes[p];
+        if (p == 0 || pass.x_major != passes[p - 1].x_major || pass.cross_radius != passes[p - 1].cross_radius) {
+          const int vertical = pass.x_major ? 1 : 0;
+          box.set_args(context.buffer("oriented-weighted"), size_.width, rows, vertical, pass.cross_radius, boxed);
+          context.launch(box, static_cast<std::size_t>(vertical ? size_.width : rows), 0, 8);
+        }
+        // Lines minor = line + round((major + origin) slope) that cross the band, one spare on each side.
+        const int majors = pass.x_major ? size_.width : rows;
+        const int minors = pass.x_major ? rows : size_.width;
+        const int origin = pass.x_major ? 0 : top;
+        const double ends[2] = {std::round(static_cast<double>(origin) * pass.slope),
+                                std::round(static_cast<double>(origin + majors - 1) * pass.slope)};
+        const int low = static_cast<int>(std::min(ends[0], ends[1])), high = static_cast<int>(std::max(ends[0], ends[1]));
+        accumulate.set_args(boxed, context.buffer("band-luma"), context.buffer("oriented-shares"), size_.width, rows,
+                            pass.x_major ? 1 : 0, pass.slope, origin, -high - 1, pass.half_length, pass.k,
+                            pass.count_scale, context.buffer("oriented-coefficients"), sums);
+        context.launch(accumulate, static_cast<std::size_t>(minors + high - low + 2), 0, 4);
+      }
+    }
+    const int interior = (last - first) * size_.width;
+    normalize.set_args(sums, band_pixels, (first - top) * size_.width, interior, first * size_.width,
+                       static_cast<int>(size_.pixels()), context.buffer(target_));
+    context.launch(normalize, static_cast<std::size_t>(interior));
   }
-  normalize.set_args(sums, static_cast<int>(size_.pixels()), context.buffer(target_));
-  context.launch(normalize, size_.pixels());
 }
 
 }  // namespace pastel

@@ -29,6 +29,9 @@ struct ThickFilterOptions {
   bool sharp_boundaries = false;     // never integrate across a segmentation boundary (exact method only)
   int orientations = 0;              // fast method: directions over 180 degrees (0: per (S, T), see below)
   float sample_offset = 0.0f;        // exact method: sub-pixel phase of the sampling lattice (see accuracy)
+  // Fast method: the working set of one band of rows. Large enough that the halo rows cost little, small
+  // enough for any device (and for the caches of a CPU one).
+  std::size_t band_bytes = std::size_t{128} << 20;
   int intensity_bins = 0;            // fast method: levels of the bilateral weight (0: from σ2)
 };
 
@@ -44,6 +47,11 @@ class ThickFilterStage : public Stage {
 
  private:
   int levels() const;
+  // The fast method runs on horizontal bands of the image (with halo rows the boxes reach), so its working
+  // buffers stay within a fixed budget at any image size.
+  int band_rows() const;
+  int halo_rows() const;
+  std::size_t fast_bytes_per_pixel() const;
   bool exact() const { return options_.method == FilterMethod::Exact || options_.sharp_boundaries; }
   void run_exact(StageContext& context);
   void run_fast(StageContext& context);

@@ -1,0 +1,21 @@
+/* The device's own limits, for the performance report: streaming bandwidth (a copy) and arithmetic
+ * throughput (independent multiply-add chains). Each kernel's cost is exact by construction. */
+
+__kernel void stream_copy(__global const float4* source, __global float4* target, int count) {
+  const int i = get_global_id(0);
+  if (i < count) target[i] = source[i];
+}
+
+/* 4 chains of float8 per work-item, `rounds` fused multiply-adds each: 64 flops a round. */
+__kernel void multiply_add_chains(int rounds, float a, float b, __global float* out) {
+  const float seed = (float)get_global_id(0) * 1e-6f;
+  float8 x0 = (float8)(seed), x1 = (float8)(seed + 0.25f), x2 = (float8)(seed + 0.5f), x3 = (float8)(seed + 0.75f);
+  for (int r = 0; r < rounds; ++r) {
+    x0 = fma(x0, (float8)(a), (float8)(b));
+    x1 = fma(x1, (float8)(a), (float8)(b));
+    x2 = fma(x2, (float8)(a), (float8)(b));
+    x3 = fma(x3, (float8)(a), (float8)(b));
+  }
+  const float8 s = x0 + x1 + x2 + x3;
+  out[get_global_id(0)] = s.s0 + s.s1 + s.s2 + s.s3 + s.s4 + s.s5 + s.s6 + s.s7;
+}
