@@ -61,11 +61,29 @@ void BM_Style(benchmark::State& state, Style style) {
     for (const auto& stage : rendering.report.stages) {
       stage_ms[stage.name] += stage.ms();
       for (const auto& [kernel, ms] : stage.command_ms) stage_ms["k." + stage.name + "." + kernel] += ms;
+      for (const auto& [kernel, count] : stage.command_count) stage_ms["n." + stage.name + "." + kernel] += count;
     }
   }
   for (const auto& [name, ms] : stage_ms) {
     state.counters[name + "_ms"] = benchmark::Counter(ms, benchmark::Counter::kAvgIterations);
   }
+  state.counters["megapixels"] = static_cast<double>(image->size.pixels()) / 1e6;
+}
+
+// Time and peak device memory of one style from 256x256 to 4096x4096 (one run per size past 1024).
+void BM_Scaling(benchmark::State& state, Style style) {
+  const auto image = sample(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+  auto options = building();
+  if (style == Style::Charcoal) options.region_strokes = {find_preset("charcoal").stroke};
+  if (style == Style::ColoredPencil) options.segment.k = 100;
+  render(bench_runtime(), style, sample(96, 64), options);
+  std::size_t peak = 0;
+  for (auto _ : state) {
+    const auto report = render(bench_runtime(), style, image, options).report;
+    state.SetIterationTime(report.wall_ms / 1000.0);
+    peak = std::max(peak, report.peak_device_bytes);
+  }
+  state.counters["peak_MiB"] = static_cast<double>(peak) / 1048576.0;
   state.counters["megapixels"] = static_cast<double>(image->size.pixels()) / 1e6;
 }
 
@@ -244,6 +262,15 @@ const bool presets_registered = [] {
       ->Args({1024, 678})->Args({1920, 1080})->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(3);
   return true;
 }();
+void scaling_sizes(benchmark::internal::Benchmark* bench) {
+  bench->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(1);
+  for (const int side : {256, 512, 1024, 2048, 4096}) bench->Args({side, side});
+}
+BENCHMARK_CAPTURE(BM_Scaling, pastel, Style::Pastel)->Apply(scaling_sizes);
+BENCHMARK_CAPTURE(BM_Scaling, pencil, Style::Pencil)->Apply(scaling_sizes);
+BENCHMARK_CAPTURE(BM_Scaling, pencil_classic, Style::PencilClassic)->Apply(scaling_sizes);
+BENCHMARK_CAPTURE(BM_Scaling, charcoal, Style::Charcoal)->Apply(scaling_sizes);
+BENCHMARK_CAPTURE(BM_Scaling, colored_pencil, Style::ColoredPencil)->Apply(scaling_sizes);
 BENCHMARK(BM_DeviceCopy)->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_DeviceMultiplyAdd)->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(1);
 

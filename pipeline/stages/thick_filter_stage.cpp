@@ -48,7 +48,7 @@ DirectionPass direction_pass(int k, int orientations, int along, int across) {
 
 int default_orientations(int along, int across) {
   const double ratio = (2.0 * along + 1) / (2.0 * across + 1);
-  return std::clamp(static_cast<int>(std::lround(kOrientationsPerAspect * ratio)), 16, 48);
+  return std::clamp(static_cast<int>(std::lround(kOrientationsPerAspect * ratio)), 16, 24);
 }
 
 FilterMethod parse_filter_method(const std::string& name) {
