@@ -188,6 +188,8 @@ def roofline_section(r, gbps, gflops):
     if not entry or not gbps or not gflops:
         return ""
     pixels = 1024 * 678
+    # The fast thick filter runs in bands of rows: each of its launches covers one band, not the image.
+    bands = entry.get("n.thick-filter.oriented_normalize_ms") or 1
     rows = []
     for key, (bytes_per_pixel, flops_per_pixel, note) in KERNEL_COSTS.items():
         time_ms = entry.get(f"k.{key}_ms")
@@ -195,16 +197,18 @@ def roofline_section(r, gbps, gflops):
         if not time_ms or not launches:
             continue
         seconds = time_ms / 1000.0
-        moved = bytes_per_pixel * pixels * launches
-        done = flops_per_pixel * pixels * launches
+        image_passes = launches / bands if key.startswith("thick-filter.") else launches
+        moved = bytes_per_pixel * pixels * image_passes
+        done = flops_per_pixel * pixels * image_passes
         rows.append([key, f"{launches:.0f}", ms(time_ms), f"{bytes_per_pixel}", f"{flops_per_pixel}",
                      f"{moved / seconds / 1e9:.1f} ({100 * moved / seconds / 1e9 / gbps:.0f}%)",
                      f"{done / seconds / 1e9:.1f} ({100 * done / seconds / 1e9 / gflops:.0f}%)", note])
     return "\n".join(["## How near the limits (pastel, building preset, 1024x678)", "",
                       "Per kernel: launches and time in one render; bytes it must move and operations it must do per "
-                      "pixel and launch (counted from the code); the rates they give and their share of the measured "
-                      "limits above. A kernel far from both is bound by something else (latency of scattered reads, "
-                      "branches, scalar code).", "",
+                      "pixel and pass over the image (counted from the code; the thick filter's launches each cover "
+                      "one band of rows); the rates they give and their share of the measured limits above. A kernel "
+                      "far from both is bound by something else (latency of scattered reads, branches, scalar code).",
+                      "",
                       table(["kernel", "launches", "ms", "B/px", "flop/px", "GB/s (of limit)", "GFLOP/s (of limit)",
                              "what it does"], rows)])
 

@@ -18,7 +18,8 @@ FilterMethod parse_filter_method(const std::string& name);
 constexpr int kMaxFilterOrientations = 64;
 
 // The fast filter's directions for a box of half length S and half width T: a thin box resolves finer
-// angles (the exact filter's few angular samples stay distinct lines), so K grows with (2S+1)/(2T+1).
+// angles (the exact filter's few angular samples stay distinct lines), so K grows with (2S+1)/(2T+1), from
+// 16 (smearing rows) to 24 (thin ones: more only moves them past the exact filter's own rounding).
 int default_orientations(int along, int across);
 
 struct ThickFilterOptions {
