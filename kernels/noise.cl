@@ -75,7 +75,8 @@ float square_rectangle_overlap(float2 corner, float2 c, float cs, float sn, floa
 /* noise[layer * pixels + i] = (d c, d): d = min(1, Σδ), c = Σδc / Σδ, premultiplied for the thick filter. */
 __kernel void deposit_bold_noise(__global const float4* shape, __global const float4* size,
                                  __global const float4* color, __global const uint2* cell_ranges, int cell,
-                                 int cells_x, int cells_y, int width, int height, __global float4* noise) {
+                                 int neighbours, float max_reach, int cells_x, int cells_y, int width, int height,
+                                 __global float4* noise) {
   const int x = get_global_id(0);
   const int y = get_global_id(1);
   if (x >= width || y >= height) return;
@@ -89,15 +90,19 @@ __kernel void deposit_bold_noise(__global const float4* shape, __global const fl
   const float2 centre = corner + 0.5f;
   const int cx = x / cell;
   const int cy = y / cell;
-  /* A cell is at least the largest reach, so only the 3x3 cells around can hold a dart touching this pixel. */
-  for (int ny = max(cy - 1, 0); ny <= min(cy + 1, cells_y - 1); ++ny) {
-    for (int nx = max(cx - 1, 0); nx <= min(cx + 1, cells_x - 1); ++nx) {
+  /* Only the cells within `neighbours` of this one can hold a dart that reaches it. Most darts there are
+   * still out of reach: the largest reach rejects them on the centre alone, before their size is read. */
+  const float max_reach_squared = max_reach * max_reach;
+  for (int ny = max(cy - neighbours, 0); ny <= min(cy + neighbours, cells_y - 1); ++ny) {
+    for (int nx = max(cx - neighbours, 0); nx <= min(cx + neighbours, cells_x - 1); ++nx) {
       const uint2 range = cell_ranges[ny * cells_x + nx];
       for (uint k = range.x; k < range.y; ++k) {
         const float4 s = shape[k];
-        const float4 z = size[k];
         const float2 q = centre - s.xy;
-        if (dot(q, q) > z.z * z.z) continue;
+        const float distance_squared = dot(q, q);
+        if (distance_squared > max_reach_squared) continue;
+        const float4 z = size[k];
+        if (distance_squared > z.z * z.z) continue;
         const float cs = s.z;
         const float sn = s.w;
         const float u = fabs(q.x * cs + q.y * sn);

@@ -26,8 +26,13 @@ DartLayout dart_layout(const std::vector<StrokeRow>& rows) {
     max_reach = std::max(max_reach, row.values[7]);
   }
   layout.per_tile = std::max(1, static_cast<int>(std::ceil(max_density * static_cast<float>(layout.tile * layout.tile))));
-  while (static_cast<float>(layout.cell) < max_reach && layout.cell < layout.tile) layout.cell *= 2;
+  while (3.0f * static_cast<float>(layout.cell) < max_reach && layout.cell < layout.tile) layout.cell *= 2;
+  layout.reach = max_reach;
   return layout;
+}
+
+int DartLayout::neighbour_cells() const {
+  return std::max(1, static_cast<int>(std::ceil(reach / static_cast<float>(cell))));
 }
 
 DartGrid dart_grid(int width, int height, DartLayout layout) {

@@ -22,7 +22,11 @@ constexpr int kDartTile = 256;
 struct DartLayout {
   int per_tile = 1;  // candidates per tile: the tile area times the largest darts-per-pixel
   int tile = kDartTile;
-  int cell = 4;  // a power of two at least the largest reach, so a pixel only looks at its 3x3 cells
+  // A power of two about a third of the largest reach: a pixel looks at the (2n+1)^2 cells within reach
+  // (n = neighbour_cells()), an area near (2 reach)^2 rather than the (3 · 2 reach)^2 of reach-sized cells.
+  int cell = 4;
+  float reach = 0.0f;  // the largest half diagonal of a stroke
+  int neighbour_cells() const;
 };
 
 // The layout over one image: how many tiles and cells cover it. Candidate id = tile * per_tile + j.

@@ -20,10 +20,14 @@ struct Dart {
   int layer;
 };
 
+// Half the rectangle's diagonal plus half the pixel's: past it no pixel is touched.
+float dart_reach(const Dart& d) { return static_cast<float>(std::hypot(d.half_length, d.half_width) + 0.7072); }
+
 // Deposits `darts` with the bold-noise stage, binning them by cell as the dart stage would.
 std::vector<float> deposit(std::vector<Dart> darts, ImageSize size, int layers, int cell) {
   DartLayout layout;
   layout.cell = cell;
+  for (const auto& d : darts) layout.reach = std::max(layout.reach, dart_reach(d));
   const auto grid = dart_grid(size.width, size.height, layout);
   const auto cell_of = [&](const Dart& d) {
     return static_cast<int>(d.y) / cell * grid.cells_x + static_cast<int>(d.x) / cell;
@@ -35,8 +39,7 @@ std::vector<float> deposit(std::vector<Dart> darts, ImageSize size, int layers, 
     const auto& d = darts[k];
     shape.insert(shape.end(), {static_cast<float>(d.x), static_cast<float>(d.y), static_cast<float>(std::cos(d.angle)),
                                static_cast<float>(std::sin(d.angle))});
-    const float reach = static_cast<float>(std::hypot(d.half_length, d.half_width) + 0.7072);
-    extent.insert(extent.end(), {static_cast<float>(d.half_length), static_cast<float>(d.half_width), reach, 0.0f});
+    extent.insert(extent.end(), {static_cast<float>(d.half_length), static_cast<float>(d.half_width), dart_reach(d), 0.0f});
     colour.insert(colour.end(), {d.r, d.g, d.b, static_cast<float>(d.layer)});
     ranges[2 * cell_of(d) + 1] = static_cast<std::uint32_t>(k + 1);
   }

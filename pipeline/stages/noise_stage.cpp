@@ -53,8 +53,8 @@ std::vector<BufferSpec> BoldNoiseStage::specs(const Blackboard&) const {
 void BoldNoiseStage::run(StageContext& context) {
   auto kernel = context.kernel("noise.cl", "deposit_bold_noise", "-DLAYERS=" + std::to_string(layers_));
   kernel.set_args(context.buffer("dart-shape"), context.buffer("dart-size"), context.buffer("dart-color"),
-                  context.buffer("cell-ranges"), grid_.layout.cell, grid_.cells_x, grid_.cells_y, size_.width, size_.height,
-                  context.buffer("noise"));
+                  context.buffer("cell-ranges"), grid_.layout.cell, grid_.layout.neighbour_cells(), grid_.layout.reach,
+                  grid_.cells_x, grid_.cells_y, size_.width, size_.height, context.buffer("noise"));
   context.launch(kernel, static_cast<std::size_t>(size_.width), static_cast<std::size_t>(size_.height));
 }
 
