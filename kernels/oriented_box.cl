@@ -165,7 +165,9 @@ __kernel void oriented_accumulate(__global const half* boxed, __global const flo
         const int i = PIXEL_AT(m, n);
         const float share = count_scale * vload_half(k * pixels + i, shares);
         if (share > 0.0f) {
-          const float* values = (const float*)sum;
+          /* A copy, so that `sum` itself never has its address taken and stays in registers. */
+          float values[8 * VECTORS];
+          for (int v = 0; v < VECTORS; ++v) vstore8(sum[v], v, values);
           const float u = clamp(luma[i], 0.0f, 1.0f) * (float)COEFFICIENT_STEPS;
           const int row = min((int)u, COEFFICIENT_STEPS - 1);
           const float f = u - (float)row;
@@ -175,7 +177,7 @@ __kernel void oriented_accumulate(__global const half* boxed, __global const flo
             const float a = share * mix(coefficients[row * BINS + b], coefficients[(row + 1) * BINS + b], f);
             for (int c = 0; c < PLANE; ++c) mixed[c] += a * values[b * PLANE + c];
           }
-          for (int c = 0; c < PLANE; ++c) acc[c * pixels + i] += mixed[c];
+          for (int c = 0; c < PLANE; ++c) acc[i * PLANE + c] += mixed[c];
         }
       }
       if (m - half_length >= lo) ADD_SAMPLE(m - half_length, -=)
@@ -186,17 +188,16 @@ __kernel void oriented_accumulate(__global const half* boxed, __global const flo
 #undef MINOR_AT
 }
 
-/* (C, D) per layer from the accumulated premultiplied sums, as the exact filter writes them: `count` pixels
- * of the band from `first` on, to the image from `target` on. */
-__kernel void oriented_normalize(__global const float* acc, int band_pixels, int first, int count, int target,
-                                 int pixels, __global float4* filtered) {
+/* (C, D) per layer from the accumulated premultiplied sums (PLANE a pixel), as the exact filter writes them:
+ * `count` pixels of the band from `first` on, to the image from `target` on. */
+__kernel void oriented_normalize(__global const float* acc, int first, int count, int target, int pixels,
+                                 __global float4* filtered) {
   const int n = get_global_id(0);
   if (n >= count) return;
   const int i = first + n;
-  const float total = acc[4 * LAYERS * band_pixels + i];
+  const float total = acc[i * PLANE + 4 * LAYERS];
   for (int l = 0; l < LAYERS; ++l) {
-    const float4 sum = (float4)(acc[(4 * l) * band_pixels + i], acc[(4 * l + 1) * band_pixels + i],
-                                acc[(4 * l + 2) * band_pixels + i], acc[(4 * l + 3) * band_pixels + i]);
+    const float4 sum = vload4(0, acc + i * PLANE + 4 * l);
     const float4 m = total > 0.0f ? sum / total : (float4)(0.0f);
     const float3 c = m.w > 1e-6f ? m.xyz / m.w : (float3)(0.0f);
     filtered[l * pixels + target + n] = (float4)(c, m.w);

@@ -231,7 +231,7 @@ void ThickFilterStage::run_fast(StageContext& context) {
       }
     }
     const int interior = (last - first) * size_.width;
-    normalize.set_args(sums, band_pixels, (first - top) * size_.width, interior, first * size_.width,
+    normalize.set_args(sums, (first - top) * size_.width, interior, first * size_.width,
                        static_cast<int>(size_.pixels()), context.buffer(target_));
     context.launch(normalize, static_cast<std::size_t>(interior));
   }
