@@ -173,7 +173,7 @@ KERNEL_COSTS = {
     "segment-edges.edge_keys": (16 + 4 * 8, 4 * 12, "4 edges a pixel: colour distance, 24-bit key"),
     "segment-sort.radix_scatter": (4 * 16, 4 * 6, "4 edges, key and index read and written, a pass"),
     "segment-sort.radix_histogram": (4 * 4, 4 * 2, "4 keys read, a pass"),
-    "bold-noise.deposit_bold_noise": (2 * 16, 2000, "about 200 darts tested per pixel (3x3 cells), 10 flops each"),
+    "bold-noise.deposit_bold_noise": (2 * 16, 750, "about 75 darts tested per pixel (7x7 cells of 8), 10 flops each"),
     "thick-filter.weighted_samples": (36 + 112, 6 * 10 + 10, "6 levels x 9 channels"),
     "thick-filter.cross_box": (112 + 112, 2 * 56, "running sum of 56 values"),
     "thick-filter.oriented_accumulate": (112 + 2 + 4 + 2 * 36, 2 * 56 + 2 * 54 + 18,
