@@ -5,8 +5,9 @@
 
 namespace pastel {
 
-// Program binaries on disk, so a process after the first skips the OpenCL compiler: one file per program,
-// named by a hash of its key (platform, device, driver version, build options and full source). The file
+// Bytes kept on disk under a text key, so a process after the first skips slow work: program binaries (the
+// key names platform, device, driver version, build options and full source) and the dart sets. One file
+// per key, named by a hash of it. The file
 // repeats the key, so a hash collision or a stale file reads as a miss. Files are written to a temporary
 // name and renamed, so a concurrent reader sees a whole binary or none. The folder is $PASTEL_CACHE_DIR,
 // else $XDG_CACHE_HOME/pastel, else $HOME/.cache/pastel; PASTEL_CACHE_DIR=off (or no folder) disables it.

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <map>
 #include <mutex>
 #include <numeric>
@@ -195,6 +196,23 @@ std::vector<Point> progressive_poisson_sequence(int count, float tile, std::uint
   return sequence;
 }
 
+std::vector<Point> cached_poisson_sequence(int count, int tile, std::uint32_t seed, const BinaryCache& disk) {
+  // Change the version whenever progressive_poisson_sequence changes what it returns.
+  const std::string key = "progressive Poisson sequence v1\n" + std::to_string(count) + " " + std::to_string(tile) +
+                          " " + std::to_string(seed);
+  const std::size_t bytes = static_cast<std::size_t>(count) * sizeof(Point);
+  if (const auto stored = disk.load(key); stored && stored->size() == bytes) {
+    std::vector<Point> sequence(static_cast<std::size_t>(count));
+    std::memcpy(sequence.data(), stored->data(), bytes);
+    return sequence;
+  }
+  auto sequence = progressive_poisson_sequence(count, static_cast<float>(tile), seed);
+  std::vector<unsigned char> raw(bytes);
+  std::memcpy(raw.data(), sequence.data(), bytes);
+  disk.store(key, raw);
+  return sequence;
+}
+
 const DartSet& dart_set(int count, int tile, int cell, std::uint32_t seed) {
   static std::mutex mutex;
   static std::map<std::tuple<int, int, int, std::uint32_t>, DartSet> cache;
@@ -202,7 +220,8 @@ const DartSet& dart_set(int count, int tile, int cell, std::uint32_t seed) {
   const auto key = std::make_tuple(count, tile, cell, seed);
   if (auto found = cache.find(key); found != cache.end()) return found->second;
 
-  const auto sequence = progressive_poisson_sequence(count, static_cast<float>(tile), seed);
+  static const BinaryCache disk;
+  const auto sequence = cached_poisson_sequence(count, tile, seed, disk);
   const int side = tile / cell;
   const auto cell_of = [&](const Point& p) {
     const int cx = std::min(side - 1, static_cast<int>(p[0]) / cell);

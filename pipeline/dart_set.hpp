@@ -3,6 +3,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "host/binary_cache.hpp"
+
 namespace pastel {
 
 using Point = std::array<float, 2>;
@@ -10,6 +12,10 @@ using Point = std::array<float, 2>;
 // A progressive Poisson-disk sequence on a torus of side `tile`: every prefix is itself well spread
 // (weighted sample elimination, Yuksel 2015, eliminating in halving stages). Seeded, host-only.
 std::vector<Point> progressive_poisson_sequence(int count, float tile, std::uint32_t seed);
+
+// The same sequence through `disk`: building it is seconds of host time for small strokes, and it depends
+// only on (count, tile, seed), so each process after the first reads it back.
+std::vector<Point> cached_poisson_sequence(int count, int tile, std::uint32_t seed, const BinaryCache& disk);
 
 // The sequence laid out for the dart kernels: points sorted by (cell, rank) for a grid of `cell`-pixel
 // cells, with each point's rank and each cell's first index (cells + 1 entries).

@@ -1,5 +1,5 @@
 // Program binaries on disk: a round trip, misses for another key or a damaged file, and a program that a
-// second context builds from the file.
+// second context builds from the file; a dart sequence read back equals the one built.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -7,6 +7,7 @@
 
 #include "host/binary_cache.hpp"
 #include "host/program_cache.hpp"
+#include "pipeline/dart_set.hpp"
 #include "tests/support.hpp"
 
 namespace pastel::test {
@@ -63,6 +64,18 @@ TEST(BinaryCache, ASecondContextBuildsTheProgramFromDisk) {
   // Built from the binary: the program has no source to show.
   EXPECT_TRUE(program.source().empty());
   EXPECT_NO_THROW(programs.kernel("load.cl", "decode_image", kOptions));
+}
+
+TEST(BinaryCache, ADartSequenceReadBackIsTheOneBuilt) {
+  TemporaryFolder folder;
+  const BinaryCache disk(folder.path.string());
+  Fresh fresh;
+  const int count = fresh.integer(10, 300);
+  const auto built = progressive_poisson_sequence(count, 64.0f, fresh.seed());
+  EXPECT_EQ(cached_poisson_sequence(count, 64, fresh.seed(), disk), built);  // built and stored
+  ASSERT_FALSE(fs::is_empty(folder.path));
+  EXPECT_EQ(cached_poisson_sequence(count, 64, fresh.seed(), disk), built);  // read back
+  EXPECT_NE(cached_poisson_sequence(count, 64, fresh.seed() + 1, disk), built);
 }
 
 }  // namespace
