@@ -73,32 +73,31 @@ __kernel void cross_box(__global const half* weighted, int width, int height, in
 
 /* How much of each pixel's angular sum lands on each direction (planar, one plane per direction): the exact
  * filter's samples θ_j (evenly spaced over [-τ, τ], weight G_σ1(θ_j)) at θx + θ_j, each split linearly
- * between the two nearest directions; directions are axial (φ and φ + π are the same box). Zero outside
- * the (S, T) group. */
+ * between the two nearest directions; directions are axial (φ and φ + π are the same box). angles[row *
+ * MAX_ANGLES + j] = (θ_j, G_σ1(θ_j)) for the pixel's stroke row, from the host. Zero outside the (S, T)
+ * group. */
 __kernel void direction_shares(__global const float2* direction, __global const uchar* param_labels,
                                __global const float8* strokes, int pixels, int group_along, int group_across,
-                               int orientations, float angle_step, float angle_sigma_ratio, __global half* shares) {
+                               int orientations, __constant float2* angles, __constant int* angle_counts,
+                               __global half* shares) {
   const int i = get_global_id(0);
   if (i >= pixels) return;
   float share[MAX_ORIENTATIONS];
   for (int k = 0; k < orientations; ++k) share[k] = 0.0f;
-  const float8 stroke = strokes[param_labels[i]];
+  const int row = param_labels[i];
+  const float8 stroke = strokes[row];
   if ((int)stroke.s2 == group_along && (int)stroke.s3 == group_across) {
-    const float spread = stroke.s4;
-    const int angle_count = spread > 0.0f ? 2 * (int)ceil(spread / angle_step) + 1 : 1;
-    const float angle_sigma = angle_sigma_ratio * spread;
     const float2 dir = direction[i];
     const float per_radian = (float)orientations / M_PI_F;
     const float base = atan2(dir.y, dir.x) * per_radian;
-    for (int a = 0; a < angle_count; ++a) {
-      const float theta = angle_count > 1 ? -spread + (2.0f * spread) * (float)a / (float)(angle_count - 1) : 0.0f;
-      const float weight = angle_count > 1 ? exp(-theta * theta / (2.0f * angle_sigma * angle_sigma)) : 1.0f;
-      float u = base + theta * per_radian;
+    for (int a = 0; a < angle_counts[row]; ++a) {
+      const float2 angle = angles[row * MAX_ANGLES + a];
+      float u = base + angle.x * per_radian;
       u -= (float)orientations * floor(u / (float)orientations);
       const int lower = min((int)u, orientations - 1);
       const float f = u - (float)lower;
-      share[lower] += (1.0f - f) * weight;
-      share[(lower + 1) % orientations] += f * weight;
+      share[lower] += (1.0f - f) * angle.y;
+      share[(lower + 1) % orientations] += f * angle.y;
     }
   }
   for (int k = 0; k < orientations; ++k) vstore_half(share[k], k * pixels + i, shares);
@@ -106,9 +105,9 @@ __kernel void direction_shares(__global const float2* direction, __global const 
 
 /* Running sum of `boxed` over 2·half_length + 1 steps of the digital lines minor = line + round((major +
  * major_origin) · slope), one work-item per line; major is x when x_major, else y, and major_origin puts a
- * band's rows at their place in the image, so every band draws the same lines. At each pixel with a share of direction
- * k the sum is sliced at the pixel's intensity and added to acc (planar, PLANE channels), weighted by the
- * share and by count_scale (the exact box's sample count over this box's). */
+ * band's rows at their place in the image, so every band draws the same lines. At each pixel with a share
+ * of direction k the sum is sliced at the pixel's intensity and added to acc (PLANE values a pixel),
+ * weighted by the share and by count_scale (the exact box's sample count over this box's). */
 __kernel void oriented_accumulate(__global const half* boxed, __global const float* luma,
                                   __global const half* shares, int width, int height, int x_major, float slope,
                                   int major_origin, int first_line, int half_length, int k, float count_scale,

@@ -15,6 +15,7 @@ namespace {
 constexpr int kIntensitySteps = 1024;
 constexpr int kCoefficientSteps = 256;
 constexpr double kOrientationsPerAspect = 1.15;
+constexpr std::size_t kMaxAngles = 16;  // angular samples per stroke row: 2 ceil(90 / 15) + 1 at the defaults
 
 // One direction of the fast filter: its digital lines and the axis-parallel box under them.
 struct DirectionPass {
@@ -61,7 +62,8 @@ ThickFilterStage::ThickFilterStage(ImageSize size, int layers, ThickFilterOption
                                    std::string source, std::string target)
     : Stage("thick-filter", {source, "luma", "direction", "param-labels", "strokes", "labels"},
             {target, "thick-filter-weights", "band-noise", "band-luma", "band-direction", "band-param-labels",
-             "oriented-weighted", "oriented-boxed", "oriented-shares", "oriented-coefficients", "oriented-sums"}),
+             "oriented-weighted", "oriented-boxed", "oriented-shares", "oriented-angles", "oriented-angle-counts",
+             "oriented-coefficients", "oriented-sums"}),
       size_(size),
       layers_(layers),
       options_(options),
@@ -107,6 +109,8 @@ std::vector<BufferSpec> ThickFilterStage::specs(const Blackboard&) const {
           image_buffer("oriented-weighted", band, sizeof(cl_half) * vectors * 8),
           image_buffer("oriented-boxed", band, sizeof(cl_half) * vectors * 8),
           image_buffer("oriented-shares", band, sizeof(cl_half) * kMaxFilterOrientations),
+          {"oriented-angles", sizeof(cl_float2) * kMaxAngles * rows_.size()},
+          {"oriented-angle-counts", sizeof(cl_int) * rows_.size()},
           {"oriented-coefficients", sizeof(float) * (kCoefficientSteps + 1) * static_cast<std::size_t>(levels())},
           image_buffer("oriented-sums", band, sizeof(float) * plane)};
 }
@@ -156,10 +160,29 @@ void ThickFilterStage::run_exact(StageContext& context) {
 void ThickFilterStage::run_fast(StageContext& context) {
   const std::string defines = "-DLAYERS=" + std::to_string(layers_) + " -DBINS=" +
                               std::to_string(levels()) + " -DMAX_ORIENTATIONS=" +
-                              std::to_string(kMaxFilterOrientations) + " -DCOEFFICIENT_STEPS=" +
+                              std::to_string(kMaxFilterOrientations) + " -DMAX_ANGLES=" + std::to_string(kMaxAngles) +
+                              " -DCOEFFICIENT_STEPS=" +
                               std::to_string(kCoefficientSteps);
   upload(context, "oriented-coefficients",
          fit_bilateral_levels(options_.intensity_sigma, levels(), kCoefficientSteps).coefficients);
+  // Each stroke row's angular samples, as the exact filter takes them: 2 ceil(τ / step) + 1 over [-τ, τ].
+  std::vector<cl_float2> angles(kMaxAngles * rows_.size(), cl_float2{{0.0f, 0.0f}});
+  std::vector<cl_int> angle_counts(rows_.size(), 1);
+  const float step = options_.angle_step_degrees * static_cast<float>(M_PI) / 180.0f;
+  for (std::size_t r = 0; r < rows_.size(); ++r) {
+    const float spread = rows_[r].values[4];
+    const int count = spread > 0.0f ? 2 * static_cast<int>(std::ceil(spread / step)) + 1 : 1;
+    if (count > static_cast<int>(kMaxAngles)) throw Error("thick filter: more than 16 angular samples per stroke");
+    const float sigma = options_.angle_sigma_ratio * spread;
+    angle_counts[r] = count;
+    for (int a = 0; a < count; ++a) {
+      const float theta = count > 1 ? -spread + 2.0f * spread * static_cast<float>(a) / static_cast<float>(count - 1) : 0.0f;
+      const float weight = count > 1 ? std::exp(-theta * theta / (2.0f * sigma * sigma)) : 1.0f;
+      angles[r * kMaxAngles + static_cast<std::size_t>(a)] = cl_float2{{theta, weight}};
+    }
+  }
+  upload(context, "oriented-angles", angles);
+  upload(context, "oriented-angle-counts", angle_counts);
   auto weigh = context.kernel("oriented_box.cl", "weighted_samples", defines);
   auto box = context.kernel("oriented_box.cl", "cross_box", defines);
   auto shares = context.kernel("oriented_box.cl", "direction_shares", defines);
@@ -168,7 +191,6 @@ void ThickFilterStage::run_fast(StageContext& context) {
   auto& boxed = context.buffer("oriented-boxed");
   auto& sums = context.buffer("oriented-sums");
   const float inverse_two_sigma_squared = 1.0f / (2.0f * options_.intensity_sigma * options_.intensity_sigma);
-  const float angle_step = options_.angle_step_degrees * static_cast<float>(M_PI) / 180.0f;
   std::set<std::pair<int, int>> groups;
   for (const auto& row : rows_) groups.insert({static_cast<int>(row.values[2]), static_cast<int>(row.values[3])});
 
@@ -201,8 +223,8 @@ void ThickFilterStage::run_fast(StageContext& context) {
     for (const auto& [along, across] : groups) {
       const int orientations = options_.orientations > 0 ? options_.orientations : default_orientations(along, across);
       shares.set_args(context.buffer("band-direction"), context.buffer("band-param-labels"), context.buffer("strokes"),
-                      band_pixels, along, across, orientations, angle_step, options_.angle_sigma_ratio,
-                      context.buffer("oriented-shares"));
+                      band_pixels, along, across, orientations, context.buffer("oriented-angles"),
+                      context.buffer("oriented-angle-counts"), context.buffer("oriented-shares"));
       context.launch(shares, static_cast<std::size_t>(band_pixels));
       std::vector<DirectionPass> passes;
       for (int k = 0; k < orientations; ++k) passes.push_back(direction_pass(k, orientations, along, across));
