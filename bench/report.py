@@ -7,12 +7,14 @@ the kernels run to them, warm and cold start, scaling from 256x256 to 4096x4096,
 accuracy against the exact one.
 
 usage: bench/report.py [--build build] [--repetitions 5] [--out bench/README.md] [--filter REGEX] [photo ...]
-Extra photos are added to the accuracy table (at 320 pixels wide)."""
+       bench/report.py --only gmic      (re-measure one section into the existing report)
+Extra photos are added to the accuracy table (at 320 pixels wide). G'MIC (Debian's `gmic`) is timed when installed."""
 import argparse
 import json
 import os
 import platform
-import re
+import shutil
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -256,6 +258,58 @@ def cold_start_section(cli):
                       "empty cache folders for the first run.", "", table(["start", "ms"], rows)])
 
 
+# G'MIC's own pencil and painting filters, with the parameters its documentation shows.
+GMIC_FILTERS = [("pencilbw 0.3,60", "pencil"), ("fx_painting 4,1.5,1.5", "pastel")]
+
+
+def gmic_section(cli, repetitions):
+    """Each G'MIC filter's time is the run with it minus the same run without it (decode, resize, encode)."""
+    if not shutil.which("gmic"):
+        return ""
+    log("timing G'MIC ...")
+    sample = os.path.join(ROOT, "examples", "coffee.png")
+    rows = []
+    with tempfile.TemporaryDirectory() as folder:
+        out = os.path.join(folder, "out.png")
+
+        def median_ms(arguments):
+            times = []
+            for _ in range(repetitions):
+                start = time.monotonic()
+                subprocess.run(arguments, check=True, capture_output=True)
+                times.append((time.monotonic() - start) * 1000)
+            return statistics.median(times)
+
+        for size in SIZES:
+            width, height = size.split("x")
+            base = ["gmic", "-v", "-", sample, "resize", f"{width},{height},1,3,2"]
+            io_ms = median_ms(base + ["o", out])
+            scaled = os.path.join(folder, f"in{size}.png")
+            subprocess.run(base + ["o", scaled], check=True, capture_output=True)
+            for command, style in GMIC_FILTERS:
+                filter_ms = median_ms(base + command.split() + ["o", out]) - io_ms
+                ours_ms = median_ms([cli, "render", scaled, "-o", out, "--style", style])
+                rows.append([f"gmic {command}", size, ms(filter_ms), f"pastel --style {style}", ms(ours_ms),
+                             ratio(ours_ms, filter_ms)])
+    return "\n".join(["## G'MIC, same run", "",
+                      "G'MIC 2.9 (Debian's `gmic`) filters against our styles on the same resized sample, median of "
+                      f"{repetitions} process runs. G'MIC's time is its run minus the same run without the filter "
+                      "(decode, resize, encode); ours is the whole `pastel render` process (decode, compile from the "
+                      "caches, render, encode), so the ratio favours G'MIC.", "",
+                      table(["G'MIC filter", "size", "ms", "ours", "ms", "ours / G'MIC"], rows)])
+
+
+def replace_section(text, title, section, before):
+    """`text` with the section headed `title` replaced by `section` (put before the one headed `before` when
+    absent)."""
+    start = text.find(title)
+    if start < 0:
+        at = text.find(before)
+        return text[:at] + section + "\n\n" + text[at:] if at >= 0 else text.rstrip("\n") + "\n\n" + section + "\n"
+    end = text.find("\n## ", start + len(title))
+    return text[:start] + section + ("\n" + text[end:] if end >= 0 else "\n")
+
+
 def accuracy_section(tool, photos):
     log("running the filter accuracy tool ...")
     out = subprocess.run([tool] + photos + ["--width", "320"], check=True, capture_output=True, text=True).stdout
@@ -273,14 +327,22 @@ def main():
     parser.add_argument("--repetitions", type=int, default=5)
     parser.add_argument("--out", default=os.path.join(ROOT, "bench", "README.md"))
     parser.add_argument("--filter", default="", help="only benchmarks matching this regex")
+    parser.add_argument("--only", choices=["gmic"], help="re-measure one section into the existing report")
     parser.add_argument("photos", nargs="*")
     args = parser.parse_args()
+    cli = os.path.join(args.build, "pastel")
+    if args.only == "gmic":
+        with open(args.out) as file:
+            text = replace_section(file.read(), "## G'MIC, same run", gmic_section(cli, 3),
+                                   "## Every Table 1 preset")
+        write_atomically(args.out, text)
+        return
     bench = os.path.join(args.build, "bench", "pastel_bench")
     context, results = run_benchmarks(bench, args.repetitions, args.filter)
     r = Results(results)
     limits, gbps, gflops = limits_section(r)
     log("timing cold and warm starts ...")
-    cold = cold_start_section(os.path.join(args.build, "pastel"))
+    cold = cold_start_section(cli)
     accuracy = accuracy_section(os.path.join(args.build, "bench", "pastel_filter_accuracy"),
                                 [os.path.join(ROOT, "examples", "coffee.png")] + args.photos)
     device = subprocess.run([os.path.join(args.build, "pastel"), "devices"], capture_output=True, text=True).stdout
@@ -289,14 +351,18 @@ def main():
               f"{platform.node()}, {context.get('num_cpus', '?')} CPUs, devices:", "", "```", device.strip(), "```", "",
               f"Medians of {args.repetitions} repetitions unless a table says otherwise; times in ms; every "
               "baseline measured in the same run, so compare ratios, not absolute times, across machines."]
-    sections = [limits, styles_section(r), presets_section(r), filter_section(r), segmentation_section(r),
-                roofline_section(r, gbps, gflops), stages_section(r), scaling_section(r), cold, accuracy]
-    text = "\n\n".join(["\n".join(header)] + [s for s in sections if s]) + "\n"
-    temporary = args.out + ".partial"
+    sections = [limits, styles_section(r), gmic_section(cli, 3), presets_section(r), filter_section(r),
+                segmentation_section(r), roofline_section(r, gbps, gflops), stages_section(r), scaling_section(r),
+                cold, accuracy]
+    write_atomically(args.out, "\n\n".join(["\n".join(header)] + [s for s in sections if s]) + "\n")
+
+
+def write_atomically(path, text):
+    temporary = path + ".partial"
     with open(temporary, "w") as file:
         file.write(text)
-    os.replace(temporary, args.out)
-    log(f"wrote {args.out}")
+    os.replace(temporary, path)
+    log(f"wrote {path}")
 
 
 if __name__ == "__main__":
