@@ -200,7 +200,6 @@ TEST(ThickFilter, PaperFigure13ThickSmearsFarSmootherThanThin) {
   EXPECT_LT(thick_spread, 0.4 * thin_spread) << "thick " << thick_spread << " thin " << thin_spread;
 }
 
-
 TEST(FastThickFilter, MatchesItsOracleOnRandomInputs) {
   Fresh fresh;
   for (int trial = 0; trial < 6; ++trial) {
