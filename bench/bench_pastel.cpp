@@ -46,13 +46,22 @@ StyleOptions building() {
   return options;
 }
 
+// The options a style is timed with: the building preset (charcoal its own), the tool's k for colored pencil.
+StyleOptions style_options(Style style) {
+  auto options = building();
+  if (style == Style::Charcoal) options.region_strokes = {find_preset("charcoal").stroke};
+  if (style == Style::ColoredPencil) options.segment.k = 100;
+  return options;
+}
+
+// Compiles (or loads) every program a style uses, on a small image, so the timed runs are warm.
+void warm_up(Style style, const StyleOptions& options) { render(bench_runtime(), style, sample(96, 64), options); }
+
 // Runs a whole style with its default preset; reports the wall time of the run and every stage's time as a
 // counter.
 void BM_Style(benchmark::State& state, Style style) {
   const auto image = sample(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
-  auto options = building();
-  if (style == Style::Charcoal) options.region_strokes = {find_preset("charcoal").stroke};
-  if (style == Style::ColoredPencil) options.segment.k = 100;  // the tool's default for this style
+  const auto options = style_options(style);
   render(bench_runtime(), style, image, options);  // compile and cache the kernels outside the timing
   std::map<std::string, double> stage_ms;
   for (auto _ : state) {
@@ -73,10 +82,8 @@ void BM_Style(benchmark::State& state, Style style) {
 // Time and peak device memory of one style from 256x256 to 4096x4096 (one run per size past 1024).
 void BM_Scaling(benchmark::State& state, Style style) {
   const auto image = sample(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
-  auto options = building();
-  if (style == Style::Charcoal) options.region_strokes = {find_preset("charcoal").stroke};
-  if (style == Style::ColoredPencil) options.segment.k = 100;
-  render(bench_runtime(), style, sample(96, 64), options);
+  const auto options = style_options(style);
+  warm_up(style, options);
   std::size_t peak = 0;
   for (auto _ : state) {
     const auto report = render(bench_runtime(), style, image, options).report;
@@ -87,8 +94,6 @@ void BM_Scaling(benchmark::State& state, Style style) {
   state.counters["megapixels"] = static_cast<double>(image->size.pixels()) / 1e6;
 }
 
-// Compiles (or loads) every program a style uses, on a small image, so the timed runs are warm.
-void warm_up(Style style, const StyleOptions& options) { render(bench_runtime(), style, sample(96, 64), options); }
 
 // The pastel style with one Table 1 preset (fast filter), whole: the "every preset under 1 s" target.
 void BM_Preset(benchmark::State& state, const std::string& preset) {

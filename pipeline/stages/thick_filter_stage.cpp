@@ -45,6 +45,29 @@ DirectionPass direction_pass(int k, int orientations, int along, int across) {
                                         ((2.0 * pass.half_length + 1) * (2.0 * pass.cross_radius + 1)));
   return pass;
 }
+
+// The stroke rows sharing one (S, T): their directions, ordered so that those sharing an axis and radius
+// share one cross box.
+struct DirectionGroup {
+  int along = 0, across = 0;
+  std::vector<DirectionPass> passes;
+};
+
+std::vector<DirectionGroup> direction_groups(const std::vector<StrokeRow>& rows, int fixed_orientations) {
+  std::set<std::pair<int, int>> distinct;
+  for (const auto& row : rows) distinct.insert({static_cast<int>(row.values[2]), static_cast<int>(row.values[3])});
+  std::vector<DirectionGroup> groups;
+  for (const auto& [along, across] : distinct) {
+    DirectionGroup group{along, across, {}};
+    const int orientations = fixed_orientations > 0 ? fixed_orientations : default_orientations(along, across);
+    for (int k = 0; k < orientations; ++k) group.passes.push_back(direction_pass(k, orientations, along, across));
+    std::stable_sort(group.passes.begin(), group.passes.end(), [](const DirectionPass& a, const DirectionPass& b) {
+      return std::make_pair(a.x_major, a.cross_radius) < std::make_pair(b.x_major, b.cross_radius);
+    });
+    groups.push_back(std::move(group));
+  }
+  return groups;
+}
 }  // namespace
 
 int default_orientations(int along, int across) {
@@ -71,11 +94,16 @@ ThickFilterStage::ThickFilterStage(ImageSize size, int layers, ThickFilterOption
       source_(std::move(source)),
       target_(std::move(target)) {}
 
+int ThickFilterStage::largest_orientations() const {
+  std::size_t largest = 1;
+  for (const auto& group : direction_groups(rows_, options_.orientations)) largest = std::max(largest, group.passes.size());
+  return static_cast<int>(largest);
+}
+
 std::size_t ThickFilterStage::fast_bytes_per_pixel() const {
-  const std::size_t plane = 4 * static_cast<std::size_t>(layers_) + 1;
-  const std::size_t vectors = (plane * static_cast<std::size_t>(levels()) + 7) / 8;
   const std::size_t inputs = 16 * static_cast<std::size_t>(layers_) + sizeof(float) + 2 * sizeof(float) + 1;
-  return inputs + 2 * sizeof(cl_half) * vectors * 8 + sizeof(cl_half) * kMaxFilterOrientations + sizeof(float) * plane;
+  return inputs + 2 * sizeof(cl_half) * level_vectors() * 8 +
+         sizeof(cl_half) * static_cast<std::size_t>(largest_orientations()) + sizeof(float) * plane();
 }
 
 int ThickFilterStage::halo_rows() const {
@@ -96,8 +124,6 @@ int ThickFilterStage::band_rows() const {
 }
 
 std::vector<BufferSpec> ThickFilterStage::specs(const Blackboard&) const {
-  const std::size_t plane = 4 * static_cast<std::size_t>(layers_) + 1;
-  const std::size_t vectors = (plane * static_cast<std::size_t>(levels()) + 7) / 8;
   const ImageSize band = exact() ? ImageSize{1, 1}
                                  : ImageSize{size_.width, std::min(size_.height, band_rows() + 2 * halo_rows())};
   return {image_buffer(target_, size_, sizeof(float) * 4, View::Layers, layers_),
@@ -106,13 +132,13 @@ std::vector<BufferSpec> ThickFilterStage::specs(const Blackboard&) const {
           image_buffer("band-luma", band, sizeof(float)),
           image_buffer("band-direction", band, sizeof(float) * 2),
           image_buffer("band-param-labels", band, 1),
-          image_buffer("oriented-weighted", band, sizeof(cl_half) * vectors * 8),
-          image_buffer("oriented-boxed", band, sizeof(cl_half) * vectors * 8),
-          image_buffer("oriented-shares", band, sizeof(cl_half) * kMaxFilterOrientations),
+          image_buffer("oriented-weighted", band, sizeof(cl_half) * level_vectors() * 8),
+          image_buffer("oriented-boxed", band, sizeof(cl_half) * level_vectors() * 8),
+          image_buffer("oriented-shares", band, sizeof(cl_half) * static_cast<std::size_t>(largest_orientations())),
           {"oriented-angles", sizeof(cl_float2) * kMaxAngles * rows_.size()},
           {"oriented-angle-counts", sizeof(cl_int) * rows_.size()},
           {"oriented-coefficients", sizeof(float) * (kCoefficientSteps + 1) * static_cast<std::size_t>(levels())},
-          image_buffer("oriented-sums", band, sizeof(float) * plane)};
+          image_buffer("oriented-sums", band, sizeof(float) * plane())};
 }
 
 ParameterList ThickFilterStage::parameters() const {
@@ -191,8 +217,7 @@ void ThickFilterStage::run_fast(StageContext& context) {
   auto& boxed = context.buffer("oriented-boxed");
   auto& sums = context.buffer("oriented-sums");
   const float inverse_two_sigma_squared = 1.0f / (2.0f * options_.intensity_sigma * options_.intensity_sigma);
-  std::set<std::pair<int, int>> groups;
-  for (const auto& row : rows_) groups.insert({static_cast<int>(row.values[2]), static_cast<int>(row.values[3])});
+  const auto groups = direction_groups(rows_, options_.orientations);
 
   const std::size_t width = static_cast<std::size_t>(size_.width);
   const auto copy_rows = [&](const std::string& from, const std::string& to, std::size_t bytes_per_pixel, int planes,
@@ -220,18 +245,13 @@ void ThickFilterStage::run_fast(StageContext& context) {
     weigh.set_args(context.buffer("band-noise"), context.buffer("band-luma"), band_pixels, held_rows * size_.width,
                    inverse_two_sigma_squared, context.buffer("oriented-weighted"));
     context.launch(weigh, static_cast<std::size_t>(band_pixels));
-    for (const auto& [along, across] : groups) {
-      const int orientations = options_.orientations > 0 ? options_.orientations : default_orientations(along, across);
+    for (const auto& group : groups) {
+      const auto& passes = group.passes;
       shares.set_args(context.buffer("band-direction"), context.buffer("band-param-labels"), context.buffer("strokes"),
-                      band_pixels, along, across, orientations, context.buffer("oriented-angles"),
-                      context.buffer("oriented-angle-counts"), context.buffer("oriented-shares"));
+                      band_pixels, group.along, group.across, static_cast<int>(passes.size()),
+                      context.buffer("oriented-angles"), context.buffer("oriented-angle-counts"),
+                      context.buffer("oriented-shares"));
       context.launch(shares, static_cast<std::size_t>(band_pixels));
-      std::vector<DirectionPass> passes;
-      for (int k = 0; k < orientations; ++k) passes.push_back(direction_pass(k, orientations, along, across));
-      // Directions sharing an axis and radius share one cross box.
-      std::stable_sort(passes.begin(), passes.end(), [](const DirectionPass& a, const DirectionPass& b) {
-        return std::make_pair(a.x_major, a.cross_radius) < std::make_pair(b.x_major, b.cross_radius);
-      });
       for (std::size_t p = 0; p < passes.size(); ++p) {
         const DirectionPass& pass = passes[p];
         if (p == 0 || pass.x_major != passes[p - 1].x_major || pass.cross_radius != passes[p - 1].cross_radius) {

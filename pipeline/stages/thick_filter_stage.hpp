@@ -48,6 +48,9 @@ class ThickFilterStage : public Stage {
 
  private:
   int levels() const;
+  std::size_t plane() const { return 4 * static_cast<std::size_t>(layers_) + 1; }  // d c and d a layer, weight
+  std::size_t level_vectors() const { return (plane() * static_cast<std::size_t>(levels()) + 7) / 8; }
+  int largest_orientations() const;  // the most directions any (S, T) group of the stroke table takes
   // The fast method runs on horizontal bands of the image (with halo rows the boxes reach), so its working
   // buffers stay within a fixed budget at any image size.
   int band_rows() const;
