@@ -1,18 +1,35 @@
 #include "pipeline/stages/etf_stage.hpp"
 
-#include "pipeline/stages/stage_util.hpp"
+#include <algorithm>
 
+#include "pipeline/stages/stage_util.hpp"
 
 namespace pastel {
 
+namespace {
+// The padded planes of etf.cl: `pad` on every side (a tap reaches radius - 1), rows rounded up to float8.
+struct PaddedPlanes {
+  int pad, row_width, rows;
+  std::size_t plane() const { return static_cast<std::size_t>(row_width) * static_cast<std::size_t>(rows); }
+};
+
+PaddedPlanes padded_planes(ImageSize size, int radius) {
+  const int pad = std::max(radius, 1);
+  return {pad, pad + (size.width + 7) / 8 * 8 + pad, size.height + 2 * pad};
+}
+}  // namespace
+
 std::vector<BufferSpec> EtfStage::specs(const Blackboard&) const {
+  const auto planes = padded_planes(size_, options_.radius);
   return {image_buffer("gradient", size_, sizeof(float) * 2, View::Flow),
           image_buffer("magnitude", size_, sizeof(float), View::Gray),
           image_buffer("etf", size_, sizeof(float) * 2, View::Flow),
-          image_buffer("etf-scratch", size_, sizeof(float) * 2),
           image_buffer("etf-blurred", size_, sizeof(float)),
+          image_buffer("etf-scratch", size_, sizeof(float)),
           {"etf-row-max", (static_cast<std::size_t>(size_.height) + 1) * sizeof(float)},
-          image_buffer("etf-decay", size_, sizeof(float))};
+          {"etf-tangent", 2 * planes.plane() * sizeof(float)},
+          {"etf-tangent-next", 2 * planes.plane() * sizeof(float)},
+          {"etf-decay", planes.plane() * sizeof(float)}};
 }
 
 ParameterList EtfStage::parameters() const {
@@ -25,12 +42,10 @@ void EtfStage::run(StageContext& context) {
   const auto w = static_cast<std::size_t>(size_.width);
   const auto h = static_cast<std::size_t>(size_.height);
   auto& blurred = context.buffer("etf-blurred");
-  auto& scratch = context.buffer("etf-scratch");
-  auto& etf = context.buffer("etf");
   auto& magnitude = context.buffer("magnitude");
   auto& row_max = context.buffer("etf-row-max");
-  // The blur's row pass needs a float scratch image; the float2 scratch has room for it.
-  gaussian_blur(context, context.buffer("luma"), scratch, blurred, size_, options_.blur_sigma, "float");
+  gaussian_blur(context, context.buffer("luma"), context.buffer("etf-scratch"), blurred, size_, options_.blur_sigma,
+                "float");
 
   auto sobel = context.kernel("gradient.cl", "sobel");
   sobel.set_args(blurred, size_.width, size_.height, context.buffer("gradient"), magnitude);
@@ -42,18 +57,21 @@ void EtfStage::run(StageContext& context) {
   overall.set_args(row_max, size_.height);
   context.launch(overall, 1);
 
-  const auto count = static_cast<int>(size_.pixels());
-  auto initialize = context.kernel("etf.cl", "etf_initialize");
-  // With an odd number of iterations the first lands in "etf-scratch", so the last lands in "etf".
-  compute::buffer* current = options_.iterations % 2 == 0 ? &etf : &scratch;
-  compute::buffer* next = options_.iterations % 2 == 0 ? &scratch : &etf;
+  const auto planes = padded_planes(size_, options_.radius);
+  compute::buffer* current = &context.buffer("etf-tangent");
+  compute::buffer* next = &context.buffer("etf-tangent-next");
   auto& decay = context.buffer("etf-decay");
-  initialize.set_args(context.buffer("gradient"), magnitude, row_max, size_.height, count, options_.eta, *current, decay);
-  context.launch(initialize, size_.pixels());
+  auto& etf = context.buffer("etf");
+  auto initialize = context.kernel("etf.cl", "etf_initialize");
+  initialize.set_args(context.buffer("gradient"), magnitude, row_max, size_.height, size_.width, size_.height,
+                      planes.pad, planes.row_width, planes.rows, options_.eta, *current, *next, decay, etf);
+  context.launch(initialize, static_cast<std::size_t>(planes.row_width), static_cast<std::size_t>(planes.rows));
   auto iterate = context.kernel("etf.cl", "etf_iterate");
   for (int i = 0; i < options_.iterations; ++i) {
-    iterate.set_args(*current, decay, size_.width, size_.height, options_.radius, *next);
-    context.launch(iterate, w, h);
+    const int last = i + 1 == options_.iterations ? 1 : 0;
+    iterate.set_args(*current, decay, size_.width, size_.height, planes.pad, planes.row_width, planes.rows,
+                     options_.radius, last, *next, etf);
+    context.launch(iterate, (w + 7) / 8, h);
     std::swap(current, next);
   }
 }

@@ -17,7 +17,8 @@ class EtfStage : public Stage {
  public:
   EtfStage(ImageSize size, EtfOptions options)
       : Stage("etf", {"luma"},
-              {"gradient", "magnitude", "etf", "etf-scratch", "etf-blurred", "etf-row-max", "etf-decay"}),
+              {"gradient", "magnitude", "etf", "etf-blurred", "etf-scratch", "etf-row-max", "etf-tangent",
+               "etf-tangent-next", "etf-decay"}),
         size_(size),
         options_(options) {}
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
