@@ -36,97 +36,145 @@ __kernel void coordinate_colors(__global const uint* dart_ids, __global const fl
   color[k] = (float4)(c, (float)layer);
 }
 
-/* Area of the unit pixel square with corner (px, py) inside the rectangle |u| <= hl, |v| <= hw of a dart
- * centred at c with axis (cs, sn): the square, in the dart's frame, clipped against the four half-planes. */
-inline int clip_half_plane(float2* poly, int n, float2 normal, float limit, float2* out) {
-  int m = 0;
-  for (int i = 0; i < n; ++i) {
-    const float2 a = poly[i];
-    const float2 b = poly[(i + 1) % n];
-    const float da = dot(a, normal) - limit;
-    const float db = dot(b, normal) - limit;
-    if (da <= 0.0f) out[m++] = a;
-    if ((da < 0.0f) != (db < 0.0f) && da != db) out[m++] = a + (b - a) * (da / (da - db));
-  }
-  return m;
+/* The mean of clamp(s, -b, b) for s running evenly from y0 to y1: a weighted mean of the parts below, inside and
+ * above [-b, b], so a short run needs no division by its length. */
+inline float8 clamped_mean(float8 y0, float8 y1, float b) {
+  const float8 lo = fmin(y0, y1);
+  const float8 hi = fmax(y0, y1);
+  const float8 below = fmin(hi, -b) - fmin(lo, -b);
+  const float8 above = fmax(hi, b) - fmax(lo, b);
+  const float8 m0 = clamp(lo, -b, b);
+  const float8 m1 = clamp(hi, -b, b);
+  const float8 inside = m1 - m0;
+  const float8 total = below + inside + above;
+  const int8 point = total <= 0.0f;
+  return select((b * (above - below) + 0.5f * (m0 + m1) * inside) / select(total, (float8)(1.0f), point), m0, point);
 }
 
-float square_rectangle_overlap(float2 corner, float2 c, float cs, float sn, float hl, float hw) {
-  float2 a[8], b[8];
-  const float2 offsets[4] = {(float2)(0.0f, 0.0f), (float2)(1.0f, 0.0f), (float2)(1.0f, 1.0f), (float2)(0.0f, 1.0f)};
-  for (int i = 0; i < 4; ++i) {
-    const float2 q = corner + offsets[i] - c;
-    a[i] = (float2)(q.x * cs + q.y * sn, -q.x * sn + q.y * cs);
+/* The v-range k v in [p, p + 1] of one of the pixel square's slabs (inverse = 1 / k); k = 0 does not bound v. */
+inline void slab_range(float8 p, float k, float inverse, float8* lower, float8* upper) {
+  if (k == 0.0f) {
+    *lower = (float8)(-1e30f);
+    *upper = (float8)(1e30f);
+    return;
   }
-  int n = 4;
-  n = clip_half_plane(a, n, (float2)(1.0f, 0.0f), hl, b);
-  n = clip_half_plane(b, n, (float2)(-1.0f, 0.0f), hl, a);
-  n = clip_half_plane(a, n, (float2)(0.0f, 1.0f), hw, b);
-  n = clip_half_plane(b, n, (float2)(0.0f, -1.0f), hw, a);
-  float twice_area = 0.0f;
-  for (int i = 0; i < n; ++i) {
-    const float2 p = a[i];
-    const float2 q = a[(i + 1) % n];
-    twice_area += p.x * q.y - q.x * p.y;
-  }
-  return 0.5f * fabs(twice_area);
+  const float8 a = p * inverse;
+  const float8 b = a + inverse;
+  *lower = fmin(a, b);
+  *upper = fmax(a, b);
 }
 
-/* noise[layer * pixels + i] = (d c, d): d = min(1, Σδ), c = Σδc / Σδ, premultiplied for the thick filter. */
+/* Where the pixel square crosses the line at u, as the v-ranges of its two slabs 0 <= X <= 1 and 0 <= Y <= 1
+ * (X = u cs - v sn - qx, Y = u sn + v cs - qy, the point's offset from the pixel's corner). */
+inline void square_section(float8 u, float8 qx, float qy, float cs, float sn, float8* range) {
+  slab_range(qx - u * cs, -sn, sn == 0.0f ? 0.0f : -1.0f / sn, range, range + 1);
+  slab_range(qy - u * sn, cs, cs == 0.0f ? 0.0f : 1.0f / cs, range + 2, range + 3);
+}
+
+/* Area of each unit pixel square with corner (corner_x[lane], corner_y) inside the rectangle |u| <= hl,
+ * |v| <= hw of a dart centred at c with axis (cs, sn), for 8 pixels at once: the integral over u in [-hl, hl]
+ * of the length of [-hw, hw] inside the square's cross-section [l(u), h(u)], which is C(h) - C(l) with
+ * C = clamp(., -hw, hw). Between the u of consecutive square corners l and h are linear, so each piece is exact
+ * (clamped_mean); the slab that bounds a piece is read at its middle, so an edge nearly along u, whose slab
+ * range divides by nearly zero, is never evaluated at its own ends. Continuous in every input, and no branch
+ * depends on the lane. */
+float8 strip_rectangle_overlap(float8 corner_x, float corner_y, float2 c, float cs, float sn, float hl, float hw) {
+  const float8 qx = corner_x - c.x;
+  const float qy = corner_y - c.y;
+  const float8 origin = qx * cs + qy * sn;
+  /* The corners' u are origin + {0, cs, sn, cs + sn}, in the same order for every lane. */
+  const float low_pair = fmin(0.0f, cs), high_pair = fmax(0.0f, cs);
+  const float low_other = fmin(sn, cs + sn), high_other = fmax(sn, cs + sn);
+  const float middle_a = fmax(low_pair, low_other), middle_b = fmin(high_pair, high_other);
+  const float offsets[4] = {fmin(low_pair, low_other), fmin(middle_a, middle_b), fmax(middle_a, middle_b),
+                            fmax(high_pair, high_other)};
+  float8 area = (float8)(0.0f);
+  float8 start = clamp(origin + offsets[0], -hl, hl);
+  float8 at_start[4];
+  square_section(start, qx, qy, cs, sn, at_start);
+  for (int piece = 0; piece < 3; ++piece) {
+    const float8 end = clamp(origin + offsets[piece + 1], -hl, hl);
+    float8 at_middle[4], at_end[4];
+    square_section(0.5f * (start + end), qx, qy, cs, sn, at_middle);
+    square_section(end, qx, qy, cs, sn, at_end);
+    const int8 low_from_x = at_middle[0] > at_middle[2];
+    const int8 high_from_x = at_middle[1] < at_middle[3];
+    const float8 low = clamped_mean(select(at_start[2], at_start[0], low_from_x), select(at_end[2], at_end[0], low_from_x), hw);
+    const float8 high =
+        clamped_mean(select(at_start[3], at_start[1], high_from_x), select(at_end[3], at_end[1], high_from_x), hw);
+    area += (end - start) * (high - low);
+    start = end;
+    for (int r = 0; r < 4; ++r) at_start[r] = at_end[r];
+  }
+  return clamp(area, 0.0f, 1.0f);
+}
+
+/* noise[layer * pixels + i] = (d c, d): d = min(1, Σδ), c = Σδc / Σδ, premultiplied for the thick filter.
+ * A work-item takes 8 neighbouring pixels of a row as float8 lanes: a dart is tested once against the strip
+ * (its centre against the largest reach, then its own) and then for all 8 pixels at once; only the lanes on a
+ * dart's edge take the exact overlap. Each lane sums the darts in the order a single pixel's gather would. */
 __kernel void deposit_bold_noise(__global const float4* shape, __global const float4* size,
                                  __global const float4* color, __global const uint2* cell_ranges, int cell,
                                  int neighbours, float max_reach, int cells_x, int cells_y, int width, int height,
                                  __global float4* noise) {
-  const int x = get_global_id(0);
+  const int x = 8 * (int)get_global_id(0);
   const int y = get_global_id(1);
   if (x >= width || y >= height) return;
-  float density[LAYERS];
-  float3 pigment[LAYERS];
-  for (int l = 0; l < LAYERS; ++l) {
-    density[l] = 0.0f;
-    pigment[l] = (float3)(0.0f);
-  }
-  const float2 corner = (float2)((float)x, (float)y);
-  const float2 centre = corner + 0.5f;
-  const int cx = x / cell;
-  const int cy = y / cell;
-  /* Only the cells within `neighbours` of this one can hold a dart that reaches it. Most darts there are
-   * still out of reach: the largest reach rejects them on the centre alone, before their size is read. */
+  float8 density[LAYERS], red[LAYERS], green[LAYERS], blue[LAYERS];
+  for (int l = 0; l < LAYERS; ++l) density[l] = red[l] = green[l] = blue[l] = (float8)(0.0f);
+  const float8 centre_x = (float8)((float)x) + (float8)(0.5f, 1.5f, 2.5f, 3.5f, 4.5f, 5.5f, 6.5f, 7.5f);
+  const float centre_y = (float)y + 0.5f;
+  const int last = min(x + 7, width - 1);
+  const float first_centre = (float)x + 0.5f;
+  const float last_centre = (float)last + 0.5f;
+  /* Only the cells within `neighbours` of the strip's can hold a dart that reaches it. */
   const float max_reach_squared = max_reach * max_reach;
+  const int cy = y / cell;
   for (int ny = max(cy - neighbours, 0); ny <= min(cy + neighbours, cells_y - 1); ++ny) {
-    for (int nx = max(cx - neighbours, 0); nx <= min(cx + neighbours, cells_x - 1); ++nx) {
+    for (int nx = max(x / cell - neighbours, 0); nx <= min(last / cell + neighbours, cells_x - 1); ++nx) {
       const uint2 range = cell_ranges[ny * cells_x + nx];
       for (uint k = range.x; k < range.y; ++k) {
         const float4 s = shape[k];
-        const float2 q = centre - s.xy;
-        const float distance_squared = dot(q, q);
+        const float qy = centre_y - s.y;
+        const float nearest_x = s.x - clamp(s.x, first_centre, last_centre);
+        const float distance_squared = nearest_x * nearest_x + qy * qy;
         if (distance_squared > max_reach_squared) continue;
         const float4 z = size[k];
         if (distance_squared > z.z * z.z) continue;
         const float cs = s.z;
         const float sn = s.w;
-        const float u = fabs(q.x * cs + q.y * sn);
-        const float v = fabs(-q.x * sn + q.y * cs);
+        const float8 qx = centre_x - s.x;
+        const float8 u = fabs(qx * cs + qy * sn);
+        const float8 v = fabs(-qx * sn + qy * cs);
         /* Half the pixel diagonal decides between "all in", "all out" and an exact clip. */
         const float margin = 0.70710678f;
-        float delta;
-        if (u >= z.x + margin || v >= z.y + margin) continue;
-        if (u <= z.x - margin && v <= z.y - margin) {
-          delta = 1.0f;
-        } else {
-          delta = square_rectangle_overlap(corner, s.xy, cs, sn, z.x, z.y);
-        }
+        const int8 touches = (u < z.x + margin) & (v < z.y + margin);
+        if (!any(touches)) continue;
+        const int8 inside = (u <= z.x - margin) & (v <= z.y - margin);
+        float8 delta = select((float8)(0.0f), (float8)(1.0f), inside);
+        const int8 partial = touches & ~inside;
+        if (any(partial))
+          delta = select(delta, strip_rectangle_overlap(centre_x - 0.5f, (float)y, s.xy, cs, sn, z.x, z.y), partial);
         const float4 c = color[k];
         const int layer = (int)c.w;
         density[layer] += delta;
-        pigment[layer] += delta * c.xyz;
+        red[layer] += delta * c.x;
+        green[layer] += delta * c.y;
+        blue[layer] += delta * c.z;
       }
     }
   }
   const int pixels = width * height;
   for (int l = 0; l < LAYERS; ++l) {
-    const float d = fmin(1.0f, density[l]);
-    const float3 c = density[l] > 0.0f ? pigment[l] / density[l] : (float3)(0.0f);
-    noise[l * pixels + y * width + x] = (float4)(d * c, d);
+    float d[8], r[8], g[8], b[8];
+    vstore8(density[l], 0, d);
+    vstore8(red[l], 0, r);
+    vstore8(green[l], 0, g);
+    vstore8(blue[l], 0, b);
+    for (int lane = 0; lane <= last - x; ++lane) {
+      const float covered = fmin(1.0f, d[lane]);
+      const float3 c = d[lane] > 0.0f ? (float3)(r[lane], g[lane], b[lane]) / d[lane] : (float3)(0.0f);
+      noise[l * pixels + y * width + x + lane] = (float4)(covered * c, covered);
+    }
   }
 }

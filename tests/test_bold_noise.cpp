@@ -57,9 +57,16 @@ std::vector<float> deposit(std::vector<Dart> darts, ImageSize size, int layers, 
 TEST(BoldNoise, CoverageOfOneRectangleMatchesExactClipping) {
   Fresh fresh;
   const ImageSize size{48, 40};
-  for (int trial = 0; trial < 20; ++trial) {
+  for (int trial = 0; trial < 24; ++trial) {
     Dart d{fresh.uniform(12, 36), fresh.uniform(12, 28), fresh.uniform(-3.2f, 3.2f), fresh.uniform(0.3f, 9.0f),
            fresh.uniform(0.2f, 3.0f), 0.2f, 0.4f, 0.6f, 0};
+    // Axis-parallel darts on the pixel lattice: edges along pixel edges, direction components exactly zero.
+    if (trial < 4) {
+      d.x = std::round(d.x) + 0.5f * static_cast<float>(trial % 2);
+      d.y = std::round(d.y);
+      d.angle = trial < 2 ? 0.0f : 3.14159265f;
+      d.half_length = std::round(d.half_length) + 0.5f;
+    }
     const auto noise = deposit({d}, size, 1, 16);
     double mass = 0;
     for (int y = 0; y < size.height; ++y)

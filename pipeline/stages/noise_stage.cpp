@@ -55,7 +55,7 @@ void BoldNoiseStage::run(StageContext& context) {
   kernel.set_args(context.buffer("dart-shape"), context.buffer("dart-size"), context.buffer("dart-color"),
                   context.buffer("cell-ranges"), grid_.layout.cell, grid_.layout.neighbour_cells(), grid_.layout.reach,
                   grid_.cells_x, grid_.cells_y, size_.width, size_.height, context.buffer("noise"));
-  context.launch(kernel, static_cast<std::size_t>(size_.width), static_cast<std::size_t>(size_.height));
+  context.launch(kernel, static_cast<std::size_t>(size_.width + 7) / 8, static_cast<std::size_t>(size_.height));
 }
 
 }  // namespace pastel
