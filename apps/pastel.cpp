@@ -41,7 +41,7 @@ struct RenderArguments {
   std::string km_mode = "coverage";
   std::string saturated_on = "top";
   std::string filter = "fast";
-  double filter_band_mib = 128.0;
+  double filter_band_mib = 512.0;
   std::string device;
   std::string regions, region_presets;
   std::string profile, dump_stages;

@@ -224,7 +224,9 @@ TEST(FastThickFilter, MatchesItsOracleOnRandomInputs) {
   }
 }
 
-// Bands of 8 rows (with their halo) give what one band gives: the boxes see the same samples.
+// Bands of 8 rows (with their halo) give what one band gives: the boxes see the same samples. A band starts
+// its running sums at its own first row, so a stored half can round the other way: up to one half-precision
+// step (2^-11 of a value at most 1).
 TEST(FastThickFilter, BandsOfRowsMatchTheWholeImage) {
   Fresh fresh;
   const ImageSize size{fresh.integer(20, 50), fresh.integer(60, 90)};
@@ -237,7 +239,7 @@ TEST(FastThickFilter, BandsOfRowsMatchTheWholeImage) {
   const auto bands = run_filter(in, stroke, banded);
   for (std::size_t i = 0; i < whole.size(); ++i) {
     if (i % 4 != 3 && whole[i / 4 * 4 + 3] < 0.05f) continue;
-    ASSERT_NEAR(bands[i], whole[i], 1e-4) << "value " << i;
+    ASSERT_NEAR(bands[i], whole[i], 5e-4) << "value " << i;
   }
 }
 

@@ -72,7 +72,7 @@ std::vector<DirectionGroup> direction_groups(const std::vector<StrokeRow>& rows,
 
 int default_orientations(int along, int across) {
   const double ratio = (2.0 * along + 1) / (2.0 * across + 1);
-  return std::clamp(static_cast<int>(std::lround(kOrientationsPerAspect * ratio)), 16, 24);
+  return std::clamp(static_cast<int>(std::lround(kOrientationsPerAspect * ratio)), 12, 24);
 }
 
 FilterMethod parse_filter_method(const std::string& name) {

@@ -19,7 +19,8 @@ constexpr int kMaxFilterOrientations = 64;
 
 // The fast filter's directions for a box of half length S and half width T: a thin box resolves finer
 // angles (the exact filter's few angular samples stay distinct lines), so K grows with (2S+1)/(2T+1), from
-// 16 (smearing rows) to 24 (thin ones: more only moves them past the exact filter's own rounding).
+// 12 (smearing rows: a wide box hides a 15-degree step; 16 measured no better) to 24 (thin ones: more only
+// moves them past the exact filter's own rounding).
 int default_orientations(int along, int across);
 
 struct ThickFilterOptions {
@@ -30,9 +31,9 @@ struct ThickFilterOptions {
   bool sharp_boundaries = false;     // never integrate across a segmentation boundary (exact method only)
   int orientations = 0;              // fast method: directions over 180 degrees (0: per (S, T), see below)
   float sample_offset = 0.0f;        // exact method: sub-pixel phase of the sampling lattice (see accuracy)
-  // Fast method: the working set of one band of rows. Large enough that the halo rows cost little, small
-  // enough for any device (and for the caches of a CPU one).
-  std::size_t band_bytes = std::size_t{128} << 20;
+  // Fast method: the working set of one band of rows. Large enough that the halo rows and the cross boxes
+  // redone per band cost little (1024x678 is one band), small enough for any device.
+  std::size_t band_bytes = std::size_t{512} << 20;
   int intensity_bins = 0;            // fast method: levels of the bilateral weight (0: from σ2)
 };
 
