@@ -157,6 +157,9 @@ __kernel void oriented_accumulate(__global const half* boxed, __global const flo
       for (int m = max(lo, start - half_length); m < min(start + half_length, hi + 1); ++m) ADD_SAMPLE(m, +=)
       window_valid = true;
     }
+    float pending[CHUNK * PLANE];
+    int pending_pixel[CHUNK];
+    int pending_count = 0;
     for (int m = start; m <= end; ++m) {
       if (m + half_length <= hi) ADD_SAMPLE(m + half_length, +=)
       const int n = MINOR_AT(m);
@@ -176,11 +179,16 @@ __kernel void oriented_accumulate(__global const half* boxed, __global const flo
             const float a = share * mix(coefficients[row * BINS + b], coefficients[(row + 1) * BINS + b], f);
             for (int c = 0; c < PLANE; ++c) mixed[c] += a * values[b * PLANE + c];
           }
-          for (int c = 0; c < PLANE; ++c) acc[i * PLANE + c] += mixed[c];
+          for (int c = 0; c < PLANE; ++c) pending[pending_count * PLANE + c] = mixed[c];
+          pending_pixel[pending_count++] = i;
         }
       }
       if (m - half_length >= lo) ADD_SAMPLE(m - half_length, -=)
     }
+    /* The chunk's additions to acc in one tight loop: their loads are independent, so their cache misses
+     * overlap instead of each waiting behind a step of the walk. */
+    for (int p = 0; p < pending_count; ++p)
+      for (int c = 0; c < PLANE; ++c) acc[pending_pixel[p] * PLANE + c] += pending[p * PLANE + c];
   }
 #undef ADD_SAMPLE
 #undef PIXEL_AT
