@@ -96,7 +96,8 @@ ThickFilterStage::ThickFilterStage(ImageSize size, int layers, ThickFilterOption
 
 int ThickFilterStage::largest_orientations() const {
   std::size_t largest = 1;
-  for (const auto& group : direction_groups(rows_, options_.orientations)) largest = std::max(largest, group.passes.size());
+  for (const auto& group : direction_groups(rows_, options_.orientations))
+    largest = std::max(largest, group.passes.size());
   return static_cast<int>(largest);
 }
 
@@ -124,14 +125,15 @@ int ThickFilterStage::band_rows() const {
 }
 
 std::vector<BufferSpec> ThickFilterStage::specs(const Blackboard&) const {
-  const ImageSize band = exact() ? ImageSize{1, 1}
-                                 : ImageSize{size_.width, std::min(size_.height, band_rows() + 2 * halo_rows())};
+  const ImageSize band =
+      exact() ? ImageSize{1, 1} : ImageSize{size_.width, std::min(size_.height, band_rows() + 2 * halo_rows())};
+  const ImageSize copies = exact() || single_band() ? ImageSize{1, 1} : band;
   return {image_buffer(target_, size_, sizeof(float) * 4, View::Layers, layers_),
           {"thick-filter-weights", (kIntensitySteps + 1) * sizeof(float)},
-          image_buffer("band-noise", band, sizeof(float) * 4, View::None, layers_),
-          image_buffer("band-luma", band, sizeof(float)),
-          image_buffer("band-direction", band, sizeof(float) * 2),
-          image_buffer("band-param-labels", band, 1),
+          image_buffer("band-noise", copies, sizeof(float) * 4, View::None, layers_),
+          image_buffer("band-luma", copies, sizeof(float)),
+          image_buffer("band-direction", copies, sizeof(float) * 2),
+          image_buffer("band-param-labels", copies, 1),
           image_buffer("oriented-weighted", band, sizeof(cl_half) * level_vectors() * 8),
           image_buffer("oriented-boxed", band, sizeof(cl_half) * level_vectors() * 8),
           image_buffer("oriented-shares", band, sizeof(cl_half) * static_cast<std::size_t>(largest_orientations())),
@@ -184,11 +186,10 @@ void ThickFilterStage::run_exact(StageContext& context) {
 }
 
 void ThickFilterStage::run_fast(StageContext& context) {
-  const std::string defines = "-DLAYERS=" + std::to_string(layers_) + " -DBINS=" +
-                              std::to_string(levels()) + " -DMAX_ORIENTATIONS=" +
-                              std::to_string(kMaxFilterOrientations) + " -DMAX_ANGLES=" + std::to_string(kMaxAngles) +
-                              " -DCOEFFICIENT_STEPS=" +
-                              std::to_string(kCoefficientSteps);
+  const std::string defines = "-DLAYERS=" + std::to_string(layers_) + " -DBINS=" + std::to_string(levels()) +
+                              " -DMAX_ORIENTATIONS=" + std::to_string(kMaxFilterOrientations) +
+                              " -DMAX_ANGLES=" + std::to_string(kMaxAngles) +
+                              " -DCOEFFICIENT_STEPS=" + std::to_string(kCoefficientSteps);
   upload(context, "oriented-coefficients",
          fit_bilateral_levels(options_.intensity_sigma, levels(), kCoefficientSteps).coefficients);
   // Each stroke row's angular samples, as the exact filter takes them: 2 ceil(τ / step) + 1 over [-τ, τ].
@@ -202,7 +203,8 @@ void ThickFilterStage::run_fast(StageContext& context) {
     const float sigma = options_.angle_sigma_ratio * spread;
     angle_counts[r] = count;
     for (int a = 0; a < count; ++a) {
-      const float theta = count > 1 ? -spread + 2.0f * spread * static_cast<float>(a) / static_cast<float>(count - 1) : 0.0f;
+      const float theta =
+          count > 1 ? -spread + 2.0f * spread * static_cast<float>(a) / static_cast<float>(count - 1) : 0.0f;
       const float weight = count > 1 ? std::exp(-theta * theta / (2.0f * sigma * sigma)) : 1.0f;
       angles[r * kMaxAngles + static_cast<std::size_t>(a)] = cl_float2{{theta, weight}};
     }
@@ -223,7 +225,8 @@ void ThickFilterStage::run_fast(StageContext& context) {
   const auto copy_rows = [&](const std::string& from, const std::string& to, std::size_t bytes_per_pixel, int planes,
                              int top, int rows, int band_rows_held) {
     for (int plane = 0; plane < planes; ++plane) {
-      const std::size_t source_offset = (static_cast<std::size_t>(plane) * size_.pixels() + top * width) * bytes_per_pixel;
+      const std::size_t source_offset =
+          (static_cast<std::size_t>(plane) * size_.pixels() + top * width) * bytes_per_pixel;
       const std::size_t target_offset = static_cast<std::size_t>(plane) * band_rows_held * width * bytes_per_pixel;
       context.record(context.queue().enqueue_copy_buffer(context.buffer(from), context.buffer(to), source_offset,
                                                          target_offset, rows * width * bytes_per_pixel));
@@ -231,26 +234,32 @@ void ThickFilterStage::run_fast(StageContext& context) {
   };
   const int band = band_rows(), halo = halo_rows();
   const int held_rows = std::min(size_.height, band + 2 * halo);
+  const bool in_place = single_band();
+  auto& noise = context.buffer(in_place ? source_ : "band-noise");
+  auto& luma = context.buffer(in_place ? "luma" : "band-luma");
+  auto& direction = context.buffer(in_place ? "direction" : "band-direction");
+  auto& param_labels = context.buffer(in_place ? "param-labels" : "band-param-labels");
   for (int first = 0; first < size_.height; first += band) {
     const int last = std::min(size_.height, first + band);
     const int top = std::max(0, first - halo);
     const int rows = std::min(size_.height, last + halo) - top;
     const int band_pixels = rows * size_.width;
-    copy_rows(source_, "band-noise", sizeof(float) * 4, layers_, top, rows, held_rows);
-    copy_rows("luma", "band-luma", sizeof(float), 1, top, rows, held_rows);
-    copy_rows("direction", "band-direction", sizeof(float) * 2, 1, top, rows, held_rows);
-    copy_rows("param-labels", "band-param-labels", 1, 1, top, rows, held_rows);
+    if (!in_place) {
+      copy_rows(source_, "band-noise", sizeof(float) * 4, layers_, top, rows, held_rows);
+      copy_rows("luma", "band-luma", sizeof(float), 1, top, rows, held_rows);
+      copy_rows("direction", "band-direction", sizeof(float) * 2, 1, top, rows, held_rows);
+      copy_rows("param-labels", "band-param-labels", 1, 1, top, rows, held_rows);
+    }
     const float zero = 0.0f;
     context.record(context.queue().enqueue_fill_buffer(sums, &zero, sizeof(zero), 0, sums.size()));
-    weigh.set_args(context.buffer("band-noise"), context.buffer("band-luma"), band_pixels, held_rows * size_.width,
-                   inverse_two_sigma_squared, context.buffer("oriented-weighted"));
+    weigh.set_args(noise, luma, band_pixels, held_rows * size_.width, inverse_two_sigma_squared,
+                   context.buffer("oriented-weighted"));
     context.launch(weigh, static_cast<std::size_t>(band_pixels));
     for (const auto& group : groups) {
       const auto& passes = group.passes;
-      shares.set_args(context.buffer("band-direction"), context.buffer("band-param-labels"), context.buffer("strokes"),
-                      band_pixels, group.along, group.across, static_cast<int>(passes.size()),
-                      context.buffer("oriented-angles"), context.buffer("oriented-angle-counts"),
-                      context.buffer("oriented-shares"));
+      shares.set_args(direction, param_labels, context.buffer("strokes"), band_pixels, group.along, group.across,
+                      static_cast<int>(passes.size()), context.buffer("oriented-angles"),
+                      context.buffer("oriented-angle-counts"), context.buffer("oriented-shares"));
       context.launch(shares, static_cast<std::size_t>(band_pixels));
       for (std::size_t p = 0; p < passes.size(); ++p) {
         const DirectionPass& pass = passes[p];
@@ -265,10 +274,11 @@ void ThickFilterStage::run_fast(StageContext& context) {
         const int origin = pass.x_major ? 0 : top;
         const double ends[2] = {std::round(static_cast<double>(origin) * pass.slope),
                                 std::round(static_cast<double>(origin + majors - 1) * pass.slope)};
-        const int low = static_cast<int>(std::min(ends[0], ends[1])), high = static_cast<int>(std::max(ends[0], ends[1]));
-        accumulate.set_args(boxed, context.buffer("band-luma"), context.buffer("oriented-shares"), size_.width, rows,
-                            pass.x_major ? 1 : 0, pass.slope, origin, -high - 1, pass.half_length, pass.k,
-                            pass.count_scale, context.buffer("oriented-coefficients"), sums);
+        const int low = static_cast<int>(std::min(ends[0], ends[1])),
+                  high = static_cast<int>(std::max(ends[0], ends[1]));
+        accumulate.set_args(boxed, luma, context.buffer("oriented-shares"), size_.width, rows, pass.x_major ? 1 : 0,
+                            pass.slope, origin, -high - 1, pass.half_length, pass.k, pass.count_scale,
+                            context.buffer("oriented-coefficients"), sums);
         context.launch(accumulate, static_cast<std::size_t>(minors + high - low + 2), 0, 4);
       }
     }

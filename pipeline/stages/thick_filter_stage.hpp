@@ -34,7 +34,7 @@ struct ThickFilterOptions {
   // Fast method: the working set of one band of rows. Large enough that the halo rows and the cross boxes
   // redone per band cost little (1024x678 is one band), small enough for any device.
   std::size_t band_bytes = std::size_t{512} << 20;
-  int intensity_bins = 0;            // fast method: levels of the bilateral weight (0: from σ2)
+  int intensity_bins = 0;  // fast method: levels of the bilateral weight (0: from σ2)
 };
 
 // The thick convolution filter (eq. 4) of every layer's premultiplied noise ("filtered": (C, D)). `rows` is
@@ -56,6 +56,8 @@ class ThickFilterStage : public Stage {
   // buffers stay within a fixed budget at any image size.
   int band_rows() const;
   int halo_rows() const;
+  // One band covers the image: the filter reads the inputs in place instead of copies of their rows.
+  bool single_band() const { return band_rows() >= size_.height; }
   std::size_t fast_bytes_per_pixel() const;
   bool exact() const { return options_.method == FilterMethod::Exact || options_.sharp_boundaries; }
   void run_exact(StageContext& context);
