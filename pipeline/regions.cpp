@@ -6,37 +6,45 @@ namespace pastel {
 
 namespace {
 
-// Union-find with path halving and union by size; the partition does not depend on which root wins.
+// Union-find with path halving and union by size; the partition does not depend on which root wins. A
+// node keeps its root's merge threshold Int(C) + k / |C| beside its parent and size, so testing an edge touches
+// one 12-byte record per endpoint and divides nothing.
 class DisjointSets {
  public:
-  explicit DisjointSets(std::size_t n) : parent_(n), size_(n, 1), internal_(n, 0.0f) {
-    std::iota(parent_.begin(), parent_.end(), 0u);
+  DisjointSets(std::size_t n, float k) : nodes_(n), k_(k) {
+    for (std::size_t i = 0; i < n; ++i) nodes_[i] = {static_cast<std::uint32_t>(i), 1, k};
   }
   std::uint32_t find(std::uint32_t x) {
-    while (parent_[x] != x) {
-      parent_[x] = parent_[parent_[x]];
-      x = parent_[x];
+    while (nodes_[x].parent != x) {
+      nodes_[x].parent = nodes_[nodes_[x].parent].parent;
+      x = nodes_[x].parent;
     }
     return x;
   }
-  std::uint32_t join(std::uint32_t a, std::uint32_t b, float weight) {
-    if (size_[a] < size_[b]) std::swap(a, b);
-    parent_[b] = a;
-    size_[a] += size_[b];
-    internal_[a] = weight;
-    return a;
+  // Edges arrive in increasing weight, so the merged set's largest internal edge is `weight`.
+  void join(std::uint32_t a, std::uint32_t b, float weight) {
+    if (nodes_[a].size < nodes_[b].size) std::swap(a, b);
+    nodes_[b].parent = a;
+    nodes_[a].size += nodes_[b].size;
+    nodes_[a].threshold = weight + k_ / static_cast<float>(nodes_[a].size);
   }
-  std::uint32_t size(std::uint32_t root) const { return size_[root]; }
-  float internal(std::uint32_t root) const { return internal_[root]; }
+  // Points every node at its root, so that later finds are one step.
+  void flatten() {
+    for (std::uint32_t x = 0; x < nodes_.size(); ++x) nodes_[x].parent = find(x);
+  }
+  std::uint32_t size(std::uint32_t root) const { return nodes_[root].size; }
+  float threshold(std::uint32_t root) const { return nodes_[root].threshold; }
 
  private:
-  std::vector<std::uint32_t> parent_;
-  std::vector<std::uint32_t> size_;
-  std::vector<float> internal_;
+  struct Node {
+    std::uint32_t parent, size;
+    float threshold;
+  };
+  std::vector<Node> nodes_;
+  float k_;
 };
 
 constexpr std::uint32_t kNoEdge = 0xffffffu;
-constexpr int kOffsets[4][2] = {{1, 0}, {1, 1}, {0, 1}, {-1, 1}};
 
 }  // namespace
 
@@ -45,13 +53,13 @@ std::vector<std::uint32_t> felzenszwalb_from_sorted_edges(const std::vector<std:
                                                           int height, const SegmentOptions& options,
                                                           std::uint32_t* region_count) {
   const std::size_t pixels = static_cast<std::size_t>(width) * height;
-  DisjointSets sets(pixels);
+  DisjointSets sets(pixels, options.k);
+  // Edge 4p + d joins pixel p to its neighbour right, down-right, down or down-left.
+  const std::uint32_t step[4] = {1u, static_cast<std::uint32_t>(width) + 1u, static_cast<std::uint32_t>(width),
+                                 static_cast<std::uint32_t>(width) - 1u};
   const auto endpoints = [&](std::uint32_t edge) {
     const std::uint32_t p = edge / 4;
-    const auto d = edge % 4;
-    const int x = static_cast<int>(p % width) + kOffsets[d][0];
-    const int y = static_cast<int>(p / width) + kOffsets[d][1];
-    return std::make_pair(p, static_cast<std::uint32_t>(y * width + x));
+    return std::make_pair(p, p + step[edge % 4]);
   };
   const float inverse_scale = 1.0f / options.key_scale;
   std::size_t valid = 0;
@@ -63,11 +71,10 @@ std::vector<std::uint32_t> felzenszwalb_from_sorted_edges(const std::vector<std:
     const auto b = sets.find(q);
     if (a == b) continue;
     const float weight = static_cast<float>(keys[e]) * inverse_scale;
-    const float threshold_a = sets.internal(a) + options.k / static_cast<float>(sets.size(a));
-    const float threshold_b = sets.internal(b) + options.k / static_cast<float>(sets.size(b));
-    if (weight < std::min(threshold_a, threshold_b)) sets.join(a, b, weight);
+    if (weight < std::min(sets.threshold(a), sets.threshold(b))) sets.join(a, b, weight);
   }
   const auto min_size = static_cast<std::uint32_t>(std::max(0, options.min_size));
+  sets.flatten();
   for (std::size_t e = 0; e < valid; ++e) {
     const auto [p, q] = endpoints(edge_ids[e]);
     const auto a = sets.find(p);
