@@ -13,8 +13,8 @@
 
 #include "apps/image_io.hpp"
 #include "bench/raw_image.hpp"
-#include "pipeline/styles.hpp"
 #include "pipeline/stages/load_stage.hpp"
+#include "pipeline/styles.hpp"
 
 namespace {
 
@@ -36,9 +36,7 @@ const cv::Mat& sample_bgr(int width, int height) {
   return mat;
 }
 
-std::shared_ptr<const RawImage> sample(int width, int height) {
-  return bench::raw_image(sample_bgr(width, height));
-}
+std::shared_ptr<const RawImage> sample(int width, int height) { return bench::raw_image(sample_bgr(width, height)); }
 
 StyleOptions building() {
   StyleOptions options;
@@ -57,12 +55,10 @@ StyleOptions style_options(Style style) {
 // Compiles (or loads) every program a style uses, on a small image, so the timed runs are warm.
 void warm_up(Style style, const StyleOptions& options) { render(bench_runtime(), style, sample(96, 64), options); }
 
-// Runs a whole style with its default preset; reports the wall time of the run and every stage's time as a
-// counter.
-void BM_Style(benchmark::State& state, Style style) {
+// Times whole renders of one style: the wall time of each run, and every stage's time (with its kernels' times
+// "k.stage.kernel" and launches "n.stage.kernel") averaged over the runs as counters.
+void time_renders(benchmark::State& state, Style style, const StyleOptions& options) {
   const auto image = sample(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
-  const auto options = style_options(style);
-  render(bench_runtime(), style, image, options);  // compile and cache the kernels outside the timing
   std::map<std::string, double> stage_ms;
   for (auto _ : state) {
     const auto rendering = render(bench_runtime(), style, image, options);
@@ -77,6 +73,13 @@ void BM_Style(benchmark::State& state, Style style) {
     state.counters[name + "_ms"] = benchmark::Counter(ms, benchmark::Counter::kAvgIterations);
   }
   state.counters["megapixels"] = static_cast<double>(image->size.pixels()) / 1e6;
+}
+
+// A whole style with its default preset.
+void BM_Style(benchmark::State& state, Style style) {
+  const auto options = style_options(style);
+  warm_up(style, options);
+  time_renders(state, style, options);
 }
 
 // Time and peak device memory of one style from 256x256 to 4096x4096 (one run per size past 1024).
@@ -94,20 +97,12 @@ void BM_Scaling(benchmark::State& state, Style style) {
   state.counters["megapixels"] = static_cast<double>(image->size.pixels()) / 1e6;
 }
 
-
 // The pastel style with one Table 1 preset (fast filter), whole: the "every preset under 1 s" target.
 void BM_Preset(benchmark::State& state, const std::string& preset) {
-  const auto image = sample(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
   StyleOptions options;
   options.region_strokes = {find_preset(preset).stroke};
   warm_up(Style::Pastel, options);
-  double filter_ms = 0;
-  for (auto _ : state) {
-    const auto report = render(bench_runtime(), Style::Pastel, image, options).report;
-    state.SetIterationTime(report.wall_ms / 1000.0);
-    for (const auto& stage : report.stages) filter_ms += stage.name == "thick-filter" ? stage.ms() : 0.0;
-  }
-  state.counters["thick-filter_ms"] = benchmark::Counter(filter_ms, benchmark::Counter::kAvgIterations);
+  time_renders(state, Style::Pastel, options);
 }
 
 // The thick filter stage alone (inside a pastel render), exact or fast, for one preset.
@@ -155,8 +150,8 @@ void BM_DeviceCopy(benchmark::State& state) {
   kernel.set_args(source, target, count);
   launch_ms(kernel, static_cast<std::size_t>(count));
   for (auto _ : state) state.SetIterationTime(launch_ms(kernel, static_cast<std::size_t>(count)) / 1000.0);
-  state.counters["GBps"] = benchmark::Counter(2.0 * static_cast<double>(bytes) * static_cast<double>(state.iterations()),
-                                              benchmark::Counter::kIsRate);
+  state.counters["GBps"] = benchmark::Counter(
+      2.0 * static_cast<double>(bytes) * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 
 // Arithmetic throughput: 64 flops a round, 4096 rounds, on 65 536 work-items.
@@ -179,7 +174,7 @@ void BM_Segmentation(benchmark::State& state) {
     Graph graph;
     graph.emplace<LoadStage>(image, std::array<float, 3>{1, 1, 1});
     graph.emplace<EtfStage>(image->size, EtfOptions{1.0f, 5, 0, 1.0f});
-    add_segmentation(graph, image->size, SegmentOptions{});
+    add_segmentation(graph, image->size, SegmentOptions{}, [] {});
     Executor executor(bench_runtime());
     double ms = 0;
     for (const auto& stage : executor.run(graph).stages) {
@@ -254,17 +249,31 @@ BENCHMARK(BM_OpenCVStylization)->Apply(sizes)->Iterations(1);
 const bool presets_registered = [] {
   for (const auto& preset : presets()) {
     benchmark::RegisterBenchmark(("BM_Preset/" + preset.name).c_str(), BM_Preset, preset.name)
-        ->Args({1024, 678})->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(1);
+        ->Args({1024, 678})
+        ->UseManualTime()
+        ->Unit(benchmark::kMillisecond)
+        ->Iterations(1);
   }
   // The fast filter at every size for the representative rows; the exact one where it takes seconds, not minutes.
   for (const std::string preset : {"building", "sky", "skin", "all-smearing"}) {
     benchmark::RegisterBenchmark(("BM_ThickFilter/fast/" + preset).c_str(), BM_ThickFilter, preset, FilterMethod::Fast)
-        ->Apply(sizes)->Iterations(1);
-    benchmark::RegisterBenchmark(("BM_ThickFilter/exact/" + preset).c_str(), BM_ThickFilter, preset, FilterMethod::Exact)
-        ->Args({512, 512})->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(3);
+        ->Apply(sizes)
+        ->Iterations(1);
+    benchmark::RegisterBenchmark(("BM_ThickFilter/exact/" + preset).c_str(), BM_ThickFilter, preset,
+                                 FilterMethod::Exact)
+        ->Args({512, 512})
+        ->UseManualTime()
+        ->Unit(benchmark::kMillisecond)
+        ->Iterations(1)
+        ->Repetitions(3);
   }
   benchmark::RegisterBenchmark("BM_ThickFilter/exact/building", BM_ThickFilter, "building", FilterMethod::Exact)
-      ->Args({1024, 678})->Args({1920, 1080})->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(3);
+      ->Args({1024, 678})
+      ->Args({1920, 1080})
+      ->UseManualTime()
+      ->Unit(benchmark::kMillisecond)
+      ->Iterations(1)
+      ->Repetitions(3);
   return true;
 }();
 void scaling_sizes(benchmark::internal::Benchmark* bench) {

@@ -6,8 +6,8 @@
 #include "pipeline/stages/darts_stage.hpp"
 #include "pipeline/stages/directions_stage.hpp"
 #include "pipeline/stages/load_stage.hpp"
-#include "pipeline/stages/segment_stage.hpp"
 #include "pipeline/stages/pencil_stage.hpp"
+#include "pipeline/stages/segment_stage.hpp"
 #include "pipeline/stages/stroke_stage.hpp"
 
 namespace pastel {
@@ -32,7 +32,8 @@ void validate(const StyleOptions& options, ImageSize size) {
   require(size.pixels() < (std::size_t{1} << 29), "the image is too large (over 512 megapixels)");
   require(!options.region_strokes.empty() && options.region_strokes.size() <= 256, "between 1 and 256 region presets");
   for (const auto& stroke : options.region_strokes) validate(stroke);
-  require(!options.region_map || options.region_map->size() == size.pixels(), "the region map must match the image size");
+  require(!options.region_map || options.region_map->size() == size.pixels(),
+          "the region map must match the image size");
   require(options.etf.radius >= 1 && options.etf.radius <= 20, "--etf-radius must be in [1, 20]");
   require(options.etf.iterations >= 0 && options.etf.iterations <= 10, "--etf-iterations must be in [0, 10]");
   require(options.segment.sigma >= 0.1f && options.segment.sigma <= 10.0f, "--seg-sigma must be in [0.1, 10]");
@@ -49,30 +50,37 @@ void validate(const StyleOptions& options, ImageSize size) {
   require(options.filter.orientations == 0 ||
               (options.filter.orientations >= 4 && options.filter.orientations <= kMaxFilterOrientations),
           "--filter-orientations must be 0 (from S and T) or in [4, 64]");
-  require(options.filter.intensity_bins == 0 || (options.filter.intensity_bins >= 2 && options.filter.intensity_bins <= 16),
-          "--filter-bins must be 0 (from --intensity-sigma) or in [2, 16]");
+  require(
+      options.filter.intensity_bins == 0 || (options.filter.intensity_bins >= 2 && options.filter.intensity_bins <= 16),
+      "--filter-bins must be 0 (from --intensity-sigma) or in [2, 16]");
   const auto& pencil = options.pencil;
   require(pencil.noise.lambda1 >= 0.0f && pencil.noise.lambda1 <= 1.0f, "--lambda1 must be in [0, 1]");
   require(pencil.noise.lambda2 >= 0.0f && pencil.noise.lambda2 <= 1.0f, "--lambda2 must be in [0, 1]");
-  for (float level : {pencil.noise.max1, pencil.noise.max2}) require(level >= 0.0f && level <= 255.0f, "--noise-max must be in [0, 255]");
-  for (float level : {pencil.noise.min1, pencil.noise.min2}) require(level <= 255.0f, "--noise-min must be at most 255 (negative: the region mean)");
+  for (float level : {pencil.noise.max1, pencil.noise.max2})
+    require(level >= 0.0f && level <= 255.0f, "--noise-max must be in [0, 255]");
+  for (float level : {pencil.noise.min1, pencil.noise.min2})
+    require(level <= 255.0f, "--noise-min must be at most 255 (negative: the region mean)");
   require(pencil.lic.steps >= 0 && pencil.lic.steps <= 200, "--lic-length must be in [0, 200]");
   require(pencil.lic.step > 0.05f && pencil.lic.step <= 4.0f, "--lic-step must be in (0.05, 4]");
   require(pencil.outline >= 0.0f && pencil.outline <= 1.0f, "--outline must be in [0, 1]");
   const auto& colored = options.colored;
-  require(colored.palette.pencils.size() >= 2 && colored.palette.pencils.size() <= 64, "a palette needs 2 to 64 colours");
+  require(colored.palette.pencils.size() >= 2 && colored.palette.pencils.size() <= 64,
+          "a palette needs 2 to 64 colours");
   require(!colored.search.transparencies.empty(), "at least one transparency");
-  for (float t : colored.search.transparencies) require(t > 0.0f && t < 1.0f, "--transparency values must be in (0, 1)");
+  for (float t : colored.search.transparencies)
+    require(t > 0.0f && t < 1.0f, "--transparency values must be in (0, 1)");
   require(colored.hatch_degrees >= -180.0f && colored.hatch_degrees <= 180.0f, "--hatch-angle must be in [-180, 180]");
   require(colored.lic.steps >= 0 && colored.lic.steps <= 200, "--lic-length must be in [0, 200]");
   require(options.segment.variation_threshold >= 0.0f && options.segment.variation_threshold <= 1.0f,
           "--variation-threshold must be in [0, 1]");
 }
 
-void add_segmentation(Graph& graph, ImageSize size, const SegmentOptions& options) {
+void add_segmentation(Graph& graph, ImageSize size, const SegmentOptions& options,
+                      const std::function<void()>& alongside) {
   graph.emplace<SegmentBlurStage>(size, options);
   graph.emplace<SegmentEdgesStage>(size, options);
   graph.emplace<SegmentSortStage>(size);
+  alongside();
   graph.emplace<SegmentUnionFindStage>(size, options);
   graph.emplace<SegmentRegionsStage>(size, options);
 }
@@ -81,8 +89,10 @@ void build_pastel_graph(Graph& graph, std::shared_ptr<const RawImage> image, con
   const ImageSize size = image->size;
   const auto rows = stroke_rows(options.region_strokes);
   graph.emplace<LoadStage>(image, options.composite.paper_color);
-  graph.emplace<EtfStage>(size, options.etf);
-  add_segmentation(graph, size, options.segment);
+  add_segmentation(graph, size, options.segment, [&] {
+    graph.emplace<EtfStage>(size, options.etf);
+    graph.emplace<PaperStage>(size, options.seed);
+  });
   graph.emplace<DirectionsStage>(size, DirectionRule::Pastel, "etf", options.flat_threshold);
   graph.emplace<StrokeParametersStage>(size, rows, options.region_map);
   const auto grid = dart_grid(size.width, size.height, dart_layout(rows));
@@ -91,7 +101,6 @@ void build_pastel_graph(Graph& graph, std::shared_ptr<const RawImage> image, con
   graph.emplace<ColorCoordinationStage>(size, options.layers, options.coordination, options.seed);
   graph.emplace<BoldNoiseStage>(size, options.layers, grid);
   graph.emplace<ThickFilterStage>(size, options.layers, options.filter, rows);
-  graph.emplace<PaperStage>(size, options.seed);
   graph.emplace<CompositeStage>(size, options.layers, options.composite);
   graph.keep("picture");
 }
@@ -103,8 +112,10 @@ void build_pencil_graph(Graph& graph, std::shared_ptr<const RawImage> image, con
   // No ETF iterations: the per-pixel field is the Sobel tangent itself, as the paper has it.
   EtfOptions sobel = options.etf;
   sobel.iterations = 0;
-  graph.emplace<EtfStage>(size, sobel);
-  add_segmentation(graph, size, options.segment);
+  add_segmentation(graph, size, options.segment, [&] {
+    graph.emplace<EtfStage>(size, sobel);
+    graph.emplace<PaperStage>(size, options.seed);
+  });
   graph.emplace<DirectionsStage>(size, classic ? DirectionRule::Classic : DirectionRule::Pencil, "etf", 0.0f,
                                  options.seed);
   PencilNoiseOptions noise = options.pencil.noise;
@@ -113,7 +124,6 @@ void build_pencil_graph(Graph& graph, std::shared_ptr<const RawImage> image, con
   graph.emplace<LicStage>(size, options.pencil.lic);
   graph.emplace<OutlinesStage>(size, options.pencil.outline);
   graph.emplace<PencilLayerStage>(size, options.pencil.graphite);
-  graph.emplace<PaperStage>(size, options.seed);
   CompositeOptions composite = options.composite;
   // Graphite darkens the paper in proportion to its density: the tone follows the LIC result linearly.
   composite.mode = Compositing::Alpha;
@@ -127,8 +137,10 @@ void build_colored_pencil_graph(Graph& graph, std::shared_ptr<const RawImage> im
   graph.emplace<LoadStage>(image, colored.composite.paper_color);
   EtfOptions sobel = options.etf;
   sobel.iterations = 0;
-  graph.emplace<EtfStage>(size, sobel);
-  add_segmentation(graph, size, options.segment);
+  add_segmentation(graph, size, options.segment, [&] {
+    graph.emplace<EtfStage>(size, sobel);
+    graph.emplace<PaperStage>(size, options.seed);
+  });
   // Bottom strokes: the texture direction, or a random one per region without one; top strokes turned.
   graph.emplace<DirectionsStage>(size, DirectionRule::Classic, "etf", 0.0f, options.seed);
   graph.emplace<DirectionsStage>(size, DirectionRule::Classic, "etf", 0.0f, options.seed, "direction-top",
@@ -143,7 +155,6 @@ void build_colored_pencil_graph(Graph& graph, std::shared_ptr<const RawImage> im
   lic.sharp_boundaries = colored.sharp_boundaries;
   graph.emplace<LicStage>(size, lic, "noise-bottom", "direction", "lic-bottom");
   graph.emplace<LicStage>(size, lic, "noise-top", "direction-top", "lic-top");
-  graph.emplace<PaperStage>(size, options.seed);
   graph.emplace<KmCompositeStage>(size, colored.palette, colored.composite);
   graph.keep("picture");
 }

@@ -1,19 +1,20 @@
 #pragma once
 #include <array>
 #include <cstdint>
-#include <string>
+#include <functional>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "pipeline/graph.hpp"
 #include "pipeline/image.hpp"
+#include "pipeline/palette.hpp"
 #include "pipeline/presets.hpp"
 #include "pipeline/regions.hpp"
+#include "pipeline/stages/colored_pencil_stage.hpp"
 #include "pipeline/stages/composite_stage.hpp"
 #include "pipeline/stages/etf_stage.hpp"
 #include "pipeline/stages/noise_stage.hpp"
-#include "pipeline/palette.hpp"
-#include "pipeline/stages/colored_pencil_stage.hpp"
 #include "pipeline/stages/pencil_stage.hpp"
 #include "pipeline/stages/thick_filter_stage.hpp"
 
@@ -64,8 +65,10 @@ struct StyleOptions {
 void validate(const StyleOptions& options, ImageSize size);
 
 // Felzenszwalb-Huttenlocher segmentation of "rgb" into "labels", the region table and "boundaries"; the
-// region table also needs "gradient" (from the ETF stage).
-void add_segmentation(Graph& graph, ImageSize size, const SegmentOptions& options);
+// region table also needs "gradient" (from the ETF stage). `alongside` adds the stages that need no regions
+// (the ETF stage among them): the device runs them while the host merges regions.
+void add_segmentation(Graph& graph, ImageSize size, const SegmentOptions& options,
+                      const std::function<void()>& alongside);
 
 // The color-pastel graph: load, ETF, segmentation, region directions, darts, bold noise, colour
 // coordination, thick filter, paper and layered compositing; "picture" is kept. Charcoal is this graph with

@@ -72,6 +72,20 @@ void SegmentSortStage::run(StageContext& context) {
     std::swap(keys_out, keys_spare);
     std::swap(ids_out, ids_spare);
   }
+  // The queue is in order: the reads follow the last pass.
+  auto sorted = std::make_shared<SortedEdges>();
+  sorted->keys.resize(count);
+  sorted->ids.resize(count);
+  try {
+    for (auto [buffer, host] : {std::pair{keys_in, &sorted->keys}, std::pair{ids_in, &sorted->ids}}) {
+      sorted->reads.push_back(
+          context.queue().enqueue_read_buffer_async(*buffer, 0, count * sizeof(std::uint32_t), host->data()));
+      context.record(sorted->reads.back());
+    }
+  } catch (const compute::opencl_error& error) {
+    throw_opencl_error(context.stage(), "clEnqueueReadBuffer(sorted edges)", error.error_code());
+  }
+  context.board().put("sorted-edges", sorted);
 }
 
 std::vector<BufferSpec> SegmentUnionFindStage::specs(const Blackboard&) const {
@@ -79,13 +93,18 @@ std::vector<BufferSpec> SegmentUnionFindStage::specs(const Blackboard&) const {
 }
 
 void SegmentUnionFindStage::run(StageContext& context) {
-  const auto keys = download<std::uint32_t>(context, "sorted-keys", edge_count(size_));
-  const auto ids = download<std::uint32_t>(context, "sorted-ids", edge_count(size_));
+  const auto sorted = context.board().get<std::shared_ptr<SortedEdges>>("sorted-edges");
+  try {
+    for (auto& read : sorted->reads) read.wait();
+  } catch (const compute::opencl_error& error) {
+    throw_opencl_error(context.stage(), "clWaitForEvents(sorted edges)", error.error_code());
+  }
+  const auto& keys = sorted->keys;
+  const auto& ids = sorted->ids;
   auto labels = std::make_shared<std::vector<std::uint32_t>>();
   std::uint32_t region_count = 0;
-  context.host_work([&] {
-    *labels = felzenszwalb_from_sorted_edges(keys, ids, size_.width, size_.height, options_, &region_count);
-  });
+  context.host_work(
+      [&] { *labels = felzenszwalb_from_sorted_edges(keys, ids, size_.width, size_.height, options_, &region_count); });
   upload(context, "labels", *labels);
   context.board().put("region_count", region_count);
   context.board().put("labels", std::shared_ptr<const std::vector<std::uint32_t>>(labels));

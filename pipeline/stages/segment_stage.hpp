@@ -1,4 +1,9 @@
 #pragma once
+#include <boost/compute/event.hpp>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
 #include "pipeline/graph.hpp"
 #include "pipeline/image.hpp"
 #include "pipeline/regions.hpp"
@@ -34,7 +39,15 @@ class SegmentEdgesStage : public Stage {
   SegmentOptions options_;
 };
 
-// Stable three-pass 8-bit LSD radix sort of the 24-bit keys, carrying the edge ids.
+// The sorted edges on their way to the host: the reads are enqueued when the sort is, so the device can go on
+// with later, independent stages while the host waits for them and merges regions.
+struct SortedEdges {
+  std::vector<std::uint32_t> keys, ids;
+  std::vector<compute::event> reads;
+};
+
+// Stable three-pass 8-bit LSD radix sort of the 24-bit keys, carrying the edge ids; then the reads of both
+// into the host ("sorted-edges" on the blackboard).
 class SegmentSortStage : public Stage {
  public:
   explicit SegmentSortStage(ImageSize size)
@@ -48,11 +61,12 @@ class SegmentSortStage : public Stage {
   ImageSize size_;
 };
 
-// Union-find over the sorted edges on the host, then the min-size pass and compact labels ("labels").
+// Union-find over the sorted edges on the host, then the min-size pass and compact labels ("labels"). It
+// waits for the reads the sort enqueued, not for the device commands enqueued since.
 class SegmentUnionFindStage : public Stage {
  public:
   SegmentUnionFindStage(ImageSize size, SegmentOptions options)
-      : Stage("segment-union-find", {"sorted-keys", "sorted-ids"}, {"labels"}), size_(size), options_(options) {}
+      : Stage("segment-union-find", {}, {"labels"}), size_(size), options_(options) {}
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
   ParameterList parameters() const override {
     return {{"k", std::to_string(options_.k)}, {"min_size", std::to_string(options_.min_size)}};
