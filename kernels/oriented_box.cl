@@ -2,8 +2,8 @@
  *
  * Each of K directions φ_k = kπ/K gets one box per pixel, a parallelogram whose long sides run
  * along a digital line of slope tan φ_k and whose short sides are axis-parallel (vertical for lines closer
- * to horizontal, horizontal otherwise). That shape is separable: an axis-parallel box (`cross_box`, shared by
- * every direction with the same axis and radius) followed by a running sum along the digital lines
+ * to horizontal, horizontal otherwise). That shape is separable: an axis-parallel box (`column_box` or
+ * `row_box`, shared by every direction with the same axis and radius) followed by a running sum along the digital lines
  * (`oriented_accumulate`), so its cost does not depend on S or T. The bilateral weight G_σ2(|I(x) - I(y)|)
  * a sum over BINS Gaussians at fixed intensity levels (pipeline/bilateral_levels.hpp): every sample is
  * weighted once per level, and each pixel mixes the levels with its own least-squares coefficients. A pixel's angular
@@ -41,32 +41,44 @@ __kernel void weighted_samples(__global const float4* noise, __global const floa
   for (int v = 0; v < VECTORS; ++v) vstore_half8(vload8(v, values), i * VECTORS + v, weighted);
 }
 
-/* Box of radius `radius` along one axis of the weighted samples: one work-item per row (step 1) or per
- * column (step width). */
-__kernel void cross_box(__global const half* weighted, int width, int height, int vertical, int radius,
-                        __global half* boxed) {
-  const int line = get_global_id(0);
-  const int lines = vertical ? width : height;
-  if (line >= lines) return;
-  const int count = vertical ? height : width;
-  const int step = vertical ? width : 1;
-  const int first = vertical ? line : line * width;
+/* Box of radius `radius` along each row of the weighted samples, one work-item per row. */
+__kernel void row_box(__global const half* weighted, int width, int height, int radius, __global half* boxed) {
+  const int y = get_global_id(0);
+  if (y >= height) return;
+  const int first = y * width;
   float8 sum[VECTORS];
   for (int v = 0; v < VECTORS; ++v) sum[v] = (float8)(0.0f);
-  for (int p = 0; p < min(radius, count); ++p) {
-    const int i = first + p * step;
-    for (int v = 0; v < VECTORS; ++v) sum[v] += vload_half8(i * VECTORS + v, weighted);
+  for (int x = 0; x < min(radius, width); ++x)
+    for (int v = 0; v < VECTORS; ++v) sum[v] += vload_half8((first + x) * VECTORS + v, weighted);
+  for (int x = 0; x < width; ++x) {
+    if (x + radius < width)
+      for (int v = 0; v < VECTORS; ++v) sum[v] += vload_half8((first + x + radius) * VECTORS + v, weighted);
+    for (int v = 0; v < VECTORS; ++v) vstore_half8(sum[v], (first + x) * VECTORS + v, boxed);
+    if (x - radius >= 0)
+      for (int v = 0; v < VECTORS; ++v) sum[v] -= vload_half8((first + x - radius) * VECTORS + v, weighted);
   }
-  for (int p = 0; p < count; ++p) {
-    if (p + radius < count) {
-      const int i = first + (p + radius) * step;
-      for (int v = 0; v < VECTORS; ++v) sum[v] += vload_half8(i * VECTORS + v, weighted);
-    }
-    const int i = first + p * step;
-    for (int v = 0; v < VECTORS; ++v) vstore_half8(sum[v], i * VECTORS + v, boxed);
-    if (p - radius >= 0) {
-      const int j = first + (p - radius) * step;
-      for (int v = 0; v < VECTORS; ++v) sum[v] -= vload_half8(j * VECTORS + v, weighted);
+}
+
+/* Box of radius `radius` along the columns, one work-item per COLUMN_STRIP neighbouring columns: each step
+ * down reads and writes a strip's pixels together, one contiguous run, where a column alone would jump a
+ * whole row per pixel (three times slower, measured). The strip's sums live in private memory. */
+__kernel void column_box(__global const half* weighted, int width, int height, int radius, __global half* boxed) {
+  const int x0 = COLUMN_STRIP * (int)get_global_id(0);
+  if (x0 >= width) return;
+  const int columns = min(COLUMN_STRIP, width - x0);
+  float8 sum[COLUMN_STRIP * VECTORS];
+  for (int j = 0; j < COLUMN_STRIP * VECTORS; ++j) sum[j] = (float8)(0.0f);
+  for (int y = 0; y < min(radius, height); ++y)
+    for (int c = 0; c < columns; ++c)
+      for (int v = 0; v < VECTORS; ++v) sum[c * VECTORS + v] += vload_half8((y * width + x0 + c) * VECTORS + v, weighted);
+  for (int y = 0; y < height; ++y) {
+    for (int c = 0; c < columns; ++c) {
+      float8* s = sum + c * VECTORS;
+      if (y + radius < height)
+        for (int v = 0; v < VECTORS; ++v) s[v] += vload_half8(((y + radius) * width + x0 + c) * VECTORS + v, weighted);
+      for (int v = 0; v < VECTORS; ++v) vstore_half8(s[v], (y * width + x0 + c) * VECTORS + v, boxed);
+      if (y - radius >= 0)
+        for (int v = 0; v < VECTORS; ++v) s[v] -= vload_half8(((y - radius) * width + x0 + c) * VECTORS + v, weighted);
     }
   }
 }

@@ -15,7 +15,9 @@ namespace {
 constexpr int kIntensitySteps = 1024;
 constexpr int kCoefficientSteps = 256;
 constexpr double kOrientationsPerAspect = 1.15;
-constexpr std::size_t kMaxAngles = 16;  // angular samples per stroke row: 2 ceil(90 / 15) + 1 at the defaults
+constexpr std::size_t kMaxAngles = 16;
+constexpr std::size_t kColumnStrip = 8;  // columns per work-item of the column box  // angular samples per stroke row:
+                                         // 2 ceil(90 / 15) + 1 at the defaults
 
 // One direction of the fast filter: its digital lines and the axis-parallel box under them.
 struct DirectionPass {
@@ -186,10 +188,10 @@ void ThickFilterStage::run_exact(StageContext& context) {
 }
 
 void ThickFilterStage::run_fast(StageContext& context) {
-  const std::string defines = "-DLAYERS=" + std::to_string(layers_) + " -DBINS=" + std::to_string(levels()) +
-                              " -DMAX_ORIENTATIONS=" + std::to_string(kMaxFilterOrientations) +
-                              " -DMAX_ANGLES=" + std::to_string(kMaxAngles) +
-                              " -DCOEFFICIENT_STEPS=" + std::to_string(kCoefficientSteps);
+  const std::string defines =
+      "-DLAYERS=" + std::to_string(layers_) + " -DBINS=" + std::to_string(levels()) +
+      " -DMAX_ORIENTATIONS=" + std::to_string(kMaxFilterOrientations) + " -DMAX_ANGLES=" + std::to_string(kMaxAngles) +
+      " -DCOEFFICIENT_STEPS=" + std::to_string(kCoefficientSteps) + " -DCOLUMN_STRIP=" + std::to_string(kColumnStrip);
   upload(context, "oriented-coefficients",
          fit_bilateral_levels(options_.intensity_sigma, levels(), kCoefficientSteps).coefficients);
   // Each stroke row's angular samples, as the exact filter takes them: 2 ceil(τ / step) + 1 over [-τ, τ].
@@ -212,7 +214,8 @@ void ThickFilterStage::run_fast(StageContext& context) {
   upload(context, "oriented-angles", angles);
   upload(context, "oriented-angle-counts", angle_counts);
   auto weigh = context.kernel("oriented_box.cl", "weighted_samples", defines);
-  auto box = context.kernel("oriented_box.cl", "cross_box", defines);
+  auto row_box = context.kernel("oriented_box.cl", "row_box", defines);
+  auto column_box = context.kernel("oriented_box.cl", "column_box", defines);
   auto shares = context.kernel("oriented_box.cl", "direction_shares", defines);
   auto accumulate = context.kernel("oriented_box.cl", "oriented_accumulate", defines);
   auto normalize = context.kernel("oriented_box.cl", "oriented_normalize", defines);
@@ -264,9 +267,11 @@ void ThickFilterStage::run_fast(StageContext& context) {
       for (std::size_t p = 0; p < passes.size(); ++p) {
         const DirectionPass& pass = passes[p];
         if (p == 0 || pass.x_major != passes[p - 1].x_major || pass.cross_radius != passes[p - 1].cross_radius) {
-          const int vertical = pass.x_major ? 1 : 0;
-          box.set_args(context.buffer("oriented-weighted"), size_.width, rows, vertical, pass.cross_radius, boxed);
-          context.launch(box, static_cast<std::size_t>(vertical ? size_.width : rows), 0, 8);
+          // Lines closer to horizontal have vertical short sides.
+          auto& box = pass.x_major ? column_box : row_box;
+          box.set_args(context.buffer("oriented-weighted"), size_.width, rows, pass.cross_radius, boxed);
+          context.launch(box, pass.x_major ? (width + kColumnStrip - 1) / kColumnStrip : static_cast<std::size_t>(rows),
+                         0, 8);
         }
         // Lines minor = line + round((major + origin) slope) that cross the band, one spare on each side.
         const int majors = pass.x_major ? size_.width : rows;
