@@ -51,33 +51,21 @@ inline float8 clamped_mean(float8 y0, float8 y1, float b) {
   return select((b * (above - below) + 0.5f * (m0 + m1) * inside) / select(total, (float8)(1.0f), point), m0, point);
 }
 
-/* The v-range k v in [p, p + 1] of one of the pixel square's slabs (inverse = 1 / k); k = 0 does not bound v. */
-inline void slab_range(float8 p, float k, float inverse, float8* lower, float8* upper) {
-  if (k == 0.0f) {
-    *lower = (float8)(-1e30f);
-    *upper = (float8)(1e30f);
-    return;
-  }
-  const float8 a = p * inverse;
-  const float8 b = a + inverse;
-  *lower = fmin(a, b);
-  *upper = fmax(a, b);
-}
-
-/* Where the pixel square crosses the line at u, as the v-ranges of its two slabs 0 <= X <= 1 and 0 <= Y <= 1
- * (X = u cs - v sn - qx, Y = u sn + v cs - qy, the point's offset from the pixel's corner). */
-inline void square_section(float8 u, float8 qx, float qy, float cs, float sn, float8* range) {
-  slab_range(qx - u * cs, -sn, sn == 0.0f ? 0.0f : -1.0f / sn, range, range + 1);
-  slab_range(qy - u * sn, cs, cs == 0.0f ? 0.0f : 1.0f / cs, range + 2, range + 3);
+/* One end of the v-range k v in [p, p + 1], p = offset - u rate, of one of the pixel square's slabs: `side` is
+ * min(0, 1 / k) for the lower end, max(0, 1 / k) for the upper. */
+inline float8 slab_end(float8 u, float8 offset, float rate, float inverse, float side) {
+  return (offset - u * rate) * inverse + side;
 }
 
 /* Area of each unit pixel square with corner (corner_x[lane], corner_y) inside the rectangle |u| <= hl,
  * |v| <= hw of a dart centred at c with axis (cs, sn), for 8 pixels at once: the integral over u in [-hl, hl]
  * of the length of [-hw, hw] inside the square's cross-section [l(u), h(u)], which is C(h) - C(l) with
- * C = clamp(., -hw, hw). Between the u of consecutive square corners l and h are linear, so each piece is exact
- * (clamped_mean); the slab that bounds a piece is read at its middle, so an edge nearly along u, whose slab
- * range divides by nearly zero, is never evaluated at its own ends. Continuous in every input, and no branch
- * depends on the lane. */
+ * C = clamp(., -hw, hw). Between the u of consecutive square corners l and h are linear, each an end of one
+ * of the square's slabs 0 <= X <= 1, 0 <= Y <= 1 (X = u cs - v sn - qx, Y = u sn + v cs - qy, the offset from
+ * the pixel's corner), so each piece is exact (clamped_mean). The lanes' squares are translates of one
+ * another: which slab bounds a piece is the same for all, read once on the square at the origin, in the
+ * piece's middle, so an edge nearly along u (its slab divides by nearly zero) is never evaluated at its own
+ * ends. Continuous in every input, and no branch depends on the lane. */
 float8 strip_rectangle_overlap(float8 corner_x, float corner_y, float2 c, float cs, float sn, float hl, float hw) {
   const float8 qx = corner_x - c.x;
   const float qy = corner_y - c.y;
@@ -88,23 +76,38 @@ float8 strip_rectangle_overlap(float8 corner_x, float corner_y, float2 c, float 
   const float middle_a = fmax(low_pair, low_other), middle_b = fmin(high_pair, high_other);
   const float offsets[4] = {fmin(low_pair, low_other), fmin(middle_a, middle_b), fmax(middle_a, middle_b),
                             fmax(high_pair, high_other)};
+  /* The X slab is k v in [p, p + 1] with k = -sn, p = qx - u cs; the Y slab k = cs, p = qy - u sn. A slab with
+   * k = 0 does not bound v: its ends are taken as -1e30 and 1e30, so it is never the bounding one. */
+  const float inverse_x = sn == 0.0f ? 0.0f : -1.0f / sn;
+  const float inverse_y = cs == 0.0f ? 0.0f : 1.0f / cs;
+  const float low_side_x = fmin(0.0f, inverse_x), high_side_x = fmax(0.0f, inverse_x);
+  const float low_side_y = fmin(0.0f, inverse_y), high_side_y = fmax(0.0f, inverse_y);
+  const float8 offset_y = (float8)(qy);
   float8 area = (float8)(0.0f);
   float8 start = clamp(origin + offsets[0], -hl, hl);
-  float8 at_start[4];
-  square_section(start, qx, qy, cs, sn, at_start);
   for (int piece = 0; piece < 3; ++piece) {
     const float8 end = clamp(origin + offsets[piece + 1], -hl, hl);
-    float8 at_middle[4], at_end[4];
-    square_section(0.5f * (start + end), qx, qy, cs, sn, at_middle);
-    square_section(end, qx, qy, cs, sn, at_end);
-    const int8 low_from_x = at_middle[0] > at_middle[2];
-    const int8 high_from_x = at_middle[1] < at_middle[3];
-    const float8 low = clamped_mean(select(at_start[2], at_start[0], low_from_x), select(at_end[2], at_end[0], low_from_x), hw);
-    const float8 high =
-        clamped_mean(select(at_start[3], at_start[1], high_from_x), select(at_end[3], at_end[1], high_from_x), hw);
+    const float middle = 0.5f * (offsets[piece] + offsets[piece + 1]);
+    const float low_x = sn == 0.0f ? -1e30f : -middle * cs * inverse_x + low_side_x;
+    const float high_x = sn == 0.0f ? 1e30f : -middle * cs * inverse_x + high_side_x;
+    const float low_y = cs == 0.0f ? -1e30f : -middle * sn * inverse_y + low_side_y;
+    const float high_y = cs == 0.0f ? 1e30f : -middle * sn * inverse_y + high_side_y;
+    float8 low, high;
+    if (low_x > low_y) {
+      low = clamped_mean(slab_end(start, qx, cs, inverse_x, low_side_x), slab_end(end, qx, cs, inverse_x, low_side_x), hw);
+    } else {
+      low = clamped_mean(slab_end(start, offset_y, sn, inverse_y, low_side_y),
+                         slab_end(end, offset_y, sn, inverse_y, low_side_y), hw);
+    }
+    if (high_x < high_y) {
+      high = clamped_mean(slab_end(start, qx, cs, inverse_x, high_side_x),
+                          slab_end(end, qx, cs, inverse_x, high_side_x), hw);
+    } else {
+      high = clamped_mean(slab_end(start, offset_y, sn, inverse_y, high_side_y),
+                          slab_end(end, offset_y, sn, inverse_y, high_side_y), hw);
+    }
     area += (end - start) * (high - low);
     start = end;
-    for (int r = 0; r < 4; ++r) at_start[r] = at_end[r];
   }
   return clamp(area, 0.0f, 1.0f);
 }
