@@ -233,7 +233,7 @@ def scaling_section(r):
     return "\n".join(["## Scaling", "",
                       "One run per size (building preset for pastel). Linear growth shows as a flat ms per megapixel; "
                       "peak is the device memory the executor held at once (the fast thick filter works in bands of "
-                      "rows, so its share stays near 128 MiB at any size).", "",
+                      "rows, so its share stays near 512 MiB at any size).", "",
                       table(["style", "size", "ms", "ms / Mpx", "peak device MiB"], rows)])
 
 
