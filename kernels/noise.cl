@@ -94,7 +94,8 @@ float8 strip_rectangle_overlap(float8 corner_x, float corner_y, float2 c, float 
     const float high_y = cs == 0.0f ? 1e30f : -middle * sn * inverse_y + high_side_y;
     float8 low, high;
     if (low_x > low_y) {
-      low = clamped_mean(slab_end(start, qx, cs, inverse_x, low_side_x), slab_end(end, qx, cs, inverse_x, low_side_x), hw);
+      low = clamped_mean(slab_end(start, qx, cs, inverse_x, low_side_x), slab_end(end, qx, cs, inverse_x, low_side_x),
+                         hw);
     } else {
       low = clamped_mean(slab_end(start, offset_y, sn, inverse_y, low_side_y),
                          slab_end(end, offset_y, sn, inverse_y, low_side_y), hw);

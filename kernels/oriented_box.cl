@@ -3,11 +3,12 @@
  * Each of K directions φ_k = kπ/K gets one box per pixel, a parallelogram whose long sides run
  * along a digital line of slope tan φ_k and whose short sides are axis-parallel (vertical for lines closer
  * to horizontal, horizontal otherwise). That shape is separable: an axis-parallel box (`column_box` or
- * `row_box`, shared by every direction with the same axis and radius) followed by a running sum along the digital lines
- * (`oriented_accumulate`), so its cost does not depend on S or T. The bilateral weight G_σ2(|I(x) - I(y)|)
- * a sum over BINS Gaussians at fixed intensity levels (pipeline/bilateral_levels.hpp): every sample is
- * weighted once per level, and each pixel mixes the levels with its own least-squares coefficients. A pixel's angular
- * samples θx + θ_j fall between two directions and are split between them linearly.
+ * `row_box`, shared by every direction with the same axis and radius) followed by a running sum along the
+ * digital lines (`oriented_accumulate`), so its cost does not depend on S or T. The bilateral weight
+ * G_σ2(|I(x) - I(y)|) is a sum over BINS Gaussians at fixed intensity levels (pipeline/bilateral_levels.hpp):
+ * every sample is weighted once per level, and each pixel mixes the levels with its own least-squares
+ * coefficients. A pixel's angular samples θx + θ_j fall between two directions and are split between them
+ * linearly.
  *
  * Channels per level (PLANE): the premultiplied noise of every layer (d c, d), then the weight itself.
  * `boxed` holds a pixel's CHANNELS values together, as halves: the running sums stream them once per
@@ -70,15 +71,18 @@ __kernel void column_box(__global const half* weighted, int width, int height, i
   for (int j = 0; j < COLUMN_STRIP * VECTORS; ++j) sum[j] = (float8)(0.0f);
   for (int y = 0; y < min(radius, height); ++y)
     for (int c = 0; c < columns; ++c)
-      for (int v = 0; v < VECTORS; ++v) sum[c * VECTORS + v] += vload_half8((y * width + x0 + c) * VECTORS + v, weighted);
+      for (int v = 0; v < VECTORS; ++v)
+        sum[c * VECTORS + v] += vload_half8((y * width + x0 + c) * VECTORS + v, weighted);
   for (int y = 0; y < height; ++y) {
     for (int c = 0; c < columns; ++c) {
       float8* s = sum + c * VECTORS;
+      const int below = (y + radius) * width + x0 + c;
+      const int above = (y - radius) * width + x0 + c;
       if (y + radius < height)
-        for (int v = 0; v < VECTORS; ++v) s[v] += vload_half8(((y + radius) * width + x0 + c) * VECTORS + v, weighted);
+        for (int v = 0; v < VECTORS; ++v) s[v] += vload_half8(below * VECTORS + v, weighted);
       for (int v = 0; v < VECTORS; ++v) vstore_half8(s[v], (y * width + x0 + c) * VECTORS + v, boxed);
       if (y - radius >= 0)
-        for (int v = 0; v < VECTORS; ++v) s[v] -= vload_half8(((y - radius) * width + x0 + c) * VECTORS + v, weighted);
+        for (int v = 0; v < VECTORS; ++v) s[v] -= vload_half8(above * VECTORS + v, weighted);
     }
   }
 }

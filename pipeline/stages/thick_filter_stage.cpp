@@ -15,9 +15,8 @@ namespace {
 constexpr int kIntensitySteps = 1024;
 constexpr int kCoefficientSteps = 256;
 constexpr double kOrientationsPerAspect = 1.15;
-constexpr std::size_t kMaxAngles = 16;
-constexpr std::size_t kColumnStrip = 8;  // columns per work-item of the column box  // angular samples per stroke row:
-                                         // 2 ceil(90 / 15) + 1 at the defaults
+constexpr std::size_t kMaxAngles = 16;   // angular samples per stroke row: 2 ceil(90 / 15) + 1 at the defaults
+constexpr std::size_t kColumnStrip = 8;  // columns per work-item of the column box
 
 // One direction of the fast filter: its digital lines and the axis-parallel box under them.
 struct DirectionPass {
