@@ -62,11 +62,12 @@ class SegmentSortStage : public Stage {
 };
 
 // Union-find over the sorted edges on the host, then the min-size pass and compact labels ("labels"). It
-// waits for the reads the sort enqueued, not for the device commands enqueued since.
+// reads them from the host copies the sort started ("sorted-edges"), waiting for those reads only, not for
+// the device commands enqueued since; the inputs name the buffers so the order and lifetimes say so too.
 class SegmentUnionFindStage : public Stage {
  public:
   SegmentUnionFindStage(ImageSize size, SegmentOptions options)
-      : Stage("segment-union-find", {}, {"labels"}), size_(size), options_(options) {}
+      : Stage("segment-union-find", {"sorted-keys", "sorted-ids"}, {"labels"}), size_(size), options_(options) {}
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
   ParameterList parameters() const override {
     return {{"k", std::to_string(options_.k)}, {"min_size", std::to_string(options_.min_size)}};
