@@ -30,6 +30,7 @@ pastel_embed_kernels(pastel_kernels
   kernels/load.cl
   kernels/gradient.cl
   kernels/etf.cl
+  kernels/scan.cl
   kernels/segment.cl
   kernels/directions.cl
   kernels/darts.cl

@@ -45,15 +45,6 @@ __kernel void radix_histogram(__global const uint* keys, uint count, uint chunk,
   for (int b = 0; b < 256; ++b) histogram[b * groups + g] = local_counts[b];
 }
 
-__kernel void exclusive_scan_serial(__global uint* values, uint count) {
-  uint running = 0;
-  for (uint i = 0; i < count; ++i) {
-    const uint v = values[i];
-    values[i] = running;
-    running += v;
-  }
-}
-
 __kernel void radix_scatter(__global const uint* keys_in, __global const uint* ids_in, uint count, uint chunk,
                             uint shift, __global const uint* offsets, __global uint* keys_out,
                             __global uint* ids_out) {

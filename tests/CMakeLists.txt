@@ -6,6 +6,7 @@ add_executable(pastel_tests
   test_graph.cpp
   test_binary_cache.cpp
   test_limits.cpp
+  test_scan.cpp
   test_load.cpp
   test_etf.cpp
   test_segmentation.cpp

@@ -1,8 +1,5 @@
 #include "pipeline/stages/darts_stage.hpp"
 
-#include <boost/compute/algorithm/exclusive_scan.hpp>
-#include <boost/compute/container/vector.hpp>
-
 #include "pipeline/dart_set.hpp"
 #include "pipeline/stages/stage_util.hpp"
 
@@ -17,12 +14,14 @@ ParameterList DartsStage::parameters() const {
 
 std::vector<BufferSpec> DartsStage::specs(const Blackboard&) const {
   const auto per_tile = static_cast<std::size_t>(grid_.layout.per_tile);
-  const auto cells_per_tile = static_cast<std::size_t>(grid_.layout.tile / grid_.layout.cell) * (grid_.layout.tile / grid_.layout.cell);
+  const auto cells_per_tile =
+      static_cast<std::size_t>(grid_.layout.tile / grid_.layout.cell) * (grid_.layout.tile / grid_.layout.cell);
   return {{"dart-positions", per_tile * sizeof(float) * 2},
           {"dart-ranks", per_tile * sizeof(cl_uint)},
           {"dart-cell-first", (cells_per_tile + 1) * sizeof(cl_uint)},
           {"dart-keep", (grid_.candidates() + 1) * sizeof(cl_uint)},
           {"dart-slots", (grid_.candidates() + 1) * sizeof(cl_uint)},
+          {"dart-scan-totals", scan_block_count(grid_.candidates() + 1) * sizeof(cl_uint)},
           {"dart-ids", grid_.candidates() * sizeof(cl_uint)},
           {"cell-ranges", static_cast<std::size_t>(grid_.cells_x) * grid_.cells_y * sizeof(cl_uint) * 2}};
 }
@@ -48,12 +47,7 @@ void DartsStage::run(StageContext& context) {
   // The extra slot after the last candidate receives the total count from the scan.
   const cl_uint zero = 0;
   context.record(context.queue().enqueue_fill_buffer(keep, &zero, sizeof(zero), total * sizeof(cl_uint), sizeof(zero)));
-  context.host_work([&] {
-    compute::exclusive_scan(compute::make_buffer_iterator<cl_uint>(keep, 0),
-                            compute::make_buffer_iterator<cl_uint>(keep, total + 1),
-                            compute::make_buffer_iterator<cl_uint>(slots, 0), context.queue());
-    context.queue().finish();
-  });
+  exclusive_scan(context, keep, slots, context.buffer("dart-scan-totals"), total + 1);
   cl_uint count = 0;
   context.record(context.queue().enqueue_read_buffer(slots, total * sizeof(cl_uint), sizeof(cl_uint), &count));
   context.board().put("dart_count", static_cast<std::uint32_t>(count));

@@ -13,9 +13,9 @@ namespace pastel {
 class DartsStage : public Stage {
  public:
   DartsStage(ImageSize size, DartGrid grid, std::uint32_t seed)
-      : Stage(
-            "darts", {"param-labels", "strokes"},
-            {"dart-positions", "dart-ranks", "dart-cell-first", "dart-keep", "dart-slots", "dart-ids", "cell-ranges"}),
+      : Stage("darts", {"param-labels", "strokes"},
+              {"dart-positions", "dart-ranks", "dart-cell-first", "dart-keep", "dart-slots", "dart-scan-totals",
+               "dart-ids", "cell-ranges"}),
         size_(size),
         grid_(grid),
         seed_(seed) {}

@@ -51,7 +51,7 @@ void SegmentSortStage::run(StageContext& context) {
   const auto chunk = static_cast<cl_uint>((count + kSortChunks - 1) / kSortChunks);
   auto& histogram = context.buffer("sort-histogram");
   auto histogram_kernel = context.kernel("segment.cl", "radix_histogram");
-  auto scan_kernel = context.kernel("segment.cl", "exclusive_scan_serial");
+  auto scan_kernel = context.kernel("scan.cl", "exclusive_scan_serial");
   auto scatter_kernel = context.kernel("segment.cl", "radix_scatter");
   // Three passes: edges -> sorted -> scratch -> sorted.
   compute::buffer* keys_in = &context.buffer("edge-keys");

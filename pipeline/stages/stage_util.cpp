@@ -19,11 +19,28 @@ std::vector<float> gaussian_weights(float sigma) {
   return weights;
 }
 
+void exclusive_scan(StageContext& context, compute::buffer& values, compute::buffer& sums, compute::buffer& totals,
+                    std::size_t count) {
+  const auto blocks = scan_block_count(count);
+  const auto n = static_cast<cl_uint>(count);
+  const auto block = static_cast<cl_uint>(kScanBlock);
+  auto scan_blocks = context.kernel("scan.cl", "scan_blocks");
+  scan_blocks.set_args(values, n, block, sums, totals);
+  context.launch(scan_blocks, blocks);
+  auto scan_totals = context.kernel("scan.cl", "exclusive_scan_serial");
+  scan_totals.set_args(totals, static_cast<cl_uint>(blocks));
+  context.launch(scan_totals, 1);
+  auto add_offsets = context.kernel("scan.cl", "add_block_offsets");
+  add_offsets.set_args(sums, n, block, totals);
+  context.launch(add_offsets, count);
+}
+
 void gaussian_blur(StageContext& context, compute::buffer& source, compute::buffer& scratch, compute::buffer& target,
                    ImageSize size, float sigma, const std::string& pixel_type) {
   const auto weights = gaussian_weights(sigma);
   compute::buffer weight_buffer(context.runtime().context(), weights.size() * sizeof(float));
-  context.record(context.queue().enqueue_write_buffer(weight_buffer, 0, weights.size() * sizeof(float), weights.data()));
+  context.record(
+      context.queue().enqueue_write_buffer(weight_buffer, 0, weights.size() * sizeof(float), weights.data()));
   const int radius = gaussian_radius(sigma);
   const std::string options = "-DPIXEL=" + pixel_type;
   auto pass = context.kernel("gradient.cl", "blur_pass", options);

@@ -44,6 +44,13 @@ std::vector<T> download(StageContext& context, const std::string& buffer, std::s
 int gaussian_radius(float sigma);
 std::vector<float> gaussian_weights(float sigma);
 
+// Exclusive prefix sums of the first `count` uints of `values` into `sums` (kernels/scan.cl); `totals` holds
+// scan_block_count(count) uints.
+constexpr std::size_t kScanBlock = 1024;
+inline std::size_t scan_block_count(std::size_t count) { return (count + kScanBlock - 1) / kScanBlock; }
+void exclusive_scan(StageContext& context, compute::buffer& values, compute::buffer& sums, compute::buffer& totals,
+                    std::size_t count);
+
 // Separable Gaussian of `source` into `target`, through `scratch`; pixel_type is "float" or "float4".
 void gaussian_blur(StageContext& context, compute::buffer& source, compute::buffer& scratch, compute::buffer& target,
                    ImageSize size, float sigma, const std::string& pixel_type);
