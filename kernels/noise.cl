@@ -76,37 +76,31 @@ float8 strip_rectangle_overlap(float8 corner_x, float corner_y, float2 c, float 
   const float middle_a = fmax(low_pair, low_other), middle_b = fmin(high_pair, high_other);
   const float offsets[4] = {fmin(low_pair, low_other), fmin(middle_a, middle_b), fmax(middle_a, middle_b),
                             fmax(high_pair, high_other)};
-  /* The X slab is k v in [p, p + 1] with k = -sn, p = qx - u cs; the Y slab k = cs, p = qy - u sn. A slab with
+  /* Slab 0 is X: k v in [p, p + 1] with k = -sn, p = qx - u cs; slab 1 is Y: k = cs, p = qy - u sn. A slab with
    * k = 0 does not bound v: its ends are taken as -1e30 and 1e30, so it is never the bounding one. */
-  const float inverse_x = sn == 0.0f ? 0.0f : -1.0f / sn;
-  const float inverse_y = cs == 0.0f ? 0.0f : 1.0f / cs;
-  const float low_side_x = fmin(0.0f, inverse_x), high_side_x = fmax(0.0f, inverse_x);
-  const float low_side_y = fmin(0.0f, inverse_y), high_side_y = fmax(0.0f, inverse_y);
-  const float8 offset_y = (float8)(qy);
+  const float8 offset[2] = {qx, (float8)(qy)};
+  const float rate[2] = {cs, sn};
+  const float inverse[2] = {sn == 0.0f ? 0.0f : -1.0f / sn, cs == 0.0f ? 0.0f : 1.0f / cs};
+  const float low_side[2] = {fmin(0.0f, inverse[0]), fmin(0.0f, inverse[1])};
+  const float high_side[2] = {fmax(0.0f, inverse[0]), fmax(0.0f, inverse[1])};
   float8 area = (float8)(0.0f);
   float8 start = clamp(origin + offsets[0], -hl, hl);
   for (int piece = 0; piece < 3; ++piece) {
     const float8 end = clamp(origin + offsets[piece + 1], -hl, hl);
+    /* The slab ends at the piece's middle on the square at the origin (q = 0). */
     const float middle = 0.5f * (offsets[piece] + offsets[piece + 1]);
-    const float low_x = sn == 0.0f ? -1e30f : -middle * cs * inverse_x + low_side_x;
-    const float high_x = sn == 0.0f ? 1e30f : -middle * cs * inverse_x + high_side_x;
-    const float low_y = cs == 0.0f ? -1e30f : -middle * sn * inverse_y + low_side_y;
-    const float high_y = cs == 0.0f ? 1e30f : -middle * sn * inverse_y + high_side_y;
-    float8 low, high;
-    if (low_x > low_y) {
-      low = clamped_mean(slab_end(start, qx, cs, inverse_x, low_side_x), slab_end(end, qx, cs, inverse_x, low_side_x),
-                         hw);
-    } else {
-      low = clamped_mean(slab_end(start, offset_y, sn, inverse_y, low_side_y),
-                         slab_end(end, offset_y, sn, inverse_y, low_side_y), hw);
+    float low_at[2], high_at[2];
+    for (int k = 0; k < 2; ++k) {
+      const bool bounds = inverse[k] != 0.0f;
+      low_at[k] = bounds ? -middle * rate[k] * inverse[k] + low_side[k] : -1e30f;
+      high_at[k] = bounds ? -middle * rate[k] * inverse[k] + high_side[k] : 1e30f;
     }
-    if (high_x < high_y) {
-      high = clamped_mean(slab_end(start, qx, cs, inverse_x, high_side_x),
-                          slab_end(end, qx, cs, inverse_x, high_side_x), hw);
-    } else {
-      high = clamped_mean(slab_end(start, offset_y, sn, inverse_y, high_side_y),
-                          slab_end(end, offset_y, sn, inverse_y, high_side_y), hw);
-    }
+    const int l = low_at[0] > low_at[1] ? 0 : 1;
+    const int h = high_at[0] < high_at[1] ? 0 : 1;
+    const float8 low = clamped_mean(slab_end(start, offset[l], rate[l], inverse[l], low_side[l]),
+                                    slab_end(end, offset[l], rate[l], inverse[l], low_side[l]), hw);
+    const float8 high = clamped_mean(slab_end(start, offset[h], rate[h], inverse[h], high_side[h]),
+                                     slab_end(end, offset[h], rate[h], inverse[h], high_side[h]), hw);
     area += (end - start) * (high - low);
     start = end;
   }

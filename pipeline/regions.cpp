@@ -1,6 +1,7 @@
 #include "pipeline/regions.hpp"
 
-#include <numeric>
+#include <algorithm>
+#include <utility>
 
 namespace pastel {
 
