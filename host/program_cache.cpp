@@ -23,10 +23,11 @@ compute::program& ProgramCache::program(const std::string& file, const std::stri
   if (auto found = programs_.find(key); found != programs_.end()) return found->second;
 
   // The headers shared with the host go before every program.
-  const std::string source =
-      std::string(kernel_source("rng.h")) + "\n" + kernel_source("kubelka_munk.h") + "\n" + kernel_source(file);
-  const std::string build_options = "-cl-std=CL1.2 " + options;
+  const std::string source = std::string(kernel_source("rng.h")) + "\n" + kernel_source("kubelka_munk.h") + "\n" +
+                             kernel_source("prefetch.h") + "\n" + kernel_source(file);
   const compute::device device = context_.get_device();
+  const bool cpu = (device.type() & CL_DEVICE_TYPE_CPU) != 0;
+  const std::string build_options = std::string("-cl-std=CL1.2 ") + (cpu ? "-DCPU_DEVICE " : "") + options;
   const std::string disk_key = device.platform().name() + "\n" + device.platform().version() + "\n" + device.name() +
                                "\n" + device.driver_version() + "\n" + build_options + "\n" + source;
   if (const auto binary = disk_.load(disk_key)) {

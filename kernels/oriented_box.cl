@@ -19,6 +19,7 @@
 #define CHANNELS (BINS * PLANE)
 #define VECTORS ((CHANNELS + 7) / 8)
 #define CHUNK 32
+#define PREFETCH_STEPS 16
 
 /* Every pixel's CHANNELS values, zero-padded to VECTORS float8, once: the cross boxes of all directions
  * read them. The level weights G(b h - I) follow a geometric recurrence: two exps instead of BINS. */
@@ -146,6 +147,24 @@ __kernel void oriented_accumulate(__global const half* boxed, __global const flo
   float8 sum[VECTORS];
 #define PIXEL_AT(m, n) (x_major ? (n) * width + (m) : (m) * width + (n))
 #define MINOR_AT(m) (line + ((((m) + major_origin) * slope_fixed + 32768) >> 16))
+/* A sloped or vertical line leaves its row every few steps, which the hardware prefetcher does not follow,
+ * and a step is too long for out-of-order execution to reach the next miss by itself: the sample entering
+ * the window and the pixel's own values are asked for PREFETCH_STEPS steps early (2-3x faster a direction
+ * on PoCL, measured). A pixel's samples span VECTORS half8, up to three cache lines. */
+#define PREFETCH_STEP(m)                                                                      \
+  {                                                                                           \
+    const int entering_ = min((m) + half_length + PREFETCH_STEPS, hi);                        \
+    const int sample_ = PIXEL_AT(entering_, clamp(MINOR_AT(entering_), 0, minors - 1));       \
+    __global const uchar* bytes_ = (__global const uchar*)(boxed + sample_ * VECTORS * 8);    \
+    for (int b_ = 0; b_ < VECTORS * 16; b_ += 64) PREFETCH_READ(bytes_ + b_);                 \
+    PREFETCH_READ(bytes_ + VECTORS * 16 - 1);                                                 \
+    const int own_ = min((m) + PREFETCH_STEPS, hi);                                           \
+    const int pixel_ = PIXEL_AT(own_, clamp(MINOR_AT(own_), 0, minors - 1));                  \
+    PREFETCH_WRITE(acc + pixel_ * PLANE);                                                     \
+    PREFETCH_WRITE(acc + pixel_ * PLANE + PLANE - 1);                                         \
+    PREFETCH_READ(luma + pixel_);                                                             \
+    PREFETCH_READ(shares + k * pixels + pixel_);                                              \
+  }
 #define ADD_SAMPLE(m, op)                                                                     \
   {                                                                                           \
     const int n_ = MINOR_AT(m);                                                               \
@@ -177,6 +196,7 @@ __kernel void oriented_accumulate(__global const half* boxed, __global const flo
     int pending_pixel[CHUNK];
     int pending_count = 0;
     for (int m = start; m <= end; ++m) {
+      PREFETCH_STEP(m)
       if (m + half_length <= hi) ADD_SAMPLE(m + half_length, +=)
       const int n = MINOR_AT(m);
       if (n >= 0 && n < minors) {
@@ -207,6 +227,7 @@ __kernel void oriented_accumulate(__global const half* boxed, __global const flo
       for (int c = 0; c < PLANE; ++c) acc[pending_pixel[p] * PLANE + c] += pending[p * PLANE + c];
   }
 #undef ADD_SAMPLE
+#undef PREFETCH_STEP
 #undef PIXEL_AT
 #undef MINOR_AT
 }
