@@ -92,32 +92,46 @@ __kernel void column_box(__global const half* weighted, int width, int height, i
  * filter's samples θ_j (evenly spaced over [-τ, τ], weight G_σ1(θ_j)) at θx + θ_j, each split linearly
  * between the two nearest directions; directions are axial (φ and φ + π are the same box). angles[row *
  * MAX_ANGLES + j] = (θ_j, G_σ1(θ_j)) for the pixel's stroke row, from the host. Zero outside the (S, T)
- * group. */
+ * group. A work-item takes 8 pixels of a row, so that the atan2 and each plane's stores are vector
+ * instructions (PoCL converts a scalar half in software, and that was half of this kernel's time). */
 __kernel void direction_shares(__global const float2* direction, __global const uchar* param_labels,
                                __global const float8* strokes, int pixels, int group_along, int group_across,
                                int orientations, __constant float2* angles, __constant int* angle_counts,
                                __global half* shares) {
-  const int i = get_global_id(0);
-  if (i >= pixels) return;
-  float share[MAX_ORIENTATIONS];
-  for (int k = 0; k < orientations; ++k) share[k] = 0.0f;
-  const int row = param_labels[i];
-  const float8 stroke = strokes[row];
-  if ((int)stroke.s2 == group_along && (int)stroke.s3 == group_across) {
-    const float2 dir = direction[i];
-    const float per_radian = (float)orientations / M_PI_F;
-    const float base = atan2(dir.y, dir.x) * per_radian;
+  const int first = 8 * (int)get_global_id(0);
+  if (first >= pixels) return;
+  const int lanes = min(8, pixels - first);
+  float share[8 * MAX_ORIENTATIONS];
+  for (int j = 0; j < 8 * orientations; ++j) share[j] = 0.0f;
+  float dx[8], dy[8];
+  for (int lane = 0; lane < 8; ++lane) {
+    const float2 dir = direction[first + min(lane, lanes - 1)];
+    dx[lane] = dir.x;
+    dy[lane] = dir.y;
+  }
+  const float per_radian = (float)orientations / M_PI_F;
+  float bases[8];
+  vstore8(atan2(vload8(0, dy), vload8(0, dx)) * per_radian, 0, bases);
+  for (int lane = 0; lane < lanes; ++lane) {
+    const int row = param_labels[first + lane];
+    const float8 stroke = strokes[row];
+    if ((int)stroke.s2 != group_along || (int)stroke.s3 != group_across) continue;
     for (int a = 0; a < angle_counts[row]; ++a) {
       const float2 angle = angles[row * MAX_ANGLES + a];
-      float u = base + angle.x * per_radian;
+      float u = bases[lane] + angle.x * per_radian;
       u -= (float)orientations * floor(u / (float)orientations);
       const int lower = min((int)u, orientations - 1);
       const float f = u - (float)lower;
-      share[lower] += (1.0f - f) * angle.y;
-      share[(lower + 1) % orientations] += f * angle.y;
+      share[8 * lower + lane] += (1.0f - f) * angle.y;
+      share[8 * ((lower + 1) % orientations) + lane] += f * angle.y;
     }
   }
-  for (int k = 0; k < orientations; ++k) vstore_half(share[k], k * pixels + i, shares);
+  if (lanes == 8) {
+    for (int k = 0; k < orientations; ++k) vstore_half8(vload8(k, share), 0, shares + k * pixels + first);
+  } else {
+    for (int k = 0; k < orientations; ++k)
+      for (int lane = 0; lane < lanes; ++lane) vstore_half(share[8 * k + lane], k * pixels + first + lane, shares);
+  }
 }
 
 /* Running sum of `boxed` over 2·half_length + 1 steps of the digital lines minor = line + round((major +

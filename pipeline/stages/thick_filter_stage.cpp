@@ -262,7 +262,7 @@ void ThickFilterStage::run_fast(StageContext& context) {
       shares.set_args(direction, param_labels, context.buffer("strokes"), band_pixels, group.along, group.across,
                       static_cast<int>(passes.size()), context.buffer("oriented-angles"),
                       context.buffer("oriented-angle-counts"), context.buffer("oriented-shares"));
-      context.launch(shares, static_cast<std::size_t>(band_pixels));
+      context.launch(shares, static_cast<std::size_t>(band_pixels + 7) / 8);
       for (std::size_t p = 0; p < passes.size(); ++p) {
         const DirectionPass& pass = passes[p];
         if (p == 0 || pass.x_major != passes[p - 1].x_major || pass.cross_radius != passes[p - 1].cross_radius) {
