@@ -184,8 +184,10 @@ KERNEL_COSTS = {
     "thick-filter.column_box": (112 + 112, 2 * 56, "running sum of 56 values down 8 columns at once"),
     "thick-filter.row_box": (112 + 112, 2 * 56, "running sum of 56 values along a row"),
     "thick-filter.oriented_accumulate": (112 + 2 + 4 + 2 * 36, 2 * 56 + 2 * 54 + 18,
-                                         "running sum of 56 values, 6 x 9 level mix, 9 accumulated"),
-    "thick-filter.direction_shares": (9 + 2 * 64, 7 * 25, "per angular sample: split between two directions"),
+                                         "running sum of 56 values, 6 x 9 level mix, 9 accumulated; loads "
+                                         "prefetched 16 steps ahead"),
+    "thick-filter.direction_shares": (9 + 2 * 24, 7 * 25, "8 pixels a work-item; per angular sample: split "
+                                                         "between two of 24 directions"),
     "composite.composite_layers": (2 * 16 + 4 + 16, 60, "two media layers over paper"),
 }
 
