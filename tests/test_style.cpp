@@ -1,4 +1,5 @@
 // The whole pastel style: determinism, every input format, tiny images, per-region presets.
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -67,6 +68,19 @@ TEST(PastelStyle, RendersEveryFormatAndTinySizes) {
         ASSERT_LE(v, 1.0f);
       }
     }
+  }
+}
+
+TEST(PastelStyle, EveryStyleRendersAtAPowerOfTwoSize) {
+  // 512x512 is where PoCL picks work-groups of 4096 for kernels launched without a local size: a kernel with
+  // a large private array then overflows the worker thread's stack.
+  Fresh fresh;
+  const ImageSize size{512, 512};
+  const auto image = synthetic_photo(fresh, size, 3, 1);
+  for (Style style : {Style::Pastel, Style::Pencil, Style::PencilClassic, Style::Charcoal, Style::ColoredPencil}) {
+    const auto picture = render(runtime(), style, image, small_options()).picture;
+    ASSERT_EQ(picture.data.size(), 3 * size.pixels());
+    EXPECT_TRUE(std::all_of(picture.data.begin(), picture.data.end(), [](float v) { return v >= 0 && v <= 1; }));
   }
 }
 

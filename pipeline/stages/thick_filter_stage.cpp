@@ -262,7 +262,9 @@ void ThickFilterStage::run_fast(StageContext& context) {
       shares.set_args(direction, param_labels, context.buffer("strokes"), band_pixels, group.along, group.across,
                       static_cast<int>(passes.size()), context.buffer("oriented-angles"),
                       context.buffer("oriented-angle-counts"), context.buffer("oriented-shares"));
-      context.launch(shares, static_cast<std::size_t>(band_pixels + 7) / 8);
+      // A work-item holds 8 x MAX_ORIENTATIONS floats: PoCL gives each of a group's work-items its own copy on
+      // one thread's stack, and the 4096 it picks by itself for some sizes (512x512) overflowed that stack.
+      context.launch(shares, static_cast<std::size_t>(band_pixels + 7) / 8, 0, 16);
       for (std::size_t p = 0; p < passes.size(); ++p) {
         const DirectionPass& pass = passes[p];
         if (p == 0 || pass.x_major != passes[p - 1].x_major || pass.cross_radius != passes[p - 1].cross_radius) {
