@@ -82,11 +82,13 @@ void BM_Style(benchmark::State& state, Style style) {
   time_renders(state, style, options);
 }
 
-// Time and peak device memory of one style from 256x256 to 4096x4096 (one run per size past 1024).
+// Time and peak device memory of one style from 256x256 to 4096x4096, one timed run per size. PoCL compiles
+// a work-group function for each work-group size it picks, which depends on the image size, so every size
+// is first rendered once untimed (without that, 256x256 measured its compilation: 4x the time of 512x512).
 void BM_Scaling(benchmark::State& state, Style style) {
   const auto image = sample(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
   const auto options = style_options(style);
-  warm_up(style, options);
+  render(bench_runtime(), style, image, options);
   std::size_t peak = 0;
   for (auto _ : state) {
     const auto report = render(bench_runtime(), style, image, options).report;

@@ -233,8 +233,8 @@ def scaling_section(r):
             rows.append([style, f"{side}x{side}", ms(entry["real_time"]), f"{entry['real_time'] / megapixels:.0f}",
                          f"{entry.get('peak_MiB', 0):.0f}"])
     return "\n".join(["## Scaling", "",
-                      "One run per size (building preset for pastel). Linear growth shows as a flat ms per megapixel; "
-                      "peak is the device memory the executor held at once (the fast thick filter works in bands of "
+                      "One timed run per size, after an untimed one at the same size (building preset for pastel). "
+                      "Linear growth shows as a flat ms per megapixel; peak is the device memory the executor held at once (the fast thick filter works in bands of "
                       "rows, so its share stays near 512 MiB at any size).", "",
                       table(["style", "size", "ms", "ms / Mpx", "peak device MiB"], rows)])
 
