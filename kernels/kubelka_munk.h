@@ -3,6 +3,10 @@
  * primaries, mapping a colour to two densities). Scalar code over a small struct, so it compiles as both
  * OpenCL C and C++. */
 
+/* For the functions a kernel calls once per sample of a loop: PoCL kept these calls (they take the gamut by
+ * value), and inlining them made the colored-pencil search 1.5x faster. */
+#define PASTEL_HOT_FN PASTEL_FN __attribute__((always_inline))
+
 typedef struct {
   float x, y, z;
 } pastel_vec3;
@@ -138,7 +142,7 @@ PASTEL_FN pastel_duotone pastel_duotone_make(pastel_vec3 g0, pastel_vec3 g1, pas
 /* Densities (a1, a2) of the gamut point whose luminance is `y` and separation `s`: the projection along
  * the third axis Y x S onto the bilinear surface. Both coordinates of P(a1, a2) are bilinear in a1, a2;
  * eliminating a1 leaves a quadratic in a2, whose root in [0, 1] (or nearest to it) is taken. */
-PASTEL_FN void pastel_duotone_densities(pastel_duotone g, float y, float s, float* a1, float* a2) {
+PASTEL_HOT_FN void pastel_duotone_densities(pastel_duotone g, float y, float s, float* a1, float* a2) {
   /* y(a1, a2) = y0 + ya a1 + yb a2 + yc a1 a2, the same for s. */
   const float y0 = g.g0.y, ya = g.g1.y - g.g0.y, yb = g.g2.y - g.g0.y, yc = g.g12.y - g.g1.y - g.g2.y + g.g0.y;
   const float s00 = pastel_dot(g.g0, g.separation), s10 = pastel_dot(g.g1, g.separation);
@@ -235,8 +239,8 @@ PASTEL_FN float pastel_remap(float v, float lo, float hi, float to_lo, float to_
 
 /* The colored-pencil paper's three steps: the colour's luminance and separation moved linearly from the
  * region's ranges into the gamut's, then projected onto the gamut along Y x S. */
-PASTEL_FN void pastel_map_to_gamut(pastel_duotone g, pastel_ranges source, pastel_ranges target, pastel_vec3 c,
-                                   float* a1, float* a2) {
+PASTEL_HOT_FN void pastel_map_to_gamut(pastel_duotone g, pastel_ranges source, pastel_ranges target, pastel_vec3 c,
+                                       float* a1, float* a2) {
   const float y = pastel_remap(c.y, source.y_lo, source.y_hi, target.y_lo, target.y_hi);
   const float s = pastel_remap(pastel_dot(c, g.separation), source.s_lo, source.s_hi, target.s_lo, target.s_hi);
   pastel_duotone_densities(g, y, s, a1, a2);
