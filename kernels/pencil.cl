@@ -26,84 +26,125 @@ __kernel void pencil_noise(__global const float* luma, __global const uint* labe
 #endif
 }
 
-/* The four pixels around p (centres at integer coordinates, clamped at the border) and p's weights. */
+/* The four pixels around each of 8 points (centres at integer coordinates, clamped at the border) and the
+ * points' weights. */
 typedef struct {
-  int i00, i10, i01, i11;
-  float fx, fy;
-} bilinear_cell;
+  int8 i00, i10, i01, i11;
+  float8 fx, fy;
+} bilinear_cells;
 
-inline bilinear_cell cell_at(int width, int height, float2 p) {
-  const float2 q = clamp(p, (float2)(0.0f), (float2)((float)(width - 1), (float)(height - 1)));
-  const int x0 = min((int)q.x, max(width - 2, 0));
-  const int y0 = min((int)q.y, max(height - 2, 0));
-  const int x1 = min(x0 + 1, width - 1);
-  const int y1 = min(y0 + 1, height - 1);
-  bilinear_cell c;
+inline bilinear_cells cells_at(int width, int height, float8 px, float8 py) {
+  const float8 qx = clamp(px, 0.0f, (float)(width - 1));
+  const float8 qy = clamp(py, 0.0f, (float)(height - 1));
+  const int8 x0 = min(convert_int8(qx), max(width - 2, 0));
+  const int8 y0 = min(convert_int8(qy), max(height - 2, 0));
+  const int8 x1 = min(x0 + 1, width - 1);
+  const int8 y1 = min(y0 + 1, height - 1);
+  bilinear_cells c;
   c.i00 = y0 * width + x0;
   c.i10 = y0 * width + x1;
   c.i01 = y1 * width + x0;
   c.i11 = y1 * width + x1;
-  c.fx = q.x - (float)x0;
-  c.fy = q.y - (float)y0;
+  c.fx = qx - convert_float8(x0);
+  c.fy = qy - convert_float8(y0);
   return c;
 }
 
-inline float sample_scalar(__global const float* image, int width, int height, float2 p) {
-  const bilinear_cell c = cell_at(width, height, p);
-  return mix(mix(image[c.i00], image[c.i10], c.fx), mix(image[c.i01], image[c.i11], c.fx), c.fy);
+/* One value per lane from lane-chosen places: the only part of a strip's step that is not a vector
+ * instruction. */
+inline float8 gather(__global const float* values, int8 index) {
+  return (float8)(values[index.s0], values[index.s1], values[index.s2], values[index.s3], values[index.s4],
+                  values[index.s5], values[index.s6], values[index.s7]);
 }
 
-/* The direction field at p with each corner's sign turned to agree with `previous` first: a direction and
- * its negation are the same stroke, and averaging them raw would cancel. */
-inline float2 sample_direction(__global const float2* field, int width, int height, float2 p, float2 previous) {
-  const bilinear_cell c = cell_at(width, height, p);
-  float2 a = field[c.i00], b = field[c.i10], d = field[c.i01], e = field[c.i11];
-  a = dot(a, previous) < 0.0f ? -a : a;
-  b = dot(b, previous) < 0.0f ? -b : b;
-  d = dot(d, previous) < 0.0f ? -d : d;
-  e = dot(e, previous) < 0.0f ? -e : e;
-  const float2 v = mix(mix(a, b, c.fx), mix(d, e, c.fx), c.fy);
-  const float len = length(v);
-  return len > 1e-6f ? v / len : (float2)(0.0f);
+inline int8 gather_labels(__global const uint* labels, int8 index) {
+  return (int8)(labels[index.s0], labels[index.s1], labels[index.s2], labels[index.s3], labels[index.s4],
+                labels[index.s5], labels[index.s6], labels[index.s7]);
+}
+
+inline float8 sample_scalar(__global const float* image, bilinear_cells c) {
+  return mix(mix(gather(image, c.i00), gather(image, c.i10), c.fx),
+             mix(gather(image, c.i01), gather(image, c.i11), c.fx), c.fy);
+}
+
+/* The corner's direction (planes x and y of the interleaved field) with its sign turned to agree with
+ * `previous`: a direction and its negation are the same stroke, and averaging them raw would cancel. */
+inline void aligned_corner(__global const float* field, int8 index, float8 previous_x, float8 previous_y,
+                           float8* x, float8* y) {
+  const float8 cx = gather(field, 2 * index), cy = gather(field, 2 * index + 1);
+  const int8 flip = cx * previous_x + cy * previous_y < 0.0f;
+  *x = select(cx, -cx, flip);
+  *y = select(cy, -cy, flip);
+}
+
+/* The unit direction field at the cells' points, bilinear over sign-aligned corners; zero where it vanishes. */
+inline void sample_direction(__global const float* field, bilinear_cells c, float8* vx, float8* vy) {
+  float8 ax, ay, bx, by, dx, dy, ex, ey;
+  aligned_corner(field, c.i00, *vx, *vy, &ax, &ay);
+  aligned_corner(field, c.i10, *vx, *vy, &bx, &by);
+  aligned_corner(field, c.i01, *vx, *vy, &dx, &dy);
+  aligned_corner(field, c.i11, *vx, *vy, &ex, &ey);
+  const float8 x = mix(mix(ax, bx, c.fx), mix(dx, ex, c.fx), c.fy);
+  const float8 y = mix(mix(ay, by, c.fx), mix(dy, ey, c.fx), c.fy);
+  const float8 len = sqrt(x * x + y * y);
+  const int8 vanishes = len <= 1e-6f;
+  *vx = select(x / len, (float8)(0.0f), vanishes);
+  *vy = select(y / len, (float8)(0.0f), vanishes);
 }
 
 /* Line integral convolution (Cabral & Leedom): the box average of the noise over the streamline through
  * the pixel, traced `steps` steps of `step` pixels each way. The streamline stops at the image border, where
  * the field vanishes, and (-D SHARP_BOUNDARIES) where it would enter another region; noise is sampled
- * bilinearly, or at the nearest pixel with sharp boundaries so nothing crosses them. */
-__kernel void line_integral_convolution(__global const float* noise, __global const float2* field,
+ * bilinearly, or at the nearest pixel with sharp boundaries so nothing crosses them. A work-item traces the
+ * streamlines of 8 pixels of a row in lockstep as float8 lanes, each lane stopping on its own, so the
+ * tracing is vector arithmetic (PoCL runs a work-item's loop as scalar code). */
+__kernel void line_integral_convolution(__global const float* noise, __global const float* field,
                                         __global const uint* labels, int width, int height, int steps, float step,
                                         __global float* lic) {
-  const int x = get_global_id(0);
+  const int x = 8 * (int)get_global_id(0);
   const int y = get_global_id(1);
   if (x >= width || y >= height) return;
-  const float2 start = (float2)((float)x, (float)y);
-  float sum = noise[y * width + x];
-  int count = 1;
+  /* Lanes past the row's end repeat its last pixel and are not written. */
+  const int8 column = min(x + (int8)(0, 1, 2, 3, 4, 5, 6, 7), width - 1);
+  const int8 own = y * width + column;
+  const float8 start_x = convert_float8(column);
+  const float8 start_y = (float8)((float)y);
+  float8 sum = gather(noise, own);
+  float8 count = (float8)(1.0f);
 #ifdef SHARP_BOUNDARIES
-  const uint own_label = labels[y * width + x];
+  const int8 own_label = gather_labels(labels, own);
 #endif
   for (int direction = -1; direction <= 1; direction += 2) {
-    float2 p = start;
-    float2 v = (float)direction * field[y * width + x];
+    float8 px = start_x, py = start_y;
+    float8 vx = (float)direction * gather(field, 2 * own);
+    float8 vy = (float)direction * gather(field, 2 * own + 1);
+    int8 active = (int8)(-1);
     for (int k = 0; k < steps; ++k) {
-      if (dot(v, v) < 0.25f) break;
-      p += step * v;
-      if (p.x < -0.5f || p.y < -0.5f || p.x > (float)width - 0.5f || p.y > (float)height - 0.5f) break;
+      active &= vx * vx + vy * vy >= 0.25f;
+      px += step * vx;
+      py += step * vy;
+      active &= px >= -0.5f && py >= -0.5f && px <= (float)width - 0.5f && py <= (float)height - 0.5f;
+      if (!any(active)) break;
 #ifdef SHARP_BOUNDARIES
       /* The nearest pixel, whose region was checked: a bilinear sample would mix in the neighbour across. */
-      const int nx = clamp((int)floor(p.x + 0.5f), 0, width - 1);
-      const int ny = clamp((int)floor(p.y + 0.5f), 0, height - 1);
-      if (labels[ny * width + nx] != own_label) break;
-      sum += noise[ny * width + nx];
+      const int8 nearest = convert_int8(clamp(floor(py + 0.5f), 0.0f, (float)(height - 1))) * width +
+                           convert_int8(clamp(floor(px + 0.5f), 0.0f, (float)(width - 1)));
+      active &= gather_labels(labels, nearest) == own_label;
+      const float8 value = gather(noise, nearest);
 #else
-      sum += sample_scalar(noise, width, height, p);
+      const float8 value = sample_scalar(noise, cells_at(width, height, px, py));
 #endif
-      ++count;
-      v = sample_direction(field, width, height, p, v);
+      sum += select((float8)(0.0f), value, active);
+      count += select((float8)(0.0f), (float8)(1.0f), active);
+      float8 nx = vx, ny = vy;
+      sample_direction(field, cells_at(width, height, px, py), &nx, &ny);
+      vx = select(vx, nx, active);
+      vy = select(vy, ny, active);
     }
   }
-  lic[y * width + x] = sum / (float)count;
+  float out[8];
+  vstore8(sum / count, 0, out);
+  for (int lane = 0; lane < min(8, width - x); ++lane) lic[y * width + x + lane] = out[lane];
 }
 
 /* Region outlines: `strength` times the boundary mask filtered by a 3x3 tent, so outlines are thin and not

@@ -38,7 +38,7 @@ void LicStage::run(StageContext& context) {
                                options_.sharp_boundaries ? "-DSHARP_BOUNDARIES" : "");
   kernel.set_args(context.buffer(noise_), context.buffer(field_), context.buffer("labels"), size_.width, size_.height,
                   options_.steps, options_.step, context.buffer(output_));
-  context.launch(kernel, static_cast<std::size_t>(size_.width), static_cast<std::size_t>(size_.height));
+  context.launch(kernel, static_cast<std::size_t>(size_.width + 7) / 8, static_cast<std::size_t>(size_.height));
 }
 
 std::vector<BufferSpec> OutlinesStage::specs(const Blackboard&) const {
