@@ -76,8 +76,13 @@ std::vector<std::uint32_t> felzenszwalb_from_sorted_edges(const std::vector<std:
   }
   const auto min_size = static_cast<std::uint32_t>(std::max(0, options.min_size));
   sets.flatten();
+  // Sizes only grow, so an edge between two pixels whose regions are large now never joins in this pass:
+  // one byte a pixel (it stays in cache) rules out most edges before any find.
+  std::vector<std::uint8_t> small(pixels);
+  for (std::uint32_t i = 0; i < pixels; ++i) small[i] = sets.size(sets.find(i)) < min_size;
   for (std::size_t e = 0; e < valid; ++e) {
     const auto [p, q] = endpoints(edge_ids[e]);
+    if (!small[p] && !small[q]) continue;
     const auto a = sets.find(p);
     const auto b = sets.find(q);
     if (a != b && (sets.size(a) < min_size || sets.size(b) < min_size)) {
