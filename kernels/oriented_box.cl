@@ -92,8 +92,8 @@ __kernel void column_box(__global const half* weighted, int width, int height, i
  * filter's samples θ_j (evenly spaced over [-τ, τ], weight G_σ1(θ_j)) at θx + θ_j, each split linearly
  * between the two nearest directions; directions are axial (φ and φ + π are the same box). angles[row *
  * MAX_ANGLES + j] = (θ_j, G_σ1(θ_j)) for the pixel's stroke row, from the host. Zero outside the (S, T)
- * group. A work-item takes 8 pixels of a row, so that the atan2 and each plane's stores are vector
- * instructions (PoCL converts a scalar half in software, and that was half of this kernel's time). */
+ * group. A work-item takes 8 consecutive pixels, so that the atan2 and each plane's stores are vector
+ * instructions (PoCL calls a scalar atan2 and converts a scalar half in software: 70 -> 43 ms, measured). */
 __kernel void direction_shares(__global const float2* direction, __global const uchar* param_labels,
                                __global const float8* strokes, int pixels, int group_along, int group_across,
                                int orientations, __constant float2* angles, __constant int* angle_counts,

@@ -67,8 +67,8 @@ inline float8 sample_scalar(__global const float* image, bilinear_cells c) {
              mix(gather(image, c.i01), gather(image, c.i11), c.fx), c.fy);
 }
 
-/* The corner's direction (planes x and y of the interleaved field) with its sign turned to agree with
- * `previous`: a direction and its negation are the same stroke, and averaging them raw would cancel. */
+/* The corner's direction (x at 2 i and y at 2 i + 1 of the interleaved field) with its sign turned to agree
+ * with `previous`: a direction and its negation are the same stroke, and averaging them raw would cancel. */
 inline void aligned_corner(__global const float* field, int8 index, float8 previous_x, float8 previous_y,
                            float8* x, float8* y) {
   const float8 cx = gather(field, 2 * index), cy = gather(field, 2 * index + 1);

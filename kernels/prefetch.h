@@ -1,7 +1,7 @@
 /* A hint that the cache line holding address p will be read (PREFETCH_READ) or written (PREFETCH_WRITE)
- * soon. OpenCL's prefetch() copies towards a work-group and PoCL compiles it to nothing, so on a CPU device
- * (CPU_DEVICE, defined by the program cache) the compiler's own builtin is used; elsewhere the hint is
- * dropped, as a GPU hides memory latency by switching between threads. */
+ * soon. OpenCL's own prefetch() is such a hint, but PoCL compiles it to nothing, so on a CPU device
+ * (CPU_DEVICE, defined by the program cache) the compiler's builtin is used; elsewhere the hint is dropped,
+ * as a GPU hides memory latency by switching between threads. */
 #if defined(CPU_DEVICE) && defined(__has_builtin)
 #if __has_builtin(__builtin_prefetch)
 #define PREFETCH_READ(p) __builtin_prefetch((p), 0, 3)
