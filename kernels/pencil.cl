@@ -125,6 +125,7 @@ __kernel void line_integral_convolution(__global const float* noise, __global co
       py += step * vy;
       active &= px >= -0.5f && py >= -0.5f && px <= (float)width - 0.5f && py <= (float)height - 0.5f;
       if (!any(active)) break;
+      const bilinear_cells cells = cells_at(width, height, px, py);
 #ifdef SHARP_BOUNDARIES
       /* The nearest pixel, whose region was checked: a bilinear sample would mix in the neighbour across. */
       const int8 nearest = convert_int8(clamp(floor(py + 0.5f), 0.0f, (float)(height - 1))) * width +
@@ -132,12 +133,12 @@ __kernel void line_integral_convolution(__global const float* noise, __global co
       active &= gather_labels(labels, nearest) == own_label;
       const float8 value = gather(noise, nearest);
 #else
-      const float8 value = sample_scalar(noise, cells_at(width, height, px, py));
+      const float8 value = sample_scalar(noise, cells);
 #endif
       sum += select((float8)(0.0f), value, active);
       count += select((float8)(0.0f), (float8)(1.0f), active);
       float8 nx = vx, ny = vy;
-      sample_direction(field, cells_at(width, height, px, py), &nx, &ny);
+      sample_direction(field, cells, &nx, &ny);
       vx = select(vx, nx, active);
       vy = select(vy, ny, active);
     }
