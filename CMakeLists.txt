@@ -79,7 +79,7 @@ add_library(pastel_io apps/image_io.cpp)
 target_include_directories(pastel_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(pastel_io PUBLIC pastel_core ${OpenCV_LIBS})
 
-add_executable(pastel apps/pastel.cpp apps/region_map.cpp apps/stage_dump.cpp)
+add_executable(pastel apps/pastel.cpp apps/output_files.cpp apps/region_map.cpp apps/stage_dump.cpp)
 target_link_libraries(pastel PRIVATE pastel_io CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 if(PASTEL_BUILD_TESTS)

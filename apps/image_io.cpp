@@ -1,10 +1,11 @@
 #include "apps/image_io.hpp"
 
+#include <algorithm>
+#include <cctype>
 #include <filesystem>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
-#include <random>
 
 #include "host/error.hpp"
 
@@ -37,51 +38,30 @@ RawImage load_image(const std::string& path) {
   return image;
 }
 
-void check_output_path(const std::string& output, const std::string& input) {
-  std::error_code error;
-  const fs::path out(output);
-  if (output.empty()) throw Error("no output path given (-o)");
-  if (fs::exists(out, error) && fs::exists(input, error) && fs::equivalent(out, input, error)) {
-    throw Error("output '" + output + "' is the input; refusing to overwrite it");
-  }
-  const fs::path folder = out.has_parent_path() ? out.parent_path() : fs::path(".");
-  if (!fs::is_directory(folder, error)) throw Error("output folder '" + folder.string() + "' does not exist");
-  if (fs::is_directory(out, error)) throw Error("output '" + output + "' is a folder");
+void check_image_type(const std::string& output) {
   if (!cv::haveImageWriter(output)) throw Error("output '" + output + "': unknown image type (use .png, .jpg or .tif)");
 }
 
-void save_image(const std::string& path, const FloatImage& image) {
-  const bool sixteen = [&] {
-    const auto ext = fs::path(path).extension().string();
-    return ext == ".tif" || ext == ".tiff";
-  }();
+std::vector<unsigned char> encode_image(const std::string& path, const FloatImage& image) {
+  auto extension = fs::path(path).extension().string();
+  std::transform(extension.begin(), extension.end(), extension.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  const bool sixteen = extension == ".tif" || extension == ".tiff";
   const int depth = sixteen ? CV_16U : CV_8U;
   const double scale = sixteen ? 65535.0 : 255.0;
   cv::Mat rgb(image.size.height, image.size.width, CV_32FC(image.channels), const_cast<float*>(image.data.data()));
   cv::Mat out;
   rgb.convertTo(out, CV_MAKETYPE(depth, image.channels), scale);
   if (image.channels == 3) cv::cvtColor(out, out, cv::COLOR_RGB2BGR);
-
-  const fs::path target(path);
-  std::random_device entropy;
-  const fs::path temporary =
-      target.parent_path() / (".pastel-" + std::to_string(entropy()) + "-" + target.filename().string());
-  bool written = false;
+  std::vector<unsigned char> bytes;
+  bool encoded = false;
   try {
-    written = cv::imwrite(temporary.string(), out);
+    encoded = cv::imencode(extension, out, bytes);
   } catch (const cv::Exception&) {
-    written = false;
+    encoded = false;
   }
-  std::error_code error;
-  if (!written) {
-    fs::remove(temporary, error);
-    throw Error("could not write '" + path + "'");
-  }
-  fs::rename(temporary, target, error);
-  if (error) {
-    fs::remove(temporary, error);
-    throw Error("could not move the finished image into '" + path + "'");
-  }
+  if (!encoded) throw Error("could not encode '" + path + "' as " + extension);
+  return bytes;
 }
 
 }  // namespace pastel

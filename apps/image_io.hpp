@@ -1,5 +1,6 @@
 #pragma once
 #include <string>
+#include <vector>
 
 #include "pipeline/image.hpp"
 
@@ -9,11 +10,10 @@ namespace pastel {
 // one-line reason for a missing, unreadable or non-image file.
 RawImage load_image(const std::string& path);
 
-// Writes an RGB or gray float image in [0,1] as 8-bit (16-bit for .tif/.tiff), through a temporary file in
-// the same folder renamed into place, so the output appears whole or not at all.
-void save_image(const std::string& path, const FloatImage& image);
+// Encodes an RGB or gray float image in [0,1] for `path`'s type: 8-bit, 16-bit for .tif/.tiff (any case).
+std::vector<unsigned char> encode_image(const std::string& path, const FloatImage& image);
 
-// Throws pastel::Error when `output` cannot be written: same file as `input`, missing folder, unknown type.
-void check_output_path(const std::string& output, const std::string& input);
+// Throws pastel::Error when OpenCV has no writer for `output`'s extension.
+void check_image_type(const std::string& output);
 
 }  // namespace pastel

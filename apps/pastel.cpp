@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "apps/image_io.hpp"
+#include "apps/output_files.hpp"
 #include "apps/region_map.hpp"
 #include "apps/stage_dump.hpp"
 #include "host/device.hpp"
@@ -95,7 +96,7 @@ int list_palettes_command() {
   return 0;
 }
 
-void write_profile(const std::string& path, const Runtime& runtime, const RunReport& report) {
+std::vector<unsigned char> profile_json(const Runtime& runtime, const RunReport& report) {
   nlohmann::json stages = nlohmann::json::array();
   for (const auto& stage : report.stages) {
     stages.push_back({{"name", stage.name},
@@ -109,13 +110,15 @@ void write_profile(const std::string& path, const Runtime& runtime, const RunRep
                                    {"stages", stages},
                                    {"total_ms", report.wall_ms},
                                    {"peak_device_bytes", report.peak_device_bytes}};
-  const std::string temporary = path + ".partial";
-  {
-    std::ofstream file(temporary);
-    file << document.dump(2) << "\n";
-    if (!file) throw Error("could not write profile '" + path + "'");
-  }
-  std::filesystem::rename(temporary, path);
+  const std::string text = document.dump(2) + "\n";
+  return {text.begin(), text.end()};
+}
+
+// The files this run reads; none of them may be written.
+std::vector<std::string> input_files(const RenderArguments& args) {
+  std::vector<std::string> inputs{args.input, args.regions, args.region_presets};
+  if (std::filesystem::path(args.palette).extension() == ".gpl") inputs.push_back(args.palette);
+  return inputs;
 }
 
 // The pencil styles' parameters: the preset, then any option given on the command line.
@@ -133,8 +136,14 @@ void apply_pencil_arguments(const RenderArguments& args, Style style, StyleOptio
 
 int render_command(RenderArguments& args) {
   const Style style = parse_style(args.style);
-  check_output_path(args.output, args.input);
-  if (!args.profile.empty()) check_output_path(args.profile + ".png", args.input);
+  OutputFiles outputs(input_files(args));
+  if (args.output.empty()) throw Error("no output path given (-o)");
+  outputs.check(args.output, "output");
+  check_image_type(args.output);
+  if (!args.profile.empty()) outputs.check(args.profile, "--profile");
+  if (!args.profile.empty() && same_file(args.profile, args.output)) {
+    throw Error("--profile '" + args.profile + "' is also the output '" + args.output + "'; each output needs its own file");
+  }
   if (args.regions.empty() != args.region_presets.empty()) {
     throw Error("--regions and --region-presets go together");
   }
@@ -201,9 +210,10 @@ int render_command(RenderArguments& args) {
   Executor executor(runtime);
   executor.keep_everything(!args.dump_stages.empty());
   const auto rendering = render(runtime, style, image, options, &executor);
-  if (!args.dump_stages.empty()) dump_stages(runtime, executor, args.dump_stages);
-  save_image(args.output, rendering.picture);
-  if (!args.profile.empty()) write_profile(args.profile, runtime, rendering.report);
+  outputs.add(args.output, "output", encode_image(args.output, rendering.picture));
+  if (!args.profile.empty()) outputs.add(args.profile, "--profile", profile_json(runtime, rendering.report));
+  if (!args.dump_stages.empty()) dump_stages(runtime, executor, args.dump_stages, outputs);
+  outputs.commit();
   return 0;
 }
 

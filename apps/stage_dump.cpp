@@ -18,8 +18,10 @@ std::vector<T> read_all(Runtime& runtime, compute::buffer& buffer, std::size_t c
   return values;
 }
 
-void write(const std::filesystem::path& path, const cv::Mat& image) {
-  if (!cv::imwrite(path.string(), image)) throw Error("could not write stage dump '" + path.string() + "'");
+void write(OutputFiles& outputs, const std::string& path, const cv::Mat& image) {
+  std::vector<unsigned char> bytes;
+  if (!cv::imencode(".png", image, bytes)) throw Error("could not encode stage dump '" + path + "'");
+  outputs.add(path, "stage dump", std::move(bytes), true);
 }
 
 cv::Mat rgba_to_bgr8(const float* rgba, int width, int height) {
@@ -32,11 +34,12 @@ cv::Mat rgba_to_bgr8(const float* rgba, int width, int height) {
 
 }  // namespace
 
-void dump_stages(Runtime& runtime, const Executor& executor, const std::string& folder) {
+void dump_stages(Runtime& runtime, const Executor& executor, const std::string& folder, OutputFiles& outputs) {
   namespace fs = std::filesystem;
   std::error_code error;
-  fs::create_directories(folder, error);
-  if (!fs::is_directory(folder)) throw Error("cannot create stage dump folder '" + folder + "'");
+  if (fs::exists(folder, error) && !fs::is_directory(folder, error)) {
+    throw Error("stage dump folder '" + folder + "' is a file");
+  }
   auto& mutable_executor = const_cast<Executor&>(executor);
   for (const auto& spec : executor.retained()) {
     if (spec.view == View::None) continue;
@@ -51,12 +54,12 @@ void dump_stages(Runtime& runtime, const Executor& executor, const std::string& 
         cv::Mat gray(h, w, CV_32F, values.data());
         cv::Mat out;
         gray.convertTo(out, CV_8U, 255.0);
-        write(base.string() + ".png", out);
+        write(outputs, base.string() + ".png", out);
         break;
       }
       case View::Rgba: {
         auto values = read_all<float>(runtime, buffer, 4 * pixels);
-        write(base.string() + ".png", rgba_to_bgr8(values.data(), w, h));
+        write(outputs, base.string() + ".png", rgba_to_bgr8(values.data(), w, h));
         break;
       }
       case View::Flow: {
@@ -74,7 +77,7 @@ void dump_stages(Runtime& runtime, const Executor& executor, const std::string& 
         }
         cv::Mat bgr;
         cv::cvtColor(hsv, bgr, cv::COLOR_HSV2BGR);
-        write(base.string() + ".png", bgr);
+        write(outputs, base.string() + ".png", bgr);
         break;
       }
       case View::Labels: {
@@ -86,13 +89,13 @@ void dump_stages(Runtime& runtime, const Executor& executor, const std::string& 
           const auto values = read_all<unsigned char>(runtime, buffer, pixels);
           for (std::size_t i = 0; i < pixels; ++i) out.at<std::uint16_t>(static_cast<int>(i / w), static_cast<int>(i % w)) = values[i];
         }
-        write(base.string() + ".png", out);
+        write(outputs, base.string() + ".png", out);
         break;
       }
       case View::Mask: {
         auto values = read_all<unsigned char>(runtime, buffer, pixels);
         cv::Mat mask(h, w, CV_8U, values.data());
-        write(base.string() + ".png", mask * 255);
+        write(outputs, base.string() + ".png", mask * 255);
         break;
       }
       case View::Layers: {
@@ -111,8 +114,8 @@ void dump_stages(Runtime& runtime, const Executor& executor, const std::string& 
             color[4 * i + 3] = 1.0f;
           }
           const std::string prefix = base.string() + "-" + std::to_string(layer);
-          write(prefix + "-density.png", density);
-          write(prefix + "-color.png", rgba_to_bgr8(color.data(), w, h));
+          write(outputs, prefix + "-density.png", density);
+          write(outputs, prefix + "-color.png", rgba_to_bgr8(color.data(), w, h));
         }
         break;
       }

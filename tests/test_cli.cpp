@@ -171,6 +171,60 @@ TEST_F(Cli, AppliesAPresetPerRegionOfALabelMap) {
                  "region map is 10x10");
 }
 
+std::string file_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream bytes;
+  bytes << in.rdbuf();
+  return bytes.str();
+}
+
+// No file a run writes may be one it reads or another of its outputs, however it is named; a run that
+// cannot write all its outputs writes none of them.
+TEST_F(Cli, NeverWritesOverAnInputOrAnotherOutput) {
+  const std::string photo = path("photo.png");
+  const std::string original = file_bytes(photo);
+  cv::imwrite(path("map.png"), cv::Mat(48, 64, CV_8UC3, cv::Scalar(0, 0, 255)));
+  std::ofstream(path("map.json")) << R"({"#ff0000": "sky"})";
+  std::ofstream(path("set.gpl")) << "GIMP Palette\nName: set\n255 0 0 red\n0 0 255 blue\n";
+  fs::create_symlink(photo, path("link.png"));
+  fs::create_hard_link(photo, path("hard.png"));
+  const std::string regions = " --regions " + path("map.png") + " --region-presets " + path("map.json");
+  const std::string out = " -o " + path("out.png");
+
+  expect_refused("render " + photo + out + " --profile " + photo, "is the input");
+  expect_refused("render " + photo + out + " --profile " + dir_.string() + "/./photo.png", "is the input");
+  expect_refused("render " + photo + " -o " + path("link.png"), "is the input");
+  expect_refused("render " + photo + out + " --profile " + path("hard.png"), "is the input");
+  expect_refused("render " + photo + " -o " + path("map.png") + regions, "is the input");
+  expect_refused("render " + photo + out + " --profile " + path("map.json") + regions, "is the input");
+  expect_refused("render " + photo + out + " --style colored-pencil --palette " + path("set.gpl") + " --profile " +
+                     path("set.gpl"),
+                 "is the input");
+  expect_refused("render " + photo + out + " --profile " + path("out.png"), "is also the output");
+  expect_refused("render " + photo + out + " --profile " + dir_.string() + "/../" + dir_.filename().string() + "/out.png",
+                 "is also the output");
+
+  // A dump folder holding the input, or this run's picture, under a stage's name.
+  fs::create_directories(path("dump"));
+  fs::copy_file(photo, path("dump/picture.png"));
+  expect_refused("render " + path("dump/picture.png") + out + " --dump-stages " + path("dump"), "is the input");
+  EXPECT_EQ(file_bytes(path("dump/picture.png")), original);
+  EXPECT_EQ(std::distance(fs::directory_iterator(path("dump")), fs::directory_iterator()), 1);
+  expect_refused("render " + photo + " -o " + path("dump-new/paper.png") + " --dump-stages " + path("dump-new"),
+                 "does not exist");
+  fs::create_directories(path("dump2"));
+  expect_refused("render " + photo + " -o " + path("dump2/paper.png") + " --dump-stages " + path("dump2"),
+                 "is also the output");
+  EXPECT_TRUE(fs::is_empty(path("dump2")));
+
+  // A write that fails after the render (a profile into /proc) leaves neither the picture nor a dump.
+  expect_refused("render " + photo + out + " --dump-stages " + path("dump3") + " --profile /proc/pastel-profile.json",
+                 "could not write --profile");
+
+  EXPECT_EQ(file_bytes(photo), original);
+  EXPECT_TRUE(fs::is_symlink(path("link.png")));
+}
+
 TEST_F(Cli, ListsPresetsAndDevices) {
   const auto presets = run("presets");
   ASSERT_EQ(presets.status, 0);

@@ -1,0 +1,47 @@
+#pragma once
+#include <string>
+#include <vector>
+
+namespace pastel {
+
+// Two names are one file when they resolve to the same path (symlinks followed, "./" and ".." folded) or,
+// both existing, to the same inode (hard links).
+bool same_file(const std::string& a, const std::string& b);
+
+// Every file one run writes, committed together. Each output is encoded in memory first; at commit every
+// target is checked against the run's inputs and its other outputs (by path, through symlinks, and by
+// identity for hard links), written beside its target under a temporary name and flushed, and only when
+// all of them were written are they renamed into place. A failure before that leaves nothing behind.
+class OutputFiles {
+ public:
+  // `inputs`: files this run reads (photo, region map, region JSON, palette); none may ever be written.
+  explicit OutputFiles(std::vector<std::string> inputs);
+  OutputFiles(const OutputFiles&) = delete;
+  OutputFiles& operator=(const OutputFiles&) = delete;
+
+  // Refuses a target now (same checks as at commit), so a bad command fails before it renders.
+  // `what` names the flag in messages, e.g. "output" or "--profile".
+  void check(const std::string& path, const std::string& what) const;
+
+  // Queues a file. `create_folder`: its folder may be made at commit (a stage dump folder).
+  void add(const std::string& path, const std::string& what, std::vector<unsigned char> bytes,
+           bool create_folder = false);
+
+  // Writes every queued file and renames them into place; throws pastel::Error, leaving no output, if any
+  // target collides with an input or another output, or cannot be written.
+  void commit();
+
+ private:
+  struct Pending {
+    std::string path;
+    std::string what;
+    std::vector<unsigned char> bytes;
+    bool create_folder;
+  };
+  void check_target(const Pending& file) const;
+
+  std::vector<std::string> inputs_;
+  std::vector<Pending> pending_;
+};
+
+}  // namespace pastel
