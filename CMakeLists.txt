@@ -41,7 +41,8 @@ pastel_embed_kernels(pastel_kernels
   kernels/limits.cl
   kernels/composite.cl
   kernels/pencil.cl
-  kernels/colored_pencil.cl)
+  kernels/colored_pencil.cl
+  kernels/auto_regions.cl)
 
 add_library(pastel_core
   host/device.cpp
@@ -68,6 +69,9 @@ add_library(pastel_core
   pipeline/stages/composite_stage.cpp
   pipeline/stages/pencil_stage.cpp
   pipeline/stages/colored_pencil_stage.cpp
+  pipeline/stages/auto_region_stages.cpp
+  pipeline/region_merge.cpp
+  pipeline/auto_regions.cpp
   pipeline/styles.cpp
   pipeline/filter_accuracy.cpp
   pipeline/bilateral_levels.cpp)

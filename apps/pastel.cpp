@@ -13,6 +13,7 @@
 #include "apps/stage_dump.hpp"
 #include "host/device.hpp"
 #include "host/error.hpp"
+#include "pipeline/auto_regions.hpp"
 #include "pipeline/styles.hpp"
 #include "pipeline/palette.hpp"
 #include "pipeline/presets.hpp"
@@ -27,7 +28,7 @@ struct RenderArguments {
   std::string input;
   std::string output;
   std::string style = "pastel";
-  std::string preset;  // default: the style's own (building, charcoal, pencil, pencil-classic)
+  std::string preset;  // default: the style's own (auto for pastel and charcoal, pencil, pencil-classic)
   std::optional<float> length, width, spread, density;
   std::optional<int> along, across;
   std::optional<float> lambda1, lambda2, variation_threshold, outline, noise_min;
@@ -45,7 +46,8 @@ struct RenderArguments {
   double filter_band_mib = 512.0;
   std::string device;
   std::string regions, region_presets;
-  std::string profile, dump_stages;
+  std::string profile, dump_stages, save_regions;
+  std::optional<double> stroke_scale;
   double memory_limit_mib = 0.0;
   bool darker = false;
   StyleOptions options;
@@ -61,7 +63,7 @@ int list_devices_command() {
 }
 
 int list_presets_command() {
-  std::cout << "stroke presets (--style pastel, charcoal)\n"
+  std::cout << "stroke presets (--style pastel, charcoal; the default, auto, chooses one per region: README)\n"
                "name           l    w    S    T    tau  density  from\n";
   for (const auto& preset : presets()) {
     const auto& s = preset.stroke;
@@ -121,6 +123,24 @@ std::vector<std::string> input_files(const RenderArguments& args) {
   return inputs;
 }
 
+// The stroke options given on the command line, over `stroke`.
+StrokeParams apply_stroke_arguments(const RenderArguments& args, StrokeParams stroke) {
+  if (args.length) stroke.length = *args.length;
+  if (args.width) stroke.width = *args.width;
+  if (args.along) stroke.along = *args.along;
+  if (args.across) stroke.across = *args.across;
+  if (args.spread) stroke.spread_degrees = *args.spread;
+  if (args.density) stroke.density = *args.density;
+  validate(stroke);
+  return stroke;
+}
+
+// MAP.png's presets: MAP.json beside it.
+std::string region_presets_path(const std::string& map) {
+  if (map.empty()) return {};
+  return std::filesystem::path(map).replace_extension(".json").string();
+}
+
 // The pencil styles' parameters: the preset, then any option given on the command line.
 void apply_pencil_arguments(const RenderArguments& args, Style style, StyleOptions& options) {
   const auto& preset = find_pencil_preset(args.preset.empty() ? (style == Style::Pencil ? "pencil" : "pencil-classic")
@@ -137,6 +157,21 @@ void apply_pencil_arguments(const RenderArguments& args, Style style, StyleOptio
 int render_command(RenderArguments& args) {
   const Style style = parse_style(args.style);
   OutputFiles outputs(input_files(args));
+  const std::string save_presets = region_presets_path(args.save_regions);
+  if (!args.save_regions.empty()) {
+    if (std::filesystem::path(args.save_regions).extension() != ".png") {
+      throw Error("--save-regions '" + args.save_regions + "' must be a .png (a lossless map reads back exactly)");
+    }
+    outputs.check(args.save_regions, "--save-regions");
+    outputs.check(save_presets, "--save-regions JSON");
+    for (const auto& other : {args.output, args.profile}) {
+      for (const auto& saved : {args.save_regions, save_presets}) {
+        if (!other.empty() && same_file(saved, other)) {
+          throw Error("--save-regions '" + saved + "' is also the output '" + other + "'; each output needs its own file");
+        }
+      }
+    }
+  }
   if (args.output.empty()) throw Error("no output path given (-o)");
   outputs.check(args.output, "output");
   check_image_type(args.output);
@@ -156,16 +191,15 @@ int render_command(RenderArguments& args) {
   auto& options = args.options;
   const bool pencil = style == Style::Pencil || style == Style::PencilClassic;
   if (pencil) apply_pencil_arguments(args, style, options);
-  std::string stroke_preset = style == Style::Charcoal ? "charcoal" : "building";
-  if (!pencil && !args.preset.empty()) stroke_preset = args.preset;
-  StrokeParams stroke = find_preset(stroke_preset).stroke;
-  if (args.length) stroke.length = *args.length;
-  if (args.width) stroke.width = *args.width;
-  if (args.along) stroke.along = *args.along;
-  if (args.across) stroke.across = *args.across;
-  if (args.spread) stroke.spread_degrees = *args.spread;
-  if (args.density) stroke.density = *args.density;
-  validate(stroke);
+  const bool strokes_style = style == Style::Pastel || style == Style::Charcoal;
+  const std::string named_preset = style == Style::Charcoal ? "charcoal" : "building";
+  const std::string stroke_preset = !pencil && !args.preset.empty() ? args.preset : strokes_style ? "auto" : named_preset;
+  // With a user map, "auto" leaves the strokes to the map's JSON; colours it does not name get the named preset.
+  const bool automatic = stroke_preset == "auto" && strokes_style && args.regions.empty();
+  if (!args.save_regions.empty() && !automatic) {
+    throw Error("--save-regions writes the automatic map: it needs --preset auto, without --regions");
+  }
+  StrokeParams stroke = apply_stroke_arguments(args, find_preset(stroke_preset == "auto" ? named_preset : stroke_preset).stroke);
   options.region_strokes = {stroke};
   options.composite.mode = args.composite == "alpha" ? Compositing::Alpha : Compositing::Media;
   if (args.boundaries != "soft" && args.boundaries != "sharp") {
@@ -193,6 +227,16 @@ int render_command(RenderArguments& args) {
   Runtime runtime(args.device);
   if (args.memory_limit_mib > 0.0) runtime.set_memory_limit(static_cast<std::size_t>(args.memory_limit_mib * 1048576.0));
   auto image = std::make_shared<RawImage>(load_image(args.input));
+  if (strokes_style) options.stroke_scale = args.stroke_scale.value_or(automatic_stroke_scale(image->size));
+  AutoRegions analysis;
+  if (automatic) {
+    AutoRegionOptions auto_options;
+    auto_options.paper_color = options.composite.paper_color;
+    analysis = analyse_regions(runtime, image, auto_options);
+    for (auto& region_stroke : analysis.strokes) region_stroke = apply_stroke_arguments(args, region_stroke);
+    options.region_strokes = stroke_table(analysis);
+    options.auto_map = analysis.map;
+  }
   if (!args.regions.empty()) {
     auto assignment = load_region_map(args.regions, args.region_presets, image->size, stroke);
     for (const auto& row : assignment.rows) validate(row);
@@ -209,10 +253,18 @@ int render_command(RenderArguments& args) {
   }
   Executor executor(runtime);
   executor.keep_everything(!args.dump_stages.empty());
-  const auto rendering = render(runtime, style, image, options, &executor);
+  auto rendering = render(runtime, style, image, options, &executor);
+  auto& stages = rendering.report.stages;
+  stages.insert(stages.begin(), analysis.stages.begin(), analysis.stages.end());
+  rendering.report.wall_ms += analysis.wall_ms;
   outputs.add(args.output, "output", encode_image(args.output, rendering.picture));
   if (!args.profile.empty()) outputs.add(args.profile, "--profile", profile_json(runtime, rendering.report));
   if (!args.dump_stages.empty()) dump_stages(runtime, executor, args.dump_stages, outputs);
+  if (!args.save_regions.empty()) {
+    auto files = region_map_files(rendering.param_labels, image->size, options.region_strokes);
+    outputs.add(args.save_regions, "--save-regions", std::move(files.map));
+    outputs.add(save_presets, "--save-regions JSON", std::move(files.presets));
+  }
   outputs.commit();
   return 0;
 }
@@ -229,10 +281,19 @@ int main(int argc, char** argv) {
 
   RenderArguments args;
   auto& o = args.options;
+  // CLI11 takes an empty string for an optional number as no value at all.
+  const CLI::Validator not_empty([](std::string& value) { return value.empty() ? std::string("empty value") : std::string(); },
+                                 "NUMBER");
   render->add_option("input", args.input, "input photograph")->required();
   render->add_option("-o,--output", args.output, "output image (.png, .jpg, .tif)")->required();
   render->add_option("--style", args.style, "pastel, pencil, pencil-classic, charcoal or colored-pencil");
-  render->add_option("--preset", args.preset, "the style's preset, see `pastel presets`");
+  render->add_option("--preset", args.preset,
+                     "the style's preset, see `pastel presets`; auto (pastel, charcoal): chosen per region");
+  render->add_option("--stroke-scale", args.stroke_scale,
+                     "multiply stroke sizes (given at the reference size) by this; default: from the image diagonal")
+      ->check(not_empty);
+  render->add_option("--save-regions", args.save_regions,
+                     "write the automatic region map (MAP.png) and its presets (MAP.json) for --regions");
   render->add_option("-l,--length", args.length, "bold noise length l (pixels)");
   render->add_option("-w,--width", args.width, "bold noise width w (pixels)");
   render->add_option("-S,--along", args.along, "thick filter half length S (pixels)");

@@ -1,5 +1,7 @@
 #include "apps/region_map.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <map>
@@ -13,6 +15,9 @@ namespace pastel {
 
 namespace {
 
+// The entry for colours the JSON does not name.
+constexpr const char* kDefaultKey = "default";
+
 std::uint32_t parse_color(const std::string& text) {
   unsigned value = 0;
   if (text.size() != 7 || text[0] != '#' || std::sscanf(text.c_str() + 1, "%6x", &value) != 1) {
@@ -23,9 +28,7 @@ std::uint32_t parse_color(const std::string& text) {
 
 StrokeParams stroke_from_json(const nlohmann::json& entry, const StrokeParams& fallback) {
   if (entry.is_string()) return find_preset(entry.get<std::string>()).stroke;
-  if (!entry.is_object() || (!entry.contains("preset") && !entry.contains("pencils"))) {
-    throw Error("a region entry must be a preset name or an object with \"preset\" or \"pencils\"");
-  }
+  if (!entry.is_object()) throw Error("a region entry must be a preset name or an object");
   StrokeParams stroke = entry.contains("preset") ? find_preset(entry.at("preset").get<std::string>()).stroke : fallback;
   const auto number = [&](const char* key, auto& field) {
     if (entry.contains(key)) field = entry.at(key).get<std::decay_t<decltype(field)>>();
@@ -58,7 +61,9 @@ RegionAssignment load_region_map(const std::string& map_path, const std::string&
   assignment.pencils.emplace_back();
   std::map<std::uint32_t, unsigned char> row_of_color;
   try {
+    if (document.contains(kDefaultKey)) assignment.rows[0] = stroke_from_json(document.at(kDefaultKey), fallback);
     for (const auto& [color, entry] : document.items()) {
+      if (color == kDefaultKey) continue;
       if (assignment.rows.size() >= 256) throw Error("at most 255 region colours are supported");
       const auto key = parse_color(color);
       row_of_color[key] = static_cast<unsigned char>(assignment.rows.size());
@@ -91,6 +96,67 @@ RegionAssignment load_region_map(const std::string& map_path, const std::string&
   }
   assignment.map = rows;
   return assignment;
+}
+
+namespace {
+
+// Distinct colours for n regions, ascending as "#rrggbb" strings, so a JSON object (whose keys are kept in
+// that order) lists them in region order. Hues step by the golden angle; none is black, which marks pixels
+// of row 0.
+std::vector<std::uint32_t> region_colors(std::size_t count) {
+  std::vector<std::uint32_t> colors;
+  for (std::size_t r = 0; r < count; ++r) {
+    const double hue = std::fmod(static_cast<double>(r) * 0.618033988749895, 1.0) * 6.0;
+    const double saturation = 0.45 + 0.15 * static_cast<double>(r % 4);
+    const double value = 0.95 - 0.2 * static_cast<double>((r / 4) % 3);
+    const double chroma = value * saturation;
+    const double second = chroma * (1.0 - std::abs(std::fmod(hue, 2.0) - 1.0));
+    const int sector = static_cast<int>(hue);
+    const double rgb[6][3] = {{chroma, second, 0}, {second, chroma, 0}, {0, chroma, second},
+                              {0, second, chroma}, {second, 0, chroma}, {chroma, 0, second}};
+    std::uint32_t color = 0;
+    for (int c = 0; c < 3; ++c) {
+      color = (color << 8) | static_cast<std::uint32_t>(std::lround(255.0 * (rgb[sector][c] + value - chroma)));
+    }
+    while (color == 0 || std::find(colors.begin(), colors.end(), color) != colors.end()) ++color;
+    colors.push_back(color);
+  }
+  std::sort(colors.begin(), colors.end());
+  return colors;
+}
+
+std::string color_key(std::uint32_t color) {
+  char text[8];
+  std::snprintf(text, sizeof(text), "#%06x", color);
+  return text;
+}
+
+nlohmann::json stroke_json(const StrokeParams& stroke) {
+  return {{"l", stroke.length}, {"w", stroke.width},           {"S", stroke.along},
+          {"T", stroke.across}, {"tau", stroke.spread_degrees}, {"density", stroke.density}};
+}
+
+}  // namespace
+
+RegionMapFiles region_map_files(const std::vector<unsigned char>& rows, ImageSize size,
+                                const std::vector<StrokeParams>& strokes) {
+  const auto colors = region_colors(strokes.size() - 1);
+  cv::Mat map(size.height, size.width, CV_8UC3);
+  for (int y = 0; y < size.height; ++y) {
+    for (int x = 0; x < size.width; ++x) {
+      const unsigned char row = rows[static_cast<std::size_t>(y) * size.width + x];
+      const std::uint32_t color = row == 0 ? 0 : colors[row - 1];
+      map.at<cv::Vec3b>(y, x) = cv::Vec3b(static_cast<uchar>(color & 0xff), static_cast<uchar>((color >> 8) & 0xff),
+                                          static_cast<uchar>(color >> 16));
+    }
+  }
+  RegionMapFiles files;
+  if (!cv::imencode(".png", map, files.map)) throw Error("could not encode the region map");
+  nlohmann::json document = {{kDefaultKey, stroke_json(strokes[0])}};
+  for (std::size_t r = 1; r < strokes.size(); ++r) document[color_key(colors[r - 1])] = stroke_json(strokes[r]);
+  const std::string text = document.dump(2) + "\n";
+  files.presets.assign(text.begin(), text.end());
+  return files;
 }
 
 }  // namespace pastel

@@ -14,12 +14,24 @@ struct RegionAssignment {
   std::shared_ptr<const std::vector<unsigned char>> map;
 };
 
-// A user label map (an image whose colours name regions) and a JSON object from colour to preset:
-//   {"#87ceeb": "sky", "#228b22": {"preset": "leaves", "l": 20, "density": 1.5}}
+// A user label map (an image whose colours name regions) and a JSON object from colour to preset, or to a
+// preset with overrides, or to explicit parameters; "default" is for the colours it does not name:
+//   {"#87ceeb": "sky", "#228b22": {"preset": "leaves", "l": 20, "density": 1.5},
+//    "#a0522d": {"l": 4, "w": 2, "S": 10, "T": 1, "tau": 20, "density": 2.5}, "default": "building"}
 // For colored pencil an entry may name its pencils instead (two: a fixed pair; more: a set to choose from):
 //   {"#ff0000": {"pencils": ["crimson", "lemon yellow"]}}
 // Throws pastel::Error for a map of another size, bad JSON, unknown presets or too many colours.
 RegionAssignment load_region_map(const std::string& map_path, const std::string& json_path, ImageSize expected,
                                  const StrokeParams& fallback);
+
+struct RegionMapFiles {
+  std::vector<unsigned char> map;      // PNG: a colour per region
+  std::vector<unsigned char> presets;  // JSON: each colour's explicit parameters, and "default"
+};
+
+// The files load_region_map reads back to the same stroke table and map: `rows` is each pixel's stroke
+// row, `strokes` the table (row 0 becomes "default", and its pixels black).
+RegionMapFiles region_map_files(const std::vector<unsigned char>& rows, ImageSize size,
+                                const std::vector<StrokeParams>& strokes);
 
 }  // namespace pastel

@@ -1,5 +1,8 @@
 #include "pipeline/presets.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 #include "host/error.hpp"
 #include "pipeline/named.hpp"
 
@@ -62,6 +65,22 @@ void validate(const StrokeParams& stroke) {
   check_range("filter width -T", stroke.across, 0, 50);
   check_range("angular spread --tau", stroke.spread_degrees, 0, 90);
   check_range("density", stroke.density, 0.01, 8);
+}
+
+double automatic_stroke_scale(ImageSize size) {
+  const double diagonal = std::hypot(static_cast<double>(size.width), static_cast<double>(size.height));
+  return diagonal / std::clamp(diagonal, kReferenceDiagonalLow, kReferenceDiagonalHigh);
+}
+
+StrokeParams scale_stroke(const StrokeParams& stroke, double scale) {
+  if (scale == 1.0) return stroke;
+  StrokeParams scaled = stroke;
+  scaled.length = static_cast<float>(std::clamp(stroke.length * scale, 1.0, 400.0));
+  scaled.width = static_cast<float>(std::clamp(stroke.width * scale, 1.0, 100.0));
+  scaled.along = static_cast<int>(std::clamp(std::lround(stroke.along * scale), 0L, 200L));
+  // A thick filter keeps at least its one pixel of width.
+  scaled.across = static_cast<int>(std::clamp(std::lround(stroke.across * scale), stroke.across > 0 ? 1L : 0L, 50L));
+  return scaled;
 }
 
 }  // namespace pastel

@@ -2,6 +2,8 @@
 #include <string>
 #include <vector>
 
+#include "pipeline/image.hpp"
+
 namespace pastel {
 
 // Stroke parameters of one region (pastel paper, Table 1): bold-noise rectangle l x w, thick filter extent
@@ -43,5 +45,14 @@ const PencilPreset& find_pencil_preset(const std::string& name);
 const Preset& find_preset(const std::string& name);
 // Throws pastel::Error for parameters outside the supported ranges.
 void validate(const StrokeParams& stroke);
+
+// Stroke sizes are given at the reference size, the size of Table 1's pictures (468 to 1024 pixels wide):
+// a picture whose diagonal lies between these gets them as they are, a larger or smaller one in
+// proportion to its diagonal, so a 4000-pixel photo looks as a 1000-pixel one does.
+constexpr double kReferenceDiagonalLow = 585.0;    // 468 x 351
+constexpr double kReferenceDiagonalHigh = 1280.0;  // 1024 x 768
+double automatic_stroke_scale(ImageSize size);
+// l, w, S and T times `scale` (within the ranges validate() accepts); τ and density stay.
+StrokeParams scale_stroke(const StrokeParams& stroke, double scale);
 
 }  // namespace pastel

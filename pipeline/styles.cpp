@@ -1,5 +1,6 @@
 #include "pipeline/styles.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "host/error.hpp"
@@ -34,6 +35,13 @@ void validate(const StyleOptions& options, ImageSize size) {
   for (const auto& stroke : options.region_strokes) validate(stroke);
   require(!options.region_map || options.region_map->size() == size.pixels(),
           "the region map must match the image size");
+  require(!(options.region_map && options.auto_map), "a region map or an automatic one, not both");
+  if (options.auto_map) {
+    for (const auto row : options.auto_map->rows) {
+      require(row < options.region_strokes.size(), "an automatic region names a stroke row that is not given");
+    }
+  }
+  require(options.stroke_scale > 0.0 && options.stroke_scale <= 20.0, "--stroke-scale must be in (0, 20]");
   require(options.etf.radius >= 1 && options.etf.radius <= 20, "--etf-radius must be in [1, 20]");
   require(options.etf.iterations >= 0 && options.etf.iterations <= 10, "--etf-iterations must be in [0, 10]");
   require(options.segment.sigma >= 0.1f && options.segment.sigma <= 10.0f, "--seg-sigma must be in [0.1, 10]");
@@ -87,14 +95,23 @@ void add_segmentation(Graph& graph, ImageSize size, const SegmentOptions& option
 
 void build_pastel_graph(Graph& graph, std::shared_ptr<const RawImage> image, const StyleOptions& options) {
   const ImageSize size = image->size;
-  const auto rows = stroke_rows(options.region_strokes);
+  std::vector<StrokeParams> strokes;
+  for (const auto& stroke : options.region_strokes) strokes.push_back(scale_stroke(stroke, options.stroke_scale));
+  const auto rows = stroke_rows(strokes);
+  SegmentOptions segment = options.segment;
+  segment.min_size = std::max(1, static_cast<int>(std::lround(segment.min_size * options.stroke_scale * options.stroke_scale)));
   graph.emplace<LoadStage>(image, options.composite.paper_color);
-  add_segmentation(graph, size, options.segment, [&] {
+  add_segmentation(graph, size, segment, [&] {
     graph.emplace<EtfStage>(size, options.etf);
     graph.emplace<PaperStage>(size, options.seed);
   });
   graph.emplace<DirectionsStage>(size, DirectionRule::Pastel, "etf", options.flat_threshold);
-  graph.emplace<StrokeParametersStage>(size, rows, options.region_map);
+  if (options.auto_map) {
+    graph.emplace<AutoParamLabelsStage>(size, rows, options.auto_map);
+    graph.keep("param-labels");
+  } else {
+    graph.emplace<StrokeParametersStage>(size, rows, options.region_map);
+  }
   const auto grid = dart_grid(size.width, size.height, dart_layout(rows));
   graph.emplace<DartsStage>(size, grid, options.seed);
   graph.emplace<DartShapesStage>(size, grid, options.seed, options.jitter_degrees * static_cast<float>(M_PI) / 180.0f);
@@ -206,6 +223,11 @@ Rendering render(Runtime& runtime, Style style, std::shared_ptr<const RawImage> 
   Rendering rendering;
   rendering.report = run.run(graph);
   rendering.picture = read_rgb(runtime, run.buffer("picture"), image->size);
+  if (options.auto_map && (style == Style::Pastel || style == Style::Charcoal)) {
+    rendering.param_labels.resize(image->size.pixels());
+    runtime.queue().enqueue_read_buffer(run.buffer("param-labels"), 0, rendering.param_labels.size(),
+                                        rendering.param_labels.data());
+  }
   return rendering;
 }
 

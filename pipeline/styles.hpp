@@ -11,6 +11,7 @@
 #include "pipeline/palette.hpp"
 #include "pipeline/presets.hpp"
 #include "pipeline/regions.hpp"
+#include "pipeline/stages/auto_region_stages.hpp"
 #include "pipeline/stages/colored_pencil_stage.hpp"
 #include "pipeline/stages/composite_stage.hpp"
 #include "pipeline/stages/etf_stage.hpp"
@@ -48,6 +49,11 @@ struct StyleOptions {
   std::vector<StrokeParams> region_strokes{StrokeParams{}};
   // Per pixel, the row of region_strokes it uses; null means row 0 everywhere.
   std::shared_ptr<const std::vector<unsigned char>> region_map;
+  // Or the automatic coarse regions (auto_regions.hpp), carried to full resolution on the device.
+  std::shared_ptr<const CoarseRegionMap> auto_map;
+  // Stroke sizes (l, w, S, T) and the segmentation's minimum size (as an area) are multiplied by this:
+  // region_strokes are given at the reference size (presets.hpp: automatic_stroke_scale).
+  double stroke_scale = 1.0;
   EtfOptions etf;
   SegmentOptions segment;
   float flat_threshold = 0.03f;  // normalized gradient under which a pixel takes its region's direction
@@ -91,6 +97,7 @@ void build_graph(Graph& graph, Style style, std::shared_ptr<const RawImage> imag
 
 struct Rendering {
   FloatImage picture;  // RGB in [0,1]
+  std::vector<unsigned char> param_labels;  // with an automatic map: each pixel's stroke row
   RunReport report;
 };
 

@@ -225,6 +225,65 @@ TEST_F(Cli, NeverWritesOverAnInputOrAnotherOutput) {
   EXPECT_TRUE(fs::is_symlink(path("link.png")));
 }
 
+// A photo with a subject: a textured square and a smooth disc on a gradient.
+void write_subject(const std::string& path) {
+  cv::Mat photo(120, 160, CV_8UC3);
+  cv::RNG rng(7);
+  for (int y = 0; y < photo.rows; ++y)
+    for (int x = 0; x < photo.cols; ++x) {
+      cv::Vec3b color(static_cast<uchar>(150 + x / 4), static_cast<uchar>(170 + y / 8), 200);
+      if (std::abs(x - 50) < 22 && std::abs(y - 60) < 22) color = rng.uniform(0, 2) ? cv::Vec3b(30, 60, 120) : cv::Vec3b(90, 160, 230);
+      if (std::hypot(x - 120, y - 50) < 18) color = cv::Vec3b(40, 40, 200);
+      photo.at<cv::Vec3b>(y, x) = color;
+    }
+  cv::imwrite(path, photo);
+}
+
+TEST_F(Cli, SavedAutomaticRegionsRenderTheSamePictureAndCanBeEdited) {
+  write_subject(path("subject.png"));
+  const std::string photo = path("subject.png");
+  const auto saved = run("render " + photo + " -o " + path("auto.png") + " --save-regions " + path("map.png"));
+  ASSERT_EQ(saved.status, 0) << saved.err;
+  std::ifstream json_file(path("map.json"));
+  const auto presets = nlohmann::json::parse(json_file);
+  ASSERT_TRUE(presets.contains("default"));
+  EXPECT_GE(presets.size(), 3u) << "several regions on a photo with a subject";
+  for (const auto& [key, entry] : presets.items()) {
+    for (const char* field : {"l", "w", "S", "T", "tau", "density"}) EXPECT_TRUE(entry.contains(field)) << key << " " << field;
+  }
+  const std::string reuse = " --regions " + path("map.png") + " --region-presets " + path("map.json");
+  const auto again = run("render " + photo + " -o " + path("again.png") + reuse);
+  ASSERT_EQ(again.status, 0) << again.err;
+  const cv::Mat a = cv::imread(path("auto.png")), b = cv::imread(path("again.png"));
+  ASSERT_EQ(a.size(), b.size());
+  EXPECT_EQ(cv::norm(a, b, cv::NORM_INF), 0.0) << "the saved map reproduces the automatic picture bit for bit";
+
+  // One region repainted with another preset changes the picture there.
+  auto edited = presets;
+  for (auto& [key, entry] : edited.items()) {
+    if (key != "default") entry = "all-smearing";
+  }
+  std::ofstream(path("edited.json")) << edited.dump();
+  const auto changed = run("render " + photo + " -o " + path("edited.png") + " --regions " + path("map.png") +
+                           " --region-presets " + path("edited.json"));
+  ASSERT_EQ(changed.status, 0) << changed.err;
+  EXPECT_GT(cv::norm(a, cv::imread(path("edited.png")), cv::NORM_INF), 0.0);
+
+  const std::string out = " -o " + path("x.png");
+  expect_refused("render " + photo + out + " --save-regions " + path("no/such/map.png"), "does not exist");
+  expect_refused("render " + photo + out + " --save-regions " + photo, "is the input");
+  expect_refused("render " + photo + out + " --save-regions " + path("x.png"), "is also the output");
+  expect_refused("render " + photo + out + " --save-regions " + path("m.png") + " --profile " + path("m.json"),
+                 "is also the output");
+  expect_refused("render " + photo + out + " --save-regions " + path("m.jpg"), "must be a .png");
+  expect_refused("render " + photo + out + " --save-regions " + path("m.png") + " --preset building", "needs --preset auto");
+  expect_refused("render " + photo + out + " --save-regions " + path("map.png") + reuse, "is the input");
+  expect_refused("render " + photo + out + " --save-regions " + path("m.png") + reuse, "needs --preset auto");
+  for (const char* scale : {"0", "-1", "25", "nan", "inf", "''"}) {
+    expect_refused("render " + photo + out + " --stroke-scale " + scale, "--stroke-scale");
+  }
+}
+
 TEST_F(Cli, ListsPresetsAndDevices) {
   const auto presets = run("presets");
   ASSERT_EQ(presets.status, 0);

@@ -1,0 +1,75 @@
+/* The automatic region map (--preset auto): the photo reduced for analysis, the per-pixel features its
+ * regions are judged by, and the coarse regions carried back to full resolution along the photo's edges. */
+
+/* Box average of FACTOR x FACTOR pixels (fewer at the right and bottom edges). */
+__kernel void downscale_box(__global const float4* rgb, int width, int height, int factor, int small_width,
+                            int small_height, __global float4* small) {
+  const int u = get_global_id(0);
+  const int v = get_global_id(1);
+  if (u >= small_width || v >= small_height) return;
+  const int x0 = u * factor, y0 = v * factor;
+  const int x1 = min(width, x0 + factor), y1 = min(height, y0 + factor);
+  float4 sum = (float4)(0.0f);
+  for (int y = y0; y < y1; ++y)
+    for (int x = x0; x < x1; ++x) sum += rgb[y * width + x];
+  small[v * small_width + u] = sum / (float)((x1 - x0) * (y1 - y0));
+}
+
+inline float srgb_to_linear(float c) { return c <= 0.04045f ? c / 12.92f : pow((c + 0.055f) / 1.055f, 2.4f); }
+
+inline float lab_f(float t) { return t > 0.008856f ? cbrt(t) : 7.787f * t + 16.0f / 116.0f; }
+
+/* Per pixel: CIE L*a*b* (D65) of the sRGB colour, its squared norm (for the colour variance), the gradient
+ * energy |g|^2, whether the pixel is on a strong edge (|g| > edge_threshold), and whether its colour is
+ * skin-like (Chai & Ngan's YCbCr box: Cr in [133, 173], Cb in [77, 127], on 8-bit values, and not dark). The
+ * last lane is padding. */
+__kernel void pixel_features(__global const float4* rgb, __global const float2* gradient, int count,
+                             float edge_threshold, __global float8* features) {
+  const int i = get_global_id(0);
+  if (i >= count) return;
+  const float3 c = clamp(rgb[i].xyz, 0.0f, 1.0f);
+  const float r = srgb_to_linear(c.x), g = srgb_to_linear(c.y), b = srgb_to_linear(c.z);
+  const float fx = lab_f((0.412453f * r + 0.357580f * g + 0.180423f * b) / 0.950456f);
+  const float fy = lab_f(0.212671f * r + 0.715160f * g + 0.072169f * b);
+  const float fz = lab_f((0.019334f * r + 0.119193f * g + 0.950227f * b) / 1.088754f);
+  const float3 lab = (float3)(116.0f * fy - 16.0f, 500.0f * (fx - fy), 200.0f * (fy - fz));
+  const float2 grad = gradient[i];
+  const float energy = dot(grad, grad);
+  const float y8 = 255.0f * (0.299f * c.x + 0.587f * c.y + 0.114f * c.z);
+  const float cr = 0.713f * (255.0f * c.x - y8) + 128.0f;
+  const float cb = 0.564f * (255.0f * c.z - y8) + 128.0f;
+  const bool skin = cr >= 133.0f && cr <= 173.0f && cb >= 77.0f && cb <= 127.0f && y8 > 40.0f;
+  features[i] = (float8)(lab, dot(lab, lab), energy, energy > edge_threshold * edge_threshold ? 1.0f : 0.0f,
+                         skin ? 1.0f : 0.0f, 0.0f);
+}
+
+/* A full-resolution pixel takes, of the coarse regions at the four analysis pixels around it, the one whose
+ * mean colour is nearest its own (the first of equals, in the order below), so region borders follow the
+ * photo's edges rather than the analysis grid. Its parameter row is that region's. */
+__kernel void upsample_regions(__global const float4* rgb, int width, int height, __global const uint* coarse,
+                               int small_width, int small_height, float inverse_factor,
+                               __global const float4* region_color, __global const uchar* region_row,
+                               __global uchar* param_labels) {
+  const int x = get_global_id(0);
+  const int y = get_global_id(1);
+  if (x >= width || y >= height) return;
+  const float u = ((float)x + 0.5f) * inverse_factor - 0.5f;
+  const float v = ((float)y + 0.5f) * inverse_factor - 0.5f;
+  const int u0 = clamp((int)floor(u), 0, small_width - 1), v0 = clamp((int)floor(v), 0, small_height - 1);
+  const int u1 = min(u0 + 1, small_width - 1), v1 = min(v0 + 1, small_height - 1);
+  const uint candidates[4] = {coarse[v0 * small_width + u0], coarse[v0 * small_width + u1],
+                              coarse[v1 * small_width + u0], coarse[v1 * small_width + u1]};
+  const float3 own = rgb[y * width + x].xyz;
+  uint best = candidates[0];
+  float3 d = own - region_color[best].xyz;
+  float best_distance = dot(d, d);
+  for (int k = 1; k < 4; ++k) {
+    d = own - region_color[candidates[k]].xyz;
+    const float distance = dot(d, d);
+    if (distance < best_distance) {
+      best_distance = distance;
+      best = candidates[k];
+    }
+  }
+  param_labels[y * width + x] = region_row[best];
+}

@@ -1,0 +1,58 @@
+#include "pipeline/stages/auto_region_stages.hpp"
+
+#include <boost/compute/types/fundamental.hpp>
+
+#include "pipeline/stages/stage_util.hpp"
+
+namespace pastel {
+
+ImageSize DownscaleStage::small_size() const {
+  return {(size_.width + factor_ - 1) / factor_, (size_.height + factor_ - 1) / factor_};
+}
+
+std::vector<BufferSpec> DownscaleStage::specs(const Blackboard&) const {
+  return {image_buffer("analysis-rgb", small_size(), sizeof(float) * 4, View::Rgba)};
+}
+
+void DownscaleStage::run(StageContext& context) {
+  const ImageSize small = small_size();
+  auto kernel = context.kernel("auto_regions.cl", "downscale_box");
+  kernel.set_args(context.buffer("rgb"), size_.width, size_.height, factor_, small.width, small.height,
+                  context.buffer("analysis-rgb"));
+  context.launch(kernel, static_cast<std::size_t>(small.width), static_cast<std::size_t>(small.height), 16, 4);
+}
+
+std::vector<BufferSpec> PixelFeaturesStage::specs(const Blackboard&) const {
+  return {image_buffer("pixel-features", size_, sizeof(float) * 8)};
+}
+
+void PixelFeaturesStage::run(StageContext& context) {
+  auto kernel = context.kernel("auto_regions.cl", "pixel_features");
+  const int count = static_cast<int>(size_.pixels());
+  kernel.set_args(context.buffer("rgb"), context.buffer("gradient"), count, kFeatureEdgeThreshold,
+                  context.buffer("pixel-features"));
+  context.launch(kernel, static_cast<std::size_t>(count), 0, 64);
+}
+
+std::vector<BufferSpec> AutoParamLabelsStage::specs(const Blackboard&) const {
+  const std::size_t regions = map_->rows.size();
+  return {{"strokes", rows_.size() * sizeof(StrokeRow)},
+          image_buffer("param-labels", size_, 1, View::Labels),
+          {"coarse-labels", map_->labels.size() * sizeof(cl_uint)},
+          {"coarse-colors", regions * sizeof(cl_float4)},
+          {"coarse-rows", regions}};
+}
+
+void AutoParamLabelsStage::run(StageContext& context) {
+  upload(context, "strokes", rows_);
+  upload(context, "coarse-labels", map_->labels);
+  upload(context, "coarse-colors", map_->colors);
+  upload(context, "coarse-rows", map_->rows);
+  auto kernel = context.kernel("auto_regions.cl", "upsample_regions");
+  kernel.set_args(context.buffer("rgb"), size_.width, size_.height, context.buffer("coarse-labels"),
+                  map_->small.width, map_->small.height, 1.0f / static_cast<float>(map_->factor),
+                  context.buffer("coarse-colors"), context.buffer("coarse-rows"), context.buffer("param-labels"));
+  context.launch(kernel, static_cast<std::size_t>(size_.width), static_cast<std::size_t>(size_.height), 16, 4);
+}
+
+}  // namespace pastel
