@@ -42,7 +42,8 @@ pastel_embed_kernels(pastel_kernels
   kernels/composite.cl
   kernels/pencil.cl
   kernels/colored_pencil.cl
-  kernels/auto_regions.cl)
+  kernels/auto_regions.cl
+  kernels/detail.cl)
 
 add_library(pastel_core
   host/device.cpp
@@ -70,6 +71,7 @@ add_library(pastel_core
   pipeline/stages/pencil_stage.cpp
   pipeline/stages/colored_pencil_stage.cpp
   pipeline/stages/auto_region_stages.cpp
+  pipeline/stages/detail_stage.cpp
   pipeline/region_merge.cpp
   pipeline/auto_regions.cpp
   pipeline/styles.cpp

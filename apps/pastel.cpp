@@ -23,6 +23,7 @@ namespace {
 using namespace pastel;
 
 constexpr float kColoredPencilSegmentK = 100.0f;
+constexpr float kAutoDetail = 0.5f;
 
 struct RenderArguments {
   std::string input;
@@ -48,6 +49,7 @@ struct RenderArguments {
   std::string regions, region_presets;
   std::string profile, dump_stages, save_regions;
   std::optional<double> stroke_scale;
+  std::optional<float> detail;
   double memory_limit_mib = 0.0;
   bool darker = false;
   StyleOptions options;
@@ -199,6 +201,8 @@ int render_command(RenderArguments& args) {
   if (!args.save_regions.empty() && !automatic) {
     throw Error("--save-regions writes the automatic map: it needs --preset auto, without --regions");
   }
+  // The detail pass belongs to the automatic choice; named presets render as the paper has them.
+  options.detail.strength = args.detail.value_or(stroke_preset == "auto" && strokes_style ? kAutoDetail : 0.0f);
   StrokeParams stroke = apply_stroke_arguments(args, find_preset(stroke_preset == "auto" ? named_preset : stroke_preset).stroke);
   options.region_strokes = {stroke};
   options.composite.mode = args.composite == "alpha" ? Compositing::Alpha : Compositing::Media;
@@ -291,6 +295,10 @@ int main(int argc, char** argv) {
                      "the style's preset, see `pastel presets`; auto (pastel, charcoal): chosen per region");
   render->add_option("--stroke-scale", args.stroke_scale,
                      "multiply stroke sizes (given at the reference size) by this; default: from the image diagonal")
+      ->check(not_empty);
+  render->add_option("--detail", args.detail,
+                     "pastel, charcoal: strength of the detail pass, thin strokes where the picture misses the photo "
+                     "(0 off .. 1; default 0.5 with --preset auto, else 0)")
       ->check(not_empty);
   render->add_option("--save-regions", args.save_regions,
                      "write the automatic region map (MAP.png) and its presets (MAP.json) for --regions");

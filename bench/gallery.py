@@ -4,7 +4,8 @@
   bench/gallery.py [--build build] [--out out/gallery] PHOTO...
 
 Per photo, out/gallery/<name>.png shows: the photo, pastel with the `building` preset (the old default),
-pastel `auto` (the default), `auto` with the detail pass, charcoal (auto), OpenCV `stylization`, and G'MIC
+pastel `auto` without the detail pass, the default (`auto`, detail 0.5), `auto --detail 1`, charcoal (its
+default), OpenCV `stylization`, and G'MIC
 `fx_painting` and `pencilbw` when Debian's `gmic` is installed. out/gallery/fidelity.md holds the figures of
 bench/fidelity.py per photo and their mean (charcoal and pencilbw against the grey photo). Needs Debian's
 python3-opencv and python3-skimage (run with /usr/bin/python3)."""
@@ -23,8 +24,9 @@ from fidelity import fidelity  # noqa: E402
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 # (label, pastel render arguments, compared with the grey photo)
 OURS = [("building", ["--preset", "building"], False),
-        ("auto", [], False),
-        ("auto --detail 0.5", ["--detail", "0.5"], False),
+        ("auto --detail 0", ["--detail", "0"], False),
+        ("auto (default)", [], False),
+        ("auto --detail 1", ["--detail", "1"], False),
         ("charcoal", ["--style", "charcoal"], True)]
 GMIC = [("G'MIC fx_painting", ["fx_painting", "4,1.5,1.5"], False), ("G'MIC pencilbw", ["pencilbw", "0.3,60"], True)]
 COLUMNS = ["ssim2", "edge", "tex", "de", "hue60"]
@@ -41,7 +43,7 @@ def render_all(cli, photo, folder):
     stem = os.path.splitext(os.path.basename(photo))[0]
     results = []
     for label, arguments, grey in OURS:
-        out = os.path.join(folder, f"{stem}-{label.split()[0]}{'-detail' if '--detail' in arguments else ''}.png")
+        out = os.path.join(folder, f"{stem}-{'-'.join(arguments).replace('--', '') or 'default'}.png")
         run = subprocess.run([cli, "render", photo, "-o", out] + arguments, capture_output=True, text=True)
         if run.returncode == 0:
             results.append((label, cv2.imread(out), grey))

@@ -17,6 +17,7 @@
 #define PASTEL_STREAM_PAPER 5u
 #define PASTEL_STREAM_PENCIL_NOISE 6u
 #define PASTEL_STREAM_REGION_ANGLE 7u
+#define PASTEL_STREAM_DETAIL_NOISE 8u
 
 /* A 32-bit avalanche mix (the "lowbias32" constants). */
 PASTEL_FN uint pastel_mix(uint x) {

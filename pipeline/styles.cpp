@@ -41,6 +41,7 @@ void validate(const StyleOptions& options, ImageSize size) {
       require(row < options.region_strokes.size(), "an automatic region names a stroke row that is not given");
     }
   }
+  require(options.detail.strength >= 0.0f && options.detail.strength <= 1.0f, "--detail must be in [0, 1]");
   require(options.stroke_scale > 0.0 && options.stroke_scale <= 20.0, "--stroke-scale must be in (0, 20]");
   require(options.etf.radius >= 1 && options.etf.radius <= 20, "--etf-radius must be in [1, 20]");
   require(options.etf.iterations >= 0 && options.etf.iterations <= 10, "--etf-iterations must be in [0, 10]");
@@ -118,7 +119,19 @@ void build_pastel_graph(Graph& graph, std::shared_ptr<const RawImage> image, con
   graph.emplace<ColorCoordinationStage>(size, options.layers, options.coordination, options.seed);
   graph.emplace<BoldNoiseStage>(size, options.layers, grid);
   graph.emplace<ThickFilterStage>(size, options.layers, options.filter, rows);
-  graph.emplace<CompositeStage>(size, options.layers, options.composite);
+  const bool refine = options.detail.strength > 0.0f;
+  graph.emplace<CompositeStage>(size, options.layers, options.composite, "filtered",
+                                refine ? "coarse-picture" : "picture");
+  if (refine) {
+    DetailOptions detail = options.detail;
+    detail.blur_sigma = static_cast<float>(detail.blur_sigma * options.stroke_scale);
+    detail.streak_steps = std::max(1, static_cast<int>(std::lround(detail.streak_steps * options.stroke_scale)));
+    detail.monochrome = options.coordination.monochrome;
+    graph.emplace<DetailMaskStage>(size, detail, options.seed);
+    graph.emplace<LicStage>(size, LicOptions{detail.streak_steps, 1.0f, false}, "detail-seeds", "direction",
+                            "detail-streaks");
+    graph.emplace<DetailCompositeStage>(size, detail, options.composite.grain);
+  }
   graph.keep("picture");
 }
 

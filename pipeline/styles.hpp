@@ -14,6 +14,7 @@
 #include "pipeline/stages/auto_region_stages.hpp"
 #include "pipeline/stages/colored_pencil_stage.hpp"
 #include "pipeline/stages/composite_stage.hpp"
+#include "pipeline/stages/detail_stage.hpp"
 #include "pipeline/stages/etf_stage.hpp"
 #include "pipeline/stages/noise_stage.hpp"
 #include "pipeline/stages/pencil_stage.hpp"
@@ -62,6 +63,7 @@ struct StyleOptions {
   float jitter_degrees = 6.0f;
   ThickFilterOptions filter;
   CompositeOptions composite;
+  DetailOptions detail;  // the detail pass over pastel and charcoal (strength 0: none)
   PencilOptions pencil;
   ColoredPencilOptions colored;
   std::uint32_t seed = 1;

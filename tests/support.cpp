@@ -1,5 +1,6 @@
 #include "tests/support.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <memory>
@@ -54,6 +55,24 @@ Executor run_all(Graph& graph) {
   executor.keep_everything(true);
   executor.run(graph);
   return executor;
+}
+
+std::shared_ptr<RawImage> painted_photo(ImageSize size, const std::function<std::array<double, 3>(int, int)>& bgr) {
+  auto image = std::make_shared<RawImage>();
+  image->size = size;
+  image->channels = 3;
+  image->bytes_per_sample = 1;
+  image->samples.resize(3 * size.pixels());
+  for (int y = 0; y < size.height; ++y) {
+    for (int x = 0; x < size.width; ++x) {
+      const auto color = bgr(x, y);
+      for (int c = 0; c < 3; ++c) {
+        image->samples[3 * (static_cast<std::size_t>(y) * size.width + x) + c] =
+            static_cast<unsigned char>(std::lround(255.0 * std::clamp(color[c], 0.0, 1.0)));
+      }
+    }
+  }
+  return image;
 }
 
 RawImage sample_photo(int width) {

@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <any>
+#include <array>
+#include <memory>
 #include <cstring>
 #include <functional>
 #include <random>
@@ -75,6 +77,9 @@ std::vector<T> read(Executor& executor, const std::string& name) {
 
 // Runs `graph` keeping every buffer.
 Executor run_all(Graph& graph);
+
+// An 8-bit BGR photo whose pixel (x, y) is `bgr(x, y)`, each channel in [0, 1].
+std::shared_ptr<RawImage> painted_photo(ImageSize size, const std::function<std::array<double, 3>(int, int)>& bgr);
 
 // The bundled sample photo (examples/coffee.png) resized to `width`, 8-bit, as load_image decodes it.
 RawImage sample_photo(int width);

@@ -291,21 +291,12 @@ TEST(AutoStrokes, FinerWithMoreDetailAndSaliency) {
 
 // A square of fine, high-contrast texture in the middle of a flat, smooth background.
 std::shared_ptr<RawImage> textured_square(Fresh& fresh, ImageSize size) {
-  auto image = std::make_shared<RawImage>();
-  image->size = size;
-  image->channels = 3;
-  image->bytes_per_sample = 1;
-  image->samples.resize(3 * size.pixels());
-  for (int y = 0; y < size.height; ++y)
-    for (int x = 0; x < size.width; ++x) {
-      const bool inside = std::abs(x - size.width / 2) < size.height / 5 && std::abs(y - size.height / 2) < size.height / 5;
-      const double shade = inside ? (fresh.uniform() < 0.5f ? 0.25 : 0.85) : 0.6 + 0.1 * x / size.width;
-      const std::array<double, 3> bgr = inside ? std::array<double, 3>{0.2 * shade, 0.5 * shade, shade}
-                                               : std::array<double, 3>{shade, 0.9 * shade, 0.8 * shade};
-      for (int c = 0; c < 3; ++c)
-        image->samples[3 * (static_cast<std::size_t>(y) * size.width + x) + c] = static_cast<unsigned char>(std::lround(255 * bgr[c]));
-    }
-  return image;
+  return painted_photo(size, [&](int x, int y) {
+    const bool inside = std::abs(x - size.width / 2) < size.height / 5 && std::abs(y - size.height / 2) < size.height / 5;
+    const double shade = inside ? (fresh.uniform() < 0.5f ? 0.25 : 0.85) : 0.6 + 0.1 * x / size.width;
+    return inside ? std::array<double, 3>{0.2 * shade, 0.5 * shade, shade}
+                  : std::array<double, 3>{shade, 0.9 * shade, 0.8 * shade};
+  });
 }
 
 TEST(AutoStrokes, ATexturedSalientSquareGetsFinerStrokesThanItsBackground) {

@@ -282,6 +282,9 @@ TEST_F(Cli, SavedAutomaticRegionsRenderTheSamePictureAndCanBeEdited) {
   for (const char* scale : {"0", "-1", "25", "nan", "inf", "''"}) {
     expect_refused("render " + photo + out + " --stroke-scale " + scale, "--stroke-scale");
   }
+  for (const char* detail : {"-0.1", "1.5", "nan", "''"}) {
+    expect_refused("render " + photo + out + " --detail " + detail, "--detail");
+  }
 }
 
 TEST_F(Cli, ListsPresetsAndDevices) {

@@ -31,7 +31,7 @@ void PixelFeaturesStage::run(StageContext& context) {
   const int count = static_cast<int>(size_.pixels());
   kernel.set_args(context.buffer("rgb"), context.buffer("gradient"), count, kFeatureEdgeThreshold,
                   context.buffer("pixel-features"));
-  context.launch(kernel, static_cast<std::size_t>(count), 0, 64);
+  context.launch(kernel, (static_cast<std::size_t>(count) + 7) / 8, 0, 16);
 }
 
 std::vector<BufferSpec> AutoParamLabelsStage::specs(const Blackboard&) const {

@@ -17,7 +17,7 @@ void PaperStage::run(StageContext& context) {
 }
 
 std::vector<BufferSpec> CompositeStage::specs(const Blackboard&) const {
-  return {image_buffer("picture", size_, sizeof(float) * 4, View::Rgba)};
+  return {image_buffer(target_, size_, sizeof(float) * 4, View::Rgba)};
 }
 
 ParameterList CompositeStage::parameters() const {
@@ -31,7 +31,7 @@ void CompositeStage::run(StageContext& context) {
   const auto& c = options_.paper_color;
   kernel.set_args(context.buffer(source_), context.buffer("paper"), static_cast<int>(size_.pixels()),
                   compute::float4_(c[0], c[1], c[2], 1.0f), options_.paper_texture, options_.grain,
-                  context.buffer("picture"));
+                  context.buffer(target_));
   context.launch(kernel, size_.pixels());
 }
 

@@ -31,12 +31,14 @@ struct CompositeOptions {
 // The layered rendering over the paper ("picture").
 class CompositeStage : public Stage {
  public:
-  CompositeStage(ImageSize size, int layers, CompositeOptions options, std::string source = "filtered")
-      : Stage("composite", {source, "paper"}, {"picture"}),
+  CompositeStage(ImageSize size, int layers, CompositeOptions options, std::string source = "filtered",
+                 std::string target = "picture")
+      : Stage("composite", {source, "paper"}, {target}),
         size_(size),
         layers_(layers),
         options_(options),
-        source_(std::move(source)) {}
+        source_(std::move(source)),
+        target_(std::move(target)) {}
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
   ParameterList parameters() const override;
   void run(StageContext& context) override;
@@ -46,6 +48,7 @@ class CompositeStage : public Stage {
   int layers_;
   CompositeOptions options_;
   std::string source_;
+  std::string target_;
 };
 
 }  // namespace pastel

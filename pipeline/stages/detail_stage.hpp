@@ -1,0 +1,58 @@
+#pragma once
+#include <cstdint>
+#include <string>
+
+#include "pipeline/graph.hpp"
+#include "pipeline/image.hpp"
+
+namespace pastel {
+
+// The detail pass (kernels/detail.cl): where to refine and the strokes' seeds, then the strokes laid over
+// the coarse picture. Between them, a LicStage turns "detail-seeds" into "detail-streaks" along the field.
+struct DetailOptions {
+  float strength = 0.0f;    // --detail: 0 (off) to 1 (the photo's colour wherever the picture differs)
+  float threshold = 0.08f;  // RGB distance of the blurred pictures where refinement starts (full at twice)
+  float blur_sigma = 2.0f;  // the stroke scale at the reference size, times the stroke scale
+  float seed_share = 0.3f;  // chance a pixel seeds a streak
+  int streak_steps = 5;     // LIC steps each way: strokes about 11 pixels long at the reference size
+  bool monochrome = false;  // lay the photo's luminance (charcoal)
+};
+
+// The streaks' spread: one standard deviation of the mean of 2 steps + 1 seeds.
+float detail_spread(const DetailOptions& options);
+
+class DetailMaskStage : public Stage {
+ public:
+  DetailMaskStage(ImageSize size, DetailOptions options, std::uint32_t seed)
+      : Stage("detail-mask", {"coarse-picture", "rgb", "magnitude"},
+              {"detail-mask", "detail-seeds", "detail-difference", "detail-blurred", "detail-scratch"}),
+        size_(size),
+        options_(options),
+        seed_(seed) {}
+  std::vector<BufferSpec> specs(const Blackboard& board) const override;
+  ParameterList parameters() const override;
+  void run(StageContext& context) override;
+
+ private:
+  ImageSize size_;
+  DetailOptions options_;
+  std::uint32_t seed_;
+};
+
+class DetailCompositeStage : public Stage {
+ public:
+  DetailCompositeStage(ImageSize size, DetailOptions options, float grain)
+      : Stage("detail-composite", {"coarse-picture", "rgb", "detail-mask", "detail-streaks", "paper"}, {"picture"}),
+        size_(size),
+        options_(options),
+        grain_(grain) {}
+  std::vector<BufferSpec> specs(const Blackboard& board) const override;
+  void run(StageContext& context) override;
+
+ private:
+  ImageSize size_;
+  DetailOptions options_;
+  float grain_;
+};
+
+}  // namespace pastel
