@@ -43,7 +43,8 @@ pastel_embed_kernels(pastel_kernels
   kernels/pencil.cl
   kernels/colored_pencil.cl
   kernels/auto_regions.cl
-  kernels/detail.cl)
+  kernels/detail.cl
+  kernels/lines.cl)
 
 add_library(pastel_core
   host/device.cpp
@@ -72,6 +73,7 @@ add_library(pastel_core
   pipeline/stages/colored_pencil_stage.cpp
   pipeline/stages/auto_region_stages.cpp
   pipeline/stages/detail_stage.cpp
+  pipeline/stages/lines_stage.cpp
   pipeline/region_merge.cpp
   pipeline/auto_regions.cpp
   pipeline/styles.cpp

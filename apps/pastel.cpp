@@ -24,6 +24,7 @@ using namespace pastel;
 
 constexpr float kColoredPencilSegmentK = 100.0f;
 constexpr float kAutoDetail = 0.5f;
+constexpr float kCharcoalLines = 0.5f;
 
 struct RenderArguments {
   std::string input;
@@ -49,7 +50,7 @@ struct RenderArguments {
   std::string regions, region_presets;
   std::string profile, dump_stages, save_regions;
   std::optional<double> stroke_scale;
-  std::optional<float> detail;
+  std::optional<float> detail, lines;
   double memory_limit_mib = 0.0;
   bool darker = false;
   StyleOptions options;
@@ -203,6 +204,7 @@ int render_command(RenderArguments& args) {
   }
   // The detail pass belongs to the automatic choice; named presets render as the paper has them.
   options.detail.strength = args.detail.value_or(stroke_preset == "auto" && strokes_style ? kAutoDetail : 0.0f);
+  options.lines.strength = args.lines.value_or(style == Style::Charcoal ? kCharcoalLines : 0.0f);
   StrokeParams stroke = apply_stroke_arguments(args, find_preset(stroke_preset == "auto" ? named_preset : stroke_preset).stroke);
   options.region_strokes = {stroke};
   options.composite.mode = args.composite == "alpha" ? Compositing::Alpha : Compositing::Media;
@@ -299,6 +301,10 @@ int main(int argc, char** argv) {
   render->add_option("--detail", args.detail,
                      "pastel, charcoal: strength of the detail pass, thin strokes where the picture misses the photo "
                      "(0 off .. 1; default 0.5 with --preset auto, else 0)")
+      ->check(not_empty);
+  render->add_option("--lines", args.lines,
+                     "pastel, charcoal: darkness of contour accents along flow-based DoG lines (0 none .. 1; "
+                     "default 0 for pastel, 0.5 for charcoal)")
       ->check(not_empty);
   render->add_option("--save-regions", args.save_regions,
                      "write the automatic region map (MAP.png) and its presets (MAP.json) for --regions");

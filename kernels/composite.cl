@@ -34,13 +34,30 @@ __kernel void paper_height(int width, int height, uint seed, __global float* pap
 
 /* L_0 = paper colour times its texture; then, bottom to top,
  *   media: L_i = D_i C_i + (1 - D_i)^2 L_{i-1}      alpha: L_i = D_i C_i + (1 - D_i) L_{i-1}
- * Pigment catches on the paper's peaks: D is scaled by 1 + grain (2h - 1). */
+ * Pigment catches on the paper's peaks: D is scaled by 1 + grain (2h - 1).
+ * -D CHARCOAL (one layer): charcoal is opaque and near black, so tone comes from coverage. The layer's tone
+ * asks for the coverage that gives it over bare paper, and the paper's height decides where it lands: on
+ * every peak above 1 - coverage (heights stretched to about uniform), softened over `grain`, so the lights
+ * show the paper's tooth and the darks fill it. */
 __kernel void composite_layers(__global const float4* filtered, __global const float* paper, int count,
                                float4 paper_color, float paper_texture, float grain, __global float4* out) {
   const int i = get_global_id(0);
   if (i >= count) return;
   const float h = paper[i];
   float3 result = paper_color.xyz * (1.0f - paper_texture * (1.0f - h));
+#ifdef CHARCOAL
+  const float3 luma_weights = (float3)(0.299f, 0.587f, 0.114f);
+  const float3 black = (float3)(0.06f, 0.06f, 0.07f);
+  const float4 layer = filtered[i];
+  const float bare = dot(result, luma_weights);
+  const float density = clamp(layer.w, 0.0f, 1.0f);
+  const float tone = density * dot(layer.xyz, luma_weights) + (1.0f - density) * bare;
+  const float need = clamp((bare - tone) / (bare - dot(black, luma_weights)), 0.0f, 1.0f);
+  /* Artists leave the lights to the paper: coverage grows slower than the tone asks at first. */
+  const float pressed = need * sqrt(need);
+  const float covered = clamp(pressed + grain * 8.0f * pressed * (1.0f - pressed) * (h - 0.5f), 0.0f, 1.0f);
+  result = mix(result, black, covered);
+#else
   for (int l = 0; l < LAYERS; ++l) {
     const float4 layer = filtered[l * count + i];
     const float d = clamp(layer.w * (1.0f + grain * (2.0f * h - 1.0f)), 0.0f, 1.0f);
@@ -50,5 +67,6 @@ __kernel void composite_layers(__global const float4* filtered, __global const f
     result = d * layer.xyz + (1.0f - d) * (1.0f - d) * result;
 #endif
   }
+#endif
   out[i] = (float4)(clamp(result, 0.0f, 1.0f), 1.0f);
 }

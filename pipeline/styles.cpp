@@ -6,6 +6,7 @@
 #include "host/error.hpp"
 #include "pipeline/stages/darts_stage.hpp"
 #include "pipeline/stages/directions_stage.hpp"
+#include "pipeline/stages/lines_stage.hpp"
 #include "pipeline/stages/load_stage.hpp"
 #include "pipeline/stages/pencil_stage.hpp"
 #include "pipeline/stages/segment_stage.hpp"
@@ -14,6 +15,9 @@
 namespace pastel {
 
 namespace {
+// The softness of charcoal's tooth: coverage goes from none to full over this much of the paper's height.
+constexpr float kCharcoalGrain = 0.25f;
+
 void require(bool ok, const std::string& message) {
   if (!ok) throw Error(message);
 }
@@ -41,6 +45,7 @@ void validate(const StyleOptions& options, ImageSize size) {
       require(row < options.region_strokes.size(), "an automatic region names a stroke row that is not given");
     }
   }
+  require(options.lines.strength >= 0.0f && options.lines.strength <= 1.0f, "--lines must be in [0, 1]");
   require(options.detail.strength >= 0.0f && options.detail.strength <= 1.0f, "--detail must be in [0, 1]");
   require(options.stroke_scale > 0.0 && options.stroke_scale <= 20.0, "--stroke-scale must be in (0, 20]");
   require(options.etf.radius >= 1 && options.etf.radius <= 20, "--etf-radius must be in [1, 20]");
@@ -119,18 +124,32 @@ void build_pastel_graph(Graph& graph, std::shared_ptr<const RawImage> image, con
   graph.emplace<ColorCoordinationStage>(size, options.layers, options.coordination, options.seed);
   graph.emplace<BoldNoiseStage>(size, options.layers, grid);
   graph.emplace<ThickFilterStage>(size, options.layers, options.filter, rows);
+  // The passes over the layered picture, each reading the last one's result; the final one is "picture".
   const bool refine = options.detail.strength > 0.0f;
+  const bool draw_lines = options.lines.strength > 0.0f;
   graph.emplace<CompositeStage>(size, options.layers, options.composite, "filtered",
-                                refine ? "coarse-picture" : "picture");
+                                refine || draw_lines ? "layered-picture" : "picture");
   if (refine) {
     DetailOptions detail = options.detail;
     detail.blur_sigma = static_cast<float>(detail.blur_sigma * options.stroke_scale);
     detail.streak_steps = std::max(1, static_cast<int>(std::lround(detail.streak_steps * options.stroke_scale)));
     detail.monochrome = options.coordination.monochrome;
-    graph.emplace<DetailMaskStage>(size, detail, options.seed);
+    graph.emplace<DetailMaskStage>(size, detail, options.seed, "layered-picture");
     graph.emplace<LicStage>(size, LicOptions{detail.streak_steps, 1.0f, false}, "detail-seeds", "direction",
                             "detail-streaks");
-    graph.emplace<DetailCompositeStage>(size, detail, options.composite.grain);
+    graph.emplace<DetailCompositeStage>(size, detail, options.composite.grain, "layered-picture",
+                                        draw_lines ? "detailed-picture" : "picture");
+  }
+  if (draw_lines) {
+    LineOptions lines = options.lines;
+    lines.sigma_c = static_cast<float>(std::max(0.5, lines.sigma_c * options.stroke_scale));
+    lines.sigma_m = static_cast<float>(std::max(1.0, lines.sigma_m * options.stroke_scale));
+    lines.black = options.coordination.monochrome;
+    graph.emplace<LinesStage>(size, lines);
+    graph.emplace<LicStage>(size, LicOptions{flow_steps(lines.sigma_m), 1.0f, false}, "lines-across", "etf",
+                            "lines-along");
+    graph.emplace<LinesCompositeStage>(size, lines, options.composite.grain,
+                                       refine ? "detailed-picture" : "layered-picture", "picture");
   }
   graph.keep("picture");
 }
@@ -194,6 +213,8 @@ StyleOptions charcoal_options(StyleOptions options) {
   options.coordination.monochrome = true;
   options.coordination.darker = true;
   options.composite.mode = Compositing::Media;
+  options.composite.charcoal = true;
+  options.composite.grain = kCharcoalGrain;
   return options;
 }
 

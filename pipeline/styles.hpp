@@ -15,6 +15,7 @@
 #include "pipeline/stages/colored_pencil_stage.hpp"
 #include "pipeline/stages/composite_stage.hpp"
 #include "pipeline/stages/detail_stage.hpp"
+#include "pipeline/stages/lines_stage.hpp"
 #include "pipeline/stages/etf_stage.hpp"
 #include "pipeline/stages/noise_stage.hpp"
 #include "pipeline/stages/pencil_stage.hpp"
@@ -64,6 +65,7 @@ struct StyleOptions {
   ThickFilterOptions filter;
   CompositeOptions composite;
   DetailOptions detail;  // the detail pass over pastel and charcoal (strength 0: none)
+  LineOptions lines;     // contour accents over pastel and charcoal (strength 0: none)
   PencilOptions pencil;
   ColoredPencilOptions colored;
   std::uint32_t seed = 1;

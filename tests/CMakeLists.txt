@@ -20,6 +20,7 @@ add_executable(pastel_tests
   test_colored_pencil.cpp
   test_auto_regions.cpp
   test_detail.cpp
+  test_lines.cpp
   test_style.cpp
   test_cli.cpp)
 target_include_directories(pastel_tests PRIVATE ${PROJECT_SOURCE_DIR})

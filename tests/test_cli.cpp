@@ -282,8 +282,9 @@ TEST_F(Cli, SavedAutomaticRegionsRenderTheSamePictureAndCanBeEdited) {
   for (const char* scale : {"0", "-1", "25", "nan", "inf", "''"}) {
     expect_refused("render " + photo + out + " --stroke-scale " + scale, "--stroke-scale");
   }
-  for (const char* detail : {"-0.1", "1.5", "nan", "''"}) {
-    expect_refused("render " + photo + out + " --detail " + detail, "--detail");
+  for (const char* value : {"-0.1", "1.5", "nan", "''"}) {
+    expect_refused("render " + photo + out + " --detail " + value, "--detail");
+    expect_refused("render " + photo + out + " --lines " + value, "--lines");
   }
 }
 

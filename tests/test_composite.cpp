@@ -1,4 +1,5 @@
 // Layered rendering: the participating-media closed form of §5.2, alpha blending, the paper.
+#include <algorithm>
 #include <cmath>
 
 #include "pipeline/rng.hpp"
@@ -41,6 +42,41 @@ TEST(Composite, ThreeLayersMatchThePapersClosedForm) {
       }
     }
   }
+}
+
+TEST(Composite, CharcoalGivesTheLayersToneByCoverageOfThePapersTooth) {
+  Fresh fresh;
+  const ImageSize size{23, 13};
+  const auto n = size.pixels();
+  std::vector<float> filtered = fresh.floats(4 * n), paper = fresh.floats(n);
+  CompositeOptions options;
+  options.charcoal = true;
+  options.grain = fresh.uniform(0.0f, 0.5f);
+  const auto got = composite(filtered, paper, size, 1, options);
+  const double luma[3] = {0.299, 0.587, 0.114}, black[3] = {0.06, 0.06, 0.07};
+  for (std::size_t i = 0; i < n; ++i) {
+    double bare[3], bare_luma = 0.0, layer_luma = 0.0, black_luma = 0.0;
+    for (int c = 0; c < 3; ++c) {
+      bare[c] = options.paper_color[c] * (1 - options.paper_texture * (1 - paper[i]));
+      bare_luma += luma[c] * bare[c];
+      layer_luma += luma[c] * filtered[4 * i + c];
+      black_luma += luma[c] * black[c];
+    }
+    const double density = std::clamp<double>(filtered[4 * i + 3], 0, 1);
+    const double tone = density * layer_luma + (1 - density) * bare_luma;
+    const double need = std::clamp((bare_luma - tone) / (bare_luma - black_luma), 0.0, 1.0);
+    const double pressed = need * std::sqrt(need);
+    const double covered = std::clamp(pressed + options.grain * 8 * pressed * (1 - pressed) * (paper[i] - 0.5), 0.0, 1.0);
+    for (int c = 0; c < 3; ++c) ASSERT_NEAR(got[4 * i + c], bare[c] + covered * (black[c] - bare[c]), 1e-5) << i;
+  }
+  // Without grain, a darker layer always gives a darker picture.
+  options.grain = 0.0f;
+  std::vector<float> ramp(4 * n, 1.0f);
+  for (std::size_t i = 0; i < n; ++i)
+    for (int c = 0; c < 3; ++c) ramp[4 * i + c] = 1.0f - static_cast<float>(i) / n;
+  const std::vector<float> flat(n, 0.5f);
+  const auto shades = composite(ramp, flat, size, 1, options);
+  for (std::size_t i = 1; i < n; ++i) ASSERT_LE(shades[4 * i], shades[4 * (i - 1)] + 1e-6f) << i;
 }
 
 TEST(Composite, BarePaperShowsWhereNoPigmentLies) {

@@ -34,8 +34,8 @@ TEST(DetailPass, KernelsFollowTheirDefinitions) {
         .add("magnitude", magnitude)
         .add("detail-streaks", streaks)
         .add("paper", paper);
-    graph.emplace<DetailMaskStage>(size, options, fresh.seed());
-    graph.emplace<DetailCompositeStage>(size, options, 0.2f);
+    graph.emplace<DetailMaskStage>(size, options, fresh.seed(), "coarse-picture");
+    graph.emplace<DetailCompositeStage>(size, options, 0.2f, "coarse-picture", "picture");
     auto executor = run_all(graph);
     const auto mask = read<float>(executor, "detail-mask");
     const auto seeds = read<float>(executor, "detail-seeds");

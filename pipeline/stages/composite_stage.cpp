@@ -21,12 +21,14 @@ std::vector<BufferSpec> CompositeStage::specs(const Blackboard&) const {
 }
 
 ParameterList CompositeStage::parameters() const {
-  return {{"mode", options_.mode == Compositing::Media ? "media" : "alpha"}, {"layers", std::to_string(layers_)}};
+  return {{"mode", options_.charcoal ? "charcoal" : options_.mode == Compositing::Media ? "media" : "alpha"},
+          {"layers", std::to_string(layers_)}};
 }
 
 void CompositeStage::run(StageContext& context) {
   std::string defines = "-DLAYERS=" + std::to_string(layers_);
   if (options_.mode == Compositing::Alpha) defines += " -DALPHA_BLEND";
+  if (options_.charcoal) defines += " -DCHARCOAL";
   auto kernel = context.kernel("composite.cl", "composite_layers", defines);
   const auto& c = options_.paper_color;
   kernel.set_args(context.buffer(source_), context.buffer("paper"), static_cast<int>(size_.pixels()),

@@ -26,6 +26,7 @@ struct CompositeOptions {
   std::array<float, 3> paper_color{0.96f, 0.94f, 0.88f};
   float paper_texture = 0.12f;  // how much the paper's valleys darken bare paper
   float grain = 0.2f;           // how much more pigment the paper's peaks catch than its valleys
+  bool charcoal = false;        // opaque black pigment, tone by coverage on the paper's tooth (one layer)
 };
 
 // The layered rendering over the paper ("picture").

@@ -27,7 +27,7 @@ ParameterList DetailMaskStage::parameters() const {
 void DetailMaskStage::run(StageContext& context) {
   const int count = static_cast<int>(size_.pixels());
   auto difference = context.kernel("detail.cl", "detail_difference");
-  difference.set_args(context.buffer("coarse-picture"), context.buffer("rgb"), context.buffer("magnitude"), count,
+  difference.set_args(context.buffer(source_), context.buffer("rgb"), context.buffer("magnitude"), count,
                       context.buffer("detail-difference"));
   context.launch(difference, static_cast<std::size_t>(count), 0, 64);
   gaussian_blur(context, context.buffer("detail-difference"), context.buffer("detail-scratch"),
@@ -39,15 +39,15 @@ void DetailMaskStage::run(StageContext& context) {
 }
 
 std::vector<BufferSpec> DetailCompositeStage::specs(const Blackboard&) const {
-  return {image_buffer("picture", size_, sizeof(float) * 4, View::Rgba)};
+  return {image_buffer(target_, size_, sizeof(float) * 4, View::Rgba)};
 }
 
 void DetailCompositeStage::run(StageContext& context) {
   auto kernel = context.kernel("detail.cl", "detail_composite", options_.monochrome ? "-DMONOCHROME" : "");
   const int count = static_cast<int>(size_.pixels());
-  kernel.set_args(context.buffer("coarse-picture"), context.buffer("rgb"), context.buffer("detail-mask"),
+  kernel.set_args(context.buffer(source_), context.buffer("rgb"), context.buffer("detail-mask"),
                   context.buffer("detail-streaks"), context.buffer("paper"), count, options_.seed_share,
-                  detail_spread(options_), grain_, context.buffer("picture"));
+                  detail_spread(options_), grain_, context.buffer(target_));
   context.launch(kernel, static_cast<std::size_t>(count), 0, 64);
 }
 

@@ -8,7 +8,7 @@
 namespace pastel {
 
 // The detail pass (kernels/detail.cl): where to refine and the strokes' seeds, then the strokes laid over
-// the coarse picture. Between them, a LicStage turns "detail-seeds" into "detail-streaks" along the field.
+// the picture so far (`source`). Between them, a LicStage turns "detail-seeds" into "detail-streaks" along the field.
 struct DetailOptions {
   float strength = 0.0f;    // --detail: 0 (off) to 1 (the photo's colour wherever the picture differs)
   float threshold = 0.08f;  // RGB distance of the blurred pictures where refinement starts (full at twice)
@@ -23,12 +23,13 @@ float detail_spread(const DetailOptions& options);
 
 class DetailMaskStage : public Stage {
  public:
-  DetailMaskStage(ImageSize size, DetailOptions options, std::uint32_t seed)
-      : Stage("detail-mask", {"coarse-picture", "rgb", "magnitude"},
+  DetailMaskStage(ImageSize size, DetailOptions options, std::uint32_t seed, std::string source)
+      : Stage("detail-mask", {source, "rgb", "magnitude"},
               {"detail-mask", "detail-seeds", "detail-difference", "detail-blurred", "detail-scratch"}),
         size_(size),
         options_(options),
-        seed_(seed) {}
+        seed_(seed),
+        source_(std::move(source)) {}
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
   ParameterList parameters() const override;
   void run(StageContext& context) override;
@@ -37,15 +38,18 @@ class DetailMaskStage : public Stage {
   ImageSize size_;
   DetailOptions options_;
   std::uint32_t seed_;
+  std::string source_;
 };
 
 class DetailCompositeStage : public Stage {
  public:
-  DetailCompositeStage(ImageSize size, DetailOptions options, float grain)
-      : Stage("detail-composite", {"coarse-picture", "rgb", "detail-mask", "detail-streaks", "paper"}, {"picture"}),
+  DetailCompositeStage(ImageSize size, DetailOptions options, float grain, std::string source, std::string target)
+      : Stage("detail-composite", {source, "rgb", "detail-mask", "detail-streaks", "paper"}, {target}),
         size_(size),
         options_(options),
-        grain_(grain) {}
+        grain_(grain),
+        source_(std::move(source)),
+        target_(std::move(target)) {}
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
   void run(StageContext& context) override;
 
@@ -53,6 +57,7 @@ class DetailCompositeStage : public Stage {
   ImageSize size_;
   DetailOptions options_;
   float grain_;
+  std::string source_, target_;
 };
 
 }  // namespace pastel

@@ -35,12 +35,16 @@ void exclusive_scan(StageContext& context, compute::buffer& values, compute::buf
   context.launch(add_offsets, count);
 }
 
+compute::buffer upload_table(StageContext& context, const std::vector<float>& values) {
+  compute::buffer buffer(context.runtime().context(), values.size() * sizeof(float));
+  context.record(context.queue().enqueue_write_buffer(buffer, 0, values.size() * sizeof(float), values.data()));
+  return buffer;
+}
+
 void gaussian_blur(StageContext& context, compute::buffer& source, compute::buffer& scratch, compute::buffer& target,
                    ImageSize size, float sigma, const std::string& pixel_type) {
   const auto weights = gaussian_weights(sigma);
-  compute::buffer weight_buffer(context.runtime().context(), weights.size() * sizeof(float));
-  context.record(
-      context.queue().enqueue_write_buffer(weight_buffer, 0, weights.size() * sizeof(float), weights.data()));
+  const auto weight_buffer = upload_table(context, weights);
   const int radius = gaussian_radius(sigma);
   const std::string options = "-DPIXEL=" + pixel_type;
   auto pass = context.kernel("gradient.cl", "blur_pass", options);

@@ -40,6 +40,9 @@ std::vector<T> download(StageContext& context, const std::string& buffer, std::s
   return values;
 }
 
+// A small read-only table for a kernel argument (weights), written before the stage's next command.
+compute::buffer upload_table(StageContext& context, const std::vector<float>& values);
+
 // scipy.ndimage's default truncation (4 sigma), so the segmentation blur matches scikit-image.
 int gaussian_radius(float sigma);
 std::vector<float> gaussian_weights(float sigma);

@@ -1,0 +1,61 @@
+#include "pipeline/stages/lines_stage.hpp"
+
+#include <cmath>
+
+#include "pipeline/stages/stage_util.hpp"
+
+namespace pastel {
+
+std::vector<float> dog_weights(float sigma_c, float rho, int* reach) {
+  const double sigma_s = 1.6 * sigma_c;
+  *reach = static_cast<int>(std::ceil(3.0 * sigma_s));
+  const auto gaussian = [&](double sigma) {
+    std::vector<double> g(*reach + 1);
+    double total = 0.0;
+    for (int s = 0; s <= *reach; ++s) {
+      g[s] = std::exp(-0.5 * s * s / (sigma * sigma));
+      total += s == 0 ? g[s] : 2.0 * g[s];
+    }
+    for (auto& v : g) v /= total;
+    return g;
+  };
+  const auto centre = gaussian(sigma_c), surround = gaussian(sigma_s);
+  std::vector<float> f(*reach + 1);
+  for (int s = 0; s <= *reach; ++s) f[s] = static_cast<float>(centre[s] - rho * surround[s]);
+  return f;
+}
+
+int flow_steps(float sigma_m) { return std::max(1, static_cast<int>(std::lround(sigma_m * std::sqrt(3.0)))); }
+
+std::vector<BufferSpec> LinesStage::specs(const Blackboard&) const {
+  return {image_buffer("lines-across", size_, sizeof(float), View::Gray)};
+}
+
+ParameterList LinesStage::parameters() const {
+  return {{"sigma_c", std::to_string(options_.sigma_c)}, {"sigma_m", std::to_string(options_.sigma_m)},
+          {"rho", std::to_string(options_.rho)}};
+}
+
+void LinesStage::run(StageContext& context) {
+  int reach = 0;
+  const auto across_weights = upload_table(context, dog_weights(options_.sigma_c, options_.rho, &reach));
+  const auto width = static_cast<std::size_t>(size_.width), height = static_cast<std::size_t>(size_.height);
+  auto across = context.kernel("lines.cl", "dog_across");
+  across.set_args(context.buffer("luma"), context.buffer("etf"), size_.width, size_.height, across_weights, reach,
+                  context.buffer("lines-across"));
+  context.launch(across, width, height, 16, 4);
+}
+
+std::vector<BufferSpec> LinesCompositeStage::specs(const Blackboard&) const {
+  return {image_buffer(target_, size_, sizeof(float) * 4, View::Rgba)};
+}
+
+void LinesCompositeStage::run(StageContext& context) {
+  auto kernel = context.kernel("lines.cl", "lines_composite", options_.black ? "-DBLACK_LINES" : "");
+  const int count = static_cast<int>(size_.pixels());
+  kernel.set_args(context.buffer(source_), context.buffer("lines-along"), context.buffer("paper"), count,
+                  options_.sharpness, options_.strength, options_.shade, grain_, context.buffer(target_));
+  context.launch(kernel, static_cast<std::size_t>(count), 0, 64);
+}
+
+}  // namespace pastel
