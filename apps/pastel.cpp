@@ -23,8 +23,6 @@ namespace {
 using namespace pastel;
 
 constexpr float kColoredPencilSegmentK = 100.0f;
-constexpr float kAutoDetail = 0.5f;
-constexpr float kCharcoalLines = 0.5f;
 
 struct RenderArguments {
   std::string input;
@@ -203,8 +201,8 @@ int render_command(RenderArguments& args) {
     throw Error("--save-regions writes the automatic map: it needs --preset auto, without --regions");
   }
   // The detail pass belongs to the automatic choice; named presets render as the paper has them.
-  options.detail.strength = args.detail.value_or(stroke_preset == "auto" && strokes_style ? kAutoDetail : 0.0f);
-  options.lines.strength = args.lines.value_or(style == Style::Charcoal ? kCharcoalLines : 0.0f);
+  options.detail.strength = args.detail.value_or(stroke_preset == "auto" && strokes_style ? kAutoDetailStrength : 0.0f);
+  options.lines.strength = args.lines.value_or(style == Style::Charcoal ? kCharcoalLineStrength : 0.0f);
   StrokeParams stroke = apply_stroke_arguments(args, find_preset(stroke_preset == "auto" ? named_preset : stroke_preset).stroke);
   options.region_strokes = {stroke};
   options.composite.mode = args.composite == "alpha" ? Compositing::Alpha : Compositing::Media;
@@ -236,12 +234,10 @@ int render_command(RenderArguments& args) {
   if (strokes_style) options.stroke_scale = args.stroke_scale.value_or(automatic_stroke_scale(image->size));
   AutoRegions analysis;
   if (automatic) {
-    AutoRegionOptions auto_options;
-    auto_options.paper_color = options.composite.paper_color;
-    analysis = analyse_regions(runtime, image, auto_options);
-    for (auto& region_stroke : analysis.strokes) region_stroke = apply_stroke_arguments(args, region_stroke);
-    options.region_strokes = stroke_table(analysis);
-    options.auto_map = analysis.map;
+    const float detail = options.detail.strength;
+    analysis = use_automatic_strokes(runtime, image, options);
+    options.detail.strength = detail;
+    for (auto& region_stroke : options.region_strokes) region_stroke = apply_stroke_arguments(args, region_stroke);
   }
   if (!args.regions.empty()) {
     auto assignment = load_region_map(args.regions, args.region_presets, image->size, stroke);

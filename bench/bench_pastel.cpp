@@ -13,6 +13,7 @@
 
 #include "apps/image_io.hpp"
 #include "bench/raw_image.hpp"
+#include "pipeline/auto_regions.hpp"
 #include "pipeline/stages/load_stage.hpp"
 #include "pipeline/styles.hpp"
 
@@ -80,6 +81,36 @@ void BM_Style(benchmark::State& state, Style style) {
   const auto options = style_options(style);
   warm_up(style, options);
   time_renders(state, style, options);
+}
+
+// A style as `pastel render` draws it by default: strokes chosen per region (the analysis timed with the
+// render), the detail pass, charcoal's lines. Counters: the analysis, the detail pass and the lines.
+void BM_Default(benchmark::State& state, Style style) {
+  const auto image = sample(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+  StyleOptions options;
+  options.stroke_scale = automatic_stroke_scale(image->size);
+  if (style == Style::Charcoal) options.lines.strength = kCharcoalLineStrength;
+  {
+    auto warm = options;
+    const auto small = sample(96, 64);
+    use_automatic_strokes(bench_runtime(), small, warm);
+    render(bench_runtime(), style, small, warm);
+  }
+  double analysis_ms = 0.0, detail_ms = 0.0, lines_ms = 0.0;
+  for (auto _ : state) {
+    auto run = options;
+    const auto analysis = use_automatic_strokes(bench_runtime(), image, run);
+    const auto rendering = render(bench_runtime(), style, image, run);
+    state.SetIterationTime((analysis.wall_ms + rendering.report.wall_ms) / 1000.0);
+    analysis_ms += analysis.wall_ms;
+    for (const auto& stage : rendering.report.stages) {
+      if (stage.name.rfind("detail", 0) == 0) detail_ms += stage.ms();
+      if (stage.name.rfind("lines", 0) == 0) lines_ms += stage.ms();
+    }
+  }
+  state.counters["analysis_ms"] = benchmark::Counter(analysis_ms, benchmark::Counter::kAvgIterations);
+  state.counters["detail_ms"] = benchmark::Counter(detail_ms, benchmark::Counter::kAvgIterations);
+  state.counters["lines_ms"] = benchmark::Counter(lines_ms, benchmark::Counter::kAvgIterations);
 }
 
 // Time and peak device memory of one style from 256x256 to 4096x4096, one timed run per size. PoCL compiles
@@ -233,6 +264,8 @@ void sizes(benchmark::internal::Benchmark* bench) {
 
 // One iteration per repetition: bench/report.py asks for several repetitions and prints their median.
 BENCHMARK_CAPTURE(BM_Style, pastel, Style::Pastel)->Apply(sizes)->Iterations(1);
+BENCHMARK_CAPTURE(BM_Default, pastel, Style::Pastel)->Apply(sizes)->Iterations(1);
+BENCHMARK_CAPTURE(BM_Default, charcoal, Style::Charcoal)->Apply(sizes)->Iterations(1);
 BENCHMARK_CAPTURE(BM_Style, pencil, Style::Pencil)->Apply(sizes)->Iterations(1);
 BENCHMARK_CAPTURE(BM_Style, pencil_classic, Style::PencilClassic)->Apply(sizes)->Iterations(1);
 BENCHMARK_CAPTURE(BM_Style, charcoal, Style::Charcoal)->Apply(sizes)->Iterations(1);

@@ -8,7 +8,10 @@ accuracy against the exact one.
 
 usage: bench/report.py [--build build] [--repetitions 5] [--out bench/README.md] [--filter REGEX] [photo ...]
        bench/report.py --only gmic      (re-measure one section into the existing report)
-Extra photos are added to the accuracy table (at 320 pixels wide). G'MIC (Debian's `gmic`) is timed when installed."""
+       bench/report.py --only fidelity PHOTO...   (the gallery and its fidelity table, into the existing report)
+Extra photos are added to the accuracy table (at 320 pixels wide) and to the gallery's fidelity table (contact
+sheets in out/gallery/; Debian's python3-opencv and python3-skimage). G'MIC (Debian's `gmic`) is timed and
+shown when installed."""
 import argparse
 import json
 import os
@@ -109,11 +112,57 @@ def styles_section(r):
     for style in ("pastel", "charcoal"):
         rows.append([f"{style} / stylization"] + [ratio(r.time(["BM-Style", style], s), v)
                                                   for s, v in zip(SIZES, stylization)])
+    for style in ("pastel", "charcoal"):
+        rows.append([f"{style} default (auto) / stylization"] + [ratio(r.time(["BM-Default", style], s), v)
+                                                                 for s, v in zip(SIZES, stylization)])
     return "\n".join(["## Whole styles", "",
                       "Wall time of a whole render (decoded image in, picture read back), kernels compiled before "
-                      "timing; pastel and charcoal with the building preset; colored pencil at 640x480 and 1024x678 "
-                      "only (its search is per region).", "",
+                      "timing; pastel and charcoal with the building preset, and as `pastel render` draws them by "
+                      "default (next section); colored pencil at 640x480 and 1024x678 only (its search is per "
+                      "region).", "",
                       table(["style"] + SIZES, rows)])
+
+
+def defaults_section(r):
+    """The default renders: the automatic map and the detail pass against the whole, and the building preset."""
+    rows = []
+    for style in ("pastel", "charcoal"):
+        for size in SIZES:
+            entry = r.entry(["BM-Default", style], size)
+            if not entry:
+                continue
+            total = entry["real_time"]
+            analysis, detail, lines = (entry.get(k, 0.0) for k in ("analysis_ms", "detail_ms", "lines_ms"))
+            rows.append([style, size, ms(total), ms(analysis), ms(detail), ms(lines),
+                         f"{100 * (analysis + detail) / total:.0f}%" if total else "-",
+                         ratio(total, r.time(["BM-Style", style], size))])
+    return "\n".join(["## Default renders (automatic strokes)", "",
+                      "`pastel render` without a preset: the region analysis (reduce, segment, merge, features, "
+                      "rule), the render with its map, the detail pass (0.5) and, for charcoal, the lines (0.5). "
+                      "Target: the analysis and the detail pass together at most 25% of the whole, pastel under "
+                      "1 s at 1024x678. The last column compares with the same style on one named preset "
+                      "(building; charcoal's own), measured in the same run.", "",
+                      table(["style", "size", "whole ms", "analysis ms", "detail ms", "lines ms",
+                             "analysis + detail", "/ named preset"], rows)])
+
+
+def fidelity_section(cli, photos):
+    """The gallery's fidelity table: needs Debian's python3 with OpenCV and scikit-image."""
+    log("rendering the gallery ...")
+    folder = os.path.join(ROOT, "out", "gallery")
+    run = subprocess.run(["/usr/bin/python3", os.path.join(ROOT, "bench", "gallery.py"), "--build",
+                          os.path.dirname(cli), "--out", folder] + photos, capture_output=True, text=True)
+    if run.returncode != 0:
+        log(f"gallery failed: {run.stderr.strip()}")
+        return ""
+    return "\n".join(["## Picture fidelity", "",
+                      "`bench/gallery.py` on the photos given (`bench/fidelity.py`'s definitions: ssim2 = SSIM of the "
+                      "σ-2 px luminance; edge = recall of the photo's strong edges within 2 px; tex = fine texture "
+                      "against the photo's, 1 for a copy; de = mean CIEDE2000 at σ 4; hue60 = share of chromatic "
+                      "pixels more than 60° off in hue). Each cell: ssim2 / edge / tex / de / hue60. Charcoal and "
+                      "G'MIC pencilbw are measured against the grey photo. Targets for the defaults: ssim2 ≥ 0.78, "
+                      "edge ≥ 0.55, tex ≥ 0.5 on average. Contact sheets: `out/gallery/<photo>.png`.", "",
+                      run.stdout.strip()])
 
 
 def presets_section(r):
@@ -336,7 +385,7 @@ def main():
     parser.add_argument("--repetitions", type=int, default=5)
     parser.add_argument("--out", default=os.path.join(ROOT, "bench", "README.md"))
     parser.add_argument("--filter", default="", help="only benchmarks matching this regex")
-    parser.add_argument("--only", choices=["gmic"], help="re-measure one section into the existing report")
+    parser.add_argument("--only", choices=["gmic", "fidelity"], help="re-measure one section into the existing report")
     parser.add_argument("photos", nargs="*")
     args = parser.parse_args()
     cli = os.path.join(args.build, "pastel")
@@ -344,6 +393,12 @@ def main():
         with open(args.out) as file:
             text = replace_section(file.read(), "## G'MIC, same run", gmic_section(cli, 3),
                                    "## Every Table 1 preset")
+        write_atomically(args.out, text)
+        return
+    if args.only == "fidelity":
+        with open(args.out) as file:
+            text = replace_section(file.read(), "## Picture fidelity", fidelity_section(cli, args.photos),
+                                   "## G'MIC, same run")
         write_atomically(args.out, text)
         return
     bench = os.path.join(args.build, "bench", "pastel_bench")
@@ -361,9 +416,10 @@ def main():
               f"Medians of {args.repetitions} repetitions unless a table says otherwise, the repetitions of all "
               "benchmarks run in random order; times in ms; every baseline measured in the same run, so compare "
               "ratios, not absolute times, across machines."]
-    sections = [limits, styles_section(r), gmic_section(cli, 3), presets_section(r), filter_section(r),
-                segmentation_section(r), roofline_section(r, gbps, gflops), stages_section(r), scaling_section(r),
-                cold, accuracy]
+    fidelity = fidelity_section(cli, [os.path.join(ROOT, "examples", "coffee.png")] + args.photos)
+    sections = [limits, styles_section(r), defaults_section(r), fidelity, gmic_section(cli, 3), presets_section(r),
+                filter_section(r), segmentation_section(r), roofline_section(r, gbps, gflops), stages_section(r),
+                scaling_section(r), cold, accuracy]
     write_atomically(args.out, "\n\n".join(["\n".join(header)] + [s for s in sections if s]) + "\n")
 
 

@@ -254,4 +254,15 @@ AutoRegions analyse_regions(Runtime& runtime, std::shared_ptr<const RawImage> im
   return result;
 }
 
+AutoRegions use_automatic_strokes(Runtime& runtime, std::shared_ptr<const RawImage> image, StyleOptions& options) {
+  AutoRegionOptions auto_options;
+  auto_options.paper_color = options.composite.paper_color;
+  auto analysis = analyse_regions(runtime, std::move(image), auto_options);
+  options.region_strokes = stroke_table(analysis);
+  options.auto_map = analysis.map;
+  options.region_map.reset();
+  options.detail.strength = kAutoDetailStrength;
+  return analysis;
+}
+
 }  // namespace pastel

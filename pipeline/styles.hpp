@@ -15,8 +15,8 @@
 #include "pipeline/stages/colored_pencil_stage.hpp"
 #include "pipeline/stages/composite_stage.hpp"
 #include "pipeline/stages/detail_stage.hpp"
-#include "pipeline/stages/lines_stage.hpp"
 #include "pipeline/stages/etf_stage.hpp"
+#include "pipeline/stages/lines_stage.hpp"
 #include "pipeline/stages/noise_stage.hpp"
 #include "pipeline/stages/pencil_stage.hpp"
 #include "pipeline/stages/thick_filter_stage.hpp"
@@ -93,6 +93,9 @@ void build_pencil_graph(Graph& graph, std::shared_ptr<const RawImage> image, con
 // Colored pencil (Yamamoto, Mao & Imamiya): segmentation, the best pencil pair per region, per-pixel
 // densities, white noise and LIC per layer (the top one at the hatching angle), paper, Kubelka-Munk.
 void build_colored_pencil_graph(Graph& graph, std::shared_ptr<const RawImage> image, const StyleOptions& options);
+
+// How dark charcoal's contour accents are by default (the command line's --lines for charcoal).
+constexpr float kCharcoalLineStrength = 0.5f;
 
 // Charcoal (pastel paper Fig. 19/23): monochrome darker bold noise on one layer.
 StyleOptions charcoal_options(StyleOptions options);
