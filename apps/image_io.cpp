@@ -8,14 +8,13 @@
 #include <opencv2/imgproc.hpp>
 
 #include "host/error.hpp"
+#include "host/regular_file.hpp"
 
 namespace pastel {
 namespace fs = std::filesystem;
 
 RawImage load_image(const std::string& path) {
-  std::error_code error;
-  if (!fs::exists(path, error)) throw Error("input '" + path + "' does not exist");
-  if (fs::is_directory(path, error)) throw Error("input '" + path + "' is a folder, not an image");
+  require_regular_file(path, "input");
   if (!std::ifstream(path, std::ios::binary).good()) throw Error("input '" + path + "' cannot be read");
   cv::Mat mat;
   try {

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "host/error.hpp"
+#include "host/regular_file.hpp"
 #include "pipeline/named.hpp"
 
 namespace pastel {
@@ -76,6 +77,7 @@ Palette parse_gpl(std::istream& in, const std::string& source) {
 }
 
 Palette read_gpl(const std::string& path) {
+  require_regular_file(path, "palette");
   std::ifstream in(path);
   if (!in) throw Error("palette '" + path + "' cannot be read");
   return parse_gpl(in, path);
