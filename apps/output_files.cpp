@@ -1,8 +1,12 @@
 #include "apps/output_files.hpp"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <array>
+#include <cstring>
 #include <filesystem>
 #include <random>
 
@@ -23,6 +27,19 @@ namespace {
 
 fs::path folder_of(const fs::path& path) { return path.has_parent_path() ? path.parent_path() : fs::path("."); }
 
+// Where writing `path` lands: through every symlink of its last component (a dangling one too), so the link
+// stays and what it names is replaced, as writing through it would.
+fs::path resolved_target(const fs::path& path) {
+  fs::path target = path;
+  std::error_code error;
+  for (int hop = 0; hop < 40 && fs::is_symlink(fs::symlink_status(target, error)); ++hop) {
+    const fs::path link = fs::read_symlink(target, error);
+    if (error) break;
+    target = link.is_absolute() ? link : folder_of(target) / link;
+  }
+  return target;
+}
+
 void write_flushed(const fs::path& path, const std::vector<unsigned char>& bytes) {
   const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
   if (fd < 0) throw Error("could not create '" + path.string() + "'");
@@ -36,6 +53,61 @@ void write_flushed(const fs::path& path, const std::vector<unsigned char>& bytes
   if (::close(fd) != 0 || !flushed) throw Error("could not write '" + path.string() + "'");
 }
 
+// One output of a commit in progress. The handlers of interrupting signals undo it as a failure would, with
+// async-signal-safe calls only (rename, unlink) on names fixed before they are installed.
+struct CommitEntry {
+  std::string target, temporary, backup;
+  // renaming: the rename may have happened (the temporary is gone once it has).
+  volatile sig_atomic_t written = 0, backed_up = 0, renaming = 0;
+};
+std::vector<CommitEntry> commit_entries;
+std::vector<std::string> commit_folders;       // folders the commit makes, parents first
+volatile sig_atomic_t commit_folders_made = 0;  // how many of them it has made
+volatile sig_atomic_t commit_finished = 0;      // every output is in place: nothing to undo any more
+
+// Replaced targets get their old files back (or go, if there were none); the rest leave no file behind.
+void undo_commit() {
+  for (auto& entry : commit_entries) {
+    if (entry.renaming && ::access(entry.temporary.c_str(), F_OK) != 0) {
+      if (entry.backed_up) {
+        ::rename(entry.backup.c_str(), entry.target.c_str());
+      } else {
+        ::unlink(entry.target.c_str());
+      }
+    } else {
+      if (entry.written) ::unlink(entry.temporary.c_str());
+      if (entry.backed_up) ::unlink(entry.backup.c_str());
+    }
+  }
+  for (auto made = commit_folders_made; made > 0; --made) ::rmdir(commit_folders[made - 1].c_str());
+}
+
+void undo_and_die(int signal_number) {
+  if (!commit_finished) undo_commit();
+  ::signal(signal_number, SIG_DFL);
+  ::raise(signal_number);
+}
+
+// Installs the handlers for the lifetime of a commit and restores the previous ones after it.
+class SignalGuard {
+ public:
+  SignalGuard() {
+    struct sigaction action {};
+    action.sa_handler = undo_and_die;
+    sigemptyset(&action.sa_mask);
+    for (std::size_t i = 0; i < kSignals.size(); ++i) ::sigaction(kSignals[i], &action, &previous_[i]);
+  }
+  SignalGuard(const SignalGuard&) = delete;
+  SignalGuard& operator=(const SignalGuard&) = delete;
+  ~SignalGuard() {
+    for (std::size_t i = 0; i < kSignals.size(); ++i) ::sigaction(kSignals[i], &previous_[i], nullptr);
+  }
+
+ private:
+  static constexpr std::array<int, 4> kSignals{SIGINT, SIGTERM, SIGHUP, SIGQUIT};
+  std::array<struct sigaction, 4> previous_{};
+};
+
 }  // namespace
 
 OutputFiles::OutputFiles(std::vector<std::string> inputs) : inputs_(std::move(inputs)) {}
@@ -46,20 +118,24 @@ void OutputFiles::check(const std::string& path, const std::string& what) const 
 
 void OutputFiles::check_target(const Pending& file) const {
   std::error_code error;
-  const fs::path target(file.path);
   if (file.path.empty()) throw Error(file.what + ": empty path");
+  const fs::path target = resolved_target(file.path);
   for (const auto& input : inputs_) {
-    if (!input.empty() && same_file(target, input)) {
+    if (!input.empty() && (same_file(file.path, input) || same_file(target.string(), input))) {
       throw Error(file.what + " '" + file.path + "' is the input '" + input + "'; refusing to overwrite it");
     }
   }
   for (const auto& other : pending_) {
-    if (&other != &file && same_file(target, other.path)) {
+    if (&other != &file && same_file(target.string(), resolved_target(other.path).string())) {
       throw Error(file.what + " '" + file.path + "' is also the " + other.what + " '" + other.path +
                   "'; each output needs its own file");
     }
   }
-  if (fs::is_directory(target, error)) throw Error(file.what + " '" + file.path + "' is a folder");
+  const auto status = fs::status(target, error);
+  if (fs::is_directory(status)) throw Error(file.what + " '" + file.path + "' is a folder");
+  if (fs::exists(status) && !fs::is_regular_file(status)) {
+    throw Error(file.what + " '" + file.path + "' is not a regular file (a device, pipe or socket); refusing to replace it");
+  }
   const fs::path folder = folder_of(target);
   if (!file.create_folder && !fs::is_directory(folder, error)) {
     throw Error(file.what + " folder '" + folder.string() + "' does not exist");
@@ -79,46 +155,79 @@ void OutputFiles::add(const std::string& path, const std::string& what, std::vec
 
 void OutputFiles::commit() {
   for (const auto& file : pending_) check_target(file);
-  std::vector<fs::path> created_folders, temporaries;
-  std::error_code error;
-  const auto roll_back = [&] {
-    for (const auto& temporary : temporaries) fs::remove(temporary, error);
-    for (auto it = created_folders.rbegin(); it != created_folders.rend(); ++it) fs::remove(*it, error);
-  };
   std::random_device entropy;
-  try {
-    for (const auto& file : pending_) {
-      const fs::path target(file.path);
-      const fs::path folder = folder_of(target);
-      if (file.create_folder && !fs::exists(folder, error)) {
-        // Remember each level made, so a failed run removes exactly what it created.
-        std::vector<fs::path> missing;
-        for (fs::path level = fs::absolute(folder, error); !level.empty() && !fs::exists(level, error);
-             level = level.parent_path()) {
-          missing.push_back(level);
-        }
-        if (!fs::create_directories(folder, error) || error) {
-          throw Error(file.what + ": cannot create folder '" + folder.string() + "'");
-        }
-        created_folders.insert(created_folders.end(), missing.rbegin(), missing.rend());
+  const auto beside = [&](const fs::path& target, const char* kind) {
+    return (folder_of(target) / (std::string(".pastel-") + kind + "-" + std::to_string(entropy()) + "-" +
+                                 target.filename().string()))
+        .string();
+  };
+  commit_entries = std::vector<CommitEntry>(pending_.size());
+  for (std::size_t i = 0; i < pending_.size(); ++i) {
+    auto& entry = commit_entries[i];
+    entry.target = resolved_target(pending_[i].path).string();
+    entry.temporary = beside(entry.target, "new");
+    entry.backup = beside(entry.target, "old");
+  }
+  std::error_code error;
+  // The folders to make (stage dumps), every missing level, parents first.
+  commit_folders.clear();
+  commit_folders_made = 0;
+  for (std::size_t i = 0; i < pending_.size(); ++i) {
+    if (!pending_[i].create_folder) continue;
+    std::vector<std::string> missing;
+    for (fs::path level = fs::absolute(folder_of(commit_entries[i].target), error).lexically_normal();
+         !level.empty() && level != level.root_path() && !fs::exists(level, error); level = level.parent_path()) {
+      missing.push_back(level.string());
+    }
+    for (auto it = missing.rbegin(); it != missing.rend(); ++it) {
+      if (std::find(commit_folders.begin(), commit_folders.end(), *it) == commit_folders.end()) {
+        commit_folders.push_back(*it);
       }
+    }
+  }
+  commit_finished = 0;
+  const SignalGuard guard;
+  try {
+    for (const auto& folder : commit_folders) {
+      if (!fs::create_directory(folder, error) || error) throw Error("cannot create folder '" + folder + "'");
+      commit_folders_made = commit_folders_made + 1;
+    }
+    for (std::size_t i = 0; i < pending_.size(); ++i) {
+      const auto& file = pending_[i];
+      auto& entry = commit_entries[i];
+      const fs::path folder = folder_of(entry.target);
       if (!fs::is_directory(folder, error)) throw Error(file.what + ": '" + folder.string() + "' is not a folder");
-      const fs::path temporary = folder / (".pastel-" + std::to_string(entropy()) + "-" + target.filename().string());
-      temporaries.push_back(temporary);
       try {
-        write_flushed(temporary, file.bytes);
+        write_flushed(entry.temporary, file.bytes);
+        entry.written = 1;
       } catch (const Error&) {
         throw Error("could not write " + file.what + " '" + file.path + "'");
       }
+      // A file about to be replaced keeps a second name until the commit is over, so a failure restores it.
+      if (fs::exists(entry.target, error)) {
+        fs::create_hard_link(entry.target, entry.backup, error);
+        if (error) fs::copy_file(entry.target, entry.backup, error);
+        if (error) throw Error("could not keep the old " + file.what + " '" + file.path + "' until the new one is in place");
+        entry.backed_up = 1;
+      }
     }
     for (std::size_t i = 0; i < pending_.size(); ++i) {
-      fs::rename(temporaries[i], pending_[i].path, error);
+      auto& entry = commit_entries[i];
+      entry.renaming = 1;
+      fs::rename(entry.temporary, entry.target, error);
       if (error) throw Error("could not move the finished " + pending_[i].what + " into '" + pending_[i].path + "'");
     }
+    commit_finished = 1;
   } catch (...) {
-    roll_back();
+    undo_commit();
+    commit_entries.clear();
+    commit_folders_made = 0;
     throw;
   }
+  for (const auto& entry : commit_entries) {
+    if (entry.backed_up) fs::remove(entry.backup, error);
+  }
+  commit_entries.clear();
   pending_.clear();
 }
 

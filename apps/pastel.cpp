@@ -1,5 +1,7 @@
 // The `pastel` command-line tool: parse, load, run a style, save. Everything else lives in the library.
 #include <CLI/CLI.hpp>
+#include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -120,7 +122,9 @@ std::vector<unsigned char> profile_json(const Runtime& runtime, const RunReport&
 // The files this run reads; none of them may be written.
 std::vector<std::string> input_files(const RenderArguments& args) {
   std::vector<std::string> inputs{args.input, args.regions, args.region_presets};
-  if (std::filesystem::path(args.palette).extension() == ".gpl") inputs.push_back(args.palette);
+  // A palette that names a file is protected even where the style reads none.
+  std::error_code error;
+  if (std::filesystem::exists(args.palette, error)) inputs.push_back(args.palette);
   return inputs;
 }
 
@@ -160,7 +164,10 @@ int render_command(RenderArguments& args) {
   OutputFiles outputs(input_files(args));
   const std::string save_presets = region_presets_path(args.save_regions);
   if (!args.save_regions.empty()) {
-    if (std::filesystem::path(args.save_regions).extension() != ".png") {
+    auto extension = std::filesystem::path(args.save_regions).extension().string();
+    std::transform(extension.begin(), extension.end(), extension.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    if (extension != ".png") {
       throw Error("--save-regions '" + args.save_regions + "' must be a .png (a lossless map reads back exactly)");
     }
     outputs.check(args.save_regions, "--save-regions");
@@ -290,7 +297,8 @@ int main(int argc, char** argv) {
   render->add_option("-o,--output", args.output, "output image (.png, .jpg, .tif)")->required();
   render->add_option("--style", args.style, "pastel, pencil, pencil-classic, charcoal or colored-pencil");
   render->add_option("--preset", args.preset,
-                     "the style's preset, see `pastel presets`; auto (pastel, charcoal): chosen per region");
+                     "the style's preset, see `pastel presets`; auto (pastel, charcoal): chosen per region")
+      ->check(not_empty);
   render->add_option("--stroke-scale", args.stroke_scale,
                      "multiply stroke sizes (given at the reference size) by this; default: from the image diagonal")
       ->check(not_empty);
@@ -303,7 +311,8 @@ int main(int argc, char** argv) {
                      "default 0 for pastel, 0.5 for charcoal)")
       ->check(not_empty);
   render->add_option("--save-regions", args.save_regions,
-                     "write the automatic region map (MAP.png) and its presets (MAP.json) for --regions");
+                     "write the automatic region map (MAP.png) and its presets (MAP.json) for --regions")
+      ->check(not_empty);
   render->add_option("-l,--length", args.length, "bold noise length l (pixels)");
   render->add_option("-w,--width", args.width, "bold noise width w (pixels)");
   render->add_option("-S,--along", args.along, "thick filter half length S (pixels)");
@@ -348,10 +357,14 @@ int main(int argc, char** argv) {
   render->add_option("--km-mode", args.km_mode, "colored-pencil: stroke density as covered share (coverage) or KM thickness");
   render->add_flag("--fit-gamut", args.fit_gamut, "colored-pencil: fit the whole sRGB range into each pencil pair's gamut");
   render->add_option("--transparency", args.transparencies, "colored-pencil: transparencies the search tries")->delimiter(',');
-  render->add_option("--regions", args.regions, "label map: an image whose colours name regions");
-  render->add_option("--region-presets", args.region_presets, "JSON from #rrggbb to preset (or preset + overrides)");
-  render->add_option("--profile", args.profile, "write per-stage times as JSON");
-  render->add_option("--dump-stages", args.dump_stages, "write every stage's output into this folder");
+  render->add_option("--regions", args.regions, "label map: an image whose colours name regions")
+      ->check(not_empty);
+  render->add_option("--region-presets", args.region_presets, "JSON from #rrggbb to preset (or preset + overrides)")
+      ->check(not_empty);
+  render->add_option("--profile", args.profile, "write per-stage times as JSON")
+      ->check(not_empty);
+  render->add_option("--dump-stages", args.dump_stages, "write every stage's output into this folder")
+      ->check(not_empty);
   render->add_option("--device-memory-limit", args.memory_limit_mib, "pretend the device has only this many MiB");
 
   try {

@@ -9,6 +9,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <set>
 #include <sstream>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -223,6 +224,57 @@ TEST_F(Cli, NeverWritesOverAnInputOrAnotherOutput) {
 
   EXPECT_EQ(file_bytes(photo), original);
   EXPECT_TRUE(fs::is_symlink(path("link.png")));
+}
+
+// Special files are never replaced or read, and a symlink named as an output is written through.
+TEST_F(Cli, WritesThroughLinksAndNeverReplacesOrReadsSpecialFiles) {
+  const std::string photo = path("photo.png");
+  ASSERT_EQ(::mkfifo(path("fifo").c_str(), 0644), 0);
+  expect_refused("render " + photo + " -o " + path("out.png") + " --profile " + path("fifo"), "not a regular file");
+  EXPECT_TRUE(fs::is_fifo(path("fifo")));
+  expect_refused("render " + photo + " -o " + path("out.png") + " --profile /dev/null", "not a regular file");
+  EXPECT_TRUE(fs::is_character_file("/dev/null"));
+  ASSERT_EQ(::mkfifo(path("fifo.gpl").c_str(), 0644), 0);
+  expect_refused("render " + path("fifo") + " -o " + path("x.png"), "not a regular file");
+  expect_refused("render " + photo + " -o " + path("x.png") + " --style colored-pencil --palette " + path("fifo.gpl"),
+                 "not a regular file");
+  fs::create_directories(path("real"));
+  fs::create_symlink(path("real/target.png"), path("link.png"));
+  const auto through = run("render " + photo + " -o " + path("link.png"));
+  ASSERT_EQ(through.status, 0) << through.err;
+  EXPECT_TRUE(fs::is_symlink(path("link.png")));
+  EXPECT_EQ(cv::imread(path("real/target.png")).cols, 64);
+  // Two names for one file, one of them a dangling link, are still one output.
+  fs::create_symlink(path("m.json"), path("dangling.json"));
+  expect_refused("render " + photo + " -o " + path("y.png") + " --save-regions " + path("m.png") + " --profile " +
+                     path("dangling.json"),
+                 "is also the");
+}
+
+// A commit that fails while moving its outputs into place gives back every file it had replaced.
+TEST_F(Cli, AFailedCommitRestoresWhatItReplaced) {
+  std::ofstream(path("out.png")) << "the old picture";
+  std::ofstream(path("p.json")) << "the old profile";
+  fs::create_directories(path("dump"));
+  std::ofstream(path("dump/picture.png")) << "an old dump";
+  // An immutable file cannot be replaced, so the commit fails on it after the picture and the profile moved.
+  if (std::system(("chattr +i " + path("dump/picture.png") + " 2>/dev/null").c_str()) != 0) {
+    GTEST_SKIP() << "this file system has no immutable attribute (chattr)";
+  }
+  const auto result = run("render " + path("photo.png") + " -o " + path("out.png") + " --profile " + path("p.json") +
+                          " --dump-stages " + path("dump"));
+  std::system(("chattr -i " + path("dump/picture.png")).c_str());
+  EXPECT_NE(result.status, 0);
+  EXPECT_NE(result.err.find("could not move"), std::string::npos) << result.err;
+  EXPECT_EQ(file_bytes(path("out.png")), "the old picture");
+  EXPECT_EQ(file_bytes(path("p.json")), "the old profile");
+  EXPECT_EQ(file_bytes(path("dump/picture.png")), "an old dump");
+  for (const auto& folder : {dir_, fs::path(path("dump"))}) {
+    for (const auto& entry : fs::directory_iterator(folder)) {
+      EXPECT_EQ(entry.path().filename().string().rfind(".pastel-", 0), std::string::npos) << entry.path();
+    }
+  }
+  EXPECT_EQ(std::distance(fs::directory_iterator(path("dump")), fs::directory_iterator()), 1);
 }
 
 // A photo with a subject: a textured square and a smooth disc on a gradient.
