@@ -9,6 +9,7 @@ accuracy against the exact one.
 usage: bench/report.py [--build build] [--repetitions 5] [--out bench/README.md] [--filter REGEX] [photo ...]
        bench/report.py --only gmic      (re-measure one section into the existing report)
        bench/report.py --only fidelity PHOTO...   (the gallery and its fidelity table, into the existing report)
+       bench/report.py --only defaults  (the default renders' timing, into the existing report)
 Extra photos are added to the accuracy table (at 320 pixels wide) and to the gallery's fidelity table (contact
 sheets in out/gallery/; Debian's python3-opencv and python3-skimage). G'MIC (Debian's `gmic`) is timed and
 shown when installed."""
@@ -385,7 +386,8 @@ def main():
     parser.add_argument("--repetitions", type=int, default=5)
     parser.add_argument("--out", default=os.path.join(ROOT, "bench", "README.md"))
     parser.add_argument("--filter", default="", help="only benchmarks matching this regex")
-    parser.add_argument("--only", choices=["gmic", "fidelity"], help="re-measure one section into the existing report")
+    parser.add_argument("--only", choices=["gmic", "fidelity", "defaults"],
+                        help="re-measure one section into the existing report")
     parser.add_argument("photos", nargs="*")
     args = parser.parse_args()
     cli = os.path.join(args.build, "pastel")
@@ -393,6 +395,14 @@ def main():
         with open(args.out) as file:
             text = replace_section(file.read(), "## G'MIC, same run", gmic_section(cli, 3),
                                    "## Every Table 1 preset")
+        write_atomically(args.out, text)
+        return
+    if args.only == "defaults":
+        _, results = run_benchmarks(os.path.join(args.build, "bench", "pastel_bench"), args.repetitions,
+                                    "BM_Default|BM_Style/(pastel|charcoal)/")
+        with open(args.out) as file:
+            text = replace_section(file.read(), "## Default renders", defaults_section(Results(results)),
+                                   "## Picture fidelity")
         write_atomically(args.out, text)
         return
     if args.only == "fidelity":
