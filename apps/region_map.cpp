@@ -1,10 +1,14 @@
 #include "apps/region_map.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <iterator>
+#include <type_traits>
 #include <cstdio>
 #include <fstream>
 #include <map>
+#include <sstream>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -20,26 +24,49 @@ namespace {
 constexpr const char* kDefaultKey = "default";
 
 std::uint32_t parse_color(const std::string& text) {
-  unsigned value = 0;
-  if (text.size() != 7 || text[0] != '#' || std::sscanf(text.c_str() + 1, "%6x", &value) != 1) {
-    throw Error("region colour '" + text + "' is not of the form #rrggbb");
-  }
-  return value;
+  const bool well_formed = text.size() == 7 && text[0] == '#' &&
+                           std::all_of(text.begin() + 1, text.end(), [](unsigned char c) { return std::isxdigit(c); });
+  if (!well_formed) throw Error("region colour '" + text + "' is not of the form #rrggbb");
+  return static_cast<std::uint32_t>(std::stoul(text.substr(1), nullptr, 16));
 }
 
-StrokeParams stroke_from_json(const nlohmann::json& entry, const StrokeParams& fallback) {
+// A number of an entry, checked as parsed: a JSON number (not a boolean), finite, within [low, high], and
+// whole where the field is an integer, so nothing wraps or rounds on the way into the field.
+template <class Field>
+void read_number(const nlohmann::json& entry, const std::string& where, const char* key, double low, double high,
+                 Field& field) {
+  if (!entry.contains(key)) return;
+  const auto& value = entry.at(key);
+  const std::string name = where + " \"" + key + "\"";
+  if (!value.is_number()) throw Error(name + " must be a number");
+  const double number = value.get<double>();
+  constexpr bool whole = std::is_integral_v<Field>;
+  if (!(number >= low && number <= high) || (whole && number != std::floor(number))) {
+    std::ostringstream range;
+    range << name << " must be " << (whole ? "an integer" : "a number") << " in [" << low << ", " << high << "]";
+    throw Error(range.str());
+  }
+  field = static_cast<Field>(number);
+}
+
+StrokeParams stroke_from_json(const nlohmann::json& entry, const std::string& where, const StrokeParams& fallback) {
   if (entry.is_string()) return find_preset(entry.get<std::string>()).stroke;
-  if (!entry.is_object()) throw Error("a region entry must be a preset name or an object");
+  if (!entry.is_object()) throw Error(where + " must be a preset name or an object");
+  for (const auto& [key, value] : entry.items()) {
+    static const char* known[] = {"preset", "pencils", "l", "w", "S", "T", "tau", "density"};
+    if (std::find_if(std::begin(known), std::end(known), [&](const char* k) { return key == k; }) == std::end(known)) {
+      throw Error(where + " has an unknown key \"" + key + "\" (known: preset, pencils, l, w, S, T, tau, density)");
+    }
+  }
+  if (entry.contains("preset") && !entry.at("preset").is_string()) throw Error(where + " \"preset\" must be a name");
   StrokeParams stroke = entry.contains("preset") ? find_preset(entry.at("preset").get<std::string>()).stroke : fallback;
-  const auto number = [&](const char* key, auto& field) {
-    if (entry.contains(key)) field = entry.at(key).get<std::decay_t<decltype(field)>>();
-  };
-  number("l", stroke.length);
-  number("w", stroke.width);
-  number("S", stroke.along);
-  number("T", stroke.across);
-  number("tau", stroke.spread_degrees);
-  number("density", stroke.density);
+  // The ranges validate() accepts.
+  read_number(entry, where, "l", 1, 400, stroke.length);
+  read_number(entry, where, "w", 1, 100, stroke.width);
+  read_number(entry, where, "S", 0, 200, stroke.along);
+  read_number(entry, where, "T", 0, 50, stroke.across);
+  read_number(entry, where, "tau", 0, 90, stroke.spread_degrees);
+  read_number(entry, where, "density", 0.01, 8, stroke.density);
   return stroke;
 }
 
@@ -64,13 +91,18 @@ RegionAssignment load_region_map(const std::string& map_path, const std::string&
   assignment.pencils.emplace_back();
   std::map<std::uint32_t, unsigned char> row_of_color;
   try {
-    if (document.contains(kDefaultKey)) assignment.rows[0] = stroke_from_json(document.at(kDefaultKey), fallback);
+    if (document.contains(kDefaultKey)) {
+      const auto& entry = document.at(kDefaultKey);
+      if (entry.is_object() && entry.contains("pencils")) throw Error("region \"default\" cannot name pencils");
+      assignment.rows[0] = stroke_from_json(entry, "region \"default\"", fallback);
+    }
     for (const auto& [color, entry] : document.items()) {
       if (color == kDefaultKey) continue;
       if (assignment.rows.size() >= 256) throw Error("at most 255 region colours are supported");
       const auto key = parse_color(color);
+      if (row_of_color.count(key)) throw Error("region colour " + color + " is named twice (hex digits ignore case)");
       row_of_color[key] = static_cast<unsigned char>(assignment.rows.size());
-      assignment.rows.push_back(stroke_from_json(entry, fallback));
+      assignment.rows.push_back(stroke_from_json(entry, "region " + color, fallback));
       std::vector<std::string> pencils;
       if (entry.is_object() && entry.contains("pencils")) pencils = entry.at("pencils").get<std::vector<std::string>>();
       if (entry.is_object() && entry.contains("pencils") && pencils.size() < 2) {

@@ -166,6 +166,24 @@ TEST_F(Cli, AppliesAPresetPerRegionOfALabelMap) {
   expect_refused("render " + path("photo.png") + " -o " + path("x.png") + " --regions " + path("map.png") +
                      " --region-presets " + path("bad.json"),
                  "unknown preset");
+  // Every value is checked as parsed, with the JSON path that holds it.
+  const std::vector<std::pair<std::string, std::string>> bad_json = {
+      {R"({"#ff0000": {"S": 4294967296}})", "\"S\" must be an integer in [0, 200]"},
+      {R"({"#ff0000": {"S": 2.5}})", "\"S\" must be an integer"},
+      {R"({"#ff0000": {"l": true}})", "\"l\" must be a number"},
+      {R"({"#ff0000": {"density": -1}})", "\"density\" must be a number in [0.01, 8]"},
+      {R"({"#12345g": "sky"})", "not of the form #rrggbb"},
+      {R"({"#-12345": "sky"})", "not of the form #rrggbb"},
+      {R"({"#FF0000": "sky", "#ff0000": "water"})", "named twice"},
+      {R"({"#ff0000": {"preset": "sky", "zzz": 1}})", "unknown key \"zzz\""},
+      {R"({"default": {"pencils": ["crimson", "lemon yellow"]}})", "cannot name pencils"},
+  };
+  for (const auto& [json, reason] : bad_json) {
+    std::ofstream(path("strict.json")) << json;
+    expect_refused("render " + path("photo.png") + " -o " + path("x.png") + " --regions " + path("map.png") +
+                       " --region-presets " + path("strict.json"),
+                   reason);
+  }
   cv::imwrite(path("small-map.png"), cv::Mat(10, 10, CV_8UC3, cv::Scalar(0, 0, 255)));
   expect_refused("render " + path("photo.png") + " -o " + path("x.png") + " --regions " + path("small-map.png") +
                      " --region-presets " + path("map.json"),
