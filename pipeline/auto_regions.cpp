@@ -157,7 +157,8 @@ AutoRegions analyse_regions(Runtime& runtime, std::shared_ptr<const RawImage> im
   const auto start = std::chrono::steady_clock::now();
   AutoRegions result;
   const ImageSize size = image->size;
-  const int factor = std::max(1, std::max(size.width, size.height) / options.analysis_side);
+  const int factor = std::max(1, static_cast<int>(std::lround(static_cast<double>(std::max(size.width, size.height)) /
+                                                             options.analysis_side)));
 
   // The reduced photo, decoded on the device.
   Graph reduce;

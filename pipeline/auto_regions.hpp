@@ -36,7 +36,7 @@ double fineness(const RegionFeatures& features);
 StrokeParams auto_stroke(const RegionFeatures& features);
 
 struct AutoRegionOptions {
-  int analysis_side = 320;    // the photo is reduced by an integer factor until its longer side is about this
+  int analysis_side = 320;    // the photo is reduced by the integer factor that brings its longer side nearest this
   std::uint32_t regions = 32;  // the coarse regions the segmentation's regions are merged into
   // The segmentation of the reduced photo: fine, so that no region straddles a subject and its background
   // (at k 500 a cat's face and the blurred room behind it are one region); merging makes them coarse.
