@@ -106,6 +106,8 @@ def main():
     for photo in args.photos:
         image, results = render_all(cli, photo, args.out)
         name = os.path.splitext(os.path.basename(photo))[0]
+        if name in per_photo:  # two photos of one name: the second is told by its folder
+            name = f"{name} ({os.path.basename(os.path.dirname(os.path.abspath(photo)))})"
         contact_sheet(image, results, os.path.join(args.out, f"{name}.png"))
         grey = cv2.cvtColor(cv2.cvtColor(image, cv2.COLOR_BGR2GRAY), cv2.COLOR_GRAY2BGR)
         per_photo[name] = [(label, fidelity(grey if is_grey else image, picture)) for label, picture, is_grey in results]
