@@ -36,6 +36,7 @@ struct RenderArguments {
   std::optional<float> lambda1, lambda2, variation_threshold, outline, noise_min;
   std::optional<int> lic_length;
   std::string composite = "media";
+  std::string outline_source = "lines";
   std::string palette = "artist-24";
   std::string boundaries = "soft";
   std::vector<float> transparencies;
@@ -156,6 +157,7 @@ void apply_pencil_arguments(const RenderArguments& args, Style style, StyleOptio
   options.pencil.noise.min1 = options.pencil.noise.min2 = args.noise_min.value_or(preset.noise_min);
   options.pencil.lic.steps = args.lic_length.value_or(preset.lic_steps);
   options.pencil.outline = args.outline.value_or(preset.outline);
+  options.pencil.outline_source = parse_outline_source(args.outline_source);
   options.pencil.lic.sharp_boundaries = options.filter.sharp_boundaries;
 }
 
@@ -350,7 +352,9 @@ int main(int argc, char** argv) {
   render->add_option("--variation-threshold", args.variation_threshold, "pencil: Sun & Huang's T for uniform region directions");
   render->add_option("--lic-length", args.lic_length, "pencil: LIC steps on each side of a pixel");
   render->add_option("--lic-step", o.pencil.lic.step, "pencil: LIC step in pixels");
-  render->add_option("--outline", args.outline, "pencil: darkness of region outlines (0: none)");
+  render->add_option("--outline", args.outline, "pencil: darkness of the outlines (0: none)");
+  render->add_option("--outline-source", args.outline_source,
+                     "pencil: lines (flow-based DoG along the contours), regions (segment boundaries) or both");
   render->add_option("--palette", args.palette, "colored-pencil: a built-in pencil set or a GIMP .gpl file");
   render->add_option("--hatch-angle", args.hatch, "colored-pencil: top strokes against bottom ones (0 parallel, 90 cross)");
   render->add_option("--boundaries", args.boundaries, "colored-pencil: soft or sharp (strokes never cross regions)");

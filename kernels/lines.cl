@@ -55,3 +55,18 @@ __kernel void lines_composite(__global const float4* picture, __global const flo
   const float alpha = clamp(strength * darkness * (1.0f + grain * (2.0f * paper[i] - 1.0f)), 0.0f, 1.0f);
   out[i] = (float4)(mix(color, ink, alpha), 1.0f);
 }
+
+/* Pencil outlines drawn from the lines: darkness times `strength`, times the pressure of a hand that presses
+ * harder and lighter along a stroke (the paper's height: full above 0.6, none below 0.2), so a line thins
+ * and breaks a little as graphite does. -D WITH_REGIONS keeps the larger of that and the region outlines. */
+__kernel void line_outlines(__global const float* response, __global const float* paper,
+                            __global const float* region_outlines, int count, float sharpness, float strength,
+                            __global float* outline) {
+  const int i = get_global_id(0);
+  if (i >= count) return;
+  float value = strength * line_darkness(response[i], sharpness) * smoothstep(0.2f, 0.6f, paper[i]);
+#ifdef WITH_REGIONS
+  value = fmax(value, region_outlines[i]);
+#endif
+  outline[i] = value;
+}

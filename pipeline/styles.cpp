@@ -171,7 +171,17 @@ void build_pencil_graph(Graph& graph, std::shared_ptr<const RawImage> image, con
   noise.rule = classic ? NoiseRule::Classic : NoiseRule::Region;
   graph.emplace<PencilNoiseStage>(size, noise, options.seed);
   graph.emplace<LicStage>(size, options.pencil.lic);
-  graph.emplace<OutlinesStage>(size, options.pencil.outline);
+  const auto source = options.pencil.outline_source;
+  if (source == OutlineSource::Regions) {
+    graph.emplace<OutlinesStage>(size, options.pencil.outline);
+  } else {
+    const auto& lines = options.pencil.lines;
+    if (source == OutlineSource::Both) graph.emplace<OutlinesStage>(size, options.pencil.outline, "region-outlines");
+    graph.emplace<LinesStage>(size, lines);
+    graph.emplace<LicStage>(size, LicOptions{flow_steps(lines.sigma_m), 1.0f, false}, "lines-across", "etf",
+                            "lines-along");
+    graph.emplace<LineOutlinesStage>(size, lines, options.pencil.outline, source == OutlineSource::Both);
+  }
   graph.emplace<PencilLayerStage>(size, options.pencil.graphite);
   CompositeOptions composite = options.composite;
   // Graphite darkens the paper in proportion to its density: the tone follows the LIC result linearly.

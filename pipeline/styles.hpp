@@ -29,10 +29,21 @@ enum class Style { Pastel, Pencil, PencilClassic, Charcoal, ColoredPencil };
 // them otherwise.
 Style parse_style(const std::string& name);
 
+// Pencil lines saturate sooner than pastel's accents: a graphite contour is drawn firmly or not at all.
+inline LineOptions pencil_lines() {
+  LineOptions lines;
+  lines.sharpness = 60.0f;
+  return lines;
+}
+
 struct PencilOptions {
   PencilNoiseOptions noise;
   LicOptions lic;
-  float outline = 0.5f;  // darkness of region outlines; 0 draws none
+  float outline = 0.5f;  // darkness of the outlines; 0 draws none
+  // Kang's coherent lines follow the real contours; the paper's region boundaries draw its segmentation's
+  // pixel staircase (blobs, boxes round blurred patches), so they are the option, not the default.
+  OutlineSource outline_source = OutlineSource::Lines;
+  LineOptions lines = pencil_lines();
   std::array<float, 3> graphite{0.09f, 0.09f, 0.11f};
 };
 

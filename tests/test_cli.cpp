@@ -115,6 +115,10 @@ TEST_F(Cli, RendersEveryStyleAndDumpsItsStages) {
     ASSERT_EQ(result.status, 0) << style << ": " << result.err;
     EXPECT_EQ(cv::imread(path(std::string(style) + ".png")).cols, 64) << style;
   }
+  for (const char* source : {"regions", "both"}) {
+    const auto result = run("render " + path("photo.png") + " -o " + path("p.png") + " --style pencil --outline-source " + source);
+    EXPECT_EQ(result.status, 0) << source << ": " << result.err;
+  }
   for (const char* name : {"pencil-noise.png", "direction.png", "lic.png", "outlines.png", "labels.png",
                            "pencil-layer-0-density.png", "paper.png", "picture.png"}) {
     EXPECT_TRUE(fs::exists(path("dump-pencil/") + name)) << name;
@@ -388,6 +392,7 @@ TEST_F(Cli, RefusesBadInputsCleanly) {
   expect_refused("render " + photo + out + " --style pencil --lambda1 2", "--lambda1");
   expect_refused("render " + photo + out + " --style pencil --preset building", "unknown pencil preset");
   expect_refused("render " + photo + out + " --style pencil --lic-length -3", "--lic-length");
+  expect_refused("render " + photo + out + " --style pencil --outline-source edges", "--outline-source must be");
   expect_refused("render " + photo + out + " -l 0", "stroke length");
   expect_refused("render " + photo + out + " --tau 400", "angular spread");
   expect_refused("render " + photo + out + " --layers 99", "--layers");

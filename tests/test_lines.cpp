@@ -6,6 +6,7 @@
 
 #include "pipeline/stages/lines_stage.hpp"
 #include "pipeline/stages/pencil_stage.hpp"
+#include "pipeline/styles.hpp"
 #include "tests/support.hpp"
 
 namespace pastel::test {
@@ -89,6 +90,30 @@ TEST(Lines, CompositeLaysTheSoftThresholdedLines) {
         const double ink = black ? black_ink[c] : picture[4 * i + c] * options.shade;
         ASSERT_NEAR(got[4 * i + c], picture[4 * i + c] + alpha * (ink - picture[4 * i + c]), 1e-5) << i;
       }
+    }
+  }
+}
+
+TEST(Lines, PencilOutlinesFollowTheLinesAndThePapersPressure) {
+  Fresh fresh;
+  const ImageSize size{21, 14};
+  const auto n = size.pixels();
+  const auto along = fresh.floats(n, -0.05f, 0.05f), paper = fresh.floats(n), regions = fresh.floats(n);
+  for (const bool with_regions : {false, true}) {
+    const LineOptions options = pencil_lines();
+    const float strength = fresh.uniform(0.2f, 1.0f);
+    Graph graph;
+    auto& inputs = graph.emplace<HostBuffers>().add("lines-along", along).add("paper", paper);
+    if (with_regions) inputs.add("region-outlines", regions);
+    graph.emplace<LineOutlinesStage>(size, options, strength, with_regions);
+    auto executor = run_all(graph);
+    const auto got = read<float>(executor, "outlines");
+    for (std::size_t i = 0; i < n; ++i) {
+      const double darkness = along[i] < 0 ? -std::tanh(options.sharpness * along[i]) : 0.0;
+      const double t = std::clamp((paper[i] - 0.2) / 0.4, 0.0, 1.0);
+      double want = strength * darkness * t * t * (3 - 2 * t);
+      if (with_regions) want = std::max<double>(want, regions[i]);
+      ASSERT_NEAR(got[i], want, 1e-5) << i;
     }
   }
 }

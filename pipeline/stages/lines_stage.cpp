@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "host/error.hpp"
 #include "pipeline/stages/stage_util.hpp"
 
 namespace pastel {
@@ -55,6 +56,42 @@ void LinesCompositeStage::run(StageContext& context) {
   const int count = static_cast<int>(size_.pixels());
   kernel.set_args(context.buffer(source_), context.buffer("lines-along"), context.buffer("paper"), count,
                   options_.sharpness, options_.strength, options_.shade, grain_, context.buffer(target_));
+  context.launch(kernel, static_cast<std::size_t>(count), 0, 64);
+}
+
+OutlineSource parse_outline_source(const std::string& name) {
+  if (name == "lines") return OutlineSource::Lines;
+  if (name == "regions") return OutlineSource::Regions;
+  if (name == "both") return OutlineSource::Both;
+  throw Error("--outline-source must be lines, regions or both, got '" + name + "'");
+}
+
+namespace {
+std::vector<std::string> line_outline_inputs(bool with_regions) {
+  std::vector<std::string> inputs{"lines-along", "paper"};
+  if (with_regions) inputs.push_back("region-outlines");
+  return inputs;
+}
+}  // namespace
+
+LineOutlinesStage::LineOutlinesStage(ImageSize size, LineOptions options, float strength, bool with_regions)
+    : Stage("line-outlines", line_outline_inputs(with_regions), {"outlines"}),
+      size_(size),
+      options_(options),
+      strength_(strength),
+      with_regions_(with_regions) {}
+
+std::vector<BufferSpec> LineOutlinesStage::specs(const Blackboard&) const {
+  return {image_buffer("outlines", size_, sizeof(float), View::Gray)};
+}
+
+void LineOutlinesStage::run(StageContext& context) {
+  auto kernel = context.kernel("lines.cl", "line_outlines", with_regions_ ? "-DWITH_REGIONS" : "");
+  const int count = static_cast<int>(size_.pixels());
+  auto& paper = context.buffer("paper");
+  // Without regions the kernel never reads them: the paper stands in as a valid buffer.
+  kernel.set_args(context.buffer("lines-along"), paper, with_regions_ ? context.buffer("region-outlines") : paper,
+                  count, options_.sharpness, strength_, context.buffer("outlines"));
   context.launch(kernel, static_cast<std::size_t>(count), 0, 64);
 }
 

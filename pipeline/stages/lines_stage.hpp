@@ -58,4 +58,24 @@ class LinesCompositeStage : public Stage {
   std::string source_, target_;
 };
 
+// Which outlines the pencil styles draw: Kang's lines (default), the paper's region boundaries, or both.
+enum class OutlineSource { Lines, Regions, Both };
+// Parses "lines", "regions" or "both"; throws pastel::Error naming them otherwise.
+OutlineSource parse_outline_source(const std::string& name);
+
+// "outlines" for the pencil layer from "lines-along" (and, with regions, the larger of it and
+// "region-outlines"), `strength` dark at most.
+class LineOutlinesStage : public Stage {
+ public:
+  LineOutlinesStage(ImageSize size, LineOptions options, float strength, bool with_regions);
+  std::vector<BufferSpec> specs(const Blackboard& board) const override;
+  void run(StageContext& context) override;
+
+ private:
+  ImageSize size_;
+  LineOptions options_;
+  float strength_;
+  bool with_regions_;
+};
+
 }  // namespace pastel

@@ -42,12 +42,12 @@ void LicStage::run(StageContext& context) {
 }
 
 std::vector<BufferSpec> OutlinesStage::specs(const Blackboard&) const {
-  return {image_buffer("outlines", size_, sizeof(float), View::Gray)};
+  return {image_buffer(output_, size_, sizeof(float), View::Gray)};
 }
 
 void OutlinesStage::run(StageContext& context) {
   auto kernel = context.kernel("pencil.cl", "outlines");
-  kernel.set_args(context.buffer("boundaries"), size_.width, size_.height, strength_, context.buffer("outlines"));
+  kernel.set_args(context.buffer("boundaries"), size_.width, size_.height, strength_, context.buffer(output_));
   context.launch(kernel, static_cast<std::size_t>(size_.width), static_cast<std::size_t>(size_.height));
 }
 

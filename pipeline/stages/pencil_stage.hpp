@@ -71,17 +71,18 @@ class LicStage : public Stage {
   std::string noise_, field_, output_;
 };
 
-// "outlines": the segmentation boundaries as pencil lines of `strength` (0: none).
+// "outlines" (or `output`): the segmentation boundaries as pencil lines of `strength` (0: none).
 class OutlinesStage : public Stage {
  public:
-  OutlinesStage(ImageSize size, float strength)
-      : Stage("outlines", {"boundaries"}, {"outlines"}), size_(size), strength_(strength) {}
+  OutlinesStage(ImageSize size, float strength, std::string output = "outlines")
+      : Stage(output, {"boundaries"}, {output}), size_(size), strength_(strength), output_(std::move(output)) {}
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
   void run(StageContext& context) override;
 
  private:
   ImageSize size_;
   float strength_;
+  std::string output_;
 };
 
 // "pencil-layer": the graphite layer (colour, density) the composite stage lays over the paper.
