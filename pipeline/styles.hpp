@@ -32,7 +32,7 @@ Style parse_style(const std::string& name);
 // Pencil lines saturate sooner than pastel's accents: a graphite contour is drawn firmly or not at all.
 inline LineOptions pencil_lines() {
   LineOptions lines;
-  lines.sharpness = 60.0f;
+  lines.sharpness = 120.0f;
   return lines;
 }
 
