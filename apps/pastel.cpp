@@ -309,8 +309,8 @@ int main(int argc, char** argv) {
                      "(0 off .. 1; default 0.5 with --preset auto, else 0)")
       ->check(not_empty);
   render->add_option("--lines", args.lines,
-                     "pastel, charcoal: darkness of contour accents along flow-based DoG lines (0 none .. 1; "
-                     "default 0 for pastel, 0.5 for charcoal)")
+                     "pastel, charcoal, colored-pencil: darkness of contours along flow-based DoG lines (0 none .. 1; "
+                     "default 0.5 for charcoal, else 0)")
       ->check(not_empty);
   render->add_option("--save-regions", args.save_regions,
                      "write the automatic region map (MAP.png) and its presets (MAP.json) for --regions")

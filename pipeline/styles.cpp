@@ -214,7 +214,18 @@ void build_colored_pencil_graph(Graph& graph, std::shared_ptr<const RawImage> im
   lic.sharp_boundaries = colored.sharp_boundaries;
   graph.emplace<LicStage>(size, lic, "noise-bottom", "direction", "lic-bottom");
   graph.emplace<LicStage>(size, lic, "noise-top", "direction-top", "lic-top");
-  graph.emplace<KmCompositeStage>(size, colored.palette, colored.composite);
+  const bool contours = options.lines.strength > 0.0f;
+  graph.emplace<KmCompositeStage>(size, colored.palette, colored.composite, contours ? "layered-picture" : "picture");
+  if (contours) {
+    // Dark-pencil contours: the pencil styles' lines, near black, over the coloured layers.
+    LineOptions lines = pencil_lines();
+    lines.strength = options.lines.strength;
+    lines.black = true;
+    graph.emplace<LinesStage>(size, lines);
+    graph.emplace<LicStage>(size, LicOptions{flow_steps(lines.sigma_m), 1.0f, false}, "lines-across", "etf",
+                            "lines-along");
+    graph.emplace<LinesCompositeStage>(size, lines, options.composite.grain, "layered-picture", "picture");
+  }
   graph.keep("picture");
 }
 

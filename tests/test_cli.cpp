@@ -131,7 +131,8 @@ TEST_F(Cli, ColoredPencilTakesPalettesHatchingBoundariesAndUserPairs) {
   std::ofstream(path("garden.gpl")) << "GIMP Palette\nName: garden\n255 0 0 poppy\n0 128 0 leaf\n250 220 40 sun\n";
   for (const std::string& extra : std::vector<std::string>{"--palette basic-12 --hatch-angle 0",
                                                             "--palette " + path("garden.gpl") + " --boundaries sharp",
-                                                            "--km-mode thickness --transparency 0.2,0.5,0.8 --fit-gamut"}) {
+                                                            "--km-mode thickness --transparency 0.2,0.5,0.8 --fit-gamut",
+                                                            "--lines 0.6"}) {
     const auto result = run("render " + path("photo.png") + " -o " + path("cp.png") + " --style colored-pencil " + extra);
     EXPECT_EQ(result.status, 0) << extra << ": " << result.err;
   }

@@ -163,7 +163,7 @@ void PencilDensitiesStage::run(StageContext& context) {
 
 std::vector<BufferSpec> KmCompositeStage::specs(const Blackboard& board) const {
   const std::size_t regions = board.get<std::uint32_t>("region_count");
-  return {image_buffer("picture", size_, sizeof(float) * 4, View::Rgba),
+  return {image_buffer(target_, size_, sizeof(float) * 4, View::Rgba),
           {"pencil-primaries", regions * 4 * sizeof(float) * 4},
           {"pencil-pigments", regions * 4 * sizeof(float) * 4}};
 }
@@ -195,7 +195,7 @@ void KmCompositeStage::run(StageContext& context) {
   auto kernel = context.kernel("colored_pencil.cl", "km_composite", options_.density_is_thickness ? "-DKM_THICKNESS" : "");
   kernel.set_args(context.buffer("lic-bottom"), context.buffer("lic-top"), context.buffer("paper"), context.buffer("labels"),
                   static_cast<int>(size_.pixels()), context.buffer("pencil-primaries"), context.buffer("pencil-pigments"),
-                  options_.paper_texture, options_.grain, options_.thickness, context.buffer("picture"));
+                  options_.paper_texture, options_.grain, options_.thickness, context.buffer(target_));
   context.launch(kernel, size_.pixels());
 }
 

@@ -81,12 +81,13 @@ struct KmCompositeOptions {
 // pencils: KM primaries ("pencil-primaries") or pigments ("pencil-pigments") computed on the host.
 class KmCompositeStage : public Stage {
  public:
-  KmCompositeStage(ImageSize size, Palette palette, KmCompositeOptions options)
+  KmCompositeStage(ImageSize size, Palette palette, KmCompositeOptions options, std::string target = "picture")
       : Stage("km-composite", {"lic-bottom", "lic-top", "paper", "labels", "pencil-pairs"},
-              {"picture", "pencil-primaries", "pencil-pigments"}),
+              {target, "pencil-primaries", "pencil-pigments"}),
         size_(size),
         palette_(std::move(palette)),
-        options_(options) {}
+        options_(options),
+        target_(std::move(target)) {}
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
   void run(StageContext& context) override;
 
@@ -94,6 +95,7 @@ class KmCompositeStage : public Stage {
   ImageSize size_;
   Palette palette_;
   KmCompositeOptions options_;
+  std::string target_;
 };
 
 }  // namespace pastel
