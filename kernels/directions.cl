@@ -4,7 +4,9 @@
  * or has no texture at all (then the direction is the default angle).
  *
  * -D RULE_PASTEL: the ETF where it is defined and the pixel is not flat, the region's direction elsewhere.
- * -D RULE_PENCIL: the region's direction in coherent regions, the pixel's own elsewhere.
+ * -D RULE_PENCIL: the region's direction in coherent regions and where the pixel is flat (its gradient under
+ * flat_threshold: there its own direction is noise, and LIC along noise draws fingerprint swirls), the
+ * pixel's own elsewhere (§4.3, generalised to flat parts of textured regions).
  * -D RULE_CLASSIC (Mao et al.'s LIC filter): one direction per region, its dominant one where it is
  * coherent, a seeded random one where it is not.
  * The result is then turned by the rotation (cos, sin). */
@@ -26,7 +28,7 @@ __kernel void stroke_directions(__global const float2* own_field, __global const
 #if defined(RULE_PASTEL)
   const bool use_region = !defined || (magnitude[i] < flat_threshold && coherent);
 #else
-  const bool use_region = !defined || coherent;
+  const bool use_region = !defined || coherent || magnitude[i] < flat_threshold;
 #endif
   const float2 d = use_region ? region.xy : own;
 #endif

@@ -165,7 +165,8 @@ void build_pencil_graph(Graph& graph, std::shared_ptr<const RawImage> image, con
     graph.emplace<EtfStage>(size, sobel);
     graph.emplace<PaperStage>(size, options.seed);
   });
-  graph.emplace<DirectionsStage>(size, classic ? DirectionRule::Classic : DirectionRule::Pencil, "etf", 0.0f,
+  graph.emplace<DirectionsStage>(size, classic ? DirectionRule::Classic : DirectionRule::Pencil, "etf",
+                                 options.pencil.flat_threshold,
                                  options.seed);
   PencilNoiseOptions noise = options.pencil.noise;
   noise.rule = classic ? NoiseRule::Classic : NoiseRule::Region;

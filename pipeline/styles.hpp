@@ -44,6 +44,8 @@ struct PencilOptions {
   // pixel staircase (blobs, boxes round blurred patches), so they are the option, not the default.
   OutlineSource outline_source = OutlineSource::Lines;
   LineOptions lines = pencil_lines();
+  // Normalized gradient under which a pixel is flat and takes its region's direction (0: Sun & Huang's rule).
+  float flat_threshold = 0.05f;
   std::array<float, 3> graphite{0.09f, 0.09f, 0.11f};
 };
 

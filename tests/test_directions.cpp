@@ -39,7 +39,7 @@ TEST(Directions, FollowTheRegionRuleForBothStyles) {
       const bool defined = field[2 * i] != 0.0f || field[2 * i + 1] != 0.0f;
       const bool coherent = flow[4 * labels[i] + 3] != 0.0f;
       const bool use_region = rule == DirectionRule::Pastel ? (!defined || (magnitude[i] < flat && coherent))
-                                                            : (!defined || coherent);
+                                                            : (!defined || coherent || magnitude[i] < flat);
       const float* want = use_region ? &flow[4 * labels[i]] : &field[2 * i];
       ASSERT_EQ(direction[2 * i], want[0]) << i;
       ASSERT_EQ(direction[2 * i + 1], want[1]) << i;

@@ -256,6 +256,7 @@ TEST(PencilStyle, OrientationRulePicksTheRegionMeanExactlyBelowTheThreshold) {
     Executor executor(runtime());
     executor.keep_everything(true);
     StyleOptions options;
+    options.pencil.flat_threshold = 0.0f;  // Sun & Huang's rule as the paper has it
     render(runtime(), style, image, options, &executor);
     const auto& table = *executor.board().get<std::shared_ptr<const RegionTable>>("regions");
     const auto labels = read<std::uint32_t>(executor, "labels");
@@ -286,6 +287,34 @@ TEST(PencilStyle, OrientationRulePicksTheRegionMeanExactlyBelowTheThreshold) {
     }
     EXPECT_GT(coherent_pixels, size.pixels() / 3) << "the striped halves are coherent";
   }
+}
+
+TEST(PencilStyle, FlatPixelsOfTexturedRegionsTakeTheRegionsDirection) {
+  Fresh fresh;
+  // Noise over a smooth ramp: an incoherent region whose faint parts have no direction worth following.
+  const ImageSize size{96, 64};
+  const auto image = gray_image(size, [&](int x, int y) {
+    return 0.3 + 0.3 * x / size.width + (y < size.height / 2 ? 0.2 * fresh.uniform() : 0.004 * fresh.uniform());
+  });
+  Executor executor(runtime());
+  executor.keep_everything(true);
+  StyleOptions options;
+  render(runtime(), Style::Pencil, image, options, &executor);
+  const auto& table = *executor.board().get<std::shared_ptr<const RegionTable>>("regions");
+  const auto labels = read<std::uint32_t>(executor, "labels");
+  const auto direction = read<float>(executor, "direction");
+  const auto own = read<float>(executor, "etf");
+  const auto magnitude = read<float>(executor, "magnitude");
+  std::size_t flat = 0;
+  for (std::size_t i = 0; i < size.pixels(); ++i) {
+    const auto& region = table.regions[labels[i]];
+    const bool defined = own[2 * i] != 0.0f || own[2 * i + 1] != 0.0f;
+    const bool use_region = !defined || region.coherent || magnitude[i] < options.pencil.flat_threshold;
+    flat += !region.coherent && magnitude[i] < options.pencil.flat_threshold;
+    ASSERT_EQ(direction[2 * i], use_region ? region.direction[0] : own[2 * i]) << i;
+    ASSERT_EQ(direction[2 * i + 1], use_region ? region.direction[1] : own[2 * i + 1]) << i;
+  }
+  EXPECT_GT(flat, 0u) << "the faint half has flat pixels in incoherent regions";
 }
 
 TEST(PencilStyle, ToneRisesWithTheInput) {
