@@ -33,7 +33,7 @@ struct RenderArguments {
   std::string preset;  // default: the style's own (auto for pastel and charcoal, pencil, pencil-classic)
   std::optional<float> length, width, spread, density;
   std::optional<int> along, across;
-  std::optional<float> lambda1, lambda2, variation_threshold, outline, noise_min;
+  std::optional<float> lambda1, lambda2, variation_threshold, outline, noise_min, tone;
   std::optional<int> lic_length;
   std::string composite = "media";
   std::string outline_source = "lines";
@@ -75,10 +75,11 @@ int list_presets_command() {
                 s.spread_degrees, s.density, preset.origin.c_str());
   }
   std::cout << "\npencil presets (--style pencil, pencil-classic; min -1 is the region's mean)\n"
-               "name            lambda1 lambda2  min    T   lic  outline  from\n";
+               "name            lambda1 lambda2  min    T   lic  outline  tone  from\n";
   for (const auto& preset : pencil_presets()) {
-    std::printf("%-15s %6g %7g %5g %4g %4d %7g    %s\n", preset.name.c_str(), preset.lambda1, preset.lambda2,
-                preset.noise_min, preset.variation_threshold, preset.lic_steps, preset.outline, preset.origin.c_str());
+    std::printf("%-15s %6g %7g %5g %4g %4d %7g %5g  %s\n", preset.name.c_str(), preset.lambda1, preset.lambda2,
+                preset.noise_min, preset.variation_threshold, preset.lic_steps, preset.outline, preset.tone,
+                preset.origin.c_str());
   }
   return 0;
 }
@@ -149,7 +150,7 @@ std::string region_presets_path(const std::string& map) {
 
 // The pencil styles' parameters: the preset, then any option given on the command line.
 void apply_pencil_arguments(const RenderArguments& args, Style style, StyleOptions& options) {
-  const auto& preset = find_pencil_preset(args.preset.empty() ? (style == Style::Pencil ? "pencil" : "pencil-classic")
+  const auto& preset = find_pencil_preset(args.preset.empty() ? (style == Style::Pencil ? "pencil-drawn" : "pencil-classic")
                                                               : args.preset);
   options.pencil.noise.lambda1 = args.lambda1.value_or(preset.lambda1);
   options.pencil.noise.lambda2 = args.lambda2.value_or(preset.lambda2);
@@ -158,6 +159,7 @@ void apply_pencil_arguments(const RenderArguments& args, Style style, StyleOptio
   options.pencil.lic.steps = args.lic_length.value_or(preset.lic_steps);
   options.pencil.outline = args.outline.value_or(preset.outline);
   options.pencil.outline_source = parse_outline_source(args.outline_source);
+  options.pencil.tone.strength = args.tone.value_or(preset.tone);
   options.pencil.lic.sharp_boundaries = options.filter.sharp_boundaries;
 }
 
@@ -353,6 +355,10 @@ int main(int argc, char** argv) {
   render->add_option("--lic-length", args.lic_length, "pencil: LIC steps on each side of a pixel");
   render->add_option("--lic-step", o.pencil.lic.step, "pencil: LIC step in pixels");
   render->add_option("--outline", args.outline, "pencil: darkness of the outlines (0: none)");
+  render->add_option("--tone", args.tone,
+                     "pencil: 0 keeps Sun & Huang's tone, 1 brings the hatching to the photo's (the preset's: "
+                     "pencil-drawn, the default, 0.4)")
+      ->check(not_empty);
   render->add_option("--outline-source", args.outline_source,
                      "pencil: lines (flow-based DoG along the contours), regions (segment boundaries) or both");
   render->add_option("--palette", args.palette, "colored-pencil: a built-in pencil set or a GIMP .gpl file");

@@ -176,3 +176,17 @@ __kernel void pencil_layer(__global const float* lic, __global const float* outl
   const float density = 1.0f - clamp(lic[i], 0.0f, 1.0f) * (1.0f - clamp(outline[i], 0.0f, 1.0f));
   layer[i] = (float4)(graphite.xyz, density);
 }
+
+/* The photo's tone for the LIC result: its tone blurred (`lic_blurred`) is brought to what the blurred photo
+ * (`luma_blurred`) asks of a graphite layer over paper, lic_target = (T - graphite) / (paper - graphite), by one
+ * factor per pixel (at most 1.5), so the hatching keeps its texture while dark parts turn dark; `strength`
+ * blends from the paper's own tone (0) to the photo's (1). */
+__kernel void follow_tone(__global const float* lic, __global const float* lic_blurred,
+                          __global const float* luma_blurred, int count, float graphite, float paper,
+                          float strength, __global float* toned) {
+  const int i = get_global_id(0);
+  if (i >= count) return;
+  const float target = clamp((luma_blurred[i] - graphite) / (paper - graphite), 0.0f, 1.0f);
+  const float factor = clamp(target / fmax(lic_blurred[i], 1e-3f), 0.0f, 1.5f);
+  toned[i] = clamp(lic[i] * mix(1.0f, factor, strength), 0.0f, 1.0f);
+}

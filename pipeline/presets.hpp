@@ -36,6 +36,7 @@ struct PencilPreset {
   float variation_threshold = 0.7f;
   int lic_steps = 15;
   float outline = 0.5f;
+  float tone = 0.0f;  // how far the hatching follows the photo's tone (0: Sun & Huang's own)
 };
 
 const std::vector<Preset>& presets();

@@ -77,6 +77,7 @@ void validate(const StyleOptions& options, ImageSize size) {
   require(pencil.lic.steps >= 0 && pencil.lic.steps <= 200, "--lic-length must be in [0, 200]");
   require(pencil.lic.step > 0.05f && pencil.lic.step <= 4.0f, "--lic-step must be in (0.05, 4]");
   require(pencil.outline >= 0.0f && pencil.outline <= 1.0f, "--outline must be in [0, 1]");
+  require(pencil.tone.strength >= 0.0f && pencil.tone.strength <= 1.0f, "--tone must be in [0, 1]");
   const auto& colored = options.colored;
   require(colored.palette.pencils.size() >= 2 && colored.palette.pencils.size() <= 64,
           "a palette needs 2 to 64 colours");
@@ -183,7 +184,13 @@ void build_pencil_graph(Graph& graph, std::shared_ptr<const RawImage> image, con
                             "lines-along");
     graph.emplace<LineOutlinesStage>(size, lines, options.pencil.outline, source == OutlineSource::Both);
   }
-  graph.emplace<PencilLayerStage>(size, options.pencil.graphite);
+  const bool follow_tone = options.pencil.tone.strength > 0.0f;
+  if (follow_tone) {
+    const auto luma = [](const std::array<float, 3>& c) { return 0.299f * c[0] + 0.587f * c[1] + 0.114f * c[2]; };
+    graph.emplace<PencilToneStage>(size, options.pencil.tone, luma(options.pencil.graphite),
+                                   luma(options.composite.paper_color));
+  }
+  graph.emplace<PencilLayerStage>(size, options.pencil.graphite, follow_tone ? "lic-toned" : "lic");
   CompositeOptions composite = options.composite;
   // Graphite darkens the paper in proportion to its density: the tone follows the LIC result linearly.
   composite.mode = Compositing::Alpha;

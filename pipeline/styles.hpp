@@ -46,6 +46,7 @@ struct PencilOptions {
   LineOptions lines = pencil_lines();
   // Normalized gradient under which a pixel is flat and takes its region's direction (0: Sun & Huang's rule).
   float flat_threshold = 0.05f;
+  PencilToneOptions tone;
   std::array<float, 3> graphite{0.09f, 0.09f, 0.11f};
 };
 

@@ -368,7 +368,7 @@ TEST_F(Cli, ListsPresetsAndDevices) {
   ASSERT_EQ(presets.status, 0);
   for (const char* name : {"building", "botanical", "water", "leaves", "sky", "trunk", "grass", "skin", "hair", "cloth",
                            "background", "all-smearing", "label", "others", "beach-fg", "beach-bg", "charcoal",
-                           "pencil", "pencil-classic", "pencil-long", "pencil-dark"}) {
+                           "pencil", "pencil-classic", "pencil-long", "pencil-dark", "pencil-drawn"}) {
     EXPECT_NE(presets.out.find(name), std::string::npos) << name;
   }
   const auto devices = run("devices");
@@ -394,6 +394,7 @@ TEST_F(Cli, RefusesBadInputsCleanly) {
   expect_refused("render " + photo + out + " --style pencil --preset building", "unknown pencil preset");
   expect_refused("render " + photo + out + " --style pencil --lic-length -3", "--lic-length");
   expect_refused("render " + photo + out + " --style pencil --outline-source edges", "--outline-source must be");
+  expect_refused("render " + photo + out + " --style pencil --tone 1.5", "--tone must be in [0, 1]");
   expect_refused("render " + photo + out + " -l 0", "stroke length");
   expect_refused("render " + photo + out + " --tau 400", "angular spread");
   expect_refused("render " + photo + out + " --layers 99", "--layers");

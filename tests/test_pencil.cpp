@@ -317,6 +317,27 @@ TEST(PencilStyle, FlatPixelsOfTexturedRegionsTakeTheRegionsDirection) {
   EXPECT_GT(flat, 0u) << "the faint half has flat pixels in incoherent regions";
 }
 
+TEST(PencilTone, FollowsThePhotosBlurredToneByOneFactorPerPixel) {
+  Fresh fresh;
+  const ImageSize size{29, 19};
+  const auto n = size.pixels();
+  const auto lic = fresh.floats(n), luma = fresh.floats(n);
+  PencilToneOptions options;
+  options.strength = fresh.uniform(0.2f, 1.0f);
+  options.sigma = 0.1f;  // radius 0: the blurs are identities, so each pixel reads its own values
+  Graph graph;
+  graph.emplace<HostBuffers>().add("lic", lic).add("luma", luma);
+  graph.emplace<PencilToneStage>(size, options, 0.09f, 0.94f);
+  auto executor = run_all(graph);
+  const auto toned = read<float>(executor, "lic-toned");
+  for (std::size_t i = 0; i < n; ++i) {
+    const double target = std::clamp((luma[i] - 0.09) / (0.94 - 0.09), 0.0, 1.0);
+    const double factor = std::clamp(target / std::max<double>(lic[i], 1e-3), 0.0, 1.5);
+    const double want = std::clamp(lic[i] * (1.0 + options.strength * (factor - 1.0)), 0.0, 1.0);
+    ASSERT_NEAR(toned[i], want, 1e-5) << i;
+  }
+}
+
 TEST(PencilStyle, ToneRisesWithTheInput) {
   // A smooth horizontal ramp: the low-passed output luminance must rise from left to right.
   const ImageSize size{256, 48};

@@ -51,13 +51,32 @@ void OutlinesStage::run(StageContext& context) {
   context.launch(kernel, static_cast<std::size_t>(size_.width), static_cast<std::size_t>(size_.height));
 }
 
+std::vector<BufferSpec> PencilToneStage::specs(const Blackboard&) const {
+  return {image_buffer("lic-toned", size_, sizeof(float), View::Gray),
+          image_buffer("tone-lic-blurred", size_, sizeof(float)), image_buffer("tone-luma-blurred", size_, sizeof(float)),
+          image_buffer("tone-scratch", size_, sizeof(float))};
+}
+
+void PencilToneStage::run(StageContext& context) {
+  auto& scratch = context.buffer("tone-scratch");
+  gaussian_blur(context, context.buffer("lic"), scratch, context.buffer("tone-lic-blurred"), size_, options_.sigma,
+                "float");
+  gaussian_blur(context, context.buffer("luma"), scratch, context.buffer("tone-luma-blurred"), size_, options_.sigma,
+                "float");
+  auto kernel = context.kernel("pencil.cl", "follow_tone");
+  const int count = static_cast<int>(size_.pixels());
+  kernel.set_args(context.buffer("lic"), context.buffer("tone-lic-blurred"), context.buffer("tone-luma-blurred"), count,
+                  graphite_, paper_, options_.strength, context.buffer("lic-toned"));
+  context.launch(kernel, static_cast<std::size_t>(count), 0, 64);
+}
+
 std::vector<BufferSpec> PencilLayerStage::specs(const Blackboard&) const {
   return {image_buffer("pencil-layer", size_, sizeof(float) * 4, View::Layers, 1)};
 }
 
 void PencilLayerStage::run(StageContext& context) {
   auto kernel = context.kernel("pencil.cl", "pencil_layer");
-  kernel.set_args(context.buffer("lic"), context.buffer("outlines"), static_cast<int>(size_.pixels()),
+  kernel.set_args(context.buffer(tone_), context.buffer("outlines"), static_cast<int>(size_.pixels()),
                   compute::float4_(graphite_[0], graphite_[1], graphite_[2], 1.0f), context.buffer("pencil-layer"));
   context.launch(kernel, size_.pixels());
 }

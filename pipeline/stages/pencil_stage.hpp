@@ -85,17 +85,47 @@ class OutlinesStage : public Stage {
   std::string output_;
 };
 
-// "pencil-layer": the graphite layer (colour, density) the composite stage lays over the paper.
+// "lic-toned": the LIC result brought to the photo's tone at the scale of `sigma` (kernels/pencil.cl:
+// follow_tone), for a graphite layer of luminance `graphite` over paper of luminance `paper`.
+struct PencilToneOptions {
+  float strength = 0.0f;  // --tone: 0 keeps Sun & Huang's tone, 1 follows the photo's
+  float sigma = 8.0f;     // pixels
+};
+
+class PencilToneStage : public Stage {
+ public:
+  PencilToneStage(ImageSize size, PencilToneOptions options, float graphite, float paper)
+      : Stage("pencil-tone", {"lic", "luma"},
+              {"lic-toned", "tone-lic-blurred", "tone-luma-blurred", "tone-scratch"}),
+        size_(size),
+        options_(options),
+        graphite_(graphite),
+        paper_(paper) {}
+  std::vector<BufferSpec> specs(const Blackboard& board) const override;
+  void run(StageContext& context) override;
+
+ private:
+  ImageSize size_;
+  PencilToneOptions options_;
+  float graphite_, paper_;
+};
+
+// "pencil-layer": the graphite layer (colour, density) the composite stage lays over the paper, from the
+// LIC result `tone` ("lic", or "lic-toned").
 class PencilLayerStage : public Stage {
  public:
-  PencilLayerStage(ImageSize size, std::array<float, 3> graphite)
-      : Stage("pencil-layer", {"lic", "outlines"}, {"pencil-layer"}), size_(size), graphite_(graphite) {}
+  PencilLayerStage(ImageSize size, std::array<float, 3> graphite, std::string tone = "lic")
+      : Stage("pencil-layer", {tone, "outlines"}, {"pencil-layer"}),
+        size_(size),
+        graphite_(graphite),
+        tone_(std::move(tone)) {}
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
   void run(StageContext& context) override;
 
  private:
   ImageSize size_;
   std::array<float, 3> graphite_;
+  std::string tone_;
 };
 
 }  // namespace pastel
