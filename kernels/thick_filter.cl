@@ -1,4 +1,4 @@
-/* The thick convolution filter of the pastel paper (eq. 4, as resolved in DESIGN.md §2.8), exact form:
+/* The thick convolution filter of the pastel paper (eq. 4), exact form:
  *
  *   C(x) = 1/V(x) Σ_θ G_σ1(θ) Σ_{s=-S..S} Σ_{t=-T..T} G_σ2(|I(x) - I(y)|) N(y),
  *   y = x + s u(θx + θ) + t u⊥(θx + θ),

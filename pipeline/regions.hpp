@@ -5,7 +5,7 @@
 
 namespace pastel {
 
-// One segmentation region's statistics (DESIGN.md §2.3-2.4).
+// One segmentation region's statistics: size, mean colour, Sobel statistics and Sun & Huang's direction rule.
 struct Region {
   std::uint32_t pixels = 0;
   std::array<float, 3> mean_rgb{};
