@@ -1,7 +1,7 @@
 /* Colour maths shared word for word by kernels and host (pipeline/kubelka_munk.hpp): sRGB to CIE XYZ,
  * Kubelka-Munk layers (a layer's reflectance and transmittance over a ground), and the duotone gamut of the
- * colored-pencil paper (Neugebauer primaries, mapping a colour to two densities). Scalar code over a small struct, so it compiles as both
- * OpenCL C and C++. */
+ * colored-pencil paper (Neugebauer primaries, mapping a colour to two densities). Scalar code over a small
+ * struct, so it compiles as both OpenCL C and C++. */
 
 /* For the functions a kernel calls once per sample of a loop: PoCL kept these calls (they take the gamut by
  * value), and inlining them made the colored-pencil search 1.5x faster. */
