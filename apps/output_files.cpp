@@ -61,7 +61,7 @@ struct CommitEntry {
   volatile sig_atomic_t written = 0, backed_up = 0, renaming = 0;
 };
 std::vector<CommitEntry> commit_entries;
-std::vector<std::string> commit_folders;       // folders the commit makes, parents first
+std::vector<std::string> commit_folders;        // folders the commit makes, parents first
 volatile sig_atomic_t commit_folders_made = 0;  // how many of them it has made
 volatile sig_atomic_t commit_finished = 0;      // every output is in place: nothing to undo any more
 
@@ -134,7 +134,8 @@ void OutputFiles::check_target(const Pending& file) const {
   const auto status = fs::status(target, error);
   if (fs::is_directory(status)) throw Error(file.what + " '" + file.path + "' is a folder");
   if (fs::exists(status) && !fs::is_regular_file(status)) {
-    throw Error(file.what + " '" + file.path + "' is not a regular file (a device, pipe or socket); refusing to replace it");
+    throw Error(file.what + " '" + file.path +
+                "' is not a regular file (a device, pipe or socket); refusing to replace it");
   }
   const fs::path folder = folder_of(target);
   if (!file.create_folder && !fs::is_directory(folder, error)) {
@@ -157,8 +158,8 @@ void OutputFiles::commit() {
   for (const auto& file : pending_) check_target(file);
   std::random_device entropy;
   const auto beside = [&](const fs::path& target, const char* kind) {
-    return (folder_of(target) / (std::string(".pastel-") + kind + "-" + std::to_string(entropy()) + "-" +
-                                 target.filename().string()))
+    return (folder_of(target) /
+            (std::string(".pastel-") + kind + "-" + std::to_string(entropy()) + "-" + target.filename().string()))
         .string();
   };
   commit_entries = std::vector<CommitEntry>(pending_.size());
@@ -207,7 +208,8 @@ void OutputFiles::commit() {
       if (fs::exists(entry.target, error)) {
         fs::create_hard_link(entry.target, entry.backup, error);
         if (error) fs::copy_file(entry.target, entry.backup, error);
-        if (error) throw Error("could not keep the old " + file.what + " '" + file.path + "' until the new one is in place");
+        if (error)
+          throw Error("could not keep the old " + file.what + " '" + file.path + "' until the new one is in place");
         entry.backed_up = 1;
       }
     }

@@ -157,8 +157,8 @@ AutoRegions analyse_regions(Runtime& runtime, std::shared_ptr<const RawImage> im
   const auto start = std::chrono::steady_clock::now();
   AutoRegions result;
   const ImageSize size = image->size;
-  const int factor = std::max(1, static_cast<int>(std::lround(static_cast<double>(std::max(size.width, size.height)) /
-                                                             options.analysis_side)));
+  const int factor = std::max(
+      1, static_cast<int>(std::lround(static_cast<double>(std::max(size.width, size.height)) / options.analysis_side)));
 
   // The reduced photo, decoded on the device.
   Graph reduce;
@@ -218,8 +218,9 @@ AutoRegions analyse_regions(Runtime& runtime, std::shared_ptr<const RawImage> im
     const double dx = region.direction[0], dy = region.direction[1];
     fine[r].doubled_direction = {strength * (dx * dx - dy * dy), strength * 2.0 * dx * dy};
     const double n = std::max(1.0, fine[r].pixels);
-    descriptors[r] = {fine[r].pixels,
-                      {fine[r].lab[0] / n, fine[r].lab[1] / n, fine[r].lab[2] / n, kMergeDetailWeight * fine[r].edges / n}};
+    descriptors[r] = {
+        fine[r].pixels,
+        {fine[r].lab[0] / n, fine[r].lab[1] / n, fine[r].lab[2] / n, kMergeDetailWeight * fine[r].edges / n}};
   }
   std::uint32_t coarse_count = 0;
   const auto coarse_of = merge_regions(labels, small, descriptors, options.regions, &coarse_count);

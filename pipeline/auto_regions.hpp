@@ -15,13 +15,13 @@ namespace pastel {
 
 // What the automatic stroke choice knows of one coarse region (README, "Automatic strokes").
 struct RegionFeatures {
-  double area = 0.0;             // share of the picture
-  double edge_density = 0.0;     // share of its pixels on a strong edge
-  double gradient_rms = 0.0;     // root mean gradient energy (luma Sobel)
-  double color_deviation = 0.0;  // root mean squared CIELAB distance from the region's mean colour
-  double coherence = 0.0;        // |mean doubled-angle stroke direction|: 1 where every stroke runs one way
-  double saliency = 0.0;         // region contrast with the rest of the photo, centre-weighted, max 1
-  double skin = 0.0;             // share of skin-coloured pixels
+  double area = 0.0;                 // share of the picture
+  double edge_density = 0.0;         // share of its pixels on a strong edge
+  double gradient_rms = 0.0;         // root mean gradient energy (luma Sobel)
+  double color_deviation = 0.0;      // root mean squared CIELAB distance from the region's mean colour
+  double coherence = 0.0;            // |mean doubled-angle stroke direction|: 1 where every stroke runs one way
+  double saliency = 0.0;             // region contrast with the rest of the photo, centre-weighted, max 1
+  double skin = 0.0;                 // share of skin-coloured pixels
   std::array<double, 2> centroid{};  // in units of the image diagonal
   std::array<double, 3> mean_lab{};
   std::array<float, 3> mean_rgb{};
@@ -36,7 +36,7 @@ double fineness(const RegionFeatures& features);
 StrokeParams auto_stroke(const RegionFeatures& features);
 
 struct AutoRegionOptions {
-  int analysis_side = 320;    // the photo is reduced by the integer factor that brings its longer side nearest this
+  int analysis_side = 320;     // the photo is reduced by the integer factor that brings its longer side nearest this
   std::uint32_t regions = 32;  // the coarse regions the segmentation's regions are merged into
   // The segmentation of the reduced photo: fine, so that no region straddles a subject and its background
   // (at k 500 a cat's face and the blurred room behind it are one region); merging makes them coarse.

@@ -18,11 +18,9 @@ double merge_cost(const RegionDescriptor& a, const RegionDescriptor& b, double r
 
 struct Candidate {
   double cost;
-  std::uint32_t a, b;          // a < b
+  std::uint32_t a, b;              // a < b
   std::uint32_t stamp_a, stamp_b;  // the regions' versions when the cost was taken
-  bool operator>(const Candidate& other) const {
-    return std::tie(cost, a, b) > std::tie(other.cost, other.a, other.b);
-  }
+  bool operator>(const Candidate& other) const { return std::tie(cost, a, b) > std::tie(other.cost, other.a, other.b); }
 };
 
 }  // namespace

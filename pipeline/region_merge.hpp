@@ -20,7 +20,8 @@ constexpr double kSmallRegionShare = 0.01;
 // smaller one's n pixels: specks go first, and past n_small two regions merge only for being alike (a size
 // weight all the way up, as Ward's, would rather merge two large different regions than keep a small
 // distinct one, such as an eye, apart). Every merged region is connected. Returns, per input region, its merged region,
-// numbered 0.. in raster order of first pixel (a region with no pixel maps to 0); ties are broken by region ids, so the result is deterministic.
+// numbered 0.. in raster order of first pixel (a region with no pixel maps to 0); ties are broken by region ids, so the
+// result is deterministic.
 std::vector<std::uint32_t> merge_regions(const std::vector<std::uint32_t>& labels, ImageSize size,
                                          std::vector<RegionDescriptor> regions, std::uint32_t target,
                                          std::uint32_t* merged_count);

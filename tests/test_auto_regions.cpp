@@ -1,11 +1,10 @@
 // The automatic region map: its kernels against plain C++ readings, the merge's partition properties, the
 // stroke rule's monotonicity, and the whole analysis on synthetic photos and on every device.
-#include <opencv2/imgproc.hpp>
-
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
-#include <array>
+#include <opencv2/imgproc.hpp>
 #include <queue>
 
 #include "pipeline/auto_regions.hpp"
@@ -100,7 +99,9 @@ TEST(AutoRegionKernels, PixelFeaturesFollowTheirDefinitions) {
     const double r = 255 * rgba[4 * i], g = 255 * rgba[4 * i + 1], b = 255 * rgba[4 * i + 2];
     const double y = 0.299 * r + 0.587 * g + 0.114 * b;
     const double cr = 0.713 * (r - y) + 128, cb = 0.564 * (b - y) + 128;
-    const auto inside = [](double v, double lo, double hi, double margin) { return v >= lo + margin && v <= hi - margin; };
+    const auto inside = [](double v, double lo, double hi, double margin) {
+      return v >= lo + margin && v <= hi - margin;
+    };
     const bool skin = inside(cr, 133, 173, 0) && inside(cb, 77, 127, 0) && y > 40;
     const bool clear = !inside(cr, 133, 173, -1e-3) || inside(cr, 133, 173, 1e-3);
     const bool clear_cb = !inside(cb, 77, 127, -1e-3) || inside(cb, 77, 127, 1e-3);
@@ -121,7 +122,8 @@ TEST(AutoRegionKernels, UpsamplingTakesTheNearestColourAmongTheFourAround) {
   auto map = std::make_shared<CoarseRegionMap>();
   map->small = small;
   map->factor = factor;
-  for (std::size_t i = 0; i < small.pixels(); ++i) map->labels.push_back(static_cast<std::uint32_t>(fresh.integer(0, regions - 1)));
+  for (std::size_t i = 0; i < small.pixels(); ++i)
+    map->labels.push_back(static_cast<std::uint32_t>(fresh.integer(0, regions - 1)));
   map->colors = random_rgba(fresh, regions);
   for (std::uint32_t r = 0; r < regions; ++r) map->rows.push_back(static_cast<unsigned char>(fresh.integer(1, 200)));
   const auto rgba = random_rgba(fresh, size.pixels());
@@ -185,7 +187,8 @@ std::vector<std::uint32_t> components(const std::vector<std::uint32_t>& labels, 
 // Connected regions: the components of Voronoi cells around random seeds.
 std::vector<std::uint32_t> voronoi(Fresh& fresh, ImageSize size, int cells) {
   std::vector<std::pair<int, int>> seeds;
-  for (int c = 0; c < cells; ++c) seeds.emplace_back(fresh.integer(0, size.width - 1), fresh.integer(0, size.height - 1));
+  for (int c = 0; c < cells; ++c)
+    seeds.emplace_back(fresh.integer(0, size.width - 1), fresh.integer(0, size.height - 1));
   std::vector<std::uint32_t> labels(size.pixels());
   for (int y = 0; y < size.height; ++y)
     for (int x = 0; x < size.width; ++x) {
@@ -240,13 +243,15 @@ TEST(RegionMerge, KeepsTwoDifferentHalvesApart) {
   const ImageSize size{80, 40};
   auto split = voronoi(fresh, size, 40);
   // Cells cut by the middle line become two regions, one in each half.
-  for (std::size_t i = 0; i < size.pixels(); ++i) split[i] = 2 * split[i] + (static_cast<int>(i % size.width) >= size.width / 2);
+  for (std::size_t i = 0; i < size.pixels(); ++i)
+    split[i] = 2 * split[i] + (static_cast<int>(i % size.width) >= size.width / 2);
   split = components(split, size);
   std::vector<RegionDescriptor> regions(*std::max_element(split.begin(), split.end()) + 1);
   for (std::size_t i = 0; i < size.pixels(); ++i) {
     const bool right = static_cast<int>(i % size.width) >= size.width / 2;
     regions[split[i]].pixels += 1.0;
-    if (regions[split[i]].mean.empty()) regions[split[i]].mean = {right ? 80.0 + fresh.uniform() : 20.0 + fresh.uniform()};
+    if (regions[split[i]].mean.empty())
+      regions[split[i]].mean = {right ? 80.0 + fresh.uniform() : 20.0 + fresh.uniform()};
   }
   std::uint32_t count = 0;
   const auto merged = merge_regions(split, size, regions, 2, &count);
@@ -292,7 +297,8 @@ TEST(AutoStrokes, FinerWithMoreDetailAndSaliency) {
 // A square of fine, high-contrast texture in the middle of a flat, smooth background.
 std::shared_ptr<RawImage> textured_square(Fresh& fresh, ImageSize size) {
   return painted_photo(size, [&](int x, int y) {
-    const bool inside = std::abs(x - size.width / 2) < size.height / 5 && std::abs(y - size.height / 2) < size.height / 5;
+    const bool inside =
+        std::abs(x - size.width / 2) < size.height / 5 && std::abs(y - size.height / 2) < size.height / 5;
     const double shade = inside ? (fresh.uniform() < 0.5f ? 0.25 : 0.85) : 0.6 + 0.1 * x / size.width;
     return inside ? std::array<double, 3>{0.2 * shade, 0.5 * shade, shade}
                   : std::array<double, 3>{shade, 0.9 * shade, 0.8 * shade};

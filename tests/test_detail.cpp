@@ -44,13 +44,15 @@ TEST(DetailPass, KernelsFollowTheirDefinitions) {
     for (std::size_t i = 0; i < n; ++i) {
       double distance = 0.0;
       for (int c = 0; c < 3; ++c) distance += std::pow(coarse[4 * i + c] - photo[4 * i + c], 2);
-      const double want_mask = options.strength * smoothstep(options.threshold, 2 * options.threshold, std::sqrt(distance)) *
+      const double want_mask = options.strength *
+                               smoothstep(options.threshold, 2 * options.threshold, std::sqrt(distance)) *
                                smoothstep(0.04, 0.15, magnitude[i]);
       ASSERT_NEAR(mask[i], want_mask, 1e-5) << i;
       const bool seed = rng::pastel_uniform(fresh.seed(), PASTEL_STREAM_DETAIL_NOISE, static_cast<std::uint32_t>(i)) <
                         options.seed_share;
       ASSERT_EQ(seeds[i], seed ? 1.0f : 0.0f) << i;
-      const double covered = std::clamp((static_cast<double>(streaks[i]) - options.seed_share + spread) / (2.0 * spread), 0.0, 1.0);
+      const double covered =
+          std::clamp((static_cast<double>(streaks[i]) - options.seed_share + spread) / (2.0 * spread), 0.0, 1.0);
       const double alpha = std::clamp(want_mask * covered * (1.0 + 0.2 * (2.0 * paper[i] - 1.0)), 0.0, 1.0);
       const double grey = 0.299 * photo[4 * i] + 0.587 * photo[4 * i + 1] + 0.114 * photo[4 * i + 2];
       for (int c = 0; c < 3; ++c) {

@@ -15,7 +15,8 @@ namespace {
 double bilinear(const std::vector<float>& image, int width, int height, double x, double y) {
   x = std::clamp(x, 0.0, width - 1.0);
   y = std::clamp(y, 0.0, height - 1.0);
-  const int x0 = std::min(static_cast<int>(x), std::max(width - 2, 0)), y0 = std::min(static_cast<int>(y), std::max(height - 2, 0));
+  const int x0 = std::min(static_cast<int>(x), std::max(width - 2, 0)),
+            y0 = std::min(static_cast<int>(y), std::max(height - 2, 0));
   const int x1 = std::min(x0 + 1, width - 1), y1 = std::min(y0 + 1, height - 1);
   const double fx = x - x0, fy = y - y0;
   const auto at = [&](int xx, int yy) { return static_cast<double>(image[static_cast<std::size_t>(yy) * width + xx]); };
@@ -134,9 +135,13 @@ TEST(Lines, FindADarkLineAlongItsLengthAndNothingOnFlatGround) {
     }
   LineOptions options;
   Graph graph;
-  graph.emplace<HostBuffers>().add("luma", luma).add("etf", etf).add("labels", std::vector<std::uint32_t>(size.pixels()));
+  graph.emplace<HostBuffers>()
+      .add("luma", luma)
+      .add("etf", etf)
+      .add("labels", std::vector<std::uint32_t>(size.pixels()));
   graph.emplace<LinesStage>(size, options);
-  graph.emplace<LicStage>(size, LicOptions{flow_steps(options.sigma_m), 1.0f, false}, "lines-across", "etf", "lines-along");
+  graph.emplace<LicStage>(size, LicOptions{flow_steps(options.sigma_m), 1.0f, false}, "lines-across", "etf",
+                          "lines-along");
   auto executor = run_all(graph);
   const auto along = read<float>(executor, "lines-along");
   for (int y = 12; y < 36; ++y)

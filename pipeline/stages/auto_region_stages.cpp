@@ -49,9 +49,9 @@ void AutoParamLabelsStage::run(StageContext& context) {
   upload(context, "coarse-colors", map_->colors);
   upload(context, "coarse-rows", map_->rows);
   auto kernel = context.kernel("auto_regions.cl", "upsample_regions");
-  kernel.set_args(context.buffer("rgb"), size_.width, size_.height, context.buffer("coarse-labels"),
-                  map_->small.width, map_->small.height, 1.0f / static_cast<float>(map_->factor),
-                  context.buffer("coarse-colors"), context.buffer("coarse-rows"), context.buffer("param-labels"));
+  kernel.set_args(context.buffer("rgb"), size_.width, size_.height, context.buffer("coarse-labels"), map_->small.width,
+                  map_->small.height, 1.0f / static_cast<float>(map_->factor), context.buffer("coarse-colors"),
+                  context.buffer("coarse-rows"), context.buffer("param-labels"));
   context.launch(kernel, static_cast<std::size_t>(size_.width), static_cast<std::size_t>(size_.height), 16, 4);
 }
 

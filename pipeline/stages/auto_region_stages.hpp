@@ -42,9 +42,9 @@ class PixelFeaturesStage : public Stage {
 struct CoarseRegionMap {
   ImageSize small;
   int factor = 1;
-  std::vector<std::uint32_t> labels;     // per analysis pixel, the coarse region
-  std::vector<float> colors;             // per coarse region, mean RGBA (the upsampling compares to it)
-  std::vector<unsigned char> rows;       // per coarse region, its row of the stroke table
+  std::vector<std::uint32_t> labels;  // per analysis pixel, the coarse region
+  std::vector<float> colors;          // per coarse region, mean RGBA (the upsampling compares to it)
+  std::vector<unsigned char> rows;    // per coarse region, its row of the stroke table
 };
 
 // Uploads the stroke table ("strokes") and carries the coarse region map to full resolution as

@@ -20,7 +20,8 @@ std::vector<BufferSpec> DetailMaskStage::specs(const Blackboard&) const {
 }
 
 ParameterList DetailMaskStage::parameters() const {
-  return {{"strength", std::to_string(options_.strength)}, {"threshold", std::to_string(options_.threshold)},
+  return {{"strength", std::to_string(options_.strength)},
+          {"threshold", std::to_string(options_.threshold)},
           {"sigma", std::to_string(options_.blur_sigma)}};
 }
 

@@ -33,7 +33,8 @@ std::vector<BufferSpec> LinesStage::specs(const Blackboard&) const {
 }
 
 ParameterList LinesStage::parameters() const {
-  return {{"sigma_c", std::to_string(options_.sigma_c)}, {"sigma_m", std::to_string(options_.sigma_m)},
+  return {{"sigma_c", std::to_string(options_.sigma_c)},
+          {"sigma_m", std::to_string(options_.sigma_m)},
           {"rho", std::to_string(options_.rho)}};
 }
 

@@ -9,13 +9,13 @@ namespace pastel {
 
 // Kang, Lee & Chui's flow-based DoG lines (kernels/lines.cl), and how they are laid over a picture.
 struct LineOptions {
-  float strength = 0.0f;   // --lines: 0 (none) to 1
-  float sigma_c = 1.0f;    // the DoG's centre σ across the flow (σs = 1.6 σc)
-  float rho = 0.99f;       // the DoG's surround weight: below 1 a flat region gives a small positive response
-  float sigma_m = 3.0f;    // the Gaussian along the flow curve
+  float strength = 0.0f;    // --lines: 0 (none) to 1
+  float sigma_c = 1.0f;     // the DoG's centre σ across the flow (σs = 1.6 σc)
+  float rho = 0.99f;        // the DoG's surround weight: below 1 a flat region gives a small positive response
+  float sigma_m = 3.0f;     // the Gaussian along the flow curve
   float sharpness = 25.0f;  // of the soft threshold -tanh(sharpness H), in luminance units
-  float shade = 0.3f;      // a line's colour: the picture's own times this (a darker stick of the same hue)
-  bool black = false;      // near-black lines (charcoal)
+  float shade = 0.3f;       // a line's colour: the picture's own times this (a darker stick of the same hue)
+  bool black = false;       // near-black lines (charcoal)
 };
 
 // f(s) = G_σc(s) - ρ G_σs(s) at s = 0..reach, each Gaussian normalized over [-reach, reach].
