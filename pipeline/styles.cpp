@@ -45,6 +45,7 @@ void validate(const StyleOptions& options, ImageSize size) {
       require(row < options.region_strokes.size(), "an automatic region names a stroke row that is not given");
     }
   }
+  require(options.composite.grain >= 0.0f && options.composite.grain <= 2.0f, "--grain must be in [0, 2]");
   require(options.lines.strength >= 0.0f && options.lines.strength <= 1.0f, "--lines must be in [0, 1]");
   require(options.detail.strength >= 0.0f && options.detail.strength <= 1.0f, "--detail must be in [0, 1]");
   require(options.stroke_scale > 0.0 && options.stroke_scale <= 20.0, "--stroke-scale must be in (0, 20]");

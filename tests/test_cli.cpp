@@ -357,6 +357,7 @@ TEST_F(Cli, SavedAutomaticRegionsRenderTheSamePictureAndCanBeEdited) {
   for (const char* scale : {"0", "-1", "25", "nan", "inf", "''"}) {
     expect_refused("render " + photo + out + " --stroke-scale " + scale, "--stroke-scale");
   }
+  expect_refused("render " + photo + out + " --grain nan", "--grain must be in [0, 2]");
   for (const char* value : {"-0.1", "1.5", "nan", "''"}) {
     expect_refused("render " + photo + out + " --detail " + value, "--detail");
     expect_refused("render " + photo + out + " --lines " + value, "--lines");
