@@ -151,11 +151,15 @@ def fidelity_section(cli, photos):
     """The gallery's fidelity table: needs Debian's python3 with OpenCV and scikit-image."""
     log("rendering the gallery ...")
     folder = os.path.join(ROOT, "out", "gallery")
-    run = subprocess.run(["/usr/bin/python3", os.path.join(ROOT, "bench", "gallery.py"), "--build",
-                          os.path.dirname(cli), "--out", folder] + photos, capture_output=True, text=True)
-    if run.returncode != 0:
-        log(f"gallery failed: {run.stderr.strip()}")
-        return ""
+    tables = []
+    for family in ("pastel", "pencil"):
+        run = subprocess.run(["/usr/bin/python3", os.path.join(ROOT, "bench", "gallery.py"), "--build",
+                              os.path.dirname(cli), "--out", folder, "--family", family] + photos,
+                             capture_output=True, text=True)
+        if run.returncode != 0:
+            log(f"gallery failed: {run.stderr.strip()}")
+            return ""
+        tables.append(run.stdout.strip())
     return "\n".join(["## Picture fidelity", "",
                       "`bench/gallery.py` on the photos given (`bench/fidelity.py`'s definitions: ssim2 = SSIM of the "
                       "σ-2 px luminance; edge = recall of the photo's strong edges within 2 px; tex = fine texture "
@@ -163,7 +167,9 @@ def fidelity_section(cli, photos):
                       "pixels more than 60° off in hue). Each cell: ssim2 / edge / tex / de / hue60. Charcoal and "
                       "G'MIC pencilbw are measured against the grey photo. Targets for the defaults: ssim2 ≥ 0.78, "
                       "edge ≥ 0.55, tex ≥ 0.5 on average. Contact sheets: `out/gallery/<photo>.png`.", "",
-                      run.stdout.strip()])
+                      tables[0], "", "The pencil family (`--family pencil`; sheets `out/gallery/<photo>-pencil.png`), "
+                      "the grey styles against the grey photo. Targets for the pencil default: edge ≥ 0.85, "
+                      "ssim2 ≥ 0.65.", "", tables[1]])
 
 
 def presets_section(r):
