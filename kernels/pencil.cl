@@ -148,23 +148,26 @@ __kernel void line_integral_convolution(__global const float* noise, __global co
   for (int lane = 0; lane < min(8, width - x); ++lane) lic[y * width + x + lane] = out[lane];
 }
 
-/* Region outlines: `strength` times the boundary mask filtered by a 3x3 tent, so outlines are thin and not
- * jagged (the mask marks both sides of a boundary). */
+/* Region outlines without the label map's stair steps: the boundary mask (which marks both sides of a
+ * boundary) averaged over a 5x5 binomial window, then a smoothstep from 0.2 to 0.5 of it. Averaging then
+ * thresholding rounds the mask's corners and steps into a smooth band (a morphological smoothing of the
+ * contour) whose edge is antialiased; `strength` is the darkness. */
 __kernel void outlines(__global const uchar* boundary, int width, int height, float strength,
                        __global float* outline) {
   const int x = get_global_id(0);
   const int y = get_global_id(1);
   if (x >= width || y >= height) return;
+  const float binomial[5] = {1.0f, 4.0f, 6.0f, 4.0f, 1.0f};
   float sum = 0.0f, total = 0.0f;
-  for (int dy = -1; dy <= 1; ++dy)
-    for (int dx = -1; dx <= 1; ++dx) {
+  for (int dy = -2; dy <= 2; ++dy)
+    for (int dx = -2; dx <= 2; ++dx) {
       const int xx = x + dx, yy = y + dy;
       if (xx < 0 || yy < 0 || xx >= width || yy >= height) continue;
-      const float w = (float)((2 - abs(dx)) * (2 - abs(dy)));
+      const float w = binomial[dx + 2] * binomial[dy + 2];
       sum += w * (float)boundary[yy * width + xx];
       total += w;
     }
-  outline[y * width + x] = strength * sum / total;
+  outline[y * width + x] = strength * smoothstep(0.2f, 0.5f, sum / total);
 }
 
 /* The graphite layer for compositing: colour `graphite`, density D = 1 - tone (1 - outline), where tone is

@@ -194,15 +194,17 @@ TEST(PencilLayer, OutlinesAndGraphiteFollowTheirFormulas) {
   for (int y = 0; y < size.height; ++y)
     for (int x = 0; x < size.width; ++x) {
       double sum = 0, total = 0;
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx) {
+      for (int dy = -2; dy <= 2; ++dy)
+        for (int dx = -2; dx <= 2; ++dx) {
           if (x + dx < 0 || y + dy < 0 || x + dx >= size.width || y + dy >= size.height) continue;
-          const double w = (2 - std::abs(dx)) * (2 - std::abs(dy));
+          const double binomial[5] = {1, 4, 6, 4, 1};
+          const double w = binomial[dx + 2] * binomial[dy + 2];
           sum += w * boundary[(y + dy) * size.width + x + dx];
           total += w;
         }
       const std::size_t i = static_cast<std::size_t>(y) * size.width + x;
-      const double want_outline = strength * sum / total;
+      const double t = std::clamp((sum / total - 0.2) / 0.3, 0.0, 1.0);
+      const double want_outline = strength * t * t * (3 - 2 * t);
       ASSERT_NEAR(outline[i], want_outline, 1e-6);
       ASSERT_NEAR(layer[4 * i + 3], 1.0 - lic[i] * (1.0 - want_outline), 1e-6);
       ASSERT_NEAR(layer[4 * i + 1], 0.2f, 1e-7);
