@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "host/error.hpp"
+#include "host/quiet_stderr.hpp"
 #include "host/regular_file.hpp"
 
 namespace pastel {
@@ -18,6 +19,7 @@ RawImage load_image(const std::string& path) {
   if (!std::ifstream(path, std::ios::binary).good()) throw Error("input '" + path + "' cannot be read");
   cv::Mat mat;
   try {
+    const QuietStderr quiet;
     mat = cv::imread(path, cv::IMREAD_UNCHANGED | cv::IMREAD_ANYDEPTH | cv::IMREAD_ANYCOLOR);
   } catch (const cv::Exception&) {
     mat.release();

@@ -14,6 +14,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "host/error.hpp"
+#include "host/quiet_stderr.hpp"
 #include "host/regular_file.hpp"
 
 namespace pastel {
@@ -114,7 +115,11 @@ RegionAssignment load_region_map(const std::string& map_path, const std::string&
     throw Error("region presets '" + json_path + "': " + std::string(error.what()));
   }
 
-  cv::Mat map = cv::imread(map_path, cv::IMREAD_COLOR);
+  cv::Mat map;
+  {
+    const QuietStderr quiet;
+    map = cv::imread(map_path, cv::IMREAD_COLOR);
+  }
   if (map.empty()) throw Error("region map '" + map_path + "' is missing or not an image");
   if (map.cols != expected.width || map.rows != expected.height) {
     throw Error("region map is " + std::to_string(map.cols) + "x" + std::to_string(map.rows) + " but the image is " +

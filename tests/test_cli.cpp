@@ -385,6 +385,10 @@ TEST_F(Cli, RefusesBadInputsCleanly) {
   expect_refused("render " + path("missing.png") + out, "does not exist");
   expect_refused("render " + path("notes.txt") + out, "not an image");
   expect_refused("render " + path("empty.png") + out, "not an image");
+  // A truncated PNG: libpng's own complaint stays off the terminal, our line is the only one.
+  const std::string whole = file_bytes(path("photo.png"));
+  std::ofstream(path("truncated.png"), std::ios::binary) << whole.substr(0, whole.size() / 2);
+  expect_refused("render " + path("truncated.png") + out, "not an image");
   expect_refused("render " + dir_.string() + out, "is a folder");
   expect_refused("render " + photo + out + " --device-memory-limit 0.05", "more memory than device");
   expect_refused("render " + photo + out + " --preset nope", "unknown preset 'nope'");
