@@ -43,10 +43,15 @@ void check_image_type(const std::string& output) {
   if (!cv::haveImageWriter(output)) throw Error("output '" + output + "': unknown image type (use .png, .jpg or .tif)");
 }
 
-std::vector<unsigned char> encode_image(const std::string& path, const FloatImage& image) {
+std::string lowercase_extension(const std::string& path) {
   auto extension = fs::path(path).extension().string();
   std::transform(extension.begin(), extension.end(), extension.begin(),
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return extension;
+}
+
+std::vector<unsigned char> encode_image(const std::string& path, const FloatImage& image) {
+  const auto extension = lowercase_extension(path);
   const bool sixteen = extension == ".tif" || extension == ".tiff";
   const int depth = sixteen ? CV_16U : CV_8U;
   const double scale = sixteen ? 65535.0 : 255.0;

@@ -112,8 +112,14 @@ class SignalGuard {
 
 OutputFiles::OutputFiles(std::vector<std::string> inputs) : inputs_(std::move(inputs)) {}
 
-void OutputFiles::check(const std::string& path, const std::string& what) const {
-  check_target({path, what, {}, false});
+void OutputFiles::plan(const std::string& path, const std::string& what) {
+  planned_.push_back({path, what, {}, false});
+  try {
+    check_target(planned_.back());
+  } catch (...) {
+    planned_.pop_back();
+    throw;
+  }
 }
 
 void OutputFiles::check_target(const Pending& file) const {
@@ -125,10 +131,14 @@ void OutputFiles::check_target(const Pending& file) const {
       throw Error(file.what + " '" + file.path + "' is the input '" + input + "'; refusing to overwrite it");
     }
   }
-  for (const auto& other : pending_) {
-    if (&other != &file && same_file(target.string(), resolved_target(other.path).string())) {
-      throw Error(file.what + " '" + file.path + "' is also the " + other.what + " '" + other.path +
-                  "'; each output needs its own file");
+  for (const auto* others : {&planned_, &pending_}) {
+    for (const auto& other : *others) {
+      // A queued output's own plan is not another output.
+      const bool itself = &other == &file || (other.path == file.path && other.what == file.what);
+      if (!itself && same_file(target.string(), resolved_target(other.path).string())) {
+        throw Error(file.what + " '" + file.path + "' is also the " + other.what + " '" + other.path +
+                    "'; each output needs its own file");
+      }
     }
   }
   const auto status = fs::status(target, error);

@@ -19,9 +19,9 @@ class OutputFiles {
   OutputFiles(const OutputFiles&) = delete;
   OutputFiles& operator=(const OutputFiles&) = delete;
 
-  // Refuses a target now (same checks as at commit), so a bad command fails before it renders.
-  // `what` names the flag in messages, e.g. "output" or "--profile".
-  void check(const std::string& path, const std::string& what) const;
+  // Refuses a target now (same checks as at commit, against the inputs and every output planned or queued so
+  // far), so a bad command fails before it renders; the target then counts as one of this run's outputs.
+  void plan(const std::string& path, const std::string& what);
 
   // Queues a file. `create_folder`: its folder may be made at commit (a stage dump folder).
   void add(const std::string& path, const std::string& what, std::vector<unsigned char> bytes,
@@ -41,6 +41,7 @@ class OutputFiles {
   void check_target(const Pending& file) const;
 
   std::vector<std::string> inputs_;
+  std::vector<Pending> planned_;  // outputs named before their bytes exist
   std::vector<Pending> pending_;
 };
 

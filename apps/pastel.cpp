@@ -1,7 +1,5 @@
 // The `pastel` command-line tool: parse, load, run a style, save. Everything else lives in the library.
 #include <CLI/CLI.hpp>
-#include <algorithm>
-#include <cctype>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -165,31 +163,18 @@ void apply_pencil_arguments(const RenderArguments& args, Style style, StyleOptio
 
 int render_command(RenderArguments& args) {
   const Style style = parse_style(args.style);
+  if (args.output.empty()) throw Error("no output path given (-o)");
   OutputFiles outputs(input_files(args));
+  outputs.plan(args.output, "output");
+  check_image_type(args.output);
+  if (!args.profile.empty()) outputs.plan(args.profile, "--profile");
   const std::string save_presets = region_presets_path(args.save_regions);
   if (!args.save_regions.empty()) {
-    auto extension = std::filesystem::path(args.save_regions).extension().string();
-    std::transform(extension.begin(), extension.end(), extension.begin(),
-                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-    if (extension != ".png") {
+    if (lowercase_extension(args.save_regions) != ".png") {
       throw Error("--save-regions '" + args.save_regions + "' must be a .png (a lossless map reads back exactly)");
     }
-    outputs.check(args.save_regions, "--save-regions");
-    outputs.check(save_presets, "--save-regions JSON");
-    for (const auto& other : {args.output, args.profile}) {
-      for (const auto& saved : {args.save_regions, save_presets}) {
-        if (!other.empty() && same_file(saved, other)) {
-          throw Error("--save-regions '" + saved + "' is also the output '" + other + "'; each output needs its own file");
-        }
-      }
-    }
-  }
-  if (args.output.empty()) throw Error("no output path given (-o)");
-  outputs.check(args.output, "output");
-  check_image_type(args.output);
-  if (!args.profile.empty()) outputs.check(args.profile, "--profile");
-  if (!args.profile.empty() && same_file(args.profile, args.output)) {
-    throw Error("--profile '" + args.profile + "' is also the output '" + args.output + "'; each output needs its own file");
+    outputs.plan(args.save_regions, "--save-regions");
+    outputs.plan(save_presets, "--save-regions JSON");
   }
   if (args.regions.empty() != args.region_presets.empty()) {
     throw Error("--regions and --region-presets go together");

@@ -91,6 +91,15 @@ void validate(const StyleOptions& options, ImageSize size) {
           "--variation-threshold must be in [0, 1]");
 }
 
+namespace {
+// Kang's flow-based DoG into "lines-along": across the flow on the device, then along it by the LIC kernel.
+void add_flow_lines(Graph& graph, ImageSize size, const LineOptions& lines) {
+  graph.emplace<LinesStage>(size, lines);
+  graph.emplace<LicStage>(size, LicOptions{flow_steps(lines.sigma_m), 1.0f, false}, "lines-across", "etf",
+                          "lines-along");
+}
+}  // namespace
+
 void add_segmentation(Graph& graph, ImageSize size, const SegmentOptions& options,
                       const std::function<void()>& alongside) {
   graph.emplace<SegmentBlurStage>(size, options);
@@ -147,9 +156,7 @@ void build_pastel_graph(Graph& graph, std::shared_ptr<const RawImage> image, con
     lines.sigma_c = static_cast<float>(std::max(0.5, lines.sigma_c * options.stroke_scale));
     lines.sigma_m = static_cast<float>(std::max(1.0, lines.sigma_m * options.stroke_scale));
     lines.black = options.coordination.monochrome;
-    graph.emplace<LinesStage>(size, lines);
-    graph.emplace<LicStage>(size, LicOptions{flow_steps(lines.sigma_m), 1.0f, false}, "lines-across", "etf",
-                            "lines-along");
+    add_flow_lines(graph, size, lines);
     graph.emplace<LinesCompositeStage>(size, lines, options.composite.grain,
                                        refine ? "detailed-picture" : "layered-picture", "picture");
   }
@@ -180,9 +187,7 @@ void build_pencil_graph(Graph& graph, std::shared_ptr<const RawImage> image, con
   } else {
     const auto& lines = options.pencil.lines;
     if (source == OutlineSource::Both) graph.emplace<OutlinesStage>(size, options.pencil.outline, "region-outlines");
-    graph.emplace<LinesStage>(size, lines);
-    graph.emplace<LicStage>(size, LicOptions{flow_steps(lines.sigma_m), 1.0f, false}, "lines-across", "etf",
-                            "lines-along");
+    add_flow_lines(graph, size, lines);
     graph.emplace<LineOutlinesStage>(size, lines, options.pencil.outline, source == OutlineSource::Both);
   }
   const bool follow_tone = options.pencil.tone.strength > 0.0f;
@@ -230,9 +235,7 @@ void build_colored_pencil_graph(Graph& graph, std::shared_ptr<const RawImage> im
     LineOptions lines = pencil_lines();
     lines.strength = options.lines.strength;
     lines.black = true;
-    graph.emplace<LinesStage>(size, lines);
-    graph.emplace<LicStage>(size, LicOptions{flow_steps(lines.sigma_m), 1.0f, false}, "lines-across", "etf",
-                            "lines-along");
+    add_flow_lines(graph, size, lines);
     graph.emplace<LinesCompositeStage>(size, lines, options.composite.grain, "layered-picture", "picture");
   }
   graph.keep("picture");

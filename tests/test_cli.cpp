@@ -349,7 +349,7 @@ TEST_F(Cli, SavedAutomaticRegionsRenderTheSamePictureAndCanBeEdited) {
   expect_refused("render " + photo + out + " --save-regions " + photo, "is the input");
   expect_refused("render " + photo + out + " --save-regions " + path("x.png"), "is also the output");
   expect_refused("render " + photo + out + " --save-regions " + path("m.png") + " --profile " + path("m.json"),
-                 "is also the output");
+                 "is also the --profile");
   expect_refused("render " + photo + out + " --save-regions " + path("m.jpg"), "must be a .png");
   expect_refused("render " + photo + out + " --save-regions " + path("m.png") + " --preset building", "needs --preset auto");
   expect_refused("render " + photo + out + " --save-regions " + path("map.png") + reuse, "is the input");
