@@ -71,6 +71,7 @@ add_library(pastel_core
   pipeline/stages/composite_stage.cpp
   pipeline/stages/pencil_stage.cpp
   pipeline/stages/colored_pencil_stage.cpp
+  pipeline/color_summary.cpp
   pipeline/stages/auto_region_stages.cpp
   pipeline/stages/detail_stage.cpp
   pipeline/stages/lines_stage.cpp

@@ -39,6 +39,7 @@ struct RenderArguments {
   std::string boundaries = "soft";
   std::vector<float> transparencies;
   std::optional<float> hatch;
+  std::optional<float> hue_prior;
   bool fit_gamut = false;
   bool seg_k_given = false;
   std::string km_mode = "coverage";
@@ -209,6 +210,7 @@ int render_command(RenderArguments& args) {
     options.colored.palette = load_palette(args.palette);
     options.colored.sharp_boundaries = args.boundaries == "sharp";
     if (args.hatch) options.colored.hatch_degrees = *args.hatch;
+    if (args.hue_prior) options.colored.search.hue_prior = *args.hue_prior;
     if (!args.transparencies.empty()) options.colored.search.transparencies = args.transparencies;
     if (args.lic_length) options.colored.lic.steps = *args.lic_length;
     options.colored.search.fit_gamut = args.fit_gamut;
@@ -279,29 +281,21 @@ int main(int argc, char** argv) {
 
   RenderArguments args;
   auto& o = args.options;
-  // CLI11 takes an empty string for an optional number as no value at all.
-  const CLI::Validator not_empty([](std::string& value) { return value.empty() ? std::string("empty value") : std::string(); },
-                                 "NUMBER");
   render->add_option("input", args.input, "input photograph")->required();
   render->add_option("-o,--output", args.output, "output image (.png, .jpg, .tif)")->required();
   render->add_option("--style", args.style, "pastel, pencil, pencil-classic, charcoal or colored-pencil");
   render->add_option("--preset", args.preset,
-                     "the style's preset, see `pastel presets`; auto (pastel, charcoal): chosen per region")
-      ->check(not_empty);
+                     "the style's preset, see `pastel presets`; auto (pastel, charcoal): chosen per region");
   render->add_option("--stroke-scale", args.stroke_scale,
-                     "multiply stroke sizes (given at the reference size) by this; default: from the image diagonal")
-      ->check(not_empty);
+                     "multiply stroke sizes (given at the reference size) by this; default: from the image diagonal");
   render->add_option("--detail", args.detail,
                      "pastel, charcoal: strength of the detail pass, thin strokes where the picture misses the photo "
-                     "(0 off .. 1; default 0.5 with --preset auto, else 0)")
-      ->check(not_empty);
+                     "(0 off .. 1; default 0.5 with --preset auto, else 0)");
   render->add_option("--lines", args.lines,
                      "pastel, charcoal, colored-pencil: darkness of contours along flow-based DoG lines (0 none .. 1; "
-                     "default 0.5 for charcoal, else 0)")
-      ->check(not_empty);
+                     "default 0.5 for charcoal, else 0)");
   render->add_option("--save-regions", args.save_regions,
-                     "write the automatic region map (MAP.png) and its presets (MAP.json) for --regions")
-      ->check(not_empty);
+                     "write the automatic region map (MAP.png) and its presets (MAP.json) for --regions");
   render->add_option("-l,--length", args.length, "bold noise length l (pixels)");
   render->add_option("-w,--width", args.width, "bold noise width w (pixels)");
   render->add_option("-S,--along", args.along, "thick filter half length S (pixels)");
@@ -342,25 +336,27 @@ int main(int argc, char** argv) {
   render->add_option("--outline", args.outline, "pencil: darkness of the outlines (0: none)");
   render->add_option("--tone", args.tone,
                      "pencil: 0 keeps Sun & Huang's tone, 1 brings the hatching to the photo's (the preset's: "
-                     "pencil-drawn, the default, 0.4)")
-      ->check(not_empty);
+                     "pencil-drawn, the default, 0.4)");
   render->add_option("--outline-source", args.outline_source,
                      "pencil: lines (flow-based DoG along the contours), regions (segment boundaries) or both");
   render->add_option("--palette", args.palette, "colored-pencil: a built-in pencil set or a GIMP .gpl file");
   render->add_option("--hatch-angle", args.hatch, "colored-pencil: top strokes against bottom ones (0 parallel, 90 cross)");
+  render->add_option("--hue-prior", args.hue_prior,
+                     "colored-pencil: preference for pencils near a region's hue over mixes that only average to "
+                     "it (0 none .. 4; default 1)");
   render->add_option("--boundaries", args.boundaries, "colored-pencil: soft or sharp (strokes never cross regions)");
   render->add_option("--km-mode", args.km_mode, "colored-pencil: stroke density as covered share (coverage) or KM thickness");
   render->add_flag("--fit-gamut", args.fit_gamut, "colored-pencil: fit the whole sRGB range into each pencil pair's gamut");
   render->add_option("--transparency", args.transparencies, "colored-pencil: transparencies the search tries")->delimiter(',');
-  render->add_option("--regions", args.regions, "label map: an image whose colours name regions")
-      ->check(not_empty);
-  render->add_option("--region-presets", args.region_presets, "JSON from #rrggbb to preset (or preset + overrides)")
-      ->check(not_empty);
-  render->add_option("--profile", args.profile, "write per-stage times as JSON")
-      ->check(not_empty);
-  render->add_option("--dump-stages", args.dump_stages, "write every stage's output into this folder")
-      ->check(not_empty);
+  render->add_option("--regions", args.regions, "label map: an image whose colours name regions");
+  render->add_option("--region-presets", args.region_presets, "JSON from #rrggbb to preset (or preset + overrides)");
+  render->add_option("--profile", args.profile, "write per-stage times as JSON");
+  render->add_option("--dump-stages", args.dump_stages, "write every stage's output into this folder");
   render->add_option("--device-memory-limit", args.memory_limit_mib, "pretend the device has only this many MiB");
+  // CLI11 takes an empty string for a number as no value at all and as a value for a name: neither is meant.
+  const CLI::Validator not_empty([](std::string& value) { return value.empty() ? std::string("empty value") : std::string(); }, "");
+  for (auto* option : render->get_options())
+    if (option->get_type_size() != 0) option->check(not_empty);
 
   try {
     app.parse(argc, argv);

@@ -28,12 +28,13 @@ inline pastel_duotone region_gamut(__global const float4* gamuts, uint region) {
   return d;
 }
 
-/* errors[((region * colours + first) * colours + second) * transparencies + t] = the sum over the region's
- * samples of the expected squared XYZ error of the low-passed drawing (pastel_lowpass_error).
- * first == second is no pair and scores infinity. */
-__kernel void pair_errors(__global const float4* samples, __global const uint2* region_samples, int regions,
-                          __global const float4* pair_gamuts, int colours, int transparency_count,
-                          float variance_weight, __global float* errors) {
+/* errors[((region * colours + first) * colours + second) * transparencies + t] = the weighted mean over the
+ * region's colours (samples[COLORS * region + k] = X, Y, Z, weight, L, a, b, 0) of the error of the low-passed
+ * drawing (pastel_lowpass_error). first == second is no pair and scores infinity. Built with -D COLORS=n
+ * only: the other kernels of this file do not need it. */
+#ifdef COLORS
+__kernel void pair_errors(__global const float8* samples, int regions, __global const float4* pair_gamuts, int colours,
+                          int transparency_count, float variance_weight, __global float* errors) {
   const int id = get_global_id(0);
   if (id >= regions * colours * colours * transparency_count) return;
   const int t = id % transparency_count;
@@ -46,18 +47,20 @@ __kernel void pair_errors(__global const float4* samples, __global const uint2* 
   }
   /* Gamuts depend only on (first, second, transparency): the host computes each once. */
   const pastel_duotone g = region_gamut(pair_gamuts, (uint)((first * colours + second) * transparency_count + t));
+  const pastel_duotone_lab lab = pastel_gamut_lab(g);
   const pastel_ranges target = pastel_gamut_ranges(g);
   const pastel_ranges source = source_ranges(g);
-  const uint2 range = region_samples[region];
-  float error = 0.0f;
-  for (uint k = range.x; k < range.x + range.y; ++k) {
-    const pastel_vec3 c = rgb_of(samples[k]);
+  float error = 0.0f, weight = 0.0f;
+  for (int k = 0; k < COLORS; ++k) {
+    const float8 sample = samples[COLORS * region + k];
     float a1, a2;
-    pastel_map_to_gamut(g, source, target, c, &a1, &a2);
-    error += pastel_lowpass_error(g, a1, a2, c, variance_weight);
+    pastel_map_to_gamut(g, source, target, pastel_vec3_make(sample.s0, sample.s1, sample.s2), &a1, &a2);
+    error += sample.s3 * pastel_lowpass_error(g, lab, a1, a2, pastel_vec3_make(sample.s4, sample.s5, sample.s6), variance_weight);
+    weight += sample.s3;
   }
-  errors[id] = error;
+  errors[id] = weight > 0.0f ? error / weight : 0.0f;
 }
+#endif
 
 /* gamuts[5 r ..] = the region's winning gamut (g0, g1, g2, g12, separation) in the search's order and
  * pairs[r].w = 1 when its bottom pencil is the gamut's second colour. tone = 1 - density per layer, what the

@@ -1,7 +1,7 @@
 /* Colour maths shared word for word by kernels and host (pipeline/kubelka_munk.hpp): sRGB to CIE XYZ,
  * Kubelka-Munk layers (a layer's reflectance and transmittance over a ground), and the duotone gamut of the
- * colored-pencil paper (Neugebauer primaries, mapping a colour to two densities). Scalar code over a small
- * struct, so it compiles as both OpenCL C and C++. */
+ * colored-pencil paper (Neugebauer primaries, mapping a colour to two densities), CIELAB and its differences.
+ * Scalar code over a small struct, so it compiles as both OpenCL C and C++. */
 
 /* For the functions a kernel calls once per sample of a loop: PoCL kept these calls (they take the gamut by
  * value), and inlining them made the colored-pencil search 1.5x faster. */
@@ -246,15 +246,65 @@ PASTEL_HOT_FN void pastel_map_to_gamut(pastel_duotone g, pastel_ranges source, p
   pastel_duotone_densities(g, y, s, a1, a2);
 }
 
-/* The expected squared error, against colour c, of a drawing of the gamut's primaries at densities (a1, a2)
- * low-passed over 1 / variance_weight pixels: the bias of the Neugebauer colour plus the variance of strokes
- * that cover a pixel or not, times the weight. Weight 0 is the paper's criterion (the low-passed drawing is
- * its Neugebauer colour); a positive weight penalizes pairs that match a colour only on average. */
-PASTEL_FN float pastel_lowpass_error(pastel_duotone g, float a1, float a2, pastel_vec3 c, float variance_weight) {
-  const pastel_vec3 p = pastel_neugebauer(g, a1, a2);
-  const pastel_vec3 bias = pastel_sub(p, c);
-  const pastel_vec3 d0 = pastel_sub(g.g0, p), d1 = pastel_sub(g.g1, p), d2 = pastel_sub(g.g2, p), d12 = pastel_sub(g.g12, p);
-  const float variance = (1.0f - a1) * (1.0f - a2) * pastel_dot(d0, d0) + a1 * (1.0f - a2) * pastel_dot(d1, d1) +
-                         (1.0f - a1) * a2 * pastel_dot(d2, d2) + a1 * a2 * pastel_dot(d12, d12);
-  return pastel_dot(bias, bias) + variance * variance_weight;
+/* CIELAB of an XYZ colour, against the white of pastel_linear_to_xyz (D65: 0.9505, 1, 1.089). */
+PASTEL_FN float pastel_lab_f(float t) { return t > 0.008856452f ? native_exp2(native_log2(t) * (1.0f / 3.0f)) : 7.787037f * t + 16.0f / 116.0f; }
+PASTEL_FN pastel_vec3 pastel_xyz_to_lab(pastel_vec3 c) {
+  const float fx = pastel_lab_f(c.x / 0.9505f), fy = pastel_lab_f(c.y), fz = pastel_lab_f(c.z / 1.089f);
+  return pastel_vec3_make(116.0f * fy - 16.0f, 500.0f * (fx - fy), 200.0f * (fy - fz));
+}
+
+/* The squared CIE94 difference (graphic-arts weights) of `lab` from the reference colour `reference`: lightness,
+ * chroma and hue differences, the last two divided by 1 + 0.045 C and 1 + 0.015 C of the reference, so a
+ * given shift counts less in a saturated colour, as the eye weighs it (CIEDE2000's main terms, without trig). */
+PASTEL_FN float pastel_delta_e94_squared(pastel_vec3 reference, pastel_vec3 lab) {
+  const float c_ref = sqrt(reference.y * reference.y + reference.z * reference.z);
+  const float c = sqrt(lab.y * lab.y + lab.z * lab.z);
+  const float dl = reference.x - lab.x, dc = c_ref - c, da = reference.y - lab.y, db = reference.z - lab.z;
+  const float dh_squared = fmax(da * da + db * db - dc * dc, 0.0f);
+  const float sc = 1.0f + 0.045f * c_ref, sh = 1.0f + 0.015f * c_ref;
+  return dl * dl + dc * dc / (sc * sc) + dh_squared / (sh * sh);
+}
+
+/* How far a pencil's hue strays from a region's (both CIELAB), in units of chroma: for a region of clear hue
+ * (chroma 8 and more) half the part of the pencil's chroma that does not point the region's way,
+ * C_p (1 - cos dh) / 2: 0 for the same hue or a neutral pencil, C_p for the opposite hue; for a grey region
+ * the pencil's whole chroma, since every hue is foreign to it; in between, a blend by the region's chroma. */
+PASTEL_FN float pastel_hue_mismatch(pastel_vec3 region, pastel_vec3 pencil) {
+  const float c_region = sqrt(region.y * region.y + region.z * region.z);
+  const float c_pencil = sqrt(pencil.y * pencil.y + pencil.z * pencil.z);
+  const float along = c_region > 1e-3f ? (region.y * pencil.y + region.z * pencil.z) / c_region : 0.0f;
+  const float hue_weight = fmin(c_region / 8.0f, 1.0f);
+  return c_pencil - hue_weight * 0.5f * (c_pencil + along);
+}
+
+/* A gamut's primaries in CIELAB, for the error below. */
+typedef struct {
+  pastel_vec3 l0, l1, l2, l12;
+} pastel_duotone_lab;
+
+PASTEL_FN pastel_duotone_lab pastel_gamut_lab(pastel_duotone g) {
+  pastel_duotone_lab l;
+  l.l0 = pastel_xyz_to_lab(g.g0);
+  l.l1 = pastel_xyz_to_lab(g.g1);
+  l.l2 = pastel_xyz_to_lab(g.g2);
+  l.l12 = pastel_xyz_to_lab(g.g12);
+  return l;
+}
+
+/* How far, against a colour `reference` (CIELAB), a drawing of the gamut's primaries at densities (a1, a2)
+ * looks when seen low-passed over 1 / variance_weight pixels: the root of the squared CIE94 difference of its
+ * Neugebauer colour plus the weight times the CIELAB variance of strokes that cover a pixel or not. Weight 0
+ * judges the low-passed drawing only; a positive one penalizes pairs that match a colour only on average. */
+PASTEL_HOT_FN float pastel_lowpass_error(pastel_duotone g, pastel_duotone_lab lab, float a1, float a2, pastel_vec3 reference,
+                                         float variance_weight) {
+  const pastel_vec3 p = pastel_xyz_to_lab(pastel_neugebauer(g, a1, a2));
+  float squared = pastel_delta_e94_squared(reference, p);
+  if (variance_weight > 0.0f) {
+    const pastel_vec3 d0 = pastel_sub(lab.l0, p), d1 = pastel_sub(lab.l1, p), d2 = pastel_sub(lab.l2, p),
+                      d12 = pastel_sub(lab.l12, p);
+    const float variance = (1.0f - a1) * (1.0f - a2) * pastel_dot(d0, d0) + a1 * (1.0f - a2) * pastel_dot(d1, d1) +
+                           (1.0f - a1) * a2 * pastel_dot(d2, d2) + a1 * a2 * pastel_dot(d12, d12);
+    squared += variance_weight * variance;
+  }
+  return sqrt(squared);
 }

@@ -4,6 +4,8 @@
 #include "pipeline/rng.hpp"
 
 namespace pastel::km {
+inline float native_exp2(float x) { return std::exp2(x); }
+inline float native_log2(float x) { return std::log2(x); }
 using std::exp;
 using std::fabs;
 using std::fmax;

@@ -85,6 +85,7 @@ void validate(const StyleOptions& options, ImageSize size) {
   require(!colored.search.transparencies.empty(), "at least one transparency");
   for (float t : colored.search.transparencies)
     require(t > 0.0f && t < 1.0f, "--transparency values must be in (0, 1)");
+  require(colored.search.hue_prior >= 0.0f && colored.search.hue_prior <= 4.0f, "--hue-prior must be in [0, 4]");
   require(colored.hatch_degrees >= -180.0f && colored.hatch_degrees <= 180.0f, "--hatch-angle must be in [-180, 180]");
   require(colored.lic.steps >= 0 && colored.lic.steps <= 200, "--lic-length must be in [0, 200]");
   require(options.segment.variation_threshold >= 0.0f && options.segment.variation_threshold <= 1.0f,

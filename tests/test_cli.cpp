@@ -132,7 +132,7 @@ TEST_F(Cli, ColoredPencilTakesPalettesHatchingBoundariesAndUserPairs) {
   for (const std::string& extra : std::vector<std::string>{"--palette basic-12 --hatch-angle 0",
                                                             "--palette " + path("garden.gpl") + " --boundaries sharp",
                                                             "--km-mode thickness --transparency 0.2,0.5,0.8 --fit-gamut",
-                                                            "--lines 0.6"}) {
+                                                            "--lines 0.6", "--hue-prior 0", "--hue-prior 4"}) {
     const auto result = run("render " + path("photo.png") + " -o " + path("cp.png") + " --style colored-pencil " + extra);
     EXPECT_EQ(result.status, 0) << extra << ": " << result.err;
   }
@@ -400,6 +400,11 @@ TEST_F(Cli, RefusesBadInputsCleanly) {
   expect_refused("render " + photo + out + " --style pencil --lic-length -3", "--lic-length");
   expect_refused("render " + photo + out + " --style pencil --outline-source edges", "--outline-source must be");
   expect_refused("render " + photo + out + " --style pencil --tone 1.5", "--tone must be in [0, 1]");
+  // An empty value is no value, for every option that takes one.
+  for (const char* option : {"--grain", "--hue-prior", "--style", "--seg-k", "--tau", "--along", "--palette", "--lines", "--tone"})
+    expect_refused("render " + photo + out + " " + option + " ''", std::string(option) + ": empty value");
+  for (const char* value : {"-1", "nan", "inf", "4.5"})
+    expect_refused("render " + photo + out + " --style colored-pencil --hue-prior " + value, "--hue-prior must be in [0, 4]");
   expect_refused("render " + photo + out + " -l 0", "stroke length");
   expect_refused("render " + photo + out + " --tau 400", "angular spread");
   expect_refused("render " + photo + out + " --layers 99", "--layers");

@@ -1,11 +1,13 @@
 // Colored pencil: Kubelka-Munk against closed forms, the K/S inversion, the duotone mapping, the device
 // pair search against a brute-force oracle, and the GIMP palette reader.
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <set>
 #include <sstream>
 
 #include "host/error.hpp"
+#include "pipeline/color_summary.hpp"
 #include "pipeline/kubelka_munk.hpp"
 #include "pipeline/palette.hpp"
 #include "pipeline/stages/colored_pencil_stage.hpp"
@@ -93,33 +95,126 @@ TEST(Duotone, MappingInvertsInsideTheGamut) {
   EXPECT_GE(same_densities, trials * 9 / 10);
 }
 
-// The search, brute force in plain loops over the same samples.
-PencilPair oracle_search(const std::vector<km::pastel_vec3>& samples, const Palette& palette,
-                         const std::vector<float>& transparencies) {
+TEST(Cielab, MatchesPublishedValues) {
+  const auto lab = [](float r, float g, float b) { return km::pastel_xyz_to_lab(km::pastel_srgb_to_xyz(km::pastel_vec3_make(r, g, b))); };
+  const auto white = lab(1, 1, 1);
+  EXPECT_NEAR(white.x, 100.0f, 1e-3);
+  EXPECT_NEAR(white.y, 0.0f, 1e-3);
+  EXPECT_NEAR(white.z, 0.0f, 1e-3);
+  const auto red = lab(1, 0, 0);  // sRGB red under D65: L 53.24, a 80.09, b 67.20
+  EXPECT_NEAR(red.x, 53.24f, 0.05);
+  EXPECT_NEAR(red.y, 80.09f, 0.1);
+  EXPECT_NEAR(red.z, 67.20f, 0.1);
+  // Pair 1 of Sharma, Wu & Dalal's CIEDE2000 test data, whose CIE94 difference they list as 1.3950.
+  const auto e94 = std::sqrt(km::pastel_delta_e94_squared(km::pastel_vec3_make(50.0f, 2.6772f, -79.7751f),
+                                                         km::pastel_vec3_make(50.0f, 0.0f, -82.7485f)));
+  EXPECT_NEAR(e94, 1.3950f, 1e-3);
+}
+
+TEST(Cielab, HueMismatchHasItsClosedForms) {
+  Fresh fresh;
+  for (int trial = 0; trial < 100; ++trial) {
+    const float angle = fresh.uniform(-3.14159f, 3.14159f), c_region = fresh.uniform(8.0f, 80.0f), c_pencil = fresh.uniform(0.0f, 80.0f);
+    const auto at = [](float chroma, float a) { return km::pastel_vec3_make(50.0f, chroma * std::cos(a), chroma * std::sin(a)); };
+    const auto region = at(c_region, angle);
+    EXPECT_NEAR(km::pastel_hue_mismatch(region, at(c_pencil, angle)), 0.0f, 1e-3) << "same hue";
+    EXPECT_NEAR(km::pastel_hue_mismatch(region, at(c_pencil, angle + 3.14159265f)), c_pencil, 1e-3) << "opposite hue";
+    EXPECT_NEAR(km::pastel_hue_mismatch(region, at(c_pencil, angle + 1.5707963f)), c_pencil / 2, 1e-3) << "square";
+    EXPECT_NEAR(km::pastel_hue_mismatch(region, at(0.0f, angle)), 0.0f, 1e-4) << "neutral pencil";
+    EXPECT_NEAR(km::pastel_hue_mismatch(at(0.0f, angle), at(c_pencil, fresh.uniform(-3.0f, 3.0f))), c_pencil, 1e-3) << "grey region";
+  }
+}
+
+TEST(ColorSummary, KeepsTheDistributionInAFewWeightedColoursOfTheRegion) {
+  Fresh fresh;
+  for (int trial = 0; trial < 20; ++trial) {
+    // Two broad groups of colours and a highlight of three samples.
+    std::vector<km::pastel_vec3> xyz;
+    const auto colour = [&](float r, float g, float b, float spread) {
+      return km::pastel_srgb_to_xyz(km::pastel_vec3_make(std::clamp(r + fresh.uniform(-spread, spread), 0.0f, 1.0f),
+                                                         std::clamp(g + fresh.uniform(-spread, spread), 0.0f, 1.0f),
+                                                         std::clamp(b + fresh.uniform(-spread, spread), 0.0f, 1.0f)));
+    };
+    for (int i = 0; i < 125; ++i) xyz.push_back(i % 2 ? colour(0.7f, 0.4f, 0.1f, 0.1f) : colour(0.3f, 0.2f, 0.1f, 0.1f));
+    for (int i = 0; i < 3; ++i) xyz.insert(xyz.begin() + fresh.integer(0, static_cast<int>(xyz.size())), colour(0.97f, 0.97f, 0.95f, 0.01f));
+    const auto summary = summarize_colors(xyz, 12);
+    ASSERT_LE(summary.size(), 12u);
+    ASSERT_GE(summary.size(), 3u);
+    float total = 0;
+    bool highlight = false;
+    for (const auto& c : summary) {
+      total += c.weight;
+      EXPECT_GT(c.weight, 0.0f);
+      // A colour the region has, and its CIELAB.
+      EXPECT_TRUE(std::any_of(xyz.begin(), xyz.end(), [&](const km::pastel_vec3& x) { return x.x == c.xyz.x && x.y == c.xyz.y && x.z == c.xyz.z; }));
+      const auto lab = km::pastel_xyz_to_lab(c.xyz);
+      EXPECT_EQ(lab.x, c.lab.x);
+      highlight |= c.lab.x > 95.0f;
+    }
+    EXPECT_EQ(total, static_cast<float>(xyz.size()));
+    EXPECT_TRUE(highlight) << "the highlight has no colour of its own";
+    // The same samples, the same summary; no more samples than colours: each its own.
+    const auto again = summarize_colors(xyz, 12);
+    ASSERT_EQ(again.size(), summary.size());
+    for (std::size_t k = 0; k < summary.size(); ++k) EXPECT_EQ(again[k].weight, summary[k].weight);
+    const std::vector<km::pastel_vec3> few(xyz.begin(), xyz.begin() + 5);
+    const auto own = summarize_colors(few, 12);
+    ASSERT_EQ(own.size(), 5u);
+    for (std::size_t k = 0; k < 5; ++k) EXPECT_EQ(own[k].xyz.y, few[k].y);
+  }
+}
+
+// The search, brute force in plain loops over the same weighted colours: every ordered pair and transparency
+// scored by its weighted mean error plus the hue prior; the first minimum wins.
+PencilPair oracle_search(const std::vector<WeightedColor>& colors, const Palette& palette, const ColorSearchOptions& options) {
   PencilPair best;
-  double best_error = std::numeric_limits<double>::infinity();
+  double best_score = std::numeric_limits<double>::infinity();
   const int n = static_cast<int>(palette.pencils.size());
+  km::pastel_vec3 mean = km::pastel_vec3_make(0, 0, 0);
+  double total_weight = 0;
+  for (const auto& c : colors) total_weight += c.weight;
+  for (const auto& c : colors) mean = km::pastel_add(mean, km::pastel_scale(c.lab, static_cast<float>(c.weight / total_weight)));
+  const auto mismatch = [&](int c) {
+    return km::pastel_hue_mismatch(mean, km::pastel_xyz_to_lab(km::pastel_srgb_to_xyz(srgb(palette.pencils[c]))));
+  };
   for (int first = 0; first < n; ++first)
     for (int second = 0; second < n; ++second)
-      for (std::size_t t = 0; t < transparencies.size(); ++t) {
+      for (float transparency : options.transparencies) {
         if (first == second) continue;
-        const auto g = km::pastel_pair_gamut(srgb(palette.pencils[first]), srgb(palette.pencils[second]), transparencies[t]);
+        const auto g = km::pastel_pair_gamut(srgb(palette.pencils[first]), srgb(palette.pencils[second]), transparency);
+        const auto lab = km::pastel_gamut_lab(g);
         const auto ranges = km::pastel_gamut_ranges(g);
         double error = 0;
-        for (const auto& c : samples) {
+        for (const auto& c : colors) {
           float a1, a2;
-          km::pastel_map_to_gamut(g, ranges, ranges, c, &a1, &a2);
-          const auto d = km::pastel_sub(km::pastel_neugebauer(g, a1, a2), c);
-          error += km::pastel_dot(d, d);
+          km::pastel_map_to_gamut(g, ranges, ranges, c.xyz, &a1, &a2);
+          error += c.weight * km::pastel_lowpass_error(g, lab, a1, a2, c.lab, options.variance_weight);
         }
-        if (error < best_error) {
-          best_error = error;
+        const double score = error / total_weight + 0.5 * options.hue_prior * (mismatch(first) + mismatch(second));
+        if (score < best_score) {
+          best_score = score;
           best.bottom = first;
           best.top = second;
-          best.transparency = transparencies[t];
+          best.transparency = transparency;
+          best.error = static_cast<float>(score);
         }
       }
   return best;
+}
+
+// Runs the search stage alone on an image and its labels.
+std::vector<PencilPair> search(const ImageSize& size, const std::vector<float>& rgb, const std::vector<std::uint32_t>& labels,
+                               int regions, const Palette& palette, const ColorSearchOptions& options) {
+  Graph graph;
+  graph.emplace<HostBuffers>().add("rgb", rgb).add("labels", labels).put("region_count", static_cast<std::uint32_t>(regions))
+      .put("labels", std::shared_ptr<const std::vector<std::uint32_t>>(std::make_shared<std::vector<std::uint32_t>>(labels)));
+  graph.emplace<ColorSearchStage>(size, palette, options);
+  auto executor = run_all(graph);
+  return *executor.board().get<std::shared_ptr<const std::vector<PencilPair>>>("pencil_pairs");
+}
+
+km::pastel_vec3 xyz_of_pixel(const std::vector<float>& rgb, std::size_t i) {
+  return km::pastel_srgb_to_xyz(km::pastel_vec3_make(rgb[4 * i], rgb[4 * i + 1], rgb[4 * i + 2]));
 }
 
 TEST(ColorSearch, FindsThePairARegionWasPaintedWithAndAgreesWithBruteForce) {
@@ -171,29 +266,125 @@ TEST(ColorSearch, FindsThePairARegionWasPaintedWithAndAgreesWithBruteForce) {
     rgb[4 * i + 2] = km::pastel_linear_to_srgb(static_cast<float>(lb));
     painted[r].push_back(km::pastel_srgb_to_xyz(km::pastel_vec3_make(rgb[4 * i], rgb[4 * i + 1], rgb[4 * i + 2])));
   }
+  // Every pixel a colour of its own, so the oracle sees what the device does; colour error alone.
   ColorSearchOptions options;
   options.transparencies = transparencies;
-  options.samples_per_region = 100000;  // every pixel, so the oracle sees the same samples
-  Graph graph;
-  graph.emplace<HostBuffers>().add("rgb", rgb).add("labels", labels).put("region_count", static_cast<std::uint32_t>(regions))
-      .put("labels", std::shared_ptr<const std::vector<std::uint32_t>>(std::make_shared<std::vector<std::uint32_t>>(labels)));
-  graph.emplace<ColorSearchStage>(size, palette, options);
-  auto executor = run_all(graph);
-  const auto& pairs = *executor.board().get<std::shared_ptr<const std::vector<PencilPair>>>("pencil_pairs");
+  options.samples_per_region = options.colors_per_region = 100000;
+  options.hue_prior = 0.0f;
+  options.variance_weight = 0.0f;
+  const auto pairs = search(size, rgb, labels, regions, palette, options);
   for (int r = 0; r < regions; ++r) {
     const auto& got = pairs[r];
     const int first = got.swapped ? got.top : got.bottom, second = got.swapped ? got.bottom : got.top;
-    const auto want = oracle_search(painted[r], palette, transparencies);
+    std::vector<WeightedColor> colors;
+    for (const auto& xyz : painted[r]) colors.push_back({xyz, km::pastel_xyz_to_lab(xyz), 1.0f});
+    const auto want = oracle_search(colors, palette, options);
     EXPECT_EQ(first, want.bottom) << "region " << r;
     EXPECT_EQ(second, want.top) << "region " << r;
     EXPECT_EQ(got.transparency, want.transparency) << "region " << r;
-    // The painted pair reproduces its region up to the test's 4-digit XYZ-to-sRGB matrix (about 1e-7 per
-    // sample), so it is the optimum; a wrong pair costs orders of magnitude more.
-    EXPECT_LT(got.error / painted[r].size(), 1e-6) << "region " << r;
+    // The painted pair reproduces its region up to the test's 4-digit XYZ-to-sRGB matrix, hundredths of a CIE94
+    // unit; a wrong pair costs whole units.
+    EXPECT_LT(got.error, 0.1f) << "region " << r;
     EXPECT_TRUE((first == truth[r][0] && second == truth[r][1]) || (first == truth[r][1] && second == truth[r][0]))
         << "region " << r << ": got " << palette.pencils[first].name << " + " << palette.pencils[second].name
         << ", painted with " << palette.pencils[truth[r][0]].name << " + " << palette.pencils[truth[r][1]].name;
   }
+}
+
+// Regions of photo-like colours: a base colour, shaded darker and lighter, with noise.
+struct PhotoRegions {
+  ImageSize size{64, 48};
+  int regions = 0;
+  std::vector<float> rgb;
+  std::vector<std::uint32_t> labels;
+};
+
+PhotoRegions photo_regions(Fresh& fresh, const std::vector<std::array<float, 3>>& bases) {
+  PhotoRegions out;
+  out.regions = static_cast<int>(bases.size());
+  out.rgb.assign(4 * out.size.pixels(), 1.0f);
+  out.labels.resize(out.size.pixels());
+  for (std::size_t i = 0; i < out.size.pixels(); ++i) {
+    const std::size_t x = i % out.size.width, y = i / out.size.width;
+    const auto r = static_cast<std::uint32_t>(std::min(bases.size() - 1, x * bases.size() / out.size.width));
+    out.labels[i] = r;
+    const float shade = 0.6f + 0.6f * static_cast<float>(y) / static_cast<float>(out.size.height);
+    for (int c = 0; c < 3; ++c) out.rgb[4 * i + c] = std::clamp(bases[r][c] * shade + fresh.uniform(-0.04f, 0.04f), 0.0f, 1.0f);
+  }
+  return out;
+}
+
+TEST(ColorSearch, ScoresEveryPairAsTheBruteForceOracle) {
+  Fresh fresh;
+  const Palette palette = find_palette("artist-24");
+  std::vector<std::array<float, 3>> bases;
+  for (int r = 0; r < 4; ++r) bases.push_back({fresh.uniform(), fresh.uniform(), fresh.uniform()});
+  const auto photo = photo_regions(fresh, bases);
+  // The defaults: the summary, the stroke variance and the hue prior all take part.
+  const ColorSearchOptions options;
+  const auto pairs = search(photo.size, photo.rgb, photo.labels, photo.regions, palette, options);
+  for (int r = 0; r < photo.regions; ++r) {
+    // The stage's samples: up to samples_per_region of the region's pixels, evenly spaced in raster order.
+    std::vector<std::size_t> members;
+    for (std::size_t i = 0; i < photo.labels.size(); ++i)
+      if (photo.labels[i] == static_cast<std::uint32_t>(r)) members.push_back(i);
+    const std::size_t take = std::min<std::size_t>(members.size(), static_cast<std::size_t>(options.samples_per_region));
+    std::vector<km::pastel_vec3> samples;
+    for (std::size_t k = 0; k < take; ++k) samples.push_back(xyz_of_pixel(photo.rgb, members[k * members.size() / take]));
+    const auto want = oracle_search(summarize_colors(samples, options.colors_per_region), palette, options);
+    const auto& got = pairs[r];
+    const int first = got.swapped ? got.top : got.bottom, second = got.swapped ? got.bottom : got.top;
+    // Device and host floats differ by a few ulps; the winner's score must agree to 1e-4 relative either way.
+    EXPECT_NEAR(got.error, want.error, 1e-4 * want.error) << "region " << r;
+    if (got.error != want.error) continue;
+    EXPECT_EQ(first, want.bottom) << "region " << r;
+    EXPECT_EQ(second, want.top) << "region " << r;
+    EXPECT_EQ(got.transparency, want.transparency) << "region " << r;
+  }
+}
+
+// The colored-pencil issue's failure: pairs that average to a region's colour with pencils of another hue
+// (purple on an orange, green on a steel grey). With the hue prior every pencil drawn on a region with a hue,
+// however faint, is near-neutral or within 60 degrees of it, and a grey region gets near-neutral pencils only.
+TEST(ColorSearch, DrawsWithPencilsNearTheHueItSees) {
+  Fresh fresh;
+  const Palette palette = find_palette("artist-24");
+  const std::vector<std::array<float, 3>> bases{{0.95f, 0.55f, 0.10f},   // orange
+                                                {0.55f, 0.58f, 0.62f},   // steel grey
+                                                {0.80f, 0.12f, 0.10f},   // red paint
+                                                {0.35f, 0.55f, 0.20f},   // foliage
+                                                {0.50f, 0.50f, 0.50f},   // grey
+                                                {0.30f, 0.45f, 0.75f},   // sky
+                                                {0.70f, 0.55f, 0.40f}};  // skin, wood
+  const auto photo = photo_regions(fresh, bases);
+  const auto lab_of = [](std::array<float, 3> c) {
+    return km::pastel_xyz_to_lab(km::pastel_srgb_to_xyz(km::pastel_vec3_make(c[0], c[1], c[2])));
+  };
+  const auto chroma = [](km::pastel_vec3 lab) { return std::hypot(lab.y, lab.z); };
+  const auto hue_gap = [](km::pastel_vec3 a, km::pastel_vec3 b) {
+    const double d = std::fabs(std::atan2(a.z, a.y) - std::atan2(b.z, b.y)) * 180.0 / M_PI;
+    return std::min(d, 360.0 - d);
+  };
+  const auto strays = [&](const std::vector<PencilPair>& pairs) {
+    std::vector<std::string> found;
+    for (int r = 0; r < photo.regions; ++r) {
+      const auto region = lab_of(bases[r]);
+      for (int pencil : {pairs[r].bottom, pairs[r].top}) {
+        const auto lab = lab_of(palette.pencils[pencil].srgb);
+        const bool neutral = chroma(lab) < 20.0f;
+        const bool fits = chroma(region) < 2.0f ? neutral : neutral || hue_gap(region, lab) <= 60.0;
+        if (!fits) found.push_back("region " + std::to_string(r) + ": " + palette.pencils[pencil].name);
+      }
+    }
+    return found;
+  };
+  const ColorSearchOptions options;
+  const auto found = strays(search(photo.size, photo.rgb, photo.labels, photo.regions, palette, options));
+  EXPECT_TRUE(found.empty()) << found.front();
+  // Without the prior the colour error alone picks some of those pairs: the prior is what keeps the hues.
+  ColorSearchOptions no_prior = options;
+  no_prior.hue_prior = 0.0f;
+  EXPECT_FALSE(strays(search(photo.size, photo.rgb, photo.labels, photo.regions, palette, no_prior)).empty());
 }
 
 TEST(Palettes, BuiltInSetsAreNamedAndLargeEnough) {

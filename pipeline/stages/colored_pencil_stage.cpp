@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "host/error.hpp"
+#include "pipeline/color_summary.hpp"
 #include "pipeline/kubelka_munk.hpp"
 #include "pipeline/stages/stage_util.hpp"
 
@@ -20,8 +21,7 @@ std::vector<BufferSpec> ColorSearchStage::specs(const Blackboard& board) const {
   const std::size_t colours = palette_.pencils.size();
   const std::size_t candidates = regions * colours * colours * options_.transparencies.size();
   return {{"pencil-pair-gamuts", colours * colours * options_.transparencies.size() * 5 * sizeof(float) * 4},
-          {"pencil-samples", regions * static_cast<std::size_t>(options_.samples_per_region) * sizeof(float) * 4},
-          {"pencil-region-samples", regions * sizeof(cl_uint) * 2},
+          {"pencil-samples", regions * static_cast<std::size_t>(std::max(1, std::min(options_.colors_per_region, options_.samples_per_region))) * sizeof(float) * 8},
           {"pencil-errors", candidates * sizeof(float)},
           {"pencil-pairs", regions * sizeof(float) * 4},
           {"pencil-gamuts", regions * 5 * sizeof(float) * 4}};
@@ -40,23 +40,37 @@ void ColorSearchStage::run(StageContext& context) {
   const int colours = static_cast<int>(palette_.pencils.size());
   const int transparencies = static_cast<int>(options_.transparencies.size());
 
-  // Up to samples_per_region pixels of each region, evenly spaced in raster order, as XYZ.
+  // Up to samples_per_region pixels of each region, evenly spaced in raster order, summarized in weighted
+  // colours; on the device `width` per region, (X, Y, Z, weight, L, a, b, 0) each, padded with weight 0 so
+  // every candidate's loop has the same length (PoCL vectorizes it across work-items only then).
   std::vector<std::vector<std::uint32_t>> members(regions);
+  std::vector<std::vector<WeightedColor>> summaries(regions);
+  std::vector<km::pastel_vec3> region_lab(regions);
+  std::size_t width = 1;
   std::vector<float> samples;
-  std::vector<cl_uint> region_samples(2 * static_cast<std::size_t>(regions));
   context.host_work([&] {
     for (std::size_t i = 0; i < labels.size(); ++i) members[labels[i]].push_back(static_cast<std::uint32_t>(i));
+    std::vector<km::pastel_vec3> taken;
     for (std::uint32_t r = 0; r < regions; ++r) {
       const std::size_t count = members[r].size();
       const std::size_t take = std::min<std::size_t>(count, static_cast<std::size_t>(options_.samples_per_region));
-      region_samples[2 * r] = static_cast<cl_uint>(samples.size() / 4);
-      region_samples[2 * r + 1] = static_cast<cl_uint>(take);
+      taken.clear();
       for (std::size_t k = 0; k < take; ++k) {
         const std::size_t i = members[r][k * count / take];
-        const auto xyz = km::pastel_srgb_to_xyz(km::pastel_vec3_make(rgb[4 * i], rgb[4 * i + 1], rgb[4 * i + 2]));
-        samples.insert(samples.end(), {xyz.x, xyz.y, xyz.z, 0.0f});
+        taken.push_back(km::pastel_srgb_to_xyz(km::pastel_vec3_make(rgb[4 * i], rgb[4 * i + 1], rgb[4 * i + 2])));
       }
+      summaries[r] = summarize_colors(taken, options_.colors_per_region);
+      width = std::max(width, summaries[r].size());
+      km::pastel_vec3 mean = km::pastel_vec3_make(0, 0, 0);
+      for (const auto& c : summaries[r]) mean = km::pastel_add(mean, km::pastel_scale(c.lab, c.weight / static_cast<float>(take)));
+      region_lab[r] = mean;
     }
+    samples.reserve(8 * width * regions);
+    for (const auto& summary : summaries)
+      for (std::size_t k = 0; k < width; ++k) {
+        const auto& c = summary[std::min(k, summary.size() - 1)];
+        samples.insert(samples.end(), {c.xyz.x, c.xyz.y, c.xyz.z, k < summary.size() ? c.weight : 0.0f, c.lab.x, c.lab.y, c.lab.z, 0.0f});
+      }
   });
   // Every candidate gamut, (first, second, transparency)-major: five float4 (g0, g1, g2, g12, separation).
   std::vector<float> gamuts;
@@ -71,14 +85,12 @@ void ColorSearchStage::run(StageContext& context) {
   });
   upload(context, "pencil-pair-gamuts", gamuts);
   upload(context, "pencil-samples", samples);
-  upload(context, "pencil-region-samples", region_samples);
 
   const std::size_t candidates = static_cast<std::size_t>(regions) * colours * colours * transparencies;
-  const char* defines = options_.fit_gamut ? "-DFIT_GAMUT" : "";
+  const std::string defines = std::string(options_.fit_gamut ? "-DFIT_GAMUT " : "") + "-DCOLORS=" + std::to_string(width);
   auto kernel = context.kernel("colored_pencil.cl", "pair_errors", defines);
-  kernel.set_args(context.buffer("pencil-samples"), context.buffer("pencil-region-samples"), static_cast<int>(regions),
-                  context.buffer("pencil-pair-gamuts"), colours, transparencies, options_.variance_weight,
-                  context.buffer("pencil-errors"));
+  kernel.set_args(context.buffer("pencil-samples"), static_cast<int>(regions), context.buffer("pencil-pair-gamuts"), colours,
+                  transparencies, options_.variance_weight, context.buffer("pencil-errors"));
   context.launch(kernel, candidates);
   const auto errors = download<float>(context, "pencil-errors", candidates);
 
@@ -94,13 +106,17 @@ void ColorSearchStage::run(StageContext& context) {
       }
     });
   }
+  std::vector<km::pastel_vec3> pencil_lab(static_cast<std::size_t>(colours));
+  for (int c = 0; c < colours; ++c) pencil_lab[c] = km::pastel_xyz_to_lab(km::pastel_srgb_to_xyz(vec(palette_.pencils[c].srgb)));
   auto pairs = std::make_shared<std::vector<PencilPair>>(regions);
   std::vector<float> pair_table(4 * static_cast<std::size_t>(regions));
   std::vector<float> gamut_table(20 * static_cast<std::size_t>(regions));
   context.host_work([&] {
+    std::vector<float> hue_cost(static_cast<std::size_t>(colours));
     for (std::uint32_t r = 0; r < regions; ++r) {
       const auto& mine = allowed[r];
       const auto permitted = [&](int c) { return mine.empty() || std::find(mine.begin(), mine.end(), c) != mine.end(); };
+      for (int c = 0; c < colours; ++c) hue_cost[c] = 0.5f * options_.hue_prior * km::pastel_hue_mismatch(region_lab[r], pencil_lab[c]);
       float best = std::numeric_limits<float>::infinity();
       int best_first = 0, best_second = 1, best_t = 0;
       // The first minimum in (first, second, transparency) order: ties go to the lowest indices.
@@ -108,7 +124,8 @@ void ColorSearchStage::run(StageContext& context) {
         for (int second = 0; second < colours; ++second)
           for (int t = 0; t < transparencies; ++t) {
             if (first == second || !permitted(first) || !permitted(second)) continue;
-            const float e = errors[((static_cast<std::size_t>(r) * colours + first) * colours + second) * transparencies + t];
+            const float e = errors[((static_cast<std::size_t>(r) * colours + first) * colours + second) * transparencies + t] +
+                            hue_cost[first] + hue_cost[second];
             if (e < best) best = e, best_first = first, best_second = second, best_t = t;
           }
       // The winner's total densities order the layers: the denser pencil goes below.
@@ -116,13 +133,12 @@ void ColorSearchStage::run(StageContext& context) {
       const auto g = km::pastel_pair_gamut(vec(palette_.pencils[best_first].srgb), vec(palette_.pencils[best_second].srgb), transparency);
       const auto target = km::pastel_gamut_ranges(g);
       const auto source = options_.fit_gamut ? km::pastel_display_ranges(g) : target;
-      const std::size_t begin = region_samples[2 * r], end = begin + region_samples[2 * r + 1];
       double total1 = 0, total2 = 0;
-      for (std::size_t k = begin; k < end; ++k) {
+      for (const auto& c : summaries[r]) {
         float a1 = 0, a2 = 0;
-        km::pastel_map_to_gamut(g, source, target, km::pastel_vec3_make(samples[4 * k], samples[4 * k + 1], samples[4 * k + 2]), &a1, &a2);
-        total1 += a1;
-        total2 += a2;
+        km::pastel_map_to_gamut(g, source, target, c.xyz, &a1, &a2);
+        total1 += c.weight * a1;
+        total2 += c.weight * a2;
       }
       auto& pair = (*pairs)[r];
       pair.swapped = total2 > total1;

@@ -16,28 +16,34 @@ struct PencilPair {
   int top = 1;
   float transparency = 0.5f;
   bool swapped = false;  // the bottom pencil is the gamut's second colour
-  float error = 0.0f;    // the search's error over the region's samples
+  float error = 0.0f;    // the search's score: mean error over the region's colours plus the hue prior
 };
 
 struct ColorSearchOptions {
   std::vector<float> transparencies{0.3f, 0.6f};
-  int samples_per_region = 64;
+  int samples_per_region = 128;  // pixels read per region, evenly spaced in raster order
+  int colors_per_region = 12;    // the weighted colours they are summarized in (summarize_colors)
   bool fit_gamut = false;        // move the sRGB cube's ranges into each gamut's before projecting
-  float variance_weight = 0.0f;  // 0: the paper's criterion; see pastel_lowpass_error
+  float variance_weight = 0.05f;  // 0: the low-passed drawing's colour only; see pastel_lowpass_error
+  // Added to a pair's mean error: this times the mean hue mismatch (pastel_hue_mismatch) of its two pencils
+  // with the region's mean colour, so pencils near the hue one sees win over an odd mix that averages to
+  // it. 0: colour error only.
+  float hue_prior = 1.0f;
   // With a user region map (per pixel, a row): per row, the pencils (palette indices) its segmentation
   // regions may use; empty: all. Two pencils fix the pair; the search still picks order and transparency.
   std::shared_ptr<const std::vector<unsigned char>> region_map;
   std::vector<std::vector<int>> allowed_by_row;
 };
 
-// The best pair of pencils for every region: an exhaustive search on the device over every ordered pair
-// and transparency ("pencil-errors"), the winner per region on the host ("pencil-pairs": bottom, top,
-// transparency, swapped; "pencil-gamuts": its gamut; "pencil_pairs" on the blackboard).
+// The best pair of pencils for every region: an exhaustive search on the device over every ordered pair and
+// transparency of the mean error over the region's summarized colours ("pencil-errors"), the winner per region
+// with the hue prior on the host ("pencil-pairs": bottom, top, transparency, swapped; "pencil-gamuts": its
+// gamut; "pencil_pairs" on the blackboard).
 class ColorSearchStage : public Stage {
  public:
   ColorSearchStage(ImageSize size, Palette palette, ColorSearchOptions options)
       : Stage("color-search", {"rgb", "labels"},
-              {"pencil-pair-gamuts", "pencil-samples", "pencil-region-samples", "pencil-errors", "pencil-pairs",
+              {"pencil-pair-gamuts", "pencil-samples", "pencil-errors", "pencil-pairs",
                "pencil-gamuts"}),
         size_(size),
         palette_(std::move(palette)),
