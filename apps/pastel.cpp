@@ -149,16 +149,15 @@ std::string region_presets_path(const std::string& map) {
 
 // The pencil styles' parameters: the preset, then any option given on the command line.
 void apply_pencil_arguments(const RenderArguments& args, Style style, StyleOptions& options) {
-  const auto& preset = find_pencil_preset(args.preset.empty() ? (style == Style::Pencil ? "pencil-drawn" : "pencil-classic")
-                                                              : args.preset);
-  options.pencil.noise.lambda1 = args.lambda1.value_or(preset.lambda1);
-  options.pencil.noise.lambda2 = args.lambda2.value_or(preset.lambda2);
-  options.segment.variation_threshold = args.variation_threshold.value_or(preset.variation_threshold);
-  options.pencil.noise.min1 = options.pencil.noise.min2 = args.noise_min.value_or(preset.noise_min);
-  options.pencil.lic.steps = args.lic_length.value_or(preset.lic_steps);
-  options.pencil.outline = args.outline.value_or(preset.outline);
+  apply_pencil_preset(args.preset.empty() ? default_pencil_preset(style) : find_pencil_preset(args.preset), options);
+  if (args.lambda1) options.pencil.noise.lambda1 = *args.lambda1;
+  if (args.lambda2) options.pencil.noise.lambda2 = *args.lambda2;
+  if (args.variation_threshold) options.segment.variation_threshold = *args.variation_threshold;
+  if (args.noise_min) options.pencil.noise.min1 = options.pencil.noise.min2 = *args.noise_min;
+  if (args.lic_length) options.pencil.lic.steps = *args.lic_length;
+  if (args.outline) options.pencil.outline = *args.outline;
+  if (args.tone) options.pencil.tone.strength = *args.tone;
   options.pencil.outline_source = parse_outline_source(args.outline_source);
-  options.pencil.tone.strength = args.tone.value_or(preset.tone);
   options.pencil.lic.sharp_boundaries = options.filter.sharp_boundaries;
 }
 
@@ -336,7 +335,7 @@ int main(int argc, char** argv) {
   render->add_option("--outline", args.outline, "pencil: darkness of the outlines (0: none)");
   render->add_option("--tone", args.tone,
                      "pencil: 0 keeps Sun & Huang's tone, 1 brings the hatching to the photo's (the preset's: "
-                     "pencil-drawn, the default, 0.4)");
+                     "pencil-drawn, the default, 0.6)");
   render->add_option("--outline-source", args.outline_source,
                      "pencil: lines (flow-based DoG along the contours), regions (segment boundaries) or both");
   render->add_option("--palette", args.palette, "colored-pencil: a built-in pencil set or a GIMP .gpl file");

@@ -83,26 +83,26 @@ void BM_Style(benchmark::State& state, Style style) {
   time_renders(state, style, options);
 }
 
-// A style as `pastel render` draws it by default: strokes chosen per region (the analysis timed with the
-// render), the detail pass, charcoal's lines. Counters: the analysis, the detail pass and the lines.
+// A style as `pastel render` draws it by default: for pastel and charcoal strokes chosen per region (the
+// analysis timed with the render), the detail pass, charcoal's lines; for the pencil styles their default
+// preset. Counters: the analysis, the detail pass and the lines.
 void BM_Default(benchmark::State& state, Style style) {
   const auto image = sample(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+  const bool strokes = style == Style::Pastel || style == Style::Charcoal;
   StyleOptions options;
-  options.stroke_scale = automatic_stroke_scale(image->size);
+  if (strokes) options.stroke_scale = automatic_stroke_scale(image->size);
+  else apply_pencil_preset(default_pencil_preset(style), options);
   if (style == Style::Charcoal) options.lines.strength = kCharcoalLineStrength;
-  {
-    auto warm = options;
-    const auto small = sample(96, 64);
-    use_automatic_strokes(bench_runtime(), small, warm);
-    render(bench_runtime(), style, small, warm);
-  }
+  const auto draw = [&](const std::shared_ptr<const RawImage>& photo, StyleOptions run) {
+    const double analysis_ms = strokes ? use_automatic_strokes(bench_runtime(), photo, run).wall_ms : 0.0;
+    return std::make_pair(analysis_ms, render(bench_runtime(), style, photo, run));
+  };
+  draw(sample(96, 64), options);
   double analysis_ms = 0.0, detail_ms = 0.0, lines_ms = 0.0;
   for (auto _ : state) {
-    auto run = options;
-    const auto analysis = use_automatic_strokes(bench_runtime(), image, run);
-    const auto rendering = render(bench_runtime(), style, image, run);
-    state.SetIterationTime((analysis.wall_ms + rendering.report.wall_ms) / 1000.0);
-    analysis_ms += analysis.wall_ms;
+    const auto [analysis, rendering] = draw(image, options);
+    state.SetIterationTime((analysis + rendering.report.wall_ms) / 1000.0);
+    analysis_ms += analysis;
     for (const auto& stage : rendering.report.stages) {
       if (stage.name.rfind("detail", 0) == 0) detail_ms += stage.ms();
       if (stage.name.rfind("lines", 0) == 0) lines_ms += stage.ms();
@@ -267,7 +267,9 @@ BENCHMARK_CAPTURE(BM_Style, pastel, Style::Pastel)->Apply(sizes)->Iterations(1);
 BENCHMARK_CAPTURE(BM_Default, pastel, Style::Pastel)->Apply(sizes)->Iterations(1);
 BENCHMARK_CAPTURE(BM_Default, charcoal, Style::Charcoal)->Apply(sizes)->Iterations(1);
 BENCHMARK_CAPTURE(BM_Style, pencil, Style::Pencil)->Apply(sizes)->Iterations(1);
+BENCHMARK_CAPTURE(BM_Default, pencil, Style::Pencil)->Apply(sizes)->Iterations(1);
 BENCHMARK_CAPTURE(BM_Style, pencil_classic, Style::PencilClassic)->Apply(sizes)->Iterations(1);
+BENCHMARK_CAPTURE(BM_Default, pencil_classic, Style::PencilClassic)->Apply(sizes)->Iterations(1);
 BENCHMARK_CAPTURE(BM_Style, charcoal, Style::Charcoal)->Apply(sizes)->Iterations(1);
 BENCHMARK(BM_OpenCVPencilSketch)->Apply(sizes)->Iterations(1);
 // The colored-pencil paper's picture size, and the common one.

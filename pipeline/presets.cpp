@@ -39,11 +39,12 @@ const std::vector<PencilPreset>& pencil_presets() {
       {"pencil-classic", "Mao et al.'s LIC filter (noise white with p = I/255)", 0.7f, 0.3f, -1.0f, 0.7f, 15, 0.5f},
       {"pencil-long", "Sun & Huang, long strokes", 0.7f, 0.3f, -1.0f, 0.7f, 30, 0.4f},
       {"pencil-dark", "Sun & Huang with min 0 and λ1 0.9, λ2 0.5: the photo's contrast", 0.9f, 0.5f, 0.0f, 0.7f, 15, 0.6f},
-      // The tool's default for --style pencil: Sun & Huang's values, the hatching brought part of the way to
-      // the photo's tone (further darkens the drawing but drowns its lines: edge recall 0.82 at 0, 0.71 at 0.4,
-      // 0.57 at 0.7 on seven photos), and firmer lines to carry the contours over that tone (0.86 at 0.8).
-      {"pencil-drawn", "ours: Sun & Huang's values, hatching 0.4 of the way to the photo's tone, firm lines", 0.7f,
-       0.3f, -1.0f, 0.7f, 15, 0.8f, 0.4f},
+      // The tool's default for --style pencil: Sun & Huang's values, the hatching brought most of the way to
+      // the photo's tone (further darkens the drawing but drowns fainter lines), and full-strength lines to
+      // carry the contours over that tone: on seven photos ssim2 0.71, edge recall 0.93 at tone 0.6 and
+      // outline 1 with pencil_lines(); 0.73 and 0.86 at tone 0.4 and outline 0.8, with weaker lines.
+      {"pencil-drawn", "ours: Sun & Huang's values, hatching 0.6 of the way to the photo's tone, firm lines", 0.7f,
+       0.3f, -1.0f, 0.7f, 15, 1.0f, 0.6f},
   };
   return table;
 }

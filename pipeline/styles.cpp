@@ -32,6 +32,20 @@ Style parse_style(const std::string& name) {
   throw Error("unknown style '" + name + "' (known: pastel, pencil, pencil-classic, charcoal, colored-pencil)");
 }
 
+const PencilPreset& default_pencil_preset(Style style) {
+  return find_pencil_preset(style == Style::PencilClassic ? "pencil-classic" : "pencil-drawn");
+}
+
+void apply_pencil_preset(const PencilPreset& preset, StyleOptions& options) {
+  options.pencil.noise.lambda1 = preset.lambda1;
+  options.pencil.noise.lambda2 = preset.lambda2;
+  options.segment.variation_threshold = preset.variation_threshold;
+  options.pencil.noise.min1 = options.pencil.noise.min2 = preset.noise_min;
+  options.pencil.lic.steps = preset.lic_steps;
+  options.pencil.outline = preset.outline;
+  options.pencil.tone.strength = preset.tone;
+}
+
 void validate(const StyleOptions& options, ImageSize size) {
   // Edge ids are 4 per pixel in 32 bits.
   require(size.pixels() < (std::size_t{1} << 29), "the image is too large (over 512 megapixels)");

@@ -29,10 +29,13 @@ enum class Style { Pastel, Pencil, PencilClassic, Charcoal, ColoredPencil };
 // them otherwise.
 Style parse_style(const std::string& name);
 
-// Pencil lines saturate sooner than pastel's accents: a graphite contour is drawn firmly or not at all.
+// Pencil lines saturate sooner than pastel's accents, a graphite contour is drawn firmly or not at all, and a
+// surround weight nearer 1 lets fainter contours (fur, a soft edge) through: edge recall of the default
+// pencil 0.86 at sharpness 120 and ρ 0.99, 0.93 at 300 and 0.995 (seven photos), a few specks on flat floors.
 inline LineOptions pencil_lines() {
   LineOptions lines;
-  lines.sharpness = 120.0f;
+  lines.sharpness = 300.0f;
+  lines.rho = 0.995f;
   return lines;
 }
 
@@ -84,6 +87,12 @@ struct StyleOptions {
   ColoredPencilOptions colored;
   std::uint32_t seed = 1;
 };
+
+// The pencil preset a pencil style draws with when none is named: pencil-drawn for pencil, pencil-classic
+// for pencil-classic.
+const PencilPreset& default_pencil_preset(Style style);
+// Sets the options a pencil preset holds.
+void apply_pencil_preset(const PencilPreset& preset, StyleOptions& options);
 
 // Throws pastel::Error for options out of range.
 void validate(const StyleOptions& options, ImageSize size);

@@ -340,6 +340,59 @@ TEST(PencilTone, FollowsThePhotosBlurredToneByOneFactorPerPixel) {
   }
 }
 
+// The tone's σ-8 blurs run on images reduced 4x: against the exact full-size Gaussian (reflected borders, as
+// the device's blur), on hatching-like noise over a shaded photo, the toned result stays close.
+TEST(PencilTone, ReducedBlursAgreeWithTheFullSizeGaussian) {
+  Fresh fresh;
+  const ImageSize size{97, 61};
+  const auto n = size.pixels();
+  std::vector<float> lic(n), luma(n);
+  const float tilt = fresh.uniform(0.2f, 0.6f);
+  for (std::size_t i = 0; i < n; ++i) {
+    const float x = static_cast<float>(i % size.width) / size.width, y = static_cast<float>(i / size.width) / size.height;
+    lic[i] = std::clamp(0.7f + 0.25f * fresh.uniform(-1.0f, 1.0f) - 0.2f * y, 0.0f, 1.0f);
+    luma[i] = std::clamp(0.15f + tilt * x + 0.3f * y * y + 0.05f * fresh.uniform(-1.0f, 1.0f), 0.0f, 1.0f);
+  }
+  PencilToneOptions options;
+  options.strength = 1.0f;
+  options.sigma = 8.0f;
+  Graph graph;
+  graph.emplace<HostBuffers>().add("lic", lic).add("luma", luma);
+  graph.emplace<PencilToneStage>(size, options, 0.09f, 0.94f);
+  auto executor = run_all(graph);
+  const auto toned = read<float>(executor, "lic-toned");
+  const int radius = 32;
+  const auto reflect = [](int i, int count) { return i < 0 ? -i - 1 : i >= count ? 2 * count - 1 - i : i; };
+  const auto blur = [&](const std::vector<float>& image) {
+    std::vector<double> weights(2 * radius + 1), across(n), out(n);
+    double total = 0;
+    for (int k = -radius; k <= radius; ++k) total += weights[k + radius] = std::exp(-k * k / (2.0 * 64.0));
+    for (auto& w : weights) w /= total;
+    for (int y = 0; y < size.height; ++y)
+      for (int x = 0; x < size.width; ++x)
+        for (int k = -radius; k <= radius; ++k) across[y * size.width + x] += weights[k + radius] * image[y * size.width + reflect(x + k, size.width)];
+    for (int y = 0; y < size.height; ++y)
+      for (int x = 0; x < size.width; ++x)
+        for (int k = -radius; k <= radius; ++k) out[y * size.width + x] += weights[k + radius] * across[reflect(y + k, size.height) * size.width + x];
+    return out;
+  };
+  const auto lic_blurred = blur(lic), luma_blurred = blur(luma);
+  double worst = 0, worst_border = 0, mean = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double target = std::clamp((luma_blurred[i] - 0.09) / (0.94 - 0.09), 0.0, 1.0);
+    const double factor = std::clamp(target / std::max(lic_blurred[i], 1e-3), 0.0, 1.5);
+    const double e = std::fabs(toned[i] - std::clamp(lic[i] * factor, 0.0, 1.0));
+    const int x = static_cast<int>(i % size.width), y = static_cast<int>(i / size.width);
+    const bool border = x < 4 || y < 4 || x >= size.width - 4 || y >= size.height - 4;
+    (border ? worst_border : worst) = std::max(border ? worst_border : worst, e);
+    mean += e / static_cast<double>(n);
+  }
+  // Measured: mean 0.0023, worst 0.023 inside, 0.044 within a box of the border (the last boxes are cut short).
+  EXPECT_LT(mean, 0.005);
+  EXPECT_LT(worst, 0.03);
+  EXPECT_LT(worst_border, 0.06);
+}
+
 TEST(PencilStyle, ToneRisesWithTheInput) {
   // A smooth horizontal ramp: the low-passed output luminance must rise from left to right.
   const ImageSize size{256, 48};

@@ -1,5 +1,9 @@
 #include "pipeline/stages/pencil_stage.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <utility>
+
 #include <boost/compute/types/fundamental.hpp>
 
 #include "pipeline/stages/stage_util.hpp"
@@ -51,23 +55,40 @@ void OutlinesStage::run(StageContext& context) {
   context.launch(kernel, static_cast<std::size_t>(size_.width), static_cast<std::size_t>(size_.height));
 }
 
+namespace {
+// The blurs of the tone run on images reduced by this (a box of factor x factor pixels): a σ-8 Gaussian needs
+// no more than a σ-2 one a quarter the size, bilinearly read back, at a sixteenth of the work.
+int tone_reduction(float sigma) { return std::max(1, static_cast<int>(sigma / 2.0f)); }
+ImageSize reduced(ImageSize size, int factor) {
+  return {(size.width + factor - 1) / factor, (size.height + factor - 1) / factor};
+}
+}  // namespace
+
 std::vector<BufferSpec> PencilToneStage::specs(const Blackboard&) const {
+  const auto small = reduced(size_, tone_reduction(options_.sigma));
   return {image_buffer("lic-toned", size_, sizeof(float), View::Gray),
-          image_buffer("tone-lic-blurred", size_, sizeof(float)), image_buffer("tone-luma-blurred", size_, sizeof(float)),
-          image_buffer("tone-scratch", size_, sizeof(float))};
+          image_buffer("tone-lic-blurred", small, sizeof(float)), image_buffer("tone-luma-blurred", small, sizeof(float)),
+          image_buffer("tone-scratch", small, sizeof(float))};
 }
 
 void PencilToneStage::run(StageContext& context) {
+  const int factor = tone_reduction(options_.sigma);
+  const auto small = reduced(size_, factor);
+  // The box of the reduction has variance (factor^2 - 1) / 12 in full-size pixels; the small blur adds the rest.
+  const float box_variance = static_cast<float>(factor * factor - 1) / 12.0f;
+  const float small_sigma = std::sqrt(std::max(options_.sigma * options_.sigma - box_variance, 0.0f)) / static_cast<float>(factor);
+  auto reduce = context.kernel("pencil.cl", "reduce_box");
   auto& scratch = context.buffer("tone-scratch");
-  gaussian_blur(context, context.buffer("lic"), scratch, context.buffer("tone-lic-blurred"), size_, options_.sigma,
-                "float");
-  gaussian_blur(context, context.buffer("luma"), scratch, context.buffer("tone-luma-blurred"), size_, options_.sigma,
-                "float");
+  for (const auto& [source, target] : {std::pair<const char*, const char*>{"lic", "tone-lic-blurred"}, {"luma", "tone-luma-blurred"}}) {
+    auto& blurred = context.buffer(target);
+    reduce.set_args(context.buffer(source), size_.width, size_.height, factor, small.width, small.height, blurred);
+    context.launch(reduce, static_cast<std::size_t>(small.width), static_cast<std::size_t>(small.height));
+    gaussian_blur(context, blurred, scratch, blurred, small, small_sigma, "float");
+  }
   auto kernel = context.kernel("pencil.cl", "follow_tone");
-  const int count = static_cast<int>(size_.pixels());
-  kernel.set_args(context.buffer("lic"), context.buffer("tone-lic-blurred"), context.buffer("tone-luma-blurred"), count,
-                  graphite_, paper_, options_.strength, context.buffer("lic-toned"));
-  context.launch(kernel, static_cast<std::size_t>(count), 0, 64);
+  kernel.set_args(context.buffer("lic"), context.buffer("tone-lic-blurred"), context.buffer("tone-luma-blurred"), size_.width,
+                  size_.height, factor, small.width, small.height, graphite_, paper_, options_.strength, context.buffer("lic-toned"));
+  context.launch(kernel, static_cast<std::size_t>(size_.width), static_cast<std::size_t>(size_.height));
 }
 
 std::vector<BufferSpec> PencilLayerStage::specs(const Blackboard&) const {
