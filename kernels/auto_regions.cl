@@ -1,19 +1,6 @@
-/* The automatic region map (--preset auto): the photo reduced for analysis, the per-pixel features its
- * regions are judged by, and the coarse regions carried back to full resolution along the photo's edges. */
-
-/* Box average of FACTOR x FACTOR pixels (fewer at the right and bottom edges). */
-__kernel void downscale_box(__global const float4* rgb, int width, int height, int factor, int small_width,
-                            int small_height, __global float4* small) {
-  const int u = get_global_id(0);
-  const int v = get_global_id(1);
-  if (u >= small_width || v >= small_height) return;
-  const int x0 = u * factor, y0 = v * factor;
-  const int x1 = min(width, x0 + factor), y1 = min(height, y0 + factor);
-  float4 sum = (float4)(0.0f);
-  for (int y = y0; y < y1; ++y)
-    for (int x = x0; x < x1; ++x) sum += rgb[y * width + x];
-  small[v * small_width + u] = sum / (float)((x1 - x0) * (y1 - y0));
-}
+/* The automatic region map (--preset auto): the per-pixel features its regions are judged by (on the photo
+ * reduced by gradient.cl's reduce_box), and the coarse regions carried back to full resolution along the
+ * photo's edges. */
 
 inline float8 srgb_to_linear(float8 c) {
   return select(pow((c + 0.055f) / 1.055f, 2.4f), c / 12.92f, isless(c, 0.04045f));

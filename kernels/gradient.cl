@@ -1,6 +1,6 @@
-/* Separable Gaussian blur and the Sobel gradient.
- * The blur is generic over -D PIXEL (float or float4) and uses scipy's "reflect" border
- * (d c b a | a b c d), so segmentation matches scikit-image's preprocessing. */
+/* Separable Gaussian blur, box reduction and the Sobel gradient.
+ * The blur and the reduction are generic over -D PIXEL (float or float4); the blur uses scipy's "reflect"
+ * border (d c b a | a b c d), so segmentation matches scikit-image's preprocessing. */
 
 #ifdef PIXEL
 inline int reflect_index(int i, int n) {
@@ -21,6 +21,20 @@ __kernel void blur_pass(__global const PIXEL* src, __global PIXEL* dst, int widt
     sum += weights[k + radius] * src[j];
   }
   dst[y * width + x] = sum;
+}
+
+/* The mean of each factor x factor box of `image` (the boxes at the right and bottom edges cut short). */
+__kernel void reduce_box(__global const PIXEL* image, int width, int height, int factor, int small_width,
+                         int small_height, __global PIXEL* small) {
+  const int u = get_global_id(0);
+  const int v = get_global_id(1);
+  if (u >= small_width || v >= small_height) return;
+  const int x0 = u * factor, y0 = v * factor;
+  const int x1 = min(width, x0 + factor), y1 = min(height, y0 + factor);
+  PIXEL sum = (PIXEL)(0.0f);
+  for (int y = y0; y < y1; ++y)
+    for (int x = x0; x < x1; ++x) sum += image[y * width + x];
+  small[v * small_width + u] = sum / (float)((x1 - x0) * (y1 - y0));
 }
 #endif
 

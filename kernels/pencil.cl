@@ -180,20 +180,6 @@ __kernel void pencil_layer(__global const float* lic, __global const float* outl
   layer[i] = (float4)(graphite.xyz, density);
 }
 
-/* The mean of each factor x factor box of `image` (the boxes at the right and bottom edges cut short). */
-__kernel void reduce_box(__global const float* image, int width, int height, int factor, int small_width,
-                         int small_height, __global float* small) {
-  const int u = get_global_id(0);
-  const int v = get_global_id(1);
-  if (u >= small_width || v >= small_height) return;
-  const int x0 = u * factor, y0 = v * factor;
-  const int x1 = min(width, x0 + factor), y1 = min(height, y0 + factor);
-  float sum = 0.0f;
-  for (int y = y0; y < y1; ++y)
-    for (int x = x0; x < x1; ++x) sum += image[y * width + x];
-  small[v * small_width + u] = sum / (float)((x1 - x0) * (y1 - y0));
-}
-
 /* A reduced image read back at full-size pixel (x, y): bilinear between the centres of its boxes. */
 inline float read_reduced(__global const float* small, int small_width, int small_height, int factor, int x, int y) {
   const float u = clamp(((float)x + 0.5f) / (float)factor - 0.5f, 0.0f, (float)(small_width - 1));
@@ -209,7 +195,7 @@ inline float read_reduced(__global const float* small, int small_width, int smal
 /* The photo's tone for the LIC result: its tone blurred (`lic_blurred`) is brought to what the blurred photo
  * (`luma_blurred`) asks of a graphite layer over paper, lic_target = (T - graphite) / (paper - graphite), by one
  * factor per pixel (at most 1.5), so the hatching keeps its texture while dark parts turn dark; `strength`
- * blends from the paper's own tone (0) to the photo's (1). Both blurs are of images reduced by `reduction`. */
+ * blends from the paper's own tone (0) to the photo's (1). Both blurs are of images reduced by `reduction` (gradient.cl: reduce_box). */
 __kernel void follow_tone(__global const float* lic, __global const float* lic_blurred,
                           __global const float* luma_blurred, int width, int height, int reduction, int small_width,
                           int small_height, float graphite, float paper, float strength, __global float* toned) {

@@ -16,7 +16,7 @@ std::vector<BufferSpec> DownscaleStage::specs(const Blackboard&) const {
 
 void DownscaleStage::run(StageContext& context) {
   const ImageSize small = small_size();
-  auto kernel = context.kernel("auto_regions.cl", "downscale_box");
+  auto kernel = context.kernel("gradient.cl", "reduce_box", "-DPIXEL=float4");
   kernel.set_args(context.buffer("rgb"), size_.width, size_.height, factor_, small.width, small.height,
                   context.buffer("analysis-rgb"));
   context.launch(kernel, static_cast<std::size_t>(small.width), static_cast<std::size_t>(small.height), 16, 4);

@@ -77,7 +77,7 @@ void PencilToneStage::run(StageContext& context) {
   // The box of the reduction has variance (factor^2 - 1) / 12 in full-size pixels; the small blur adds the rest.
   const float box_variance = static_cast<float>(factor * factor - 1) / 12.0f;
   const float small_sigma = std::sqrt(std::max(options_.sigma * options_.sigma - box_variance, 0.0f)) / static_cast<float>(factor);
-  auto reduce = context.kernel("pencil.cl", "reduce_box");
+  auto reduce = context.kernel("gradient.cl", "reduce_box", "-DPIXEL=float");
   auto& scratch = context.buffer("tone-scratch");
   for (const auto& [source, target] : {std::pair<const char*, const char*>{"lic", "tone-lic-blurred"}, {"luma", "tone-luma-blurred"}}) {
     auto& blurred = context.buffer(target);
