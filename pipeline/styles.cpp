@@ -185,9 +185,13 @@ void build_pencil_graph(Graph& graph, std::shared_ptr<const RawImage> image, con
   // No ETF iterations: the per-pixel field is the Sobel tangent itself, as the paper has it.
   EtfOptions sobel = options.etf;
   sobel.iterations = 0;
+  const auto source = options.pencil.outline_source;
+  const auto& lines = options.pencil.lines;
+  // The lines need no regions: the device draws them while the host merges regions.
   add_segmentation(graph, size, options.segment, [&] {
     graph.emplace<EtfStage>(size, sobel);
     graph.emplace<PaperStage>(size, options.seed);
+    if (source != OutlineSource::Regions) add_flow_lines(graph, size, lines);
   });
   graph.emplace<DirectionsStage>(size, classic ? DirectionRule::Classic : DirectionRule::Pencil, "etf",
                                  options.pencil.flat_threshold,
@@ -196,13 +200,10 @@ void build_pencil_graph(Graph& graph, std::shared_ptr<const RawImage> image, con
   noise.rule = classic ? NoiseRule::Classic : NoiseRule::Region;
   graph.emplace<PencilNoiseStage>(size, noise, options.seed);
   graph.emplace<LicStage>(size, options.pencil.lic);
-  const auto source = options.pencil.outline_source;
   if (source == OutlineSource::Regions) {
     graph.emplace<OutlinesStage>(size, options.pencil.outline);
   } else {
-    const auto& lines = options.pencil.lines;
     if (source == OutlineSource::Both) graph.emplace<OutlinesStage>(size, options.pencil.outline, "region-outlines");
-    add_flow_lines(graph, size, lines);
     graph.emplace<LineOutlinesStage>(size, lines, options.pencil.outline, source == OutlineSource::Both);
   }
   const bool follow_tone = options.pencil.tone.strength > 0.0f;

@@ -13,7 +13,7 @@ std::vector<BufferSpec> PaperStage::specs(const Blackboard&) const {
 void PaperStage::run(StageContext& context) {
   auto kernel = context.kernel("composite.cl", "paper_height", "-DLAYERS=1");
   kernel.set_args(size_.width, size_.height, seed_, context.buffer("paper"));
-  context.launch(kernel, static_cast<std::size_t>(size_.width), static_cast<std::size_t>(size_.height));
+  context.launch(kernel, static_cast<std::size_t>(size_.width), static_cast<std::size_t>(size_.height), 64, 1);
 }
 
 std::vector<BufferSpec> CompositeStage::specs(const Blackboard&) const {
