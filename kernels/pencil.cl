@@ -94,8 +94,8 @@ inline void sample_direction(__global const float* field, bilinear_cells c, floa
 
 /* Line integral convolution (Cabral & Leedom): the box average of the noise over the streamline through
  * the pixel, traced `steps` steps of `step` pixels each way. The streamline stops at the image border, where
- * the field vanishes, and (-D SHARP_BOUNDARIES) where it would enter another region; noise is sampled
- * bilinearly, or at the nearest pixel with sharp boundaries so nothing crosses them. A work-item traces the
+ * the field vanishes, and (-D SHARP_BOUNDARIES) where it would leave its region; noise is sampled
+ * bilinearly, with sharp boundaries from the region's own corners only. A work-item traces the
  * streamlines of 8 pixels of a row in lockstep as float8 lanes, each lane stopping on its own, so the
  * tracing is vector arithmetic (PoCL runs a work-item's loop as scalar code). */
 __kernel void line_integral_convolution(__global const float* noise, __global const float* field,
@@ -127,11 +127,18 @@ __kernel void line_integral_convolution(__global const float* noise, __global co
       if (!any(active)) break;
       const bilinear_cells cells = cells_at(width, height, px, py);
 #ifdef SHARP_BOUNDARIES
-      /* The nearest pixel, whose region was checked: a bilinear sample would mix in the neighbour across. */
-      const int8 nearest = convert_int8(clamp(floor(py + 0.5f), 0.0f, (float)(height - 1))) * width +
-                           convert_int8(clamp(floor(px + 0.5f), 0.0f, (float)(width - 1)));
-      active &= gather_labels(labels, nearest) == own_label;
-      const float8 value = gather(noise, nearest);
+      /* The region's indicator, bilinear over the cell's corners: the streamline stops where it falls under
+       * one half, on the marching-squares contour of the label map (diagonal across a step) rather than its
+       * pixel staircase. The noise is the bilinear sample over the corners inside the region only, so
+       * nothing from across the boundary mixes in. */
+      const float8 w00 = select((float8)(0.0f), (1.0f - cells.fx) * (1.0f - cells.fy), gather_labels(labels, cells.i00) == own_label);
+      const float8 w10 = select((float8)(0.0f), cells.fx * (1.0f - cells.fy), gather_labels(labels, cells.i10) == own_label);
+      const float8 w01 = select((float8)(0.0f), (1.0f - cells.fx) * cells.fy, gather_labels(labels, cells.i01) == own_label);
+      const float8 w11 = select((float8)(0.0f), cells.fx * cells.fy, gather_labels(labels, cells.i11) == own_label);
+      const float8 inside = w00 + w10 + w01 + w11;
+      active &= inside >= 0.5f;
+      const float8 value = (w00 * gather(noise, cells.i00) + w10 * gather(noise, cells.i10) + w01 * gather(noise, cells.i01) +
+                            w11 * gather(noise, cells.i11)) / fmax(inside, 1e-6f);
 #else
       const float8 value = sample_scalar(noise, cells);
 #endif

@@ -289,7 +289,8 @@ double bilinear(const std::vector<float>& image, ImageSize size, double x, doubl
 }  // namespace
 
 std::vector<double> line_integral_convolution(const std::vector<float>& noise, const std::vector<float>& field,
-                                              ImageSize size, int steps, double step) {
+                                              ImageSize size, int steps, double step,
+                                              const std::vector<std::uint32_t>* labels) {
   std::vector<double> out(size.pixels());
   for (int y = 0; y < size.height; ++y)
     for (int x = 0; x < size.width; ++x) {
@@ -304,17 +305,29 @@ std::vector<double> line_integral_convolution(const std::vector<float>& noise, c
           px += step * vx;
           py += step * vy;
           if (px < -0.5 || py < -0.5 || px > size.width - 0.5 || py > size.height - 0.5) break;
-          sum += bilinear(noise, size, px, py);
-          ++count;
-          // The field at the new point: each corner turned to agree with the current direction.
           const double cx = std::clamp(px, 0.0, size.width - 1.0), cy = std::clamp(py, 0.0, size.height - 1.0);
           const int x0 = std::min(static_cast<int>(cx), std::max(size.width - 2, 0));
           const int y0 = std::min(static_cast<int>(cy), std::max(size.height - 2, 0));
           const int x1 = std::min(x0 + 1, size.width - 1), y1 = std::min(y0 + 1, size.height - 1);
           const double fx = cx - x0, fy = cy - y0;
-          double nx = 0, ny = 0;
           const std::pair<int, int> corners[4] = {{x0, y0}, {x1, y0}, {x0, y1}, {x1, y1}};
           const double weights[4] = {(1 - fx) * (1 - fy), fx * (1 - fy), (1 - fx) * fy, fx * fy};
+          if (labels) {
+            double inside = 0, value = 0;
+            for (int c = 0; c < 4; ++c) {
+              const std::size_t j = static_cast<std::size_t>(corners[c].second) * size.width + corners[c].first;
+              if ((*labels)[j] != (*labels)[i]) continue;
+              inside += weights[c];
+              value += weights[c] * noise[j];
+            }
+            if (inside < 0.5) break;
+            sum += value / inside;
+          } else {
+            sum += bilinear(noise, size, px, py);
+          }
+          ++count;
+          // The field at the new point: each corner turned to agree with the current direction.
+          double nx = 0, ny = 0;
           for (int c = 0; c < 4; ++c) {
             const std::size_t j = static_cast<std::size_t>(corners[c].second) * size.width + corners[c].first;
             double ux = field[2 * j], uy = field[2 * j + 1];

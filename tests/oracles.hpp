@@ -69,7 +69,10 @@ namespace pastel::oracle {
 
 // Line integral convolution as Cabral & Leedom: box average over the streamline traced `steps` steps of
 // `step` each way, bilinear noise, sign-aligned bilinear field, stopping at the border or a vanishing field.
+// With `labels` (sharp boundaries), also where the bilinear indicator of the pixel's own region falls under
+// one half, the noise averaged over the region's own corners.
 std::vector<double> line_integral_convolution(const std::vector<float>& noise, const std::vector<float>& field,
-                                              ImageSize size, int steps, double step);
+                                              ImageSize size, int steps, double step,
+                                              const std::vector<std::uint32_t>* labels = nullptr);
 
 }  // namespace pastel::oracle

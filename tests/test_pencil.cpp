@@ -177,6 +177,35 @@ TEST(Lic, SharpBoundariesKeepStreamlinesInsideTheirRegion) {
   for (std::size_t i = 0; i < size.pixels(); ++i) ASSERT_EQ(lic[i], noise[i]) << i;
 }
 
+// Sharp boundaries stop a streamline on the marching-squares contour of the label map: on random regions
+// (blobs of a coarse random grid, so boundaries have steps and corners) and curved fields, as the oracle.
+TEST(Lic, SharpBoundariesFollowTheSubPixelContourAsTheOracle) {
+  Fresh fresh;
+  const ImageSize size{53, 41};
+  std::vector<std::uint32_t> labels(size.pixels());
+  std::vector<float> field;
+  const auto noise = fresh.floats(size.pixels());
+  std::vector<std::uint32_t> coarse(8 * 8);
+  for (auto& c : coarse) c = static_cast<std::uint32_t>(fresh.integer(0, 3));
+  const float a = fresh.uniform(0.02f, 0.2f), b = fresh.uniform(0.02f, 0.2f);
+  for (int y = 0; y < size.height; ++y)
+    for (int x = 0; x < size.width; ++x) {
+      labels[static_cast<std::size_t>(y) * size.width + x] = coarse[(y * 8 / size.height) * 8 + x * 8 / size.width];
+      field.insert(field.end(), {std::cos(a * x + b * y), std::sin(a * x + b * y)});
+    }
+  Graph graph;
+  graph.emplace<HostBuffers>().add("pencil-noise", noise).add("direction", field).add("labels", labels);
+  const LicOptions options{fresh.integer(4, 15), fresh.uniform(0.5f, 1.5f), true};
+  graph.emplace<LicStage>(size, options);
+  auto executor = run_all(graph);
+  const auto got = read<float>(executor, "lic");
+  const auto want = oracle::line_integral_convolution(noise, field, size, options.steps, options.step, &labels);
+  // Where a streamline grazes the contour, float and double may take one sample more or less.
+  std::size_t close = 0;
+  for (std::size_t i = 0; i < want.size(); ++i) close += std::fabs(got[i] - want[i]) < 1e-4;
+  EXPECT_GE(close, want.size() * 98 / 100);
+}
+
 TEST(PencilLayer, OutlinesAndGraphiteFollowTheirFormulas) {
   Fresh fresh;
   const ImageSize size{23, 17};
