@@ -198,7 +198,7 @@ int render_command(RenderArguments& args) {
   }
   // The detail pass belongs to the automatic choice; named presets render as the paper has them.
   options.detail.strength = args.detail.value_or(stroke_preset == "auto" && strokes_style ? kAutoDetailStrength : 0.0f);
-  options.lines.strength = args.lines.value_or(style == Style::Charcoal ? kCharcoalLineStrength : 0.0f);
+  options.lines.strength = args.lines.value_or(default_line_strength(style));
   StrokeParams stroke = apply_stroke_arguments(args, find_preset(stroke_preset == "auto" ? named_preset : stroke_preset).stroke);
   options.region_strokes = {stroke};
   options.composite.mode = args.composite == "alpha" ? Compositing::Alpha : Compositing::Media;
@@ -292,7 +292,7 @@ int main(int argc, char** argv) {
                      "(0 off .. 1; default 0.5 with --preset auto, else 0)");
   render->add_option("--lines", args.lines,
                      "pastel, charcoal, colored-pencil: darkness of contours along flow-based DoG lines (0 none .. 1; "
-                     "default 0.5 for charcoal, else 0)");
+                     "default 0.5 for charcoal and colored-pencil, else 0)");
   render->add_option("--save-regions", args.save_regions,
                      "write the automatic region map (MAP.png) and its presets (MAP.json) for --regions");
   render->add_option("-l,--length", args.length, "bold noise length l (pixels)");

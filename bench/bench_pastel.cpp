@@ -45,11 +45,15 @@ StyleOptions building() {
   return options;
 }
 
-// The options a style is timed with: the building preset (charcoal its own), the tool's k for colored pencil.
+// The options a style is timed with: the building preset (charcoal its own); for colored pencil the tool's k
+// and its default contours.
 StyleOptions style_options(Style style) {
   auto options = building();
   if (style == Style::Charcoal) options.region_strokes = {find_preset("charcoal").stroke};
-  if (style == Style::ColoredPencil) options.segment.k = 100;
+  if (style == Style::ColoredPencil) {
+    options.segment.k = 100;
+    options.lines.strength = default_line_strength(style);
+  }
   return options;
 }
 
@@ -92,7 +96,7 @@ void BM_Default(benchmark::State& state, Style style) {
   StyleOptions options;
   if (strokes) options.stroke_scale = automatic_stroke_scale(image->size);
   else apply_pencil_preset(default_pencil_preset(style), options);
-  if (style == Style::Charcoal) options.lines.strength = kCharcoalLineStrength;
+  options.lines.strength = default_line_strength(style);
   const auto draw = [&](const std::shared_ptr<const RawImage>& photo, StyleOptions run) {
     const double analysis_ms = strokes ? use_automatic_strokes(bench_runtime(), photo, run).wall_ms : 0.0;
     return std::make_pair(analysis_ms, render(bench_runtime(), style, photo, run));

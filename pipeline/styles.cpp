@@ -32,6 +32,10 @@ Style parse_style(const std::string& name) {
   throw Error("unknown style '" + name + "' (known: pastel, pencil, pencil-classic, charcoal, colored-pencil)");
 }
 
+float default_line_strength(Style style) {
+  return style == Style::Charcoal || style == Style::ColoredPencil ? 0.5f : 0.0f;
+}
+
 const PencilPreset& default_pencil_preset(Style style) {
   return find_pencil_preset(style == Style::PencilClassic ? "pencil-classic" : "pencil-drawn");
 }

@@ -117,8 +117,10 @@ void build_pencil_graph(Graph& graph, std::shared_ptr<const RawImage> image, con
 // densities, white noise and LIC per layer (the top one at the hatching angle), paper, Kubelka-Munk.
 void build_colored_pencil_graph(Graph& graph, std::shared_ptr<const RawImage> image, const StyleOptions& options);
 
-// How dark charcoal's contour accents are by default (the command line's --lines for charcoal).
-constexpr float kCharcoalLineStrength = 0.5f;
+// How dark a style's flow-line contours are by default (the command line's --lines): 0.5 for charcoal's
+// accents and colored pencil's dark-pencil contours (edge recall 0.47 without them, 0.84 with, on seven
+// photos), none for pastel.
+float default_line_strength(Style style);
 
 // Charcoal (pastel paper Fig. 19/23): monochrome darker bold noise on one layer.
 StyleOptions charcoal_options(StyleOptions options);
