@@ -83,28 +83,48 @@ __kernel void pencil_densities(__global const float4* rgb, __global const uint* 
  * Coverage (default): d is the share of the pixel a layer's strokes cover, as in the search's model: the
  * Neugebauer mix of bare paper, each pencil over it and both (primaries[4 r ..], linear RGB, computed with
  * Kubelka-Munk at full stroke thickness). -D KM_THICKNESS: d is the thickness of each layer, composited
- * with Kubelka-Munk per pixel (pigments[4 r ..] = K and S of the bottom pencil, then of the top one). */
+ * with Kubelka-Munk per pixel (pigments[4 r ..] = K and S of the bottom pencil, then of the top one).
+ * A pixel's primaries (or pigments) are those of the regions in its 5x5 neighbourhood, weighted binomially:
+ * one region's inside is unchanged, and where regions meet their pencils blend over a few pixels along a
+ * smooth line instead of switching along the label map's pixel staircase (mixing K and S is how pigments mix). */
 __kernel void km_composite(__global const float* lic_bottom, __global const float* lic_top, __global const float* paper,
-                           __global const uint* labels, int count, __global const float4* primaries,
+                           __global const uint* labels, int width, int height, __global const float4* primaries,
                            __global const float4* pigments, float paper_texture, float grain, float thickness,
                            __global float4* out) {
-  const int i = get_global_id(0);
-  if (i >= count) return;
-  const uint region = labels[i];
+  const int x = get_global_id(0);
+  const int y = get_global_id(1);
+  if (x >= width || y >= height) return;
+  const int i = y * width + x;
   const float h = paper[i];
   const float catch_ = 1.0f + grain * (2.0f * h - 1.0f);
   const float d_bottom = clamp((1.0f - lic_bottom[i]) * catch_, 0.0f, 1.0f);
   const float d_top = clamp((1.0f - lic_top[i]) * catch_, 0.0f, 1.0f);
   const float shade = 1.0f - paper_texture * (1.0f - h);
-  __global const float4* p = primaries + 4 * region;
 #ifdef KM_THICKNESS
-  __global const float4* k = pigments + 4 * region;
+  __global const float4* table = pigments;
+#else
+  __global const float4* table = primaries;
+#endif
+  const float binomial[5] = {1.0f, 4.0f, 6.0f, 4.0f, 1.0f};
+  float4 p[4] = {(float4)(0.0f), (float4)(0.0f), (float4)(0.0f), (float4)(0.0f)};
+  float total = 0.0f;
+  for (int dy = -2; dy <= 2; ++dy)
+    for (int dx = -2; dx <= 2; ++dx) {
+      const int xx = x + dx, yy = y + dy;
+      if (xx < 0 || yy < 0 || xx >= width || yy >= height) continue;
+      const float w = binomial[dx + 2] * binomial[dy + 2];
+      __global const float4* entry = table + 4 * labels[yy * width + xx];
+      for (int k = 0; k < 4; ++k) p[k] += w * entry[k];
+      total += w;
+    }
+  for (int k = 0; k < 4; ++k) p[k] /= total;
+#ifdef KM_THICKNESS
   pastel_km_pigment bottom, top;
-  bottom.k = rgb_of(k[0]);
-  bottom.s = rgb_of(k[1]);
-  top.k = rgb_of(k[2]);
-  top.s = rgb_of(k[3]);
-  const pastel_vec3 ground = pastel_scale(rgb_of(p[0]), shade);
+  bottom.k = rgb_of(p[0]);
+  bottom.s = rgb_of(p[1]);
+  top.k = rgb_of(p[2]);
+  top.s = rgb_of(p[3]);
+  const pastel_vec3 ground = pastel_scale(rgb_of(primaries[4 * labels[i]]), shade);
   const pastel_vec3 r = pastel_km_two_layers(top, thickness * d_top, bottom, thickness * d_bottom, ground);
 #else
   const pastel_vec3 r = pastel_add(

@@ -387,6 +387,78 @@ TEST(ColorSearch, DrawsWithPencilsNearTheHueItSees) {
   EXPECT_FALSE(strays(search(photo.size, photo.rgb, photo.labels, photo.regions, palette, no_prior)).empty());
 }
 
+// The composite against a plain oracle: each pixel's primaries (coverage) or pigments (thickness) are the
+// binomial 5x5 average of its neighbourhood's regions', then the Neugebauer or Kubelka-Munk formula; inside
+// a region that is the region's own pair.
+TEST(KmComposite, BlendsNeighbouringRegionsPencilsAndFollowsTheFormulas) {
+  Fresh fresh;
+  const Palette palette = find_palette("artist-24");
+  const ImageSize size{37, 29};
+  const auto n = size.pixels();
+  std::vector<std::uint32_t> labels(n);
+  for (int y = 0; y < size.height; ++y)
+    for (int x = 0; x < size.width; ++x) labels[static_cast<std::size_t>(y) * size.width + x] = (x > 12 + y / 3) + 2 * (y > 15);
+  auto pairs = std::make_shared<std::vector<PencilPair>>(4);
+  for (auto& pair : *pairs) {
+    pair.bottom = fresh.integer(0, 23);
+    pair.top = (pair.bottom + fresh.integer(1, 23)) % 24;
+    pair.transparency = fresh.uniform(0.2f, 0.8f);
+  }
+  const auto lic_bottom = fresh.floats(n), lic_top = fresh.floats(n), paper = fresh.floats(n);
+  for (const bool thickness : {false, true}) {
+    KmCompositeOptions options;
+    options.density_is_thickness = thickness;
+    Graph graph;
+    graph.emplace<HostBuffers>().add("lic-bottom", lic_bottom).add("lic-top", lic_top).add("paper", paper).add("labels", labels)
+        .add("pencil-pairs", std::vector<float>(16)).put("region_count", std::uint32_t{4}).put("pencil_pairs", std::shared_ptr<const std::vector<PencilPair>>(pairs));
+    graph.emplace<KmCompositeStage>(size, palette, options);
+    auto executor = run_all(graph);
+    const auto picture = read<float>(executor, "picture");
+    const auto linear = [](const std::array<float, 3>& c) {
+      return km::pastel_vec3_make(km::pastel_srgb_to_linear(c[0]), km::pastel_srgb_to_linear(c[1]), km::pastel_srgb_to_linear(c[2]));
+    };
+    const auto ground = linear(options.paper_color);
+    // Per region: the four primaries, then bottom K, S and top K, S.
+    std::vector<std::array<km::pastel_vec3, 8>> table;
+    for (const auto& pair : *pairs) {
+      const auto bottom = km::pastel_km_pigment_from(srgb(palette.pencils[pair.bottom]), pair.transparency);
+      const auto top = km::pastel_km_pigment_from(srgb(palette.pencils[pair.top]), pair.transparency);
+      table.push_back({ground, km::pastel_km_two_layers(top, 0, bottom, 1, ground), km::pastel_km_two_layers(top, 1, bottom, 0, ground),
+                       km::pastel_km_two_layers(top, 1, bottom, 1, ground), bottom.k, bottom.s, top.k, top.s});
+    }
+    for (int y = 0; y < size.height; ++y)
+      for (int x = 0; x < size.width; ++x) {
+        const std::size_t i = static_cast<std::size_t>(y) * size.width + x;
+        std::array<km::pastel_vec3, 8> mixed{};
+        double total = 0;
+        const double binomial[5] = {1, 4, 6, 4, 1};
+        for (int dy = -2; dy <= 2; ++dy)
+          for (int dx = -2; dx <= 2; ++dx) {
+            if (x + dx < 0 || y + dy < 0 || x + dx >= size.width || y + dy >= size.height) continue;
+            const auto w = static_cast<float>(binomial[dx + 2] * binomial[dy + 2]);
+            const auto& entry = table[labels[i + dy * size.width + dx]];
+            for (int k = 0; k < 8; ++k) mixed[k] = km::pastel_add(mixed[k], km::pastel_scale(entry[k], w));
+            total += w;
+          }
+        for (auto& m : mixed) m = km::pastel_scale(m, static_cast<float>(1.0 / total));
+        const float catch_ = 1.0f + options.grain * (2.0f * paper[i] - 1.0f);
+        const float db = std::clamp((1.0f - lic_bottom[i]) * catch_, 0.0f, 1.0f), dt = std::clamp((1.0f - lic_top[i]) * catch_, 0.0f, 1.0f);
+        const float shade = 1.0f - options.paper_texture * (1.0f - paper[i]);
+        km::pastel_vec3 want;
+        if (thickness) {
+          const km::pastel_km_pigment bottom{mixed[4], mixed[5]}, top{mixed[6], mixed[7]};
+          want = km::pastel_km_two_layers(top, dt, bottom, db, km::pastel_scale(ground, shade));
+        } else {
+          want = km::pastel_add(km::pastel_add(km::pastel_scale(mixed[0], shade * (1 - db) * (1 - dt)), km::pastel_scale(mixed[1], db * (1 - dt))),
+                                km::pastel_add(km::pastel_scale(mixed[2], (1 - db) * dt), km::pastel_scale(mixed[3], db * dt)));
+        }
+        ASSERT_NEAR(picture[4 * i], km::pastel_linear_to_srgb(want.x), 2e-4) << x << "," << y << (thickness ? " thickness" : "");
+        ASSERT_NEAR(picture[4 * i + 1], km::pastel_linear_to_srgb(want.y), 2e-4) << x << "," << y;
+        ASSERT_NEAR(picture[4 * i + 2], km::pastel_linear_to_srgb(want.z), 2e-4) << x << "," << y;
+      }
+  }
+}
+
 TEST(Palettes, BuiltInSetsAreNamedAndLargeEnough) {
   EXPECT_GE(find_palette("artist-24").pencils.size(), 24u);
   EXPECT_THROW(find_palette("no-such-set"), Error);

@@ -210,9 +210,9 @@ void KmCompositeStage::run(StageContext& context) {
   upload(context, "pencil-pigments", pigments);
   auto kernel = context.kernel("colored_pencil.cl", "km_composite", options_.density_is_thickness ? "-DKM_THICKNESS" : "");
   kernel.set_args(context.buffer("lic-bottom"), context.buffer("lic-top"), context.buffer("paper"), context.buffer("labels"),
-                  static_cast<int>(size_.pixels()), context.buffer("pencil-primaries"), context.buffer("pencil-pigments"),
+                  size_.width, size_.height, context.buffer("pencil-primaries"), context.buffer("pencil-pigments"),
                   options_.paper_texture, options_.grain, options_.thickness, context.buffer(target_));
-  context.launch(kernel, size_.pixels());
+  context.launch(kernel, static_cast<std::size_t>(size_.width), static_cast<std::size_t>(size_.height), 64, 1);
 }
 
 }  // namespace pastel
