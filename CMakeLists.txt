@@ -73,6 +73,7 @@ add_library(pastel_core
   pipeline/stages/colored_pencil_stage.cpp
   pipeline/color_summary.cpp
   pipeline/stages/auto_region_stages.cpp
+  pipeline/stages/reduce_stage.cpp
   pipeline/stages/detail_stage.cpp
   pipeline/stages/lines_stage.cpp
   pipeline/region_merge.cpp

@@ -9,7 +9,7 @@ accuracy against the exact one.
 usage: bench/report.py [--build build] [--repetitions 5] [--out bench/README.md] [--filter REGEX] [photo ...]
        bench/report.py --only gmic      (re-measure one section into the existing report)
        bench/report.py --only fidelity PHOTO...   (the gallery and its fidelity table, into the existing report)
-       bench/report.py --only defaults  (the default renders' timing, into the existing report)
+       bench/report.py --only defaults  (the whole styles and default renders, into the existing report)
 Extra photos are added to the accuracy table (at 320 pixels wide) and to the gallery's fidelity table (contact
 sheets in out/gallery/; Debian's python3-opencv and python3-skimage). G'MIC (Debian's `gmic`) is timed and
 shown when installed."""
@@ -109,7 +109,12 @@ def styles_section(r):
     rows.append(["OpenCV pencilSketch (σs 60, σr 0.07, shade 0.05)"] + [ms(v) for v in sketch])
     rows.append(["OpenCV stylization (σs 60, σr 0.45)"] + [ms(v) for v in stylization])
     for style in ("pencil", "pencil-classic"):
+        rows.append([f"{style} default (preset {'pencil-drawn' if style == 'pencil' else style})"] +
+                    [ms(r.time(["BM-Default", style], s)) for s in SIZES])
+    for style in ("pencil", "pencil-classic"):
         rows.append([f"{style} / pencilSketch"] + [ratio(r.time(["BM-Style", style], s), v) for s, v in zip(SIZES, sketch)])
+        rows.append([f"{style} default / pencilSketch"] + [ratio(r.time(["BM-Default", style], s), v)
+                                                           for s, v in zip(SIZES, sketch)])
     for style in ("pastel", "charcoal"):
         rows.append([f"{style} / stylization"] + [ratio(r.time(["BM-Style", style], s), v)
                                                   for s, v in zip(SIZES, stylization)])
@@ -119,8 +124,10 @@ def styles_section(r):
     return "\n".join(["## Whole styles", "",
                       "Wall time of a whole render (decoded image in, picture read back), kernels compiled before "
                       "timing; pastel and charcoal with the building preset, and as `pastel render` draws them by "
-                      "default (next section); colored pencil at 640x480 and 1024x678 only (its search is per "
-                      "region).", "",
+                      "default (next section); pencil and pencil-classic with Sun & Huang's values and with their "
+                      "default presets; colored pencil as the tool draws it (k 100, contours 0.5), at 640x480 and "
+                      "1024x678 only (its search is per region). Targets: the pencil default at most 1.2x "
+                      "pencilSketch at 1024x678, colored pencil under 1.5 s.", "",
                       table(["style"] + SIZES, rows)])
 
 
@@ -405,10 +412,10 @@ def main():
         return
     if args.only == "defaults":
         _, results = run_benchmarks(os.path.join(args.build, "bench", "pastel_bench"), args.repetitions,
-                                    "BM_Default|BM_Style/(pastel|charcoal)/")
+                                    "BM_Default|BM_Style/|BM_OpenCV(PencilSketch|Stylization)")
         with open(args.out) as file:
-            text = replace_section(file.read(), "## Default renders", defaults_section(Results(results)),
-                                   "## Picture fidelity")
+            text = replace_section(file.read(), "## Whole styles", styles_section(Results(results)), "## Default renders")
+            text = replace_section(text, "## Default renders", defaults_section(Results(results)), "## Picture fidelity")
         write_atomically(args.out, text)
         return
     if args.only == "fidelity":

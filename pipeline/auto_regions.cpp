@@ -9,6 +9,7 @@
 #include "pipeline/region_merge.hpp"
 #include "pipeline/stages/etf_stage.hpp"
 #include "pipeline/stages/load_stage.hpp"
+#include "pipeline/stages/reduce_stage.hpp"
 #include "pipeline/styles.hpp"
 
 namespace pastel {
@@ -163,7 +164,7 @@ AutoRegions analyse_regions(Runtime& runtime, std::shared_ptr<const RawImage> im
   // The reduced photo, decoded on the device.
   Graph reduce;
   reduce.emplace<LoadStage>(image, options.paper_color);
-  const auto& downscale = reduce.emplace<DownscaleStage>(size, factor);
+  const auto& downscale = reduce.emplace<ReduceStage>(size, factor, "analysis-rgb");
   const ImageSize small = downscale.small_size();
   Executor reducer(runtime);
   RunReport reduce_report;

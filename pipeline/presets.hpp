@@ -37,6 +37,7 @@ struct PencilPreset {
   int lic_steps = 15;
   float outline = 0.5f;
   float tone = 0.0f;  // how far the hatching follows the photo's tone (0: Sun & Huang's own)
+  int segment_reduction = 1;  // SegmentOptions::reduction (1: the paper's full-size segmentation)
 };
 
 const std::vector<Preset>& presets();

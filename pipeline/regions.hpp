@@ -31,6 +31,9 @@ struct SegmentOptions {
   float key_scale = 16384.0f;       // edge weights are quantized to 1/key_scale of an 8-bit step (24-bit keys)
   float variation_threshold = 0.7f;  // Sun & Huang's T
   float default_angle_degrees = 45.0f;
+  // Segment the photo reduced by this (box average; k and min_size scaled to the reduced pixel count) and
+  // carry the labels back to full size by nearest pixel: a quarter of the work at 2. 1: full size.
+  int reduction = 1;
 };
 
 // Labels from edges sorted by (key, edge id): Felzenszwalb-Huttenlocher with the strict `<` of scikit-image,

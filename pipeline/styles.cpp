@@ -8,6 +8,7 @@
 #include "pipeline/stages/directions_stage.hpp"
 #include "pipeline/stages/lines_stage.hpp"
 #include "pipeline/stages/load_stage.hpp"
+#include "pipeline/stages/reduce_stage.hpp"
 #include "pipeline/stages/pencil_stage.hpp"
 #include "pipeline/stages/segment_stage.hpp"
 #include "pipeline/stages/stroke_stage.hpp"
@@ -48,6 +49,7 @@ void apply_pencil_preset(const PencilPreset& preset, StyleOptions& options) {
   options.pencil.lic.steps = preset.lic_steps;
   options.pencil.outline = preset.outline;
   options.pencil.tone.strength = preset.tone;
+  options.segment.reduction = preset.segment_reduction;
 }
 
 void validate(const StyleOptions& options, ImageSize size) {
@@ -72,6 +74,7 @@ void validate(const StyleOptions& options, ImageSize size) {
   require(options.segment.sigma >= 0.1f && options.segment.sigma <= 10.0f, "--seg-sigma must be in [0.1, 10]");
   require(options.segment.k > 0.0f && options.segment.k <= 1e6f, "--seg-k must be in (0, 1e6]");
   require(options.segment.min_size >= 1 && options.segment.min_size <= 1000000, "--seg-min-size must be in [1, 1e6]");
+  require(options.segment.reduction >= 1 && options.segment.reduction <= 4, "the segmentation's reduction must be in [1, 4]");
   require(options.layers >= 1 && options.layers <= 8, "--layers must be in [1, 8]");
   require(options.coordination.strength >= 0.0f && options.coordination.strength <= 1.0f,
           "--coordination must be in [0, 1]");
@@ -121,11 +124,29 @@ void add_flow_lines(Graph& graph, ImageSize size, const LineOptions& lines) {
 
 void add_segmentation(Graph& graph, ImageSize size, const SegmentOptions& options,
                       const std::function<void()>& alongside) {
-  graph.emplace<SegmentBlurStage>(size, options);
-  graph.emplace<SegmentEdgesStage>(size, options);
-  graph.emplace<SegmentSortStage>(size);
-  alongside();
-  graph.emplace<SegmentUnionFindStage>(size, options);
+  const int factor = options.reduction;
+  if (factor <= 1) {
+    graph.emplace<SegmentBlurStage>(size, options);
+    graph.emplace<SegmentEdgesStage>(size, options);
+    graph.emplace<SegmentSortStage>(size);
+    alongside();
+    graph.emplace<SegmentUnionFindStage>(size, options);
+  } else {
+    // A region of n pixels has n / factor^2 in the reduced photo: k (Felzenszwalb's threshold scale, per
+    // pixel count) and the minimum size shrink with it, so the regions cover about what they would at full size.
+    const ImageSize small = ReduceStage::reduced(size, factor);
+    SegmentOptions reduced = options;
+    const float area = static_cast<float>(factor * factor);
+    reduced.k = options.k / area;
+    reduced.min_size = std::max(1, static_cast<int>(std::lround(static_cast<float>(options.min_size) / area)));
+    graph.emplace<ReduceStage>(size, factor, "segment-rgb");
+    graph.emplace<SegmentBlurStage>(small, reduced, "segment-rgb");
+    graph.emplace<SegmentEdgesStage>(small, reduced);
+    graph.emplace<SegmentSortStage>(small);
+    alongside();
+    graph.emplace<SegmentUnionFindStage>(small, reduced, "segment-labels");
+    graph.emplace<SegmentExpandStage>(small, size, factor);
+  }
   graph.emplace<SegmentRegionsStage>(size, options);
 }
 

@@ -9,6 +9,7 @@
 
 #include "pipeline/auto_regions.hpp"
 #include "pipeline/region_merge.hpp"
+#include "pipeline/stages/reduce_stage.hpp"
 #include "tests/support.hpp"
 
 namespace pastel::test {
@@ -27,7 +28,7 @@ TEST(AutoRegionKernels, DownscaleAveragesEachBox) {
   const auto rgba = random_rgba(fresh, size.pixels());
   Graph graph;
   graph.emplace<HostBuffers>().add("rgb", rgba);
-  const auto& stage = graph.emplace<DownscaleStage>(size, factor);
+  const auto& stage = graph.emplace<ReduceStage>(size, factor, "analysis-rgb");
   const ImageSize small = stage.small_size();
   ASSERT_EQ(small.width, 10);
   ASSERT_EQ(small.height, 6);

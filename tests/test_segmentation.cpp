@@ -1,9 +1,12 @@
 // Felzenszwalb-Huttenlocher on the device (blur, edge keys, radix sort) plus the host union-find equals the
 // sequential oracle exactly under the documented tie rule: edges ordered by (quantized weight, edge id).
+#include <algorithm>
+#include <cmath>
 #include <set>
 
 #include "pipeline/region_statistics.hpp"
 #include "pipeline/stages/segment_stage.hpp"
+#include "pipeline/styles.hpp"
 #include "tests/oracles.hpp"
 #include "tests/support.hpp"
 
@@ -83,6 +86,50 @@ TEST(Segmentation, EqualsTheSequentialOracleExactly) {
     ASSERT_EQ(run.sorted_keys, want_sorted_keys);
     EXPECT_EQ(run.regions, want.regions);
     EXPECT_EQ(run.labels, want.labels) << "labels (compact, raster order of first pixel)";
+  }
+}
+
+// A reduced segmentation (the pencil default's) is the sequential oracle's on the box-reduced photo, with k
+// and the minimum size divided by the box area, each label carried back to its box's pixels.
+TEST(Segmentation, ReducedIsTheOracleOnTheReducedPhotoCarriedBack) {
+  Fresh fresh;
+  for (int factor : {2, 3}) {
+    const ImageSize size{fresh.integer(40, 70), fresh.integer(30, 50)};
+    SegmentOptions options;
+    options.k = fresh.uniform(200.0f, 800.0f);
+    options.min_size = fresh.integer(4, 60);
+    options.reduction = factor;
+    const auto rgba = blocky_rgba(fresh, size, fresh.integer(6, 12));
+    Graph graph;
+    std::vector<float> luma(size.pixels(), 0.5f), gradient(2 * size.pixels(), 0.0f);
+    graph.emplace<HostBuffers>().add("rgb", rgba).add("luma", luma).add("gradient", gradient);
+    add_segmentation(graph, size, options, [] {});
+    auto executor = run_all(graph);
+    const auto labels = read<std::uint32_t>(executor, "labels");
+    const auto blurred = read<float>(executor, "segment-blurred");
+    const ImageSize small{(size.width + factor - 1) / factor, (size.height + factor - 1) / factor};
+    // The box reduction, then the blur, in plain loops.
+    std::vector<double> reduced(4 * small.pixels(), 0.0);
+    for (int v = 0; v < small.height; ++v)
+      for (int u = 0; u < small.width; ++u) {
+        int n = 0;
+        for (int y = v * factor; y < std::min(size.height, (v + 1) * factor); ++y)
+          for (int x = u * factor; x < std::min(size.width, (u + 1) * factor); ++x, ++n)
+            for (int c = 0; c < 4; ++c) reduced[4 * (static_cast<std::size_t>(v) * small.width + u) + c] += rgba[4 * (static_cast<std::size_t>(y) * size.width + x) + c];
+        for (int c = 0; c < 4; ++c) reduced[4 * (static_cast<std::size_t>(v) * small.width + u) + c] /= n;
+      }
+    const auto want_blur = oracle::gaussian_blur(reduced, small, 4, options.sigma);
+    ASSERT_EQ(blurred.size(), want_blur.size());
+    for (std::size_t i = 0; i < want_blur.size(); ++i) ASSERT_NEAR(blurred[i], want_blur[i], 1e-5) << i;
+    const float area = static_cast<float>(factor * factor);
+    const auto want = oracle::felzenszwalb(blurred, small, options.k / area,
+                                           std::max(1, static_cast<int>(std::lround(static_cast<float>(options.min_size) / area))),
+                                           options.key_scale);
+    EXPECT_EQ(executor.board().get<std::uint32_t>("region_count"), want.regions);
+    for (int y = 0; y < size.height; ++y)
+      for (int x = 0; x < size.width; ++x)
+        ASSERT_EQ(labels[static_cast<std::size_t>(y) * size.width + x],
+                  want.labels[static_cast<std::size_t>(y / factor) * small.width + x / factor]) << x << "," << y;
   }
 }
 

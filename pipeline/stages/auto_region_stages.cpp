@@ -6,22 +6,6 @@
 
 namespace pastel {
 
-ImageSize DownscaleStage::small_size() const {
-  return {(size_.width + factor_ - 1) / factor_, (size_.height + factor_ - 1) / factor_};
-}
-
-std::vector<BufferSpec> DownscaleStage::specs(const Blackboard&) const {
-  return {image_buffer("analysis-rgb", small_size(), sizeof(float) * 4, View::Rgba)};
-}
-
-void DownscaleStage::run(StageContext& context) {
-  const ImageSize small = small_size();
-  auto kernel = context.kernel("gradient.cl", "reduce_box", "-DPIXEL=float4");
-  kernel.set_args(context.buffer("rgb"), size_.width, size_.height, factor_, small.width, small.height,
-                  context.buffer("analysis-rgb"));
-  context.launch(kernel, static_cast<std::size_t>(small.width), static_cast<std::size_t>(small.height), 16, 4);
-}
-
 std::vector<BufferSpec> PixelFeaturesStage::specs(const Blackboard&) const {
   return {image_buffer("pixel-features", size_, sizeof(float) * 8)};
 }

@@ -11,21 +11,6 @@ namespace pastel {
 // turns a sharp step of contrast h into about 3.2 h) over this, a luma step of about 6%.
 constexpr float kFeatureEdgeThreshold = 0.2f;
 
-// "rgb" averaged over factor x factor boxes into "analysis-rgb".
-class DownscaleStage : public Stage {
- public:
-  DownscaleStage(ImageSize size, int factor)
-      : Stage("analysis-downscale", {"rgb"}, {"analysis-rgb"}), size_(size), factor_(factor) {}
-  ImageSize small_size() const;
-  std::vector<BufferSpec> specs(const Blackboard& board) const override;
-  ParameterList parameters() const override { return {{"factor", std::to_string(factor_)}}; }
-  void run(StageContext& context) override;
-
- private:
-  ImageSize size_;
-  int factor_;
-};
-
 // Per pixel (float8): L*, a*, b*, |Lab|^2, gradient energy, strong edge (0/1), skin-like (0/1), padding.
 class PixelFeaturesStage : public Stage {
  public:

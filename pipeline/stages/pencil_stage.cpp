@@ -6,6 +6,7 @@
 
 #include <boost/compute/types/fundamental.hpp>
 
+#include "pipeline/stages/reduce_stage.hpp"
 #include "pipeline/stages/stage_util.hpp"
 
 namespace pastel {
@@ -59,13 +60,10 @@ namespace {
 // The blurs of the tone run on images reduced by this (a box of factor x factor pixels): a σ-8 Gaussian needs
 // no more than a σ-2 one a quarter the size, bilinearly read back, at a sixteenth of the work.
 int tone_reduction(float sigma) { return std::max(1, static_cast<int>(sigma / 2.0f)); }
-ImageSize reduced(ImageSize size, int factor) {
-  return {(size.width + factor - 1) / factor, (size.height + factor - 1) / factor};
-}
 }  // namespace
 
 std::vector<BufferSpec> PencilToneStage::specs(const Blackboard&) const {
-  const auto small = reduced(size_, tone_reduction(options_.sigma));
+  const auto small = ReduceStage::reduced(size_, tone_reduction(options_.sigma));
   return {image_buffer("lic-toned", size_, sizeof(float), View::Gray),
           image_buffer("tone-lic-blurred", small, sizeof(float)), image_buffer("tone-luma-blurred", small, sizeof(float)),
           image_buffer("tone-scratch", small, sizeof(float))};
@@ -73,7 +71,7 @@ std::vector<BufferSpec> PencilToneStage::specs(const Blackboard&) const {
 
 void PencilToneStage::run(StageContext& context) {
   const int factor = tone_reduction(options_.sigma);
-  const auto small = reduced(size_, factor);
+  const auto small = ReduceStage::reduced(size_, factor);
   // The box of the reduction has variance (factor^2 - 1) / 12 in full-size pixels; the small blur adds the rest.
   const float box_variance = static_cast<float>(factor * factor - 1) / 12.0f;
   const float small_sigma = std::sqrt(std::max(options_.sigma * options_.sigma - box_variance, 0.0f)) / static_cast<float>(factor);

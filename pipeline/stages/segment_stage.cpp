@@ -22,7 +22,7 @@ std::vector<BufferSpec> SegmentBlurStage::specs(const Blackboard&) const {
 
 void SegmentBlurStage::run(StageContext& context) {
   // The blur runs on the 0..1 colour; the edge kernel scales differences to 0..255 units.
-  gaussian_blur(context, context.buffer("rgb"), context.buffer("segment-blur-scratch"),
+  gaussian_blur(context, context.buffer(input_), context.buffer("segment-blur-scratch"),
                 context.buffer("segment-blurred"), size_, options_.sigma, "float4");
 }
 
@@ -89,7 +89,7 @@ void SegmentSortStage::run(StageContext& context) {
 }
 
 std::vector<BufferSpec> SegmentUnionFindStage::specs(const Blackboard&) const {
-  return {image_buffer("labels", size_, sizeof(cl_uint), View::Labels)};
+  return {image_buffer(labels_, size_, sizeof(cl_uint), View::Labels)};
 }
 
 void SegmentUnionFindStage::run(StageContext& context) {
@@ -105,8 +105,25 @@ void SegmentUnionFindStage::run(StageContext& context) {
   std::uint32_t region_count = 0;
   context.host_work(
       [&] { *labels = felzenszwalb_from_sorted_edges(keys, ids, size_.width, size_.height, options_, &region_count); });
-  upload(context, "labels", *labels);
+  upload(context, labels_, *labels);
   context.board().put("region_count", region_count);
+  context.board().put(labels_, std::shared_ptr<const std::vector<std::uint32_t>>(labels));
+}
+
+std::vector<BufferSpec> SegmentExpandStage::specs(const Blackboard&) const {
+  return {image_buffer("labels", size_, sizeof(cl_uint), View::Labels)};
+}
+
+void SegmentExpandStage::run(StageContext& context) {
+  const auto& small = *context.board().get<std::shared_ptr<const std::vector<std::uint32_t>>>("segment-labels");
+  auto labels = std::make_shared<std::vector<std::uint32_t>>(size_.pixels());
+  context.host_work([&] {
+    for (int y = 0; y < size_.height; ++y)
+      for (int x = 0; x < size_.width; ++x)
+        (*labels)[static_cast<std::size_t>(y) * size_.width + x] =
+            small[static_cast<std::size_t>(y / factor_) * small_.width + x / factor_];
+  });
+  upload(context, "labels", *labels);
   context.board().put("labels", std::shared_ptr<const std::vector<std::uint32_t>>(labels));
 }
 

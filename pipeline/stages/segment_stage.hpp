@@ -1,4 +1,5 @@
 #pragma once
+#include <string>
 #include <boost/compute/event.hpp>
 #include <cstdint>
 #include <memory>
@@ -15,8 +16,11 @@ namespace pastel {
 // "rgb" -> "segment-blurred": Gaussian σ of the colour in 0..255 units.
 class SegmentBlurStage : public Stage {
  public:
-  SegmentBlurStage(ImageSize size, SegmentOptions options)
-      : Stage("segment-blur", {"rgb"}, {"segment-blurred", "segment-blur-scratch"}), size_(size), options_(options) {}
+  SegmentBlurStage(ImageSize size, SegmentOptions options, const std::string& input = "rgb")
+      : Stage("segment-blur", {input}, {"segment-blurred", "segment-blur-scratch"}),
+        size_(size),
+        options_(options),
+        input_(input) {}
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
   ParameterList parameters() const override { return {{"sigma", std::to_string(options_.sigma)}}; }
   void run(StageContext& context) override;
@@ -24,6 +28,7 @@ class SegmentBlurStage : public Stage {
  private:
   ImageSize size_;
   SegmentOptions options_;
+  std::string input_;
 };
 
 // "segment-blurred" -> "edge-keys", "edge-ids": 4 edges per pixel, quantized weights.
@@ -66,8 +71,9 @@ class SegmentSortStage : public Stage {
 // the device commands enqueued since; the inputs name the buffers so the order and lifetimes say so too.
 class SegmentUnionFindStage : public Stage {
  public:
-  SegmentUnionFindStage(ImageSize size, SegmentOptions options)
-      : Stage("segment-union-find", {"sorted-keys", "sorted-ids"}, {"labels"}), size_(size), options_(options) {}
+  // `labels`: the buffer and blackboard name of the result ("labels", or "segment-labels" when reduced).
+  SegmentUnionFindStage(ImageSize size, SegmentOptions options, const std::string& labels = "labels")
+      : Stage("segment-union-find", {"sorted-keys", "sorted-ids"}, {labels}), size_(size), options_(options), labels_(labels) {}
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
   ParameterList parameters() const override {
     return {{"k", std::to_string(options_.k)}, {"min_size", std::to_string(options_.min_size)}};
@@ -77,6 +83,21 @@ class SegmentUnionFindStage : public Stage {
  private:
   ImageSize size_;
   SegmentOptions options_;
+  std::string labels_;
+};
+
+// The labels of a reduced segmentation ("segment-labels", blackboard and buffer) carried to full size by
+// nearest pixel ("labels"): pixel (x, y) takes the label of box (x / factor, y / factor).
+class SegmentExpandStage : public Stage {
+ public:
+  SegmentExpandStage(ImageSize small, ImageSize size, int factor)
+      : Stage("segment-expand", {"segment-labels"}, {"labels"}), small_(small), size_(size), factor_(factor) {}
+  std::vector<BufferSpec> specs(const Blackboard& board) const override;
+  void run(StageContext& context) override;
+
+ private:
+  ImageSize small_, size_;
+  int factor_;
 };
 
 // The region table (host "regions" on the blackboard; "region-color" and "region-flow" for kernels) and the

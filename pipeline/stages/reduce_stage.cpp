@@ -1,0 +1,23 @@
+#include "pipeline/stages/reduce_stage.hpp"
+
+#include "pipeline/stages/stage_util.hpp"
+
+namespace pastel {
+
+ImageSize ReduceStage::reduced(ImageSize size, int factor) {
+  return {(size.width + factor - 1) / factor, (size.height + factor - 1) / factor};
+}
+
+std::vector<BufferSpec> ReduceStage::specs(const Blackboard&) const {
+  return {image_buffer(output_, small_size(), sizeof(float) * 4, View::Rgba)};
+}
+
+void ReduceStage::run(StageContext& context) {
+  const ImageSize small = small_size();
+  auto kernel = context.kernel("gradient.cl", "reduce_box", "-DPIXEL=float4");
+  kernel.set_args(context.buffer(input_), size_.width, size_.height, factor_, small.width, small.height,
+                  context.buffer(output_));
+  context.launch(kernel, static_cast<std::size_t>(small.width), static_cast<std::size_t>(small.height), 16, 4);
+}
+
+}  // namespace pastel
