@@ -33,6 +33,7 @@ struct RenderArguments {
   std::optional<int> along, across;
   std::optional<float> lambda1, lambda2, variation_threshold, outline, noise_min, tone;
   std::optional<int> lic_length;
+  std::optional<float> lic_step;
   std::string composite = "media";
   std::string outline_source = "lines";
   std::string palette = "artist-24";
@@ -74,11 +75,11 @@ int list_presets_command() {
                 s.spread_degrees, s.density, preset.origin.c_str());
   }
   std::cout << "\npencil presets (--style pencil, pencil-classic; min -1 is the region's mean)\n"
-               "name            lambda1 lambda2  min    T   lic  outline  tone  from\n";
+               "name            lambda1 lambda2  min    T   lic  step  outline  tone  from\n";
   for (const auto& preset : pencil_presets()) {
-    std::printf("%-15s %6g %7g %5g %4g %4d %7g %5g  %s\n", preset.name.c_str(), preset.lambda1, preset.lambda2,
-                preset.noise_min, preset.variation_threshold, preset.lic_steps, preset.outline, preset.tone,
-                preset.origin.c_str());
+    std::printf("%-15s %6g %7g %5g %4g %4d %5g %7g %5g  %s\n", preset.name.c_str(), preset.lambda1, preset.lambda2,
+                preset.noise_min, preset.variation_threshold, preset.lic_steps, preset.lic_step, preset.outline,
+                preset.tone, preset.origin.c_str());
   }
   return 0;
 }
@@ -155,6 +156,7 @@ void apply_pencil_arguments(const RenderArguments& args, Style style, StyleOptio
   if (args.variation_threshold) options.segment.variation_threshold = *args.variation_threshold;
   if (args.noise_min) options.pencil.noise.min1 = options.pencil.noise.min2 = *args.noise_min;
   if (args.lic_length) options.pencil.lic.steps = *args.lic_length;
+  if (args.lic_step) options.pencil.lic.step = *args.lic_step;
   if (args.outline) options.pencil.outline = *args.outline;
   if (args.tone) options.pencil.tone.strength = *args.tone;
   options.pencil.outline_source = parse_outline_source(args.outline_source);
@@ -331,7 +333,7 @@ int main(int argc, char** argv) {
   render->add_option("--noise-min", args.noise_min, "pencil: the dark noise level min1 = min2 (0..255; -1: the region's mean)");
   render->add_option("--variation-threshold", args.variation_threshold, "pencil: Sun & Huang's T for uniform region directions");
   render->add_option("--lic-length", args.lic_length, "pencil: LIC steps on each side of a pixel");
-  render->add_option("--lic-step", o.pencil.lic.step, "pencil: LIC step in pixels");
+  render->add_option("--lic-step", args.lic_step, "pencil: LIC step in pixels");
   render->add_option("--outline", args.outline, "pencil: darkness of the outlines (0: none)");
   render->add_option("--tone", args.tone,
                      "pencil: 0 keeps Sun & Huang's tone, 1 brings the hatching to the photo's (the preset's: "

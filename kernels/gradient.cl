@@ -16,9 +16,17 @@ __kernel void blur_pass(__global const PIXEL* src, __global PIXEL* dst, int widt
   const int y = get_global_id(1);
   if (x >= width || y >= height) return;
   PIXEL sum = (PIXEL)(0.0f);
-  for (int k = -radius; k <= radius; ++k) {
-    const int j = axis == 0 ? y * width + reflect_index(x + k, width) : reflect_index(y + k, height) * width + x;
-    sum += weights[k + radius] * src[j];
+  const int along = axis == 0 ? x : y, extent = axis == 0 ? width : height;
+  if (along >= radius && along + radius < extent) {
+    /* Away from the border no tap reflects: a plain strided loop the compiler vectorizes. */
+    const int stride = axis == 0 ? 1 : width;
+    int j = y * width + x - radius * stride;
+    for (int k = 0; k <= 2 * radius; ++k, j += stride) sum += weights[k] * src[j];
+  } else {
+    for (int k = -radius; k <= radius; ++k) {
+      const int j = axis == 0 ? y * width + reflect_index(x + k, width) : reflect_index(y + k, height) * width + x;
+      sum += weights[k + radius] * src[j];
+    }
   }
   dst[y * width + x] = sum;
 }

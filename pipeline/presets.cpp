@@ -43,9 +43,10 @@ const std::vector<PencilPreset>& pencil_presets() {
       // the photo's tone (further darkens the drawing but drowns fainter lines), and full-strength lines to
       // carry the contours over that tone: on seven photos ssim2 0.71, edge recall 0.93 at tone 0.6 and
       // outline 1 with pencil_lines(); 0.73 and 0.86 at tone 0.4 and outline 0.8, with weaker lines. Its
-      // regions only steer the hatching (directions, noise levels), so they are found at half size.
+      // regions only steer the hatching (directions, noise levels), so they are found at half size; its LIC
+      // takes 10 steps of 1.5 px, the paper's 15 px streak in two thirds of the samples (no visible change).
       {"pencil-drawn", "ours: Sun & Huang's values, hatching 0.6 of the way to the photo's tone, firm lines", 0.7f,
-       0.3f, -1.0f, 0.7f, 15, 1.0f, 0.6f, 2},
+       0.3f, -1.0f, 0.7f, 10, 1.0f, 0.6f, 2, 1.5f},
   };
   return table;
 }

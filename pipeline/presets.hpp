@@ -38,6 +38,7 @@ struct PencilPreset {
   float outline = 0.5f;
   float tone = 0.0f;  // how far the hatching follows the photo's tone (0: Sun & Huang's own)
   int segment_reduction = 1;  // SegmentOptions::reduction (1: the paper's full-size segmentation)
+  float lic_step = 1.0f;      // pixels per LIC step: the streak is lic_steps x lic_step long each way
 };
 
 const std::vector<Preset>& presets();

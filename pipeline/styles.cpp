@@ -47,6 +47,7 @@ void apply_pencil_preset(const PencilPreset& preset, StyleOptions& options) {
   options.segment.variation_threshold = preset.variation_threshold;
   options.pencil.noise.min1 = options.pencil.noise.min2 = preset.noise_min;
   options.pencil.lic.steps = preset.lic_steps;
+  options.pencil.lic.step = preset.lic_step;
   options.pencil.outline = preset.outline;
   options.pencil.tone.strength = preset.tone;
   options.segment.reduction = preset.segment_reduction;

@@ -1,18 +1,41 @@
 #include "pipeline/stages/composite_stage.hpp"
 
 #include <boost/compute/types/fundamental.hpp>
+#include <utility>
 
 #include "pipeline/stages/stage_util.hpp"
 
 namespace pastel {
 
+namespace {
+// The lattice points an octave's pixels interpolate between: x stretched by `stretch`, `scale` pixels apart,
+// one spare row and column for floating-point rounding.
+ImageSize paper_lattice(ImageSize size, float stretch, float scale) {
+  return {static_cast<int>(static_cast<float>(size.width - 1) * stretch / scale) + 3,
+          static_cast<int>(static_cast<float>(size.height - 1) / scale) + 3};
+}
+ImageSize fine_lattice(ImageSize size) { return paper_lattice(size, 0.8f, 2.0f); }
+ImageSize coarse_lattice(ImageSize size) { return paper_lattice(size, 0.7f, 9.0f); }
+}  // namespace
+
 std::vector<BufferSpec> PaperStage::specs(const Blackboard&) const {
-  return {image_buffer("paper", size_, sizeof(float), View::Gray)};
+  return {image_buffer("paper", size_, sizeof(float), View::Gray),
+          {"paper-fine-lattice", fine_lattice(size_).pixels() * sizeof(float)},
+          {"paper-coarse-lattice", coarse_lattice(size_).pixels() * sizeof(float)}};
 }
 
 void PaperStage::run(StageContext& context) {
+  auto lattice = context.kernel("composite.cl", "paper_lattice", "-DLAYERS=1");
+  const std::pair<const char*, ImageSize> octaves[2] = {{"paper-fine-lattice", fine_lattice(size_)},
+                                                         {"paper-coarse-lattice", coarse_lattice(size_)}};
+  for (cl_uint octave = 1; octave <= 2; ++octave) {
+    const auto& [name, points] = octaves[octave - 1];
+    lattice.set_args(seed_, octave, points.width, points.height, context.buffer(name));
+    context.launch(lattice, static_cast<std::size_t>(points.width), static_cast<std::size_t>(points.height), 64, 1);
+  }
   auto kernel = context.kernel("composite.cl", "paper_height", "-DLAYERS=1");
-  kernel.set_args(size_.width, size_.height, seed_, context.buffer("paper"));
+  kernel.set_args(size_.width, size_.height, context.buffer("paper-fine-lattice"), octaves[0].second.width,
+                  context.buffer("paper-coarse-lattice"), octaves[1].second.width, context.buffer("paper"));
   context.launch(kernel, static_cast<std::size_t>(size_.width), static_cast<std::size_t>(size_.height), 64, 1);
 }
 

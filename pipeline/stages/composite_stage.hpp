@@ -10,7 +10,8 @@ namespace pastel {
 // The procedural paper height field ("paper", mean 1/2).
 class PaperStage : public Stage {
  public:
-  PaperStage(ImageSize size, std::uint32_t seed) : Stage("paper", {}, {"paper"}), size_(size), seed_(seed) {}
+  PaperStage(ImageSize size, std::uint32_t seed)
+      : Stage("paper", {}, {"paper", "paper-fine-lattice", "paper-coarse-lattice"}), size_(size), seed_(seed) {}
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
   void run(StageContext& context) override;
 

@@ -49,10 +49,10 @@ void gaussian_blur(StageContext& context, compute::buffer& source, compute::buff
   const std::string options = "-DPIXEL=" + pixel_type;
   auto pass = context.kernel("gradient.cl", "blur_pass", options);
   pass.set_args(source, scratch, size.width, size.height, weight_buffer, radius, 0);
-  context.launch(pass, static_cast<std::size_t>(size.width), static_cast<std::size_t>(size.height));
+  context.launch(pass, static_cast<std::size_t>(size.width), static_cast<std::size_t>(size.height), 64, 1);
   // Arguments are captured at enqueue, so the same kernel object serves the second pass.
   pass.set_args(scratch, target, size.width, size.height, weight_buffer, radius, 1);
-  context.launch(pass, static_cast<std::size_t>(size.width), static_cast<std::size_t>(size.height));
+  context.launch(pass, static_cast<std::size_t>(size.width), static_cast<std::size_t>(size.height), 64, 1);
 }
 
 }  // namespace pastel
