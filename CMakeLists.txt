@@ -50,6 +50,7 @@ add_library(pastel_core
   host/device.cpp
   host/program_cache.cpp
   host/binary_cache.cpp
+  host/pocl_cache.cpp
   host/error.cpp
   pipeline/graph.cpp
   pipeline/image.cpp

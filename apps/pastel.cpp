@@ -11,8 +11,10 @@
 #include "apps/output_files.hpp"
 #include "apps/region_map.hpp"
 #include "apps/stage_dump.hpp"
+#include "host/binary_cache.hpp"
 #include "host/device.hpp"
 #include "host/error.hpp"
+#include "host/pocl_cache.hpp"
 #include "pipeline/auto_regions.hpp"
 #include "pipeline/styles.hpp"
 #include "pipeline/palette.hpp"
@@ -371,10 +373,12 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    if (*devices) return list_devices_command();
     if (*preset_list) return list_presets_command();
     if (*palette_list) return list_palettes_command();
-    if (*render) return render_command(args);
+    const PoclCacheGuard pocl_cache(BinaryCache().folder());
+    const int status = *devices ? list_devices_command() : render_command(args);
+    if (status == 0) pocl_cache.record();
+    return status;
   } catch (const std::exception& error) {
     std::cerr << "pastel: error: " << error.what() << "\n";
     return 1;

@@ -1,5 +1,6 @@
 #include "host/binary_cache.hpp"
 
+#include <algorithm>
 #include <cstdint>
 #include <cstdlib>
 #include <filesystem>
@@ -23,14 +24,18 @@ std::string default_folder() {
 }
 
 // FNV-1a, 64 bits: stable across builds and machines, unlike std::hash.
-std::uint64_t fnv1a(const std::string& text) {
+std::uint64_t fnv1a(const unsigned char* bytes, std::size_t size) {
   std::uint64_t hash = 14695981039346656037ull;
-  for (const unsigned char c : text) {
-    hash ^= c;
+  for (std::size_t i = 0; i < size; ++i) {
+    hash ^= bytes[i];
     hash *= 1099511628211ull;
   }
   return hash;
 }
+std::uint64_t fnv1a(const std::string& text) { return fnv1a(reinterpret_cast<const unsigned char*>(text.data()), text.size()); }
+
+// The file format's first bytes; a file written by an older format reads as damaged and is replaced.
+constexpr char kMagic[8] = {'P', 'A', 'S', 'T', 'E', 'L', 'C', '2'};
 
 }  // namespace
 
@@ -44,14 +49,34 @@ std::string BinaryCache::path(const std::string& key) const {
 
 std::optional<std::vector<unsigned char>> BinaryCache::load(const std::string& key) const {
   if (!enabled()) return std::nullopt;
-  std::ifstream file(path(key), std::ios::binary);
+  const std::string where = path(key);
+  std::ifstream file(where, std::ios::binary);
   if (!file) return std::nullopt;
-  std::uint64_t key_size = 0;
-  if (!file.read(reinterpret_cast<char*>(&key_size), sizeof(key_size)) || key_size != key.size()) return std::nullopt;
-  std::string stored(key.size(), '\0');
-  if (!file.read(stored.data(), static_cast<std::streamsize>(stored.size())) || stored != key) return std::nullopt;
-  std::vector<unsigned char> binary((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
-  if (binary.empty()) return std::nullopt;
+  const auto verified = [&]() -> std::optional<std::vector<unsigned char>> {
+    char magic[sizeof(kMagic)];
+    std::uint64_t key_size = 0, size = 0, checksum = 0;
+    if (!file.read(magic, sizeof(magic)) || !std::equal(magic, magic + sizeof(magic), kMagic)) return std::nullopt;
+    if (!file.read(reinterpret_cast<char*>(&key_size), sizeof(key_size)) || key_size != key.size()) return std::nullopt;
+    std::string stored(key.size(), '\0');
+    if (!file.read(stored.data(), static_cast<std::streamsize>(stored.size())) || stored != key) return std::nullopt;
+    if (!file.read(reinterpret_cast<char*>(&size), sizeof(size)) || !file.read(reinterpret_cast<char*>(&checksum), sizeof(checksum)))
+      return std::nullopt;
+    // The length is checked against the file before anything that large is allocated.
+    const auto at = file.tellg();
+    file.seekg(0, std::ios::end);
+    if (size == 0 || static_cast<std::uint64_t>(file.tellg() - at) != size) return std::nullopt;
+    file.seekg(at);
+    std::vector<unsigned char> binary(size);
+    if (!file.read(reinterpret_cast<char*>(binary.data()), static_cast<std::streamsize>(size))) return std::nullopt;
+    if (fnv1a(binary.data(), binary.size()) != checksum) return std::nullopt;
+    return binary;
+  };
+  auto binary = verified();
+  if (!binary) {
+    file.close();
+    std::error_code error;
+    fs::remove(where, error);
+  }
   return binary;
 }
 
@@ -63,11 +88,16 @@ void BinaryCache::store(const std::string& key, const std::vector<unsigned char>
   const std::string temporary = target + "." + std::to_string(std::random_device{}()) + ".partial";
   {
     std::ofstream file(temporary, std::ios::binary);
-    const std::uint64_t key_size = key.size();
+    const std::uint64_t key_size = key.size(), size = binary.size(), checksum = fnv1a(binary.data(), binary.size());
+    file.write(kMagic, sizeof(kMagic));
     file.write(reinterpret_cast<const char*>(&key_size), sizeof(key_size));
     file.write(key.data(), static_cast<std::streamsize>(key.size()));
+    file.write(reinterpret_cast<const char*>(&size), sizeof(size));
+    file.write(reinterpret_cast<const char*>(&checksum), sizeof(checksum));
     file.write(reinterpret_cast<const char*>(binary.data()), static_cast<std::streamsize>(binary.size()));
+    file.flush();
     if (!file) {
+      file.close();
       fs::remove(temporary, error);
       return;
     }

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <functional>
 #include <fstream>
 
 #include "host/binary_cache.hpp"
@@ -37,14 +38,29 @@ TEST(BinaryCache, KeepsABinaryUnderItsExactKey) {
   EXPECT_FALSE(BinaryCache("").load("device\nsource").has_value());
 }
 
-TEST(BinaryCache, ADamagedFileIsAMiss) {
+// Every kind of damage reads as a miss and removes the file, so the next store writes a good one.
+TEST(BinaryCache, ADamagedFileIsAMissAndIsReplaced) {
   TemporaryFolder folder;
   const BinaryCache cache(folder.path.string());
-  cache.store("key", {9, 9, 9});
-  for (const auto& entry : fs::directory_iterator(folder.path)) {
-    std::ofstream(entry.path(), std::ios::binary | std::ios::trunc) << "short";
+  const std::vector<unsigned char> binary{9, 8, 7, 6, 5, 4, 3, 2, 1};
+  const auto only_file = [&] { return fs::directory_iterator(folder.path)->path(); };
+  const std::vector<std::pair<std::string, std::function<void(const fs::path&)>>> damages{
+      {"truncated", [](const fs::path& file) { fs::resize_file(file, fs::file_size(file) - 3); }},
+      {"same length, one byte flipped", [](const fs::path& file) {
+         std::fstream f(file, std::ios::binary | std::ios::in | std::ios::out);
+         f.seekp(-2, std::ios::end);
+         f.put('\x7f');
+       }},
+      {"grown", [](const fs::path& file) { std::ofstream(file, std::ios::binary | std::ios::app) << "tail"; }},
+      {"another format", [](const fs::path& file) { std::ofstream(file, std::ios::binary | std::ios::trunc) << "short"; }}};
+  for (const auto& [what, damage] : damages) {
+    cache.store("key", binary);
+    damage(only_file());
+    EXPECT_FALSE(cache.load("key").has_value()) << what;
+    EXPECT_TRUE(fs::is_empty(folder.path)) << what << ": the damaged file is removed";
+    cache.store("key", binary);
+    EXPECT_EQ(cache.load("key"), binary) << what;
   }
-  EXPECT_FALSE(cache.load("key").has_value());
 }
 
 TEST(BinaryCache, ASecondContextBuildsTheProgramFromDisk) {

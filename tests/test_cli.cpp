@@ -39,9 +39,11 @@ class Cli : public ::testing::Test {
 
   std::string path(const std::string& name) const { return (dir_ / name).string(); }
 
-  Result run(const std::string& arguments) const {
+  // `environment`: `env` arguments for the tool's process (NAME=value, -u NAME).
+  Result run(const std::string& arguments, const std::string& environment = "") const {
     const std::string out = path("stdout.txt"), err = path("stderr.txt");
-    const std::string command = std::string(PASTEL_CLI) + " " + arguments + " >" + out + " 2>" + err;
+    const std::string command = (environment.empty() ? "" : "env " + environment + " ") + std::string(PASTEL_CLI) + " " +
+                                arguments + " >" + out + " 2>" + err;
     const int raw = std::system(command.c_str());
     const auto slurp = [](const std::string& file) {
       std::ifstream in(file);
@@ -125,6 +127,45 @@ TEST_F(Cli, RendersEveryStyleAndDumpsItsStages) {
   }
   EXPECT_TRUE(fs::exists(path("dump-charcoal/noise-0-density.png")));
   EXPECT_FALSE(fs::exists(path("dump-charcoal/noise-1-density.png"))) << "charcoal has one layer";
+}
+
+// Damaged caches are found and rebuilt: program binaries corrupted in place (same length) or cut short, and
+// PoCL's own bitcode and shared objects cut short (PoCL aborts on those when it loads them). The same
+// picture, exit 0, nothing printed.
+TEST_F(Cli, RebuildsDamagedProgramAndPoclCaches) {
+  const std::string cache = path("cache");
+  const std::string environment = "-u POCL_CACHE_DIR PASTEL_CACHE_DIR=" + cache;
+  const std::string render = "render " + path("photo.png") + " --style pencil -o ";
+  const auto first = run(render + path("first.png"), environment);
+  ASSERT_EQ(first.status, 0) << first.err;
+  std::size_t binaries = 0, pocl_files = 0;
+  for (const auto& entry : fs::recursive_directory_iterator(cache)) {
+    if (!entry.is_regular_file()) continue;
+    const auto size = entry.file_size();
+    const auto extension = entry.path().extension();
+    if (extension == ".bin" && ++binaries % 2 == 1) {
+      std::fstream file(entry.path(), std::ios::binary | std::ios::in | std::ios::out);
+      file.seekg(static_cast<std::streamoff>(size - 1));
+      const char last = static_cast<char>(file.get());
+      file.seekp(static_cast<std::streamoff>(size - 1));
+      file.put(static_cast<char>(last ^ 0x5a));
+    } else if (extension == ".bin") {
+      fs::resize_file(entry.path(), size / 2);
+    } else if (extension == ".so" || extension == ".bc") {
+      ++pocl_files;
+      fs::resize_file(entry.path(), std::min<std::uintmax_t>(size, 100));
+    }
+  }
+  ASSERT_GE(binaries, 2u);
+  ASSERT_GE(pocl_files, 2u) << "PoCL's cache is under the tool's own";
+  const auto again = run(render + path("again.png"), environment);
+  EXPECT_EQ(again.status, 0) << again.err;
+  EXPECT_EQ(again.err, "");
+  const auto bytes = [](const std::string& file) {
+    std::ifstream in(file, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  };
+  EXPECT_EQ(bytes(path("again.png")), bytes(path("first.png")));
 }
 
 TEST_F(Cli, ColoredPencilTakesPalettesHatchingBoundariesAndUserPairs) {
