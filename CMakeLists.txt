@@ -51,6 +51,7 @@ add_library(pastel_core
   host/program_cache.cpp
   host/binary_cache.cpp
   host/pocl_cache.cpp
+  host/memory_budget.cpp
   host/error.cpp
   pipeline/graph.cpp
   pipeline/image.cpp
@@ -86,7 +87,7 @@ target_include_directories(pastel_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${Boos
 target_include_directories(pastel_core SYSTEM PUBLIC ${Boost_INCLUDE_DIRS})
 target_link_libraries(pastel_core PUBLIC OpenCL::OpenCL pastel_kernels Threads::Threads)
 
-add_library(pastel_io apps/image_io.cpp)
+add_library(pastel_io apps/image_io.cpp apps/image_header.cpp)
 target_include_directories(pastel_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(pastel_io PUBLIC pastel_core ${OpenCV_LIBS})
 

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 
+#include "apps/image_header.hpp"
 #include "apps/image_io.hpp"
 #include "apps/output_files.hpp"
 #include "apps/region_map.hpp"
@@ -14,6 +15,7 @@
 #include "host/binary_cache.hpp"
 #include "host/device.hpp"
 #include "host/error.hpp"
+#include "host/memory_budget.hpp"
 #include "host/pocl_cache.hpp"
 #include "pipeline/auto_regions.hpp"
 #include "pipeline/styles.hpp"
@@ -231,7 +233,23 @@ int render_command(RenderArguments& args) {
 
   Runtime runtime(args.device);
   if (args.memory_limit_mib > 0.0) runtime.set_memory_limit(static_cast<std::size_t>(args.memory_limit_mib * 1048576.0));
+  // An image too large for this run's memory is refused from its header, before anything is decoded.
+  const auto per_pixel = memory_per_pixel(style);
+  const std::size_t host_memory = available_memory();
+  const auto check_size = [&](ImageSize size) {
+    const auto pixels = static_cast<double>(size.width) * static_cast<double>(size.height);
+    const double device = pixels * static_cast<double>(per_pixel.device), host = pixels * static_cast<double>(per_pixel.host);
+    const auto mib = [](double bytes) { return std::to_string(static_cast<long long>(bytes / 1048576.0)) + " MiB"; };
+    if (device > static_cast<double>(runtime.memory_limit()) || (host_memory > 0 && host > static_cast<double>(host_memory))) {
+      throw Error("input '" + args.input + "': " + std::to_string(size.width) + "x" + std::to_string(size.height) +
+                  " pixels would need about " + mib(device) + " of device and " + mib(host) + " of host memory for " +
+                  args.style + ", more than this run may use (" + mib(static_cast<double>(runtime.memory_limit())) +
+                  " and " + mib(static_cast<double>(host_memory)) + "); use a smaller image");
+    }
+  };
+  if (const auto declared = read_image_size(args.input)) check_size(*declared);
   auto image = std::make_shared<RawImage>(load_image(args.input));
+  check_size(image->size);
   if (strokes_style) options.stroke_scale = args.stroke_scale.value_or(automatic_stroke_scale(image->size));
   AutoRegions analysis;
   if (automatic) {

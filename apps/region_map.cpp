@@ -75,7 +75,7 @@ StrokeParams stroke_from_json(const nlohmann::json& entry, const std::string& wh
 
 RegionAssignment load_region_map(const std::string& map_path, const std::string& json_path, ImageSize expected,
                                  const StrokeParams& fallback) {
-  require_regular_file(json_path, "region presets");
+  require_regular_file(json_path, "region presets", kMaxTextFileBytes);
   require_regular_file(map_path, "region map");
   std::ifstream json_file(json_path);
   if (!json_file) throw Error("region presets '" + json_path + "' cannot be read");

@@ -5,6 +5,7 @@
 #include <cctype>
 
 #include "host/error.hpp"
+#include "host/memory_budget.hpp"
 
 namespace pastel {
 namespace compute = boost::compute;
@@ -96,6 +97,9 @@ Runtime::Runtime(const compute::device& device)
       context_(device),
       queue_(context_, device, compute::command_queue::enable_profiling),
       programs_(context_),
-      memory_limit_(device.global_memory_size()) {}
+      memory_limit_(device.global_memory_size()) {
+  const std::size_t available = available_memory();
+  if ((device.type() & CL_DEVICE_TYPE_CPU) && available > 0) memory_limit_ = std::min(memory_limit_, available / 4 * 3);
+}
 
 }  // namespace pastel

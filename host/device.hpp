@@ -33,8 +33,9 @@ class Runtime {
   boost::compute::context& context() { return context_; }
   boost::compute::command_queue& queue() { return queue_; }
   ProgramCache& programs() { return programs_; }
-  // Device memory the executor may allocate: the device's own size unless lowered (to try how a smaller
-  // device copes with an image).
+  // Device memory the executor may allocate: the device's own size, and on a CPU device (whose "global
+  // memory" PoCL reports as all of RAM, shared with the host's own copies) at most three quarters of the
+  // memory available now; lower when set (to try how a smaller device copes with an image).
   std::size_t memory_limit() const { return memory_limit_; }
   void set_memory_limit(std::size_t bytes) { memory_limit_ = std::min<std::size_t>(bytes, memory_limit_); }
 

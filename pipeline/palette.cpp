@@ -77,7 +77,7 @@ Palette parse_gpl(std::istream& in, const std::string& source) {
 }
 
 Palette read_gpl(const std::string& path) {
-  require_regular_file(path, "palette");
+  require_regular_file(path, "palette", kMaxTextFileBytes);
   std::ifstream in(path);
   if (!in) throw Error("palette '" + path + "' cannot be read");
   return parse_gpl(in, path);

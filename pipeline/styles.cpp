@@ -37,6 +37,22 @@ float default_line_strength(Style style) {
   return style == Style::Charcoal || style == Style::ColoredPencil ? 0.5f : 0.0f;
 }
 
+MemoryPerPixel memory_per_pixel(Style style) {
+  switch (style) {
+    case Style::Pastel:
+      return {560, 64};
+    case Style::Charcoal:
+      return {370, 64};
+    case Style::Pencil:
+      return {120, 64};
+    case Style::PencilClassic:
+      return {160, 64};
+    case Style::ColoredPencil:
+      return {170, 64};
+  }
+  return {};
+}
+
 const PencilPreset& default_pencil_preset(Style style) {
   return find_pencil_preset(style == Style::PencilClassic ? "pencil-classic" : "pencil-drawn");
 }

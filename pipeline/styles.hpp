@@ -94,6 +94,15 @@ const PencilPreset& default_pencil_preset(Style style);
 // Sets the options a pencil preset holds.
 void apply_pencil_preset(const PencilPreset& preset, StyleOptions& options);
 
+// What a render of the style holds per pixel at its peak, on the device and on the host: the device figures
+// are the executor's peak at 1024x678 (pastel with its automatic strokes 495 B, charcoal 323, pencil 102,
+// pencil-classic 141, colored pencil 143) with some margin; the host keeps the decoded photo, the picture
+// read back and its encoding.
+struct MemoryPerPixel {
+  std::size_t device = 0, host = 64;
+};
+MemoryPerPixel memory_per_pixel(Style style);
+
 // Throws pastel::Error for options out of range.
 void validate(const StyleOptions& options, ImageSize size);
 

@@ -168,6 +168,20 @@ TEST_F(Cli, RebuildsDamagedProgramAndPoclCaches) {
   EXPECT_EQ(bytes(path("again.png")), bytes(path("first.png")));
 }
 
+// An image too large for the memory this run may use is refused from its header, before it is decoded: a
+// PNG that declares 30000 x 30000 pixels (its pixel data cut short, as nothing reads it).
+TEST_F(Cli, RefusesAnImageTooLargeForMemoryFromItsHeader) {
+  const auto be32 = [](std::uint32_t v) {
+    return std::string{static_cast<char>(v >> 24), static_cast<char>(v >> 16), static_cast<char>(v >> 8), static_cast<char>(v)};
+  };
+  std::ofstream(path("huge.png"), std::ios::binary) << std::string("\x89PNG\r\n\x1a\n", 8) << be32(13) << "IHDR" << be32(30000)
+                                                    << be32(30000) << std::string("\x08\x00\x00\x00\x00", 5) << be32(0);
+  expect_refused("render " + path("huge.png") + " -o " + path("out.png"), "30000x30000 pixels would need about");
+  // Every style, and a small run against a lowered device limit.
+  expect_refused("render " + path("huge.png") + " -o " + path("out.png") + " --style pencil", "for pencil, more than");
+  expect_refused("render " + path("photo.png") + " -o " + path("out.png") + " --device-memory-limit 0.5", "64x48 pixels would need");
+}
+
 TEST_F(Cli, ColoredPencilTakesPalettesHatchingBoundariesAndUserPairs) {
   std::ofstream(path("garden.gpl")) << "GIMP Palette\nName: garden\n255 0 0 poppy\n0 128 0 leaf\n250 220 40 sun\n";
   for (const std::string& extra : std::vector<std::string>{"--palette basic-12 --hatch-angle 0",
@@ -431,7 +445,7 @@ TEST_F(Cli, RefusesBadInputsCleanly) {
   std::ofstream(path("truncated.png"), std::ios::binary) << whole.substr(0, whole.size() / 2);
   expect_refused("render " + path("truncated.png") + out, "not an image");
   expect_refused("render " + dir_.string() + out, "is a folder");
-  expect_refused("render " + photo + out + " --device-memory-limit 0.05", "more memory than device");
+  expect_refused("render " + photo + out + " --device-memory-limit 0.05", "would need about");
   expect_refused("render " + photo + out + " --preset nope", "unknown preset 'nope'");
   expect_refused("render " + photo + out + " --device no-such-device", "no OpenCL device matches");
   expect_refused("render " + photo + out + " --device 99", "out of range");
@@ -444,6 +458,9 @@ TEST_F(Cli, RefusesBadInputsCleanly) {
   // An empty value is no value, for every option that takes one.
   for (const char* option : {"--grain", "--hue-prior", "--style", "--seg-k", "--tau", "--along", "--palette", "--lines", "--tone"})
     expect_refused("render " + photo + out + " " + option + " ''", std::string(option) + ": empty value");
+  // A palette or region JSON far larger than any real one is refused before it is read.
+  std::ofstream(path("big.gpl")) << "GIMP Palette\n" << std::string(2 << 20, '#');
+  expect_refused("render " + photo + out + " --style colored-pencil --palette " + path("big.gpl"), "KiB such a file may have");
   for (const char* value : {"-1", "nan", "inf", "4.5"})
     expect_refused("render " + photo + out + " --style colored-pencil --hue-prior " + value, "--hue-prior must be in [0, 4]");
   expect_refused("render " + photo + out + " -l 0", "stroke length");

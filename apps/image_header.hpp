@@ -1,0 +1,14 @@
+#pragma once
+#include <optional>
+#include <string>
+
+#include "pipeline/image.hpp"
+
+namespace pastel {
+
+// The width and height an image file declares, read from its header alone (PNG's IHDR, a JPEG's start of
+// frame, a TIFF's first directory, a BMP's info header), so a huge image is refused before anything is
+// decoded or allocated. Nothing for other formats, or a header that cannot be read: the decoder decides.
+std::optional<ImageSize> read_image_size(const std::string& path);
+
+}  // namespace pastel
