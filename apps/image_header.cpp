@@ -4,6 +4,7 @@
 #include <array>
 #include <cstdint>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 
 namespace pastel {
@@ -79,6 +80,9 @@ std::optional<ImageSize> tiff_size(std::ifstream& file, bool little) {
 }  // namespace
 
 std::optional<ImageSize> read_image_size(const std::string& path) {
+  // Only a regular file: opening a FIFO would block (load_image refuses the others with a message).
+  std::error_code error;
+  if (!std::filesystem::is_regular_file(path, error)) return std::nullopt;
   std::ifstream file(path, std::ios::binary);
   std::array<unsigned char, 26> head{};
   if (!file.read(reinterpret_cast<char*>(head.data()), static_cast<std::streamsize>(head.size()))) return std::nullopt;

@@ -8,7 +8,8 @@ namespace pastel {
 
 // The width and height an image file declares, read from its header alone (PNG's IHDR, a JPEG's start of
 // frame, a TIFF's first directory, a BMP's info header), so a huge image is refused before anything is
-// decoded or allocated. Nothing for other formats, or a header that cannot be read: the decoder decides.
+// decoded or allocated. Nothing for other formats, a header that cannot be read or a file that is not a
+// regular one: the decoder (or the loader's own checks) decides.
 std::optional<ImageSize> read_image_size(const std::string& path);
 
 }  // namespace pastel

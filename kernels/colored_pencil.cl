@@ -28,19 +28,20 @@ inline pastel_duotone region_gamut(__global const float4* gamuts, uint region) {
   return d;
 }
 
-/* errors[((region * colours + first) * colours + second) * transparencies + t] = the weighted mean over the
- * region's colours (samples[COLORS * region + k] = X, Y, Z, weight, L, a, b, 0) of the error of the low-passed
- * drawing (pastel_lowpass_error). first == second is no pair and scores infinity. Built with -D COLORS=n
- * only: the other kernels of this file do not need it. */
+/* For the regions first_region .. first_region + regions - 1 (one chunk of the search),
+ * errors[(((region - first_region) * colours + first) * colours + second) * transparencies + t] = the weighted
+ * mean over the region's colours (samples[COLORS * region + k] = X, Y, Z, weight, L, a, b, 0) of the error of
+ * the low-passed drawing (pastel_lowpass_error). first == second is no pair and scores infinity. Built with
+ * -D COLORS=n only: the other kernels of this file do not need it. */
 #ifdef COLORS
-__kernel void pair_errors(__global const float8* samples, int regions, __global const float4* pair_gamuts, int colours,
-                          int transparency_count, float variance_weight, __global float* errors) {
+__kernel void pair_errors(__global const float8* samples, int first_region, int regions, __global const float4* pair_gamuts,
+                          int colours, int transparency_count, float variance_weight, __global float* errors) {
   const int id = get_global_id(0);
   if (id >= regions * colours * colours * transparency_count) return;
   const int t = id % transparency_count;
   const int second = (id / transparency_count) % colours;
   const int first = (id / (transparency_count * colours)) % colours;
-  const int region = id / (transparency_count * colours * colours);
+  const int region = first_region + id / (transparency_count * colours * colours);
   if (first == second) {
     errors[id] = INFINITY;
     return;

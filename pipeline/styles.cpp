@@ -121,6 +121,8 @@ void validate(const StyleOptions& options, ImageSize size) {
   require(colored.palette.pencils.size() >= 2 && colored.palette.pencils.size() <= 64,
           "a palette needs 2 to 64 colours");
   require(!colored.search.transparencies.empty(), "at least one transparency");
+  // Each one multiplies the search: 8 keep a 24-pencil search within seconds.
+  require(colored.search.transparencies.size() <= 8, "--transparency takes at most 8 values");
   for (float t : colored.search.transparencies)
     require(t > 0.0f && t < 1.0f, "--transparency values must be in (0, 1)");
   require(colored.search.hue_prior >= 0.0f && colored.search.hue_prior <= 4.0f, "--hue-prior must be in [0, 4]");

@@ -458,6 +458,8 @@ TEST_F(Cli, RefusesBadInputsCleanly) {
   // An empty value is no value, for every option that takes one.
   for (const char* option : {"--grain", "--hue-prior", "--style", "--seg-k", "--tau", "--along", "--palette", "--lines", "--tone"})
     expect_refused("render " + photo + out + " " + option + " ''", std::string(option) + ": empty value");
+  expect_refused("render " + photo + out + " --style colored-pencil --transparency 0.1,0.2,0.3,0.4,0.5,0.6,0.7,0.8,0.9",
+                 "--transparency takes at most 8 values");
   // A palette or region JSON far larger than any real one is refused before it is read.
   std::ofstream(path("big.gpl")) << "GIMP Palette\n" << std::string(2 << 20, '#');
   expect_refused("render " + photo + out + " --style colored-pencil --palette " + path("big.gpl"), "KiB such a file may have");

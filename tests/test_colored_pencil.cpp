@@ -343,6 +343,26 @@ TEST(ColorSearch, ScoresEveryPairAsTheBruteForceOracle) {
   }
 }
 
+// Scored a few regions per launch, the search chooses exactly what it chooses in one launch.
+TEST(ColorSearch, ChunksOfRegionsChooseAsOneLaunch) {
+  Fresh fresh;
+  const Palette palette = find_palette("artist-24");
+  std::vector<std::array<float, 3>> bases;
+  for (int r = 0; r < 7; ++r) bases.push_back({fresh.uniform(), fresh.uniform(), fresh.uniform()});
+  const auto photo = photo_regions(fresh, bases);
+  const ColorSearchOptions whole;
+  ColorSearchOptions chunked;
+  chunked.candidates_per_launch = 3 * 24 * 24 * 2 - 5;  // two regions per launch, the last launch one
+  const auto a = search(photo.size, photo.rgb, photo.labels, photo.regions, palette, whole);
+  const auto b = search(photo.size, photo.rgb, photo.labels, photo.regions, palette, chunked);
+  for (int r = 0; r < photo.regions; ++r) {
+    EXPECT_EQ(a[r].bottom, b[r].bottom) << r;
+    EXPECT_EQ(a[r].top, b[r].top) << r;
+    EXPECT_EQ(a[r].transparency, b[r].transparency) << r;
+    EXPECT_EQ(a[r].error, b[r].error) << r;
+  }
+}
+
 // The colored-pencil issue's failure: pairs that average to a region's colour with pencils of another hue
 // (purple on an orange, green on a steel grey). With the hue prior every pencil drawn on a region with a hue,
 // however faint, is near-neutral or within 60 degrees of it, and a grey region gets near-neutral pencils only.

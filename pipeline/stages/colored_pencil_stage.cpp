@@ -14,12 +14,17 @@ namespace pastel {
 
 namespace {
 km::pastel_vec3 vec(const std::array<float, 3>& c) { return km::pastel_vec3_make(c[0], c[1], c[2]); }
+
+std::size_t chunk_regions(std::size_t candidates_per_launch, std::size_t per_region) {
+  return std::max<std::size_t>(1, candidates_per_launch / per_region);
+}
 }  // namespace
 
 std::vector<BufferSpec> ColorSearchStage::specs(const Blackboard& board) const {
   const std::size_t regions = board.get<std::uint32_t>("region_count");
   const std::size_t colours = palette_.pencils.size();
-  const std::size_t candidates = regions * colours * colours * options_.transparencies.size();
+  const std::size_t per_region = colours * colours * options_.transparencies.size();
+  const std::size_t candidates = std::min(regions, chunk_regions(options_.candidates_per_launch, per_region)) * per_region;
   return {{"pencil-pair-gamuts", colours * colours * options_.transparencies.size() * 5 * sizeof(float) * 4},
           {"pencil-samples", regions * static_cast<std::size_t>(std::max(1, std::min(options_.colors_per_region, options_.samples_per_region))) * sizeof(float) * 8},
           {"pencil-errors", candidates * sizeof(float)},
@@ -86,14 +91,6 @@ void ColorSearchStage::run(StageContext& context) {
   upload(context, "pencil-pair-gamuts", gamuts);
   upload(context, "pencil-samples", samples);
 
-  const std::size_t candidates = static_cast<std::size_t>(regions) * colours * colours * transparencies;
-  const std::string defines = std::string(options_.fit_gamut ? "-DFIT_GAMUT " : "") + "-DCOLORS=" + std::to_string(width);
-  auto kernel = context.kernel("colored_pencil.cl", "pair_errors", defines);
-  kernel.set_args(context.buffer("pencil-samples"), static_cast<int>(regions), context.buffer("pencil-pair-gamuts"), colours,
-                  transparencies, options_.variance_weight, context.buffer("pencil-errors"));
-  context.launch(kernel, candidates);
-  const auto errors = download<float>(context, "pencil-errors", candidates);
-
   // Each segmentation region takes the pencils of the user row most of its pixels are in.
   std::vector<std::vector<int>> allowed(regions);
   if (options_.region_map) {
@@ -108,26 +105,50 @@ void ColorSearchStage::run(StageContext& context) {
   }
   std::vector<km::pastel_vec3> pencil_lab(static_cast<std::size_t>(colours));
   for (int c = 0; c < colours; ++c) pencil_lab[c] = km::pastel_xyz_to_lab(km::pastel_srgb_to_xyz(vec(palette_.pencils[c].srgb)));
+  // Scored in chunks of regions; each region's winner, with the hue prior, chosen as its chunk comes back.
+  const std::size_t per_region = static_cast<std::size_t>(colours) * colours * transparencies;
+  const std::size_t chunk = chunk_regions(options_.candidates_per_launch, per_region);
+  const std::string defines = std::string(options_.fit_gamut ? "-DFIT_GAMUT " : "") + "-DCOLORS=" + std::to_string(width);
+  auto kernel = context.kernel("colored_pencil.cl", "pair_errors", defines);
+  std::vector<std::array<int, 3>> winner(regions);
+  std::vector<float> winner_score(regions);
+  std::vector<float> hue_cost(static_cast<std::size_t>(colours));
+  for (std::size_t begin = 0; begin < regions; begin += chunk) {
+    const std::size_t count = std::min<std::size_t>(chunk, regions - begin);
+    kernel.set_args(context.buffer("pencil-samples"), static_cast<int>(begin), static_cast<int>(count),
+                    context.buffer("pencil-pair-gamuts"), colours, transparencies, options_.variance_weight,
+                    context.buffer("pencil-errors"));
+    context.launch(kernel, count * per_region);
+    const auto errors = download<float>(context, "pencil-errors", count * per_region);
+    context.host_work([&] {
+      for (std::size_t r = begin; r < begin + count; ++r) {
+        const auto& mine = allowed[r];
+        const auto permitted = [&](int c) { return mine.empty() || std::find(mine.begin(), mine.end(), c) != mine.end(); };
+        for (int c = 0; c < colours; ++c) hue_cost[c] = 0.5f * options_.hue_prior * km::pastel_hue_mismatch(region_lab[r], pencil_lab[c]);
+        float best = std::numeric_limits<float>::infinity();
+        std::array<int, 3> choice{0, 1, 0};
+        // The first minimum in (first, second, transparency) order: ties go to the lowest indices.
+        for (int first = 0; first < colours; ++first)
+          for (int second = 0; second < colours; ++second)
+            for (int t = 0; t < transparencies; ++t) {
+              if (first == second || !permitted(first) || !permitted(second)) continue;
+              const float e = errors[(((r - begin) * colours + first) * colours + second) * transparencies + t] +
+                              hue_cost[first] + hue_cost[second];
+              if (e < best) best = e, choice = {first, second, t};
+            }
+        winner[r] = choice;
+        winner_score[r] = best;
+      }
+    });
+  }
+
   auto pairs = std::make_shared<std::vector<PencilPair>>(regions);
   std::vector<float> pair_table(4 * static_cast<std::size_t>(regions));
   std::vector<float> gamut_table(20 * static_cast<std::size_t>(regions));
   context.host_work([&] {
-    std::vector<float> hue_cost(static_cast<std::size_t>(colours));
     for (std::uint32_t r = 0; r < regions; ++r) {
-      const auto& mine = allowed[r];
-      const auto permitted = [&](int c) { return mine.empty() || std::find(mine.begin(), mine.end(), c) != mine.end(); };
-      for (int c = 0; c < colours; ++c) hue_cost[c] = 0.5f * options_.hue_prior * km::pastel_hue_mismatch(region_lab[r], pencil_lab[c]);
-      float best = std::numeric_limits<float>::infinity();
-      int best_first = 0, best_second = 1, best_t = 0;
-      // The first minimum in (first, second, transparency) order: ties go to the lowest indices.
-      for (int first = 0; first < colours; ++first)
-        for (int second = 0; second < colours; ++second)
-          for (int t = 0; t < transparencies; ++t) {
-            if (first == second || !permitted(first) || !permitted(second)) continue;
-            const float e = errors[((static_cast<std::size_t>(r) * colours + first) * colours + second) * transparencies + t] +
-                            hue_cost[first] + hue_cost[second];
-            if (e < best) best = e, best_first = first, best_second = second, best_t = t;
-          }
+      const auto [best_first, best_second, best_t] = winner[r];
+      const float best = winner_score[r];
       // The winner's total densities order the layers: the denser pencil goes below.
       const float transparency = options_.transparencies[static_cast<std::size_t>(best_t)];
       const auto g = km::pastel_pair_gamut(vec(palette_.pencils[best_first].srgb), vec(palette_.pencils[best_second].srgb), transparency);

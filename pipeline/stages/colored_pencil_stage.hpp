@@ -29,6 +29,10 @@ struct ColorSearchOptions {
   // with the region's mean colour, so pencils near the hue one sees win over an odd mix that averages to
   // it. 0: colour error only.
   float hue_prior = 1.0f;
+  // The search scores at most this many candidates per launch (16 MiB of errors on the device and the host),
+  // region by region, whatever the palette and the number of regions: a 64-pencil set over 100 000 tiny
+  // regions would otherwise need 3 GiB at once.
+  std::size_t candidates_per_launch = std::size_t{1} << 22;
   // With a user region map (per pixel, a row): per row, the pencils (palette indices) its segmentation
   // regions may use; empty: all. Two pencils fix the pair; the search still picks order and transparency.
   std::shared_ptr<const std::vector<unsigned char>> region_map;
