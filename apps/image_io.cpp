@@ -25,6 +25,9 @@ RawImage load_image(const std::string& path) {
     mat.release();
   }
   if (mat.empty()) throw Error("input '" + path + "' is not an image OpenCV can decode (or it is empty)");
+  if ((mat.depth() == CV_32F || mat.depth() == CV_64F) && !cv::checkRange(mat)) {
+    throw Error("input '" + path + "' has NaN or infinite samples");
+  }
   if (mat.depth() == CV_8S || mat.depth() == CV_16S || mat.depth() == CV_32S || mat.depth() == CV_64F) {
     mat.convertTo(mat, CV_32F, mat.depth() == CV_64F ? 1.0 : 1.0 / 65535.0);
   }
@@ -40,7 +43,18 @@ RawImage load_image(const std::string& path) {
 }
 
 void check_image_type(const std::string& output) {
-  if (!cv::haveImageWriter(output)) throw Error("output '" + output + "': unknown image type (use .png, .jpg or .tif)");
+  // Encoding a pixel finds, before the render, what would only fail after it: no extension at all (".png" is a
+  // name without one), or a type this OpenCV build knows but will not write (OpenEXR, disabled by default).
+  const auto extension = lowercase_extension(output);
+  bool encodes = false;
+  try {
+    const QuietStderr quiet;
+    std::vector<unsigned char> bytes;
+    encodes = !extension.empty() && cv::haveImageWriter(output) && cv::imencode(extension, cv::Mat(1, 1, CV_8UC3, cv::Scalar::all(0)), bytes);
+  } catch (const cv::Exception&) {
+    encodes = false;
+  }
+  if (!encodes) throw Error("output '" + output + "': not an image type this tool writes (use .png, .jpg or .tif)");
 }
 
 std::string lowercase_extension(const std::string& path) {

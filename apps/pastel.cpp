@@ -232,6 +232,9 @@ int render_command(RenderArguments& args) {
   options.coordination.saturated_on_top = args.saturated_on == "top";
 
   Runtime runtime(args.device);
+  if (!(args.memory_limit_mib >= 0.0 && args.memory_limit_mib <= 1e9)) {
+    throw Error("--device-memory-limit must be in [0, 1e9] MiB (0: the device's own)");
+  }
   if (args.memory_limit_mib > 0.0) runtime.set_memory_limit(static_cast<std::size_t>(args.memory_limit_mib * 1048576.0));
   // An image too large for this run's memory is refused from its header, before anything is decoded.
   const auto per_pixel = memory_per_pixel(style);
@@ -291,6 +294,22 @@ int render_command(RenderArguments& args) {
 }
 
 }  // namespace
+
+// An error is one line whatever names it quotes: control characters (a newline in a file name) are shown
+// as escapes.
+std::string one_line(const std::string& message) {
+  std::string out;
+  for (const unsigned char c : message) {
+    if (c >= 0x20 && c != 0x7f) {
+      out += static_cast<char>(c);
+    } else {
+      char escape[8];
+      std::snprintf(escape, sizeof(escape), c == '\n' ? "\\n" : c == '\t' ? "\\t" : "\\x%02x", c);
+      out += escape;
+    }
+  }
+  return out;
+}
 
 int main(int argc, char** argv) {
   CLI::App app{"pastel: photographs into color-pastel drawings, on OpenCL"};
@@ -387,7 +406,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForAllHelp& help) {
     return app.exit(help);
   } catch (const CLI::ParseError& error) {
-    std::cerr << "pastel: error: " << error.what() << "\n";
+    std::cerr << "pastel: error: " << one_line(error.what()) << "\n";
     return 2;
   }
   try {
@@ -398,7 +417,7 @@ int main(int argc, char** argv) {
     if (status == 0) pocl_cache.record();
     return status;
   } catch (const std::exception& error) {
-    std::cerr << "pastel: error: " << error.what() << "\n";
+    std::cerr << "pastel: error: " << one_line(error.what()) << "\n";
     return 1;
   }
   return 0;

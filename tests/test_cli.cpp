@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <set>
@@ -473,7 +474,18 @@ TEST_F(Cli, RefusesBadInputsCleanly) {
   expect_refused("render " + photo + out + " -S lots", "--along = lots");
   expect_refused("render " + photo + " -o " + photo, "is the input");
   expect_refused("render " + photo + " -o " + path("no/such/folder/out.png"), "does not exist");
-  expect_refused("render " + photo + " -o " + path("out.xyz"), "unknown image type");
+  expect_refused("render " + photo + " -o " + path("out.xyz"), "not an image type this tool writes");
+  // Types that would fail only after the render: no extension (".png" is a hidden file's name), OpenEXR.
+  expect_refused("render " + photo + " -o " + path(".png"), "not an image type this tool writes");
+  expect_refused("render " + photo + " -o " + path("out.exr"), "not an image type this tool writes");
+  // A newline in a name stays one line; a memory limit that is no number is refused.
+  expect_refused("render '" + path("two\nlines.png") + "' -o " + path("out.png"), "two\\nlines.png' does not exist");
+  expect_refused("render " + photo + " -o " + path("out.png") + " --device-memory-limit nan", "--device-memory-limit must be in");
+  // A float image with a NaN sample (a portable float map: OpenCV's float TIFF writer loses the NaN).
+  cv::Mat nan_image(8, 8, CV_32FC3, cv::Scalar::all(0.5));
+  nan_image.at<cv::Vec3f>(3, 4)[1] = std::numeric_limits<float>::quiet_NaN();
+  ASSERT_TRUE(cv::imwrite(path("nan.pfm"), nan_image));
+  expect_refused("render " + path("nan.pfm") + " -o " + path("out.png"), "has NaN or infinite samples");
   expect_refused("render " + photo, "--output");
 }
 
