@@ -14,17 +14,37 @@
 namespace pastel {
 namespace fs = std::filesystem;
 
+namespace {
+bool is_jpeg(const std::string& path) {
+  unsigned char magic[2] = {0, 0};
+  std::ifstream(path, std::ios::binary).read(reinterpret_cast<char*>(magic), 2);
+  return magic[0] == 0xff && magic[1] == 0xd8;
+}
+}  // namespace
+
 RawImage load_image(const std::string& path) {
   require_regular_file(path, "input");
   if (!std::ifstream(path, std::ios::binary).good()) throw Error("input '" + path + "' cannot be read");
   cv::Mat mat;
+  std::string messages;
   try {
     const QuietStderr quiet;
-    mat = cv::imread(path, cv::IMREAD_UNCHANGED | cv::IMREAD_ANYDEPTH | cv::IMREAD_ANYCOLOR);
+    // A JPEG (no alpha to keep) is read as its EXIF orientation says, as viewers show it: a portrait phone
+    // photo stands upright; IMREAD_UNCHANGED would ignore the orientation.
+    const int flags = cv::IMREAD_ANYDEPTH | cv::IMREAD_ANYCOLOR | (is_jpeg(path) ? 0 : cv::IMREAD_UNCHANGED);
+    mat = cv::imread(path, flags);
+    messages = quiet.text();
   } catch (const cv::Exception&) {
     mat.release();
   }
   if (mat.empty()) throw Error("input '" + path + "' is not an image OpenCV can decode (or it is empty)");
+  // libjpeg decodes a file cut short or with corrupt data all the same, filling the rest with grey, and
+  // says so only on standard error.
+  for (const char* damage : {"Premature end of JPEG file", "Corrupt JPEG data"}) {
+    if (messages.find(damage) != std::string::npos) {
+      throw Error("input '" + path + "' is a damaged JPEG (" + damage + "); it would render with grey patches");
+    }
+  }
   if ((mat.depth() == CV_32F || mat.depth() == CV_64F) && !cv::checkRange(mat)) {
     throw Error("input '" + path + "' has NaN or infinite samples");
   }

@@ -3,20 +3,24 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <string>
 
 namespace pastel {
 
-// Silences standard error for its lifetime: image libraries print their own warnings and errors there
-// ("libpng warning: iCCP: known incorrect sRGB profile", "libpng error: Read Error") before, or instead of,
-// the one line the tool gives. Single-threaded use only (it swaps the process's file descriptor 2).
+// Keeps standard error off the terminal for its lifetime: image libraries print their own warnings and
+// errors there ("libpng warning: iCCP: known incorrect sRGB profile", "libpng error: Read Error", libjpeg's
+// "Premature end of JPEG file") before, or instead of, the one line the tool gives. What they printed is
+// kept (an anonymous temporary file) for the caller to judge. Single-threaded use only (it swaps the
+// process's file descriptor 2).
 class QuietStderr {
  public:
   QuietStderr() {
     std::fflush(stderr);
     saved_ = ::dup(2);
-    const int null = ::open("/dev/null", O_WRONLY | O_CLOEXEC);
-    if (saved_ >= 0 && null >= 0) ::dup2(null, 2);
-    if (null >= 0) ::close(null);
+    capture_ = std::tmpfile();
+    const int target = capture_ ? ::fileno(capture_) : ::open("/dev/null", O_WRONLY | O_CLOEXEC);
+    if (saved_ >= 0 && target >= 0) ::dup2(target, 2);
+    if (!capture_ && target >= 0) ::close(target);
   }
   QuietStderr(const QuietStderr&) = delete;
   QuietStderr& operator=(const QuietStderr&) = delete;
@@ -26,10 +30,28 @@ class QuietStderr {
       ::dup2(saved_, 2);
       ::close(saved_);
     }
+    if (capture_) std::fclose(capture_);
+  }
+
+  // What was printed so far.
+  std::string text() const {
+    std::fflush(stderr);
+    if (!capture_) return {};
+    std::string out;
+    char buffer[4096];
+    const auto end = ::lseek(::fileno(capture_), 0, SEEK_END);
+    for (off_t at = 0; at < end;) {
+      const auto got = ::pread(::fileno(capture_), buffer, sizeof(buffer), at);
+      if (got <= 0) break;
+      out.append(buffer, static_cast<std::size_t>(got));
+      at += got;
+    }
+    return out;
   }
 
  private:
   int saved_ = -1;
+  std::FILE* capture_ = nullptr;
 };
 
 }  // namespace pastel

@@ -183,6 +183,27 @@ TEST_F(Cli, RefusesAnImageTooLargeForMemoryFromItsHeader) {
   expect_refused("render " + path("photo.png") + " -o " + path("out.png") + " --device-memory-limit 0.5", "64x48 pixels would need");
 }
 
+// Images read as viewers show them: a JPEG whose EXIF orientation says "rotate 90 degrees" (a portrait phone
+// photo) renders upright, and one cut short (libjpeg would fill it with grey) is refused.
+TEST_F(Cli, ReadsJpegsAsTheyAreMeantAndRefusesDamagedOnes) {
+  std::vector<unsigned char> jpeg;
+  ASSERT_TRUE(cv::imencode(".jpg", cv::imread(path("photo.png")), jpeg));
+  // APP1 "Exif": a big-endian TIFF header and one directory entry, Orientation (0x0112) = 6.
+  const std::vector<unsigned char> exif{0xff, 0xe1, 0x00, 0x22, 'E', 'x', 'i', 'f', 0, 0, 'M', 'M', 0, 42, 0, 0, 0, 8,
+                                        0, 1, 0x01, 0x12, 0, 3, 0, 0, 0, 1, 0, 6, 0, 0, 0, 0, 0, 0};
+  std::vector<unsigned char> rotated(jpeg.begin(), jpeg.begin() + 2);
+  rotated.insert(rotated.end(), exif.begin(), exif.end());
+  rotated.insert(rotated.end(), jpeg.begin() + 2, jpeg.end());
+  std::ofstream(path("portrait.jpg"), std::ios::binary).write(reinterpret_cast<const char*>(rotated.data()), static_cast<std::streamsize>(rotated.size()));
+  const auto result = run("render " + path("portrait.jpg") + " -o " + path("portrait.png") + " --style pencil");
+  ASSERT_EQ(result.status, 0) << result.err;
+  const auto picture = cv::imread(path("portrait.png"));
+  EXPECT_EQ(picture.cols, 48);
+  EXPECT_EQ(picture.rows, 64);
+  std::ofstream(path("cut.jpg"), std::ios::binary).write(reinterpret_cast<const char*>(jpeg.data()), static_cast<std::streamsize>(jpeg.size() * 4 / 5));
+  expect_refused("render " + path("cut.jpg") + " -o " + path("cut.png"), "is a damaged JPEG (Premature end of JPEG file)");
+}
+
 TEST_F(Cli, ColoredPencilTakesPalettesHatchingBoundariesAndUserPairs) {
   std::ofstream(path("garden.gpl")) << "GIMP Palette\nName: garden\n255 0 0 poppy\n0 128 0 leaf\n250 220 40 sun\n";
   for (const std::string& extra : std::vector<std::string>{"--palette basic-12 --hatch-angle 0",
