@@ -1,11 +1,13 @@
 // The `pastel` command-line tool: parse, load, run a style, save. Everything else lives in the library.
 #include <CLI/CLI.hpp>
 #include <chrono>
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <set>
 
 #include "apps/image_header.hpp"
 #include "apps/image_io.hpp"
@@ -47,6 +49,7 @@ struct RenderArguments {
   std::optional<float> hue_prior;
   bool fit_gamut = false;
   bool seg_k_given = false;
+  std::set<std::string> given;  // the options the command line names
   std::string km_mode = "coverage";
   std::string saturated_on = "top";
   std::string filter = "fast";
@@ -167,8 +170,38 @@ void apply_pencil_arguments(const RenderArguments& args, Style style, StyleOptio
   options.pencil.lic.sharp_boundaries = options.filter.sharp_boundaries;
 }
 
+// The options only some styles read: naming one for another style would be silently ignored.
+void refuse_options_the_style_ignores(const RenderArguments& args, Style style) {
+  using S = Style;
+  const std::vector<Style> strokes{S::Pastel, S::Charcoal}, pencils{S::Pencil, S::PencilClassic}, colored{S::ColoredPencil};
+  const auto with = [](std::vector<Style> a, const std::vector<Style>& b) { return a.insert(a.end(), b.begin(), b.end()), a; };
+  const std::vector<std::pair<std::vector<std::string>, std::vector<Style>>> table{
+      {{"--stroke-scale", "--detail", "--save-regions", "--length", "--width", "--along", "--across", "--tau", "--density",
+        "--layers", "--composite", "--etf-radius", "--etf-iterations", "--coordination", "--darker", "--saturated-on",
+        "--jitter", "--intensity-sigma", "--angle-sigma", "--filter", "--filter-orientations", "--filter-bins",
+        "--filter-band-mib"},
+       strokes},
+      {{"--sharp-boundaries"}, with(strokes, pencils)},
+      {{"--lines"}, with(strokes, colored)},
+      {{"--lambda1", "--lambda2", "--noise-max", "--noise-min", "--variation-threshold", "--lic-step", "--outline", "--tone",
+        "--outline-source"},
+       pencils},
+      {{"--lic-length"}, with(pencils, colored)},
+      {{"--palette", "--hatch-angle", "--hue-prior", "--boundaries", "--km-mode", "--fit-gamut", "--transparency"}, colored}};
+  for (const auto& [names, styles] : table) {
+    if (std::find(styles.begin(), styles.end(), style) != styles.end()) continue;
+    for (const auto& name : names) {
+      if (!args.given.count(name)) continue;
+      std::string which;
+      for (const auto s : styles) which += (which.empty() ? "" : ", ") + style_name(s);
+      throw Error(name + " applies to " + which + ", not " + args.style);
+    }
+  }
+}
+
 int render_command(RenderArguments& args) {
   const Style style = parse_style(args.style);
+  refuse_options_the_style_ignores(args, style);
   if (args.output.empty()) throw Error("no output path given (-o)");
   OutputFiles outputs(input_files(args));
   outputs.plan(args.output, "output");
@@ -401,6 +434,8 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
     args.seg_k_given = render->count("--seg-k") > 0;
+    for (const auto* option : render->get_options())
+      if (option->count() > 0) args.given.insert(option->get_name());
   } catch (const CLI::CallForHelp& help) {
     return app.exit(help);
   } catch (const CLI::CallForAllHelp& help) {

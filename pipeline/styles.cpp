@@ -24,13 +24,27 @@ void require(bool ok, const std::string& message) {
 }
 }  // namespace
 
+namespace {
+const std::pair<const char*, Style> kStyleNames[] = {{"pastel", Style::Pastel},
+                                                     {"pencil", Style::Pencil},
+                                                     {"pencil-classic", Style::PencilClassic},
+                                                     {"charcoal", Style::Charcoal},
+                                                     {"colored-pencil", Style::ColoredPencil}};
+}  // namespace
+
 Style parse_style(const std::string& name) {
-  if (name == "pastel") return Style::Pastel;
-  if (name == "pencil") return Style::Pencil;
-  if (name == "pencil-classic") return Style::PencilClassic;
-  if (name == "charcoal") return Style::Charcoal;
-  if (name == "colored-pencil") return Style::ColoredPencil;
-  throw Error("unknown style '" + name + "' (known: pastel, pencil, pencil-classic, charcoal, colored-pencil)");
+  std::string known;
+  for (const auto& [text, style] : kStyleNames) {
+    if (name == text) return style;
+    known += (known.empty() ? "" : ", ") + std::string(text);
+  }
+  throw Error("unknown style '" + name + "' (known: " + known + ")");
+}
+
+std::string style_name(Style style) {
+  for (const auto& [text, value] : kStyleNames)
+    if (value == style) return text;
+  return "?";
 }
 
 float default_line_strength(Style style) {

@@ -28,6 +28,7 @@ enum class Style { Pastel, Pencil, PencilClassic, Charcoal, ColoredPencil };
 // Parses "pastel", "pencil", "pencil-classic", "charcoal" or "colored-pencil"; throws pastel::Error naming
 // them otherwise.
 Style parse_style(const std::string& name);
+std::string style_name(Style style);
 
 // Pencil lines saturate sooner than pastel's accents, a graphite contour is drawn firmly or not at all, and a
 // surround weight nearer 1 lets fainter contours (fur, a soft edge) through: edge recall of the default

@@ -482,6 +482,11 @@ TEST_F(Cli, RefusesBadInputsCleanly) {
     expect_refused("render " + photo + out + " " + option + " ''", std::string(option) + ": empty value");
   expect_refused("render " + photo + out + " --style colored-pencil --transparency 0.1,0.2,0.3,0.4,0.5,0.6,0.7,0.8,0.9",
                  "--transparency takes at most 8 values");
+  // An option the chosen style does not read is refused rather than ignored.
+  expect_refused("render " + photo + out + " --style pencil --hue-prior 1", "--hue-prior applies to colored-pencil, not pencil");
+  expect_refused("render " + photo + out + " --style pencil -S 20", "--along applies to pastel, charcoal, not pencil");
+  expect_refused("render " + photo + out + " --stroke-scale 2 --style colored-pencil", "--stroke-scale applies to");
+  expect_refused("render " + photo + out + " --tone 0.5", "--tone applies to pencil, pencil-classic, not pastel");
   // A palette or region JSON far larger than any real one is refused before it is read.
   std::ofstream(path("big.gpl")) << "GIMP Palette\n" << std::string(2 << 20, '#');
   expect_refused("render " + photo + out + " --style colored-pencil --palette " + path("big.gpl"), "KiB such a file may have");
