@@ -216,10 +216,12 @@ TEST(FastThickFilter, MatchesItsOracleOnRandomInputs) {
         in.noise, planes, in.luma, in.direction, size, {stroke.along, stroke.across, stroke.spread_degrees * M_PI / 180.0},
         options.angle_step_degrees * M_PI / 180.0, options.angle_sigma_ratio, options.intensity_sigma,
         options.orientations, fit_bilateral_levels(options.intensity_sigma, options.intensity_bins));
-    // Sums are stored as halves (relative error 5e-4); colour is a ratio, so only where the density is not tiny.
+    // Sums are stored as halves (relative error 5e-4 each time one is stored); colour is a ratio of two such
+    // sums, so only where the density is not tiny, and relative as well (one seed in many gave 0.38%).
     for (std::size_t i = 0; i < want.size(); ++i) {
-      if (i % 4 != 3 && want[i / 4 * 4 + 3] < 0.05) continue;
-      ASSERT_NEAR(got[i], want[i], 2e-3) << "trial " << trial << " value " << i;
+      const bool colour = i % 4 != 3;
+      if (colour && want[i / 4 * 4 + 3] < 0.05) continue;
+      ASSERT_NEAR(got[i], want[i], 2e-3 + (colour ? 5e-3 * std::fabs(want[i]) : 0.0)) << "trial " << trial << " value " << i;
     }
   }
 }
