@@ -29,6 +29,8 @@ std::optional<ImageSize> sized(std::uint64_t width, std::uint64_t height) {
   return ImageSize{clamp(width), clamp(height)};
 }
 
+bool jpeg_magic(const unsigned char* head) { return head[0] == 0xff && head[1] == 0xd8; }
+
 std::optional<ImageSize> jpeg_size(std::ifstream& file) {
   // Markers after SOI; a start-of-frame (C0-CF but C4, C8, CC) holds height then width.
   file.seekg(2);
@@ -90,7 +92,7 @@ std::optional<ImageSize> read_image_size(const std::string& path) {
   if (std::equal(png, png + 8, head.begin()) && head[12] == 'I' && head[13] == 'H' && head[14] == 'D' && head[15] == 'R') {
     return sized(big_endian(&head[16], 4), big_endian(&head[20], 4));
   }
-  if (head[0] == 0xff && head[1] == 0xd8) return jpeg_size(file);
+  if (jpeg_magic(head.data())) return jpeg_size(file);
   if ((head[0] == 'I' && head[1] == 'I' && head[2] == 42 && head[3] == 0) ||
       (head[0] == 'M' && head[1] == 'M' && head[2] == 0 && head[3] == 42)) {
     return tiff_size(file, head[0] == 'I');
@@ -103,6 +105,12 @@ std::optional<ImageSize> read_image_size(const std::string& path) {
                  static_cast<std::uint64_t>(std::abs(static_cast<std::int64_t>(height))));
   }
   return std::nullopt;
+}
+
+bool is_jpeg(const std::string& path) {
+  unsigned char head[2] = {0, 0};
+  std::ifstream(path, std::ios::binary).read(reinterpret_cast<char*>(head), 2);
+  return jpeg_magic(head);
 }
 
 }  // namespace pastel

@@ -12,4 +12,7 @@ namespace pastel {
 // regular one: the decoder (or the loader's own checks) decides.
 std::optional<ImageSize> read_image_size(const std::string& path);
 
+// Whether the file starts as a JPEG does (start-of-image marker).
+bool is_jpeg(const std::string& path);
+
 }  // namespace pastel

@@ -7,20 +7,13 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "apps/image_header.hpp"
 #include "host/error.hpp"
 #include "host/quiet_stderr.hpp"
 #include "host/regular_file.hpp"
 
 namespace pastel {
 namespace fs = std::filesystem;
-
-namespace {
-bool is_jpeg(const std::string& path) {
-  unsigned char magic[2] = {0, 0};
-  std::ifstream(path, std::ios::binary).read(reinterpret_cast<char*>(magic), 2);
-  return magic[0] == 0xff && magic[1] == 0xd8;
-}
-}  // namespace
 
 RawImage load_image(const std::string& path) {
   require_regular_file(path, "input");

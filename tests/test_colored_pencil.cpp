@@ -166,10 +166,9 @@ TEST(ColorSummary, KeepsTheDistributionInAFewWeightedColoursOfTheRegion) {
 
 // The search, brute force in plain loops over the same weighted colours: every ordered pair and transparency
 // scored by its weighted mean error plus the hue prior; the first minimum wins.
-PencilPair oracle_search(const std::vector<WeightedColor>& colors, const Palette& palette, const ColorSearchOptions& options) {
-  PencilPair best;
-  double best_score = std::numeric_limits<double>::infinity();
-  const int n = static_cast<int>(palette.pencils.size());
+// One candidate's score, in plain loops: its weighted mean error over the colours plus the hue prior.
+double oracle_score(const std::vector<WeightedColor>& colors, const Palette& palette, const ColorSearchOptions& options,
+                    int first, int second, float transparency) {
   km::pastel_vec3 mean = km::pastel_vec3_make(0, 0, 0);
   double total_weight = 0;
   for (const auto& c : colors) total_weight += c.weight;
@@ -177,20 +176,27 @@ PencilPair oracle_search(const std::vector<WeightedColor>& colors, const Palette
   const auto mismatch = [&](int c) {
     return km::pastel_hue_mismatch(mean, km::pastel_xyz_to_lab(km::pastel_srgb_to_xyz(srgb(palette.pencils[c]))));
   };
+  const auto g = km::pastel_pair_gamut(srgb(palette.pencils[first]), srgb(palette.pencils[second]), transparency);
+  const auto lab = km::pastel_gamut_lab(g);
+  const auto ranges = km::pastel_gamut_ranges(g);
+  double error = 0;
+  for (const auto& c : colors) {
+    float a1, a2;
+    km::pastel_map_to_gamut(g, ranges, ranges, c.xyz, &a1, &a2);
+    error += c.weight * km::pastel_lowpass_error(g, lab, a1, a2, c.lab, options.variance_weight);
+  }
+  return error / total_weight + 0.5 * options.hue_prior * (mismatch(first) + mismatch(second));
+}
+
+PencilPair oracle_search(const std::vector<WeightedColor>& colors, const Palette& palette, const ColorSearchOptions& options) {
+  PencilPair best;
+  double best_score = std::numeric_limits<double>::infinity();
+  const int n = static_cast<int>(palette.pencils.size());
   for (int first = 0; first < n; ++first)
     for (int second = 0; second < n; ++second)
       for (float transparency : options.transparencies) {
         if (first == second) continue;
-        const auto g = km::pastel_pair_gamut(srgb(palette.pencils[first]), srgb(palette.pencils[second]), transparency);
-        const auto lab = km::pastel_gamut_lab(g);
-        const auto ranges = km::pastel_gamut_ranges(g);
-        double error = 0;
-        for (const auto& c : colors) {
-          float a1, a2;
-          km::pastel_map_to_gamut(g, ranges, ranges, c.xyz, &a1, &a2);
-          error += c.weight * km::pastel_lowpass_error(g, lab, a1, a2, c.lab, options.variance_weight);
-        }
-        const double score = error / total_weight + 0.5 * options.hue_prior * (mismatch(first) + mismatch(second));
+        const double score = oracle_score(colors, palette, options, first, second, transparency);
         if (score < best_score) {
           best_score = score;
           best.bottom = first;
@@ -314,12 +320,16 @@ PhotoRegions photo_regions(Fresh& fresh, const std::vector<std::array<float, 3>>
   return out;
 }
 
+PhotoRegions random_photo_regions(Fresh& fresh, int count) {
+  std::vector<std::array<float, 3>> bases;
+  for (int r = 0; r < count; ++r) bases.push_back({fresh.uniform(), fresh.uniform(), fresh.uniform()});
+  return photo_regions(fresh, bases);
+}
+
 TEST(ColorSearch, ScoresEveryPairAsTheBruteForceOracle) {
   Fresh fresh;
   const Palette palette = find_palette("artist-24");
-  std::vector<std::array<float, 3>> bases;
-  for (int r = 0; r < 4; ++r) bases.push_back({fresh.uniform(), fresh.uniform(), fresh.uniform()});
-  const auto photo = photo_regions(fresh, bases);
+  const auto photo = random_photo_regions(fresh, 4);
   // The defaults: the summary, the stroke variance and the hue prior all take part.
   const ColorSearchOptions options;
   const auto pairs = search(photo.size, photo.rgb, photo.labels, photo.regions, palette, options);
@@ -334,8 +344,12 @@ TEST(ColorSearch, ScoresEveryPairAsTheBruteForceOracle) {
     const auto want = oracle_search(summarize_colors(samples, options.colors_per_region), palette, options);
     const auto& got = pairs[r];
     const int first = got.swapped ? got.top : got.bottom, second = got.swapped ? got.bottom : got.top;
-    // Device and host floats differ by a few ulps; the winner's score must agree to 1e-4 relative either way.
+    // Device and host floats differ by a few ulps; the winner's score must agree to 1e-4 relative either way,
+    // and the pair the device chose must be optimal by the oracle's own score to that precision.
     EXPECT_NEAR(got.error, want.error, 1e-4 * want.error) << "region " << r;
+    EXPECT_LE(oracle_score(summarize_colors(samples, options.colors_per_region), palette, options, first, second, got.transparency),
+              want.error * (1 + 1e-4))
+        << "region " << r;
     if (got.error != want.error) continue;
     EXPECT_EQ(first, want.bottom) << "region " << r;
     EXPECT_EQ(second, want.top) << "region " << r;
@@ -347,9 +361,7 @@ TEST(ColorSearch, ScoresEveryPairAsTheBruteForceOracle) {
 TEST(ColorSearch, ChunksOfRegionsChooseAsOneLaunch) {
   Fresh fresh;
   const Palette palette = find_palette("artist-24");
-  std::vector<std::array<float, 3>> bases;
-  for (int r = 0; r < 7; ++r) bases.push_back({fresh.uniform(), fresh.uniform(), fresh.uniform()});
-  const auto photo = photo_regions(fresh, bases);
+  const auto photo = random_photo_regions(fresh, 7);
   const ColorSearchOptions whole;
   ColorSearchOptions chunked;
   chunked.candidates_per_launch = 3 * 24 * 24 * 2 - 5;  // two regions per launch, the last launch one
