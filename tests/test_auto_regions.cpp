@@ -78,14 +78,17 @@ TEST(AutoRegionKernels, PixelFeaturesFollowTheirDefinitions) {
     for (int c = 0; c < 3; ++c) rgb.ptr<float>()[3 * i + c] = rgba[4 * i + c];
   cv::cvtColor(rgb, lab, cv::COLOR_RGB2Lab);  // OpenCV's float conversion: sRGB gamma, D65
   int skin_pixels = 0;
+  double opencv_difference = 0.0;
   for (std::size_t i = 0; i < size.pixels(); ++i) {
     const float* f = &got[8 * i];
     double norm = 0.0;
     const auto want = srgb_to_lab(&rgba[4 * i]);
     for (int c = 0; c < 3; ++c) {
       ASSERT_NEAR(f[c], want[c], 2e-3) << "pixel " << i << " channel " << c;
-      // OpenCV interpolates the sRGB curve from a table: the same conversion within its error.
-      ASSERT_NEAR(f[c], lab.ptr<float>()[3 * i + c], 0.5) << "pixel " << i << " channel " << c;
+      // OpenCV interpolates the conversion from tables: the same conversion within its error, which over a
+      // million random colours reaches 0.61 in a* (mean 0.075).
+      ASSERT_NEAR(f[c], lab.ptr<float>()[3 * i + c], 1.0) << "pixel " << i << " channel " << c;
+      opencv_difference += std::fabs(f[c] - lab.ptr<float>()[3 * i + c]);
       norm += f[c] * f[c];
     }
     ASSERT_NEAR(f[3], norm, 1e-4 * norm + 1e-3);
@@ -112,6 +115,7 @@ TEST(AutoRegionKernels, PixelFeaturesFollowTheirDefinitions) {
     skin_pixels += f[6] > 0.5f;
   }
   EXPECT_GT(skin_pixels, 0) << "random colours include some skin tones";
+  EXPECT_LT(opencv_difference / (3.0 * size.pixels()), 0.15);
 }
 
 TEST(AutoRegionKernels, UpsamplingTakesTheNearestColourAmongTheFourAround) {
