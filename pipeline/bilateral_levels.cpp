@@ -83,6 +83,28 @@ double approximate_range_weight(const BilateralLevels& fit, double sigma, double
   return sum;
 }
 
+double worst_range_weight_error(const BilateralLevels& fit, double sigma) {
+  constexpr int kGrid = 100;
+  double worst = 0.0;
+  for (int a = 0; a <= kGrid; ++a) {
+    for (int b = 0; b <= kGrid; ++b) {
+      const double x = static_cast<double>(a) / kGrid, y = static_cast<double>(b) / kGrid;
+      worst = std::max(worst, std::abs(approximate_range_weight(fit, sigma, x, y) - gaussian(x - y, sigma)));
+    }
+  }
+  return worst;
+}
+
+double finest_resolved_sigma(int levels, double max_error) {
+  // The error falls as σ grows past the levels' spacing: bisect in log σ between a σ that fails and one that fits.
+  double fails = 1e-3, fits = 10.0;
+  while (fits / fails > 1.01) {
+    const double middle = std::sqrt(fails * fits);
+    (worst_range_weight_error(fit_bilateral_levels(middle, levels), middle) <= max_error ? fits : fails) = middle;
+  }
+  return fits;
+}
+
 int default_bilateral_levels(double sigma) {
   return std::clamp(static_cast<int>(std::ceil(1.0 / sigma)) + 1, 2, 16);
 }

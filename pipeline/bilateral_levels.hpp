@@ -19,6 +19,17 @@ BilateralLevels fit_bilateral_levels(double sigma, int levels, int steps = 256);
 // Σ_b a_b(x) G(i_b - y), with a_b(x) linearly interpolated between table rows, as the kernel evaluates it.
 double approximate_range_weight(const BilateralLevels& fit, double sigma, double x, double y);
 
+// The fast filter's range weight may be off by this much at worst (default levels: 1.5e-2); at 3e-2 the
+// brightest edges already speckle, and narrower Gaussians leave intensities between levels without weight.
+constexpr double kMaxRangeWeightError = 0.02;
+
+// The largest |approximation - G_σ(x - y)| over a 101 x 101 grid of (x, y) in [0, 1]².
+double worst_range_weight_error(const BilateralLevels& fit, double sigma);
+
+// The smallest σ (to 1%) whose fit at `levels` stays within `max_error`: narrower Gaussians fall between the
+// levels, and the weight of an intensity between two of them goes to 0.
+double finest_resolved_sigma(int levels, double max_error);
+
 // The number of levels that keeps the fit's worst error near 1.5e-2 at σ: 1 / σ + 1.
 int default_bilateral_levels(double sigma);
 

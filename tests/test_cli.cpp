@@ -492,6 +492,10 @@ TEST_F(Cli, RefusesBadInputsCleanly) {
   expect_refused("render " + photo + out + " --style colored-pencil --palette " + path("big.gpl"), "KiB such a file may have");
   for (const char* value : {"-1", "nan", "inf", "4.5"})
     expect_refused("render " + photo + out + " --style colored-pencil --hue-prior " + value, "--hue-prior must be in [0, 4]");
+  // In range but undrawable: blank paper from the fast filter, a half-hour exact filter.
+  expect_refused("render " + photo + out + " --intensity-sigma 0.005", "cannot resolve --intensity-sigma 0.005");
+  expect_refused("render " + std::string(PASTEL_EXAMPLES) + "/coffee.png" + out + " --filter exact -S 200 -T 50 --tau 90",
+                 "min on a 2-core CPU");
   expect_refused("render " + photo + out + " -l 0", "stroke length");
   expect_refused("render " + photo + out + " --tau 400", "angular spread");
   expect_refused("render " + photo + out + " --layers 99", "--layers");

@@ -3,7 +3,9 @@
 // sample photo for every preset, measured against the exact filter's own rounding.
 #include <algorithm>
 #include <cmath>
+#include <string>
 
+#include "host/error.hpp"
 #include "pipeline/bilateral_levels.hpp"
 #include "pipeline/filter_accuracy.hpp"
 #include "pipeline/presets.hpp"
@@ -208,9 +210,10 @@ TEST(FastThickFilter, MatchesItsOracleOnRandomInputs) {
     const auto in = random_inputs(fresh, size, planes);
     const StrokeParams stroke = random_stroke(fresh, trial == 0);
     ThickFilterOptions options;
-    options.intensity_sigma = fresh.uniform(0.1f, 1.0f);
     options.orientations = fresh.integer(4, 32);
     options.intensity_bins = fresh.integer(2, 8);
+    const double finest = finest_resolved_sigma(options.intensity_bins, kMaxRangeWeightError);
+    options.intensity_sigma = fresh.uniform(static_cast<float>(std::max(0.1, finest)), 1.0f);
     const auto got = run_filter(in, stroke, options);
     const auto want = oracle::fast_thick_filter(
         in.noise, planes, in.luma, in.direction, size, {stroke.along, stroke.across, stroke.spread_degrees * M_PI / 180.0},
@@ -257,6 +260,60 @@ TEST(FastThickFilter, LevelsFitTheRangeWeight) {
       }
     EXPECT_LT(worst, 0.02) << "sigma " << sigma << " with " << fit.levels << " levels";
   }
+}
+
+TEST(FastThickFilter, RefusesAnIntensitySigmaItsLevelsCannotResolve) {
+  Fresh fresh;
+  const ImageSize size{16, 16};
+  const auto rows = stroke_rows({random_stroke(fresh, false)});
+  for (int trial = 0; trial < 4; ++trial) {
+    ThickFilterOptions options;
+    options.intensity_bins = trial == 0 ? 16 : fresh.integer(2, 16);
+    const double finest = finest_resolved_sigma(options.intensity_bins, kMaxRangeWeightError);
+    const auto error_at = [&](double sigma) {
+      return worst_range_weight_error(fit_bilateral_levels(sigma, options.intensity_bins), sigma);
+    };
+    ASSERT_LE(error_at(finest), kMaxRangeWeightError) << options.intensity_bins << " levels";
+    ASSERT_GT(error_at(finest / 1.01), kMaxRangeWeightError) << options.intensity_bins << " levels";
+    options.intensity_sigma = static_cast<float>(finest * 1.001);
+    EXPECT_NO_THROW(ThickFilterStage(size, 1, options, rows)) << options.intensity_bins << " levels";
+    options.intensity_sigma = static_cast<float>(finest / 1.02);
+    EXPECT_THROW(ThickFilterStage(size, 1, options, rows), Error) << options.intensity_bins << " levels";
+    options.method = FilterMethod::Exact;  // samples the weight itself: any σ
+    EXPECT_NO_THROW(ThickFilterStage(size, 1, options, rows)) << options.intensity_bins << " levels";
+  }
+  // At 16 levels a σ of 0.005 left nothing but paper; every default level count resolves its σ.
+  ThickFilterOptions fine;
+  fine.intensity_sigma = 0.005f;
+  EXPECT_THROW(ThickFilterStage(size, 1, fine, rows), Error);
+  for (const float sigma : {0.07f, 0.1f, 0.2f, 0.5f, 1.0f, 10.0f}) {
+    fine.intensity_sigma = sigma;
+    EXPECT_NO_THROW(ThickFilterStage(size, 1, fine, rows)) << "sigma " << sigma;
+  }
+}
+
+TEST(ThickFilter, RefusesExactWorkBeyondItsBoundAndNamesTheTime) {
+  ThickFilterOptions exact;
+  exact.method = FilterMethod::Exact;
+  StrokeParams extreme;
+  extreme.along = 200;
+  extreme.across = 50;
+  extreme.spread_degrees = 90;
+  // 13 angles x 401 x 101 samples a pixel: 1.3e11 on 600x400, some twelve minutes on two cores.
+  try {
+    ThickFilterStage(ImageSize{600, 400}, 1, exact, stroke_rows({extreme}));
+    FAIL() << "the extreme exact filter was accepted";
+  } catch (const Error& error) {
+    const std::string message = error.what();
+    EXPECT_NE(message.find("min on a 2-core CPU"), std::string::npos) << message;
+    EXPECT_NE(message.find("--filter fast"), std::string::npos) << message;
+  }
+  EXPECT_NO_THROW(ThickFilterStage(ImageSize{8, 8}, 1, exact, stroke_rows({extreme})));
+  // The heaviest preset, as the benchmarks run it exactly, stays inside the bound.
+  EXPECT_NO_THROW(ThickFilterStage(ImageSize{1024, 678}, 3, exact, stroke_rows({find_preset("all-smearing").stroke})));
+  exact.sharp_boundaries = true;  // sharp boundaries take the exact filter whatever the method
+  exact.method = FilterMethod::Fast;
+  EXPECT_THROW(ThickFilterStage(ImageSize{600, 400}, 1, exact, stroke_rows({extreme})), Error);
 }
 
 // Mean absolute difference of premultiplied (d c, d), in 1/255 units.

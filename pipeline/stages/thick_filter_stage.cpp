@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <set>
+#include <string>
 #include <utility>
 
 #include "host/error.hpp"
@@ -17,6 +19,21 @@ constexpr int kCoefficientSteps = 256;
 constexpr double kOrientationsPerAspect = 1.15;
 constexpr std::size_t kMaxAngles = 16;   // angular samples per stroke row: 2 ceil(90 / 15) + 1 at the defaults
 constexpr std::size_t kColumnStrip = 8;  // columns per work-item of the column box
+// The exact filter's work, in samples over the whole image: about 90 s at the 180M samples/s measured on a
+// 2-core x86 CPU (PoCL), a few seconds on a GPU.
+constexpr double kMaxExactFilterSamples = 1.6e10;
+constexpr double kMeasuredExactSamplesPerSecond = 1.8e8;
+
+// Angular samples per stroke row, as both filters take them: 2 ceil(τ / step) + 1 over [-τ, τ].
+int angular_samples(float spread, float step) {
+  return spread > 0.0f ? 2 * static_cast<int>(std::ceil(spread / step)) + 1 : 1;
+}
+
+std::string rounded(double value, int digits) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.*g", digits, value);
+  return text;
+}
 
 // One direction of the fast filter: its digital lines and the axis-parallel box under them.
 struct DirectionPass {
@@ -93,7 +110,42 @@ ThickFilterStage::ThickFilterStage(ImageSize size, int layers, ThickFilterOption
       options_(options),
       rows_(std::move(rows)),
       source_(std::move(source)),
-      target_(std::move(target)) {}
+      target_(std::move(target)) {
+  if (exact()) {
+    refuse_exact_work_beyond_bound();
+  } else {
+    refuse_unresolved_intensity_sigma();
+  }
+}
+
+void ThickFilterStage::refuse_exact_work_beyond_bound() const {
+  const float step = options_.angle_step_degrees * static_cast<float>(M_PI) / 180.0f;
+  double most = 0.0;
+  const StrokeRow* heaviest = nullptr;
+  for (const auto& row : rows_) {
+    const double samples = angular_samples(row.values[4], step) * (2.0 * row.values[2] + 1) * (2.0 * row.values[3] + 1);
+    if (samples > most) most = samples, heaviest = &row;
+  }
+  const double total = most * static_cast<double>(size_.pixels());
+  if (total <= kMaxExactFilterSamples) return;
+  const auto& v = heaviest->values;
+  throw Error("the exact thick filter would take " + rounded(total, 2) + " samples at S " + rounded(v[2], 4) +
+              ", T " + rounded(v[3], 4) + ", tau " + rounded(v[4] * 180.0 / M_PI, 3) + " on " +
+              std::to_string(size_.width) + "x" + std::to_string(size_.height) + " (about " +
+              rounded(total / kMeasuredExactSamplesPerSecond / 60.0, 2) + " min on a 2-core CPU); it takes at most " +
+              rounded(kMaxExactFilterSamples, 2) + ": use --filter fast or a smaller -S, -T or --tau");
+}
+
+void ThickFilterStage::refuse_unresolved_intensity_sigma() const {
+  const double sigma = options_.intensity_sigma;
+  const double error = worst_range_weight_error(fit_bilateral_levels(sigma, levels(), kCoefficientSteps), sigma);
+  if (error <= kMaxRangeWeightError) return;
+  throw Error("the fast thick filter cannot resolve --intensity-sigma " + rounded(sigma, 3) + " with " +
+              std::to_string(levels()) + " levels (its weight would be off by up to " + rounded(error, 2) +
+              "; at " + std::to_string(levels()) + " levels it must be at least " +
+              rounded(finest_resolved_sigma(levels(), kMaxRangeWeightError), 2) +
+              "): use --filter exact, a larger --intensity-sigma or more --filter-bins (at most 16)");
+}
 
 int ThickFilterStage::largest_orientations() const {
   std::size_t largest = 1;
@@ -193,13 +245,12 @@ void ThickFilterStage::run_fast(StageContext& context) {
       " -DCOEFFICIENT_STEPS=" + std::to_string(kCoefficientSteps) + " -DCOLUMN_STRIP=" + std::to_string(kColumnStrip);
   upload(context, "oriented-coefficients",
          fit_bilateral_levels(options_.intensity_sigma, levels(), kCoefficientSteps).coefficients);
-  // Each stroke row's angular samples, as the exact filter takes them: 2 ceil(τ / step) + 1 over [-τ, τ].
   std::vector<cl_float2> angles(kMaxAngles * rows_.size(), cl_float2{{0.0f, 0.0f}});
   std::vector<cl_int> angle_counts(rows_.size(), 1);
   const float step = options_.angle_step_degrees * static_cast<float>(M_PI) / 180.0f;
   for (std::size_t r = 0; r < rows_.size(); ++r) {
     const float spread = rows_[r].values[4];
-    const int count = spread > 0.0f ? 2 * static_cast<int>(std::ceil(spread / step)) + 1 : 1;
+    const int count = angular_samples(spread, step);
     if (count > static_cast<int>(kMaxAngles)) throw Error("thick filter: more than 16 angular samples per stroke");
     const float sigma = options_.angle_sigma_ratio * spread;
     angle_counts[r] = count;

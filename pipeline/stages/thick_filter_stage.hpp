@@ -60,6 +60,9 @@ class ThickFilterStage : public Stage {
   bool single_band() const { return band_rows() >= size_.height; }
   std::size_t fast_bytes_per_pixel() const;
   bool exact() const { return options_.method == FilterMethod::Exact || options_.sharp_boundaries; }
+  // In-range settings the filter cannot draw in reasonable time, or at all, are refused when it is built.
+  void refuse_exact_work_beyond_bound() const;
+  void refuse_unresolved_intensity_sigma() const;
   void run_exact(StageContext& context);
   void run_fast(StageContext& context);
 
