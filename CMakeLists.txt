@@ -87,11 +87,12 @@ target_include_directories(pastel_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${Boos
 target_include_directories(pastel_core SYSTEM PUBLIC ${Boost_INCLUDE_DIRS})
 target_link_libraries(pastel_core PUBLIC OpenCL::OpenCL pastel_kernels Threads::Threads)
 
-add_library(pastel_io apps/image_io.cpp apps/image_header.cpp)
+# The readers of everything a user hands the tool (images, region maps and presets), apart from the tool.
+add_library(pastel_io apps/image_io.cpp apps/image_header.cpp apps/region_map.cpp)
 target_include_directories(pastel_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(pastel_io PUBLIC pastel_core ${OpenCV_LIBS})
+target_link_libraries(pastel_io PUBLIC pastel_core ${OpenCV_LIBS} nlohmann_json::nlohmann_json)
 
-add_executable(pastel apps/pastel.cpp apps/output_files.cpp apps/region_map.cpp apps/stage_dump.cpp)
+add_executable(pastel apps/pastel.cpp apps/output_files.cpp apps/stage_dump.cpp)
 target_link_libraries(pastel PRIVATE pastel_io CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 if(PASTEL_BUILD_TESTS)

@@ -1,18 +1,28 @@
 #pragma once
+#include <cstddef>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "pipeline/image.hpp"
 
 namespace pastel {
 
-// The width and height an image file declares, read from its header alone (PNG's IHDR, a JPEG's start of
-// frame, a TIFF's first directory, a BMP's info header), so a huge image is refused before anything is
-// decoded or allocated. Nothing for other formats, a header that cannot be read or a file that is not a
-// regular one: the decoder (or the loader's own checks) decides.
+// The width and height an image declares, read from its header alone, so a huge image is refused before
+// anything is decoded or allocated. It knows every format this tool decodes: PNG (IHDR), JPEG (start of
+// frame), TIFF (first directory), BMP, WebP (VP8, VP8L, VP8X), the PNM family (PBM, PGM, PPM, PAM, PFM),
+// JPEG 2000 (codestream SIZ or JP2 ihdr), Sun raster and Radiance HDR. Nothing for anything else, for a
+// header that cannot be read, or for a file that is not a regular one.
 std::optional<ImageSize> read_image_size(const std::string& path);
+std::optional<ImageSize> declared_image_size(const std::vector<unsigned char>& bytes);
 
-// Whether the file starts as a JPEG does (start-of-image marker).
-bool is_jpeg(const std::string& path);
+// The formats read_image_size knows, for messages.
+constexpr const char* kReadableFormats = "PNG, JPEG, TIFF, BMP, WebP, PNM/PAM/PFM, JPEG 2000, Sun raster, Radiance HDR";
+
+// Whether the bytes start as a JPEG does (start-of-image marker).
+bool is_jpeg(const std::vector<unsigned char>& bytes);
+// Whether a JPEG's segments and entropy-coded scans run to its end-of-image marker: libjpeg decodes a file
+// cut short from memory without a word, filling the rest with grey.
+bool jpeg_reaches_its_end(const std::vector<unsigned char>& bytes);
 
 }  // namespace pastel

@@ -4,6 +4,7 @@
 #include <cctype>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -15,36 +16,57 @@
 namespace pastel {
 namespace fs = std::filesystem;
 
-RawImage load_image(const std::string& path) {
-  require_regular_file(path, "input");
-  if (!std::ifstream(path, std::ios::binary).good()) throw Error("input '" + path + "' cannot be read");
+RawImage decode_image(const std::vector<unsigned char>& bytes, const std::string& name, std::size_t max_pixels) {
+  const std::string input = "input '" + name + "'";
+  if (bytes.empty()) throw Error(input + " is empty, not an image");
+  const auto declared = declared_image_size(bytes);
+  if (!declared) {
+    throw Error(input + " is not an image this tool reads (" + std::string(kReadableFormats) +
+                "), or its header is damaged");
+  }
+  if (declared->pixels() > max_pixels) {
+    throw Error(input + " declares " + std::to_string(declared->width) + "x" + std::to_string(declared->height) +
+                " pixels, more than the " + std::to_string(max_pixels) + " this run may decode");
+  }
+  if (is_jpeg(bytes) && !jpeg_reaches_its_end(bytes)) {
+    throw Error(input + " is a damaged JPEG (Premature end of JPEG file); it would render with grey patches");
+  }
   cv::Mat mat;
   std::string messages;
   try {
     const QuietStderr quiet;
     // A JPEG (no alpha to keep) is read as its EXIF orientation says, as viewers show it: a portrait phone
     // photo stands upright; IMREAD_UNCHANGED would ignore the orientation.
-    const int flags = cv::IMREAD_ANYDEPTH | cv::IMREAD_ANYCOLOR | (is_jpeg(path) ? 0 : cv::IMREAD_UNCHANGED);
-    mat = cv::imread(path, flags);
+    const int flags = cv::IMREAD_ANYDEPTH | cv::IMREAD_ANYCOLOR | (is_jpeg(bytes) ? 0 : cv::IMREAD_UNCHANGED);
+    mat = cv::imdecode(cv::Mat(1, static_cast<int>(bytes.size()), CV_8U, const_cast<unsigned char*>(bytes.data())), flags);
     messages = quiet.text();
   } catch (const cv::Exception&) {
     mat.release();
   }
-  if (mat.empty()) throw Error("input '" + path + "' is not an image OpenCV can decode (or it is empty)");
-  // libjpeg decodes a file cut short or with corrupt data all the same, filling the rest with grey, and
-  // says so only on standard error.
+  if (mat.empty()) throw Error(input + " is not an image OpenCV can decode (damaged or cut short)");
+  // libjpeg decodes corrupt data all the same, filling the rest with grey, and says so only on standard error.
   for (const char* damage : {"Premature end of JPEG file", "Corrupt JPEG data"}) {
     if (messages.find(damage) != std::string::npos) {
-      throw Error("input '" + path + "' is a damaged JPEG (" + damage + "); it would render with grey patches");
+      throw Error(input + " is a damaged JPEG (" + damage + "); it would render with grey patches");
     }
   }
+  // An EXIF orientation may turn the picture a quarter: the same two sides either way.
+  const bool as_declared = (mat.cols == declared->width && mat.rows == declared->height) ||
+                           (mat.cols == declared->height && mat.rows == declared->width);
+  if (!as_declared) {
+    throw Error(input + " declares " + std::to_string(declared->width) + "x" + std::to_string(declared->height) +
+                " pixels but decodes to " + std::to_string(mat.cols) + "x" + std::to_string(mat.rows));
+  }
   if ((mat.depth() == CV_32F || mat.depth() == CV_64F) && !cv::checkRange(mat)) {
-    throw Error("input '" + path + "' has NaN or infinite samples");
+    throw Error(input + " has NaN or infinite samples");
   }
+  // Signed integers (a 32-bit TIFF, say) span their type's positive range, as unsigned ones do theirs; the
+  // load stage clamps negative samples to black.
+  const double full_range = mat.depth() == CV_8S ? 127.0 : mat.depth() == CV_16S ? 32767.0 : mat.depth() == CV_32S ? 2147483647.0 : 1.0;
   if (mat.depth() == CV_8S || mat.depth() == CV_16S || mat.depth() == CV_32S || mat.depth() == CV_64F) {
-    mat.convertTo(mat, CV_32F, mat.depth() == CV_64F ? 1.0 : 1.0 / 65535.0);
+    mat.convertTo(mat, CV_32F, 1.0 / full_range);
   }
-  if (mat.channels() == 2) throw Error("input '" + path + "' has 2 channels (gray, RGB or RGBA expected)");
+  if (mat.channels() == 2) throw Error(input + " has 2 channels (gray, RGB or RGBA expected)");
   RawImage image;
   image.size = {mat.cols, mat.rows};
   image.channels = mat.channels();
@@ -53,6 +75,15 @@ RawImage load_image(const std::string& path) {
   image.samples.assign(continuous.datastart, continuous.dataend);
   validate(image);
   return image;
+}
+
+RawImage load_image(const std::string& path, std::size_t max_pixels) {
+  require_regular_file(path, "input");
+  std::ifstream file(path, std::ios::binary);
+  if (!file.good()) throw Error("input '" + path + "' cannot be read");
+  std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+  if (file.bad()) throw Error("input '" + path + "' cannot be read");
+  return decode_image(bytes, path, max_pixels);
 }
 
 void check_image_type(const std::string& output) {

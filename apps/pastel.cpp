@@ -284,8 +284,9 @@ int render_command(RenderArguments& args) {
     }
   };
   if (const auto declared = read_image_size(args.input)) check_size(*declared);
-  auto image = std::make_shared<RawImage>(load_image(args.input));
-  check_size(image->size);
+  const double most_pixels = std::min(static_cast<double>(runtime.memory_limit()) / static_cast<double>(per_pixel.device),
+                                      host_memory > 0 ? static_cast<double>(host_memory) / static_cast<double>(per_pixel.host) : 1e18);
+  auto image = std::make_shared<RawImage>(load_image(args.input, static_cast<std::size_t>(most_pixels)));
   if (strokes_style) options.stroke_scale = args.stroke_scale.value_or(automatic_stroke_scale(image->size));
   AutoRegions analysis;
   if (automatic) {

@@ -13,6 +13,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "apps/image_header.hpp"
 #include "host/error.hpp"
 #include "host/quiet_stderr.hpp"
 #include "host/regular_file.hpp"
@@ -73,68 +74,96 @@ StrokeParams stroke_from_json(const nlohmann::json& entry, const std::string& wh
 
 }  // namespace
 
-RegionAssignment load_region_map(const std::string& map_path, const std::string& json_path, ImageSize expected,
-                                 const StrokeParams& fallback) {
-  require_regular_file(json_path, "region presets", kMaxTextFileBytes);
-  require_regular_file(map_path, "region map");
-  std::ifstream json_file(json_path);
-  if (!json_file) throw Error("region presets '" + json_path + "' cannot be read");
+RegionPresets parse_region_presets(const std::string& json_text, const std::string& source, const StrokeParams& fallback) {
   nlohmann::json document;
   try {
-    document = nlohmann::json::parse(json_file);
+    document = nlohmann::json::parse(json_text);
   } catch (const nlohmann::json::exception& error) {
-    throw Error("region presets '" + json_path + "' is not valid JSON: " + std::string(error.what()));
+    throw Error("region presets '" + source + "' is not valid JSON: " + std::string(error.what()));
   }
-  if (!document.is_object()) throw Error("region presets '" + json_path + "' must be a JSON object");
+  if (!document.is_object()) throw Error("region presets '" + source + "' must be a JSON object");
 
-  RegionAssignment assignment;
-  assignment.rows.push_back(fallback);
-  assignment.pencils.emplace_back();
-  std::map<std::uint32_t, unsigned char> row_of_color;
+  RegionPresets presets;
+  presets.rows.push_back(fallback);
+  presets.pencils.emplace_back();
   try {
     if (document.contains(kDefaultKey)) {
       const auto& entry = document.at(kDefaultKey);
       if (entry.is_object() && entry.contains("pencils")) throw Error("region \"default\" cannot name pencils");
-      assignment.rows[0] = stroke_from_json(entry, "region \"default\"", fallback);
+      presets.rows[0] = stroke_from_json(entry, "region \"default\"", fallback);
     }
     for (const auto& [color, entry] : document.items()) {
       if (color == kDefaultKey) continue;
-      if (assignment.rows.size() >= 256) throw Error("at most 255 region colours are supported");
+      if (presets.rows.size() >= 256) throw Error("at most 255 region colours are supported");
       const auto key = parse_color(color);
-      if (row_of_color.count(key)) throw Error("region colour " + color + " is named twice (hex digits ignore case)");
-      row_of_color[key] = static_cast<unsigned char>(assignment.rows.size());
-      assignment.rows.push_back(stroke_from_json(entry, "region " + color, fallback));
+      if (presets.row_of_color.count(key)) throw Error("region colour " + color + " is named twice (hex digits ignore case)");
+      presets.row_of_color[key] = static_cast<unsigned char>(presets.rows.size());
+      presets.rows.push_back(stroke_from_json(entry, "region " + color, fallback));
       std::vector<std::string> pencils;
       if (entry.is_object() && entry.contains("pencils")) pencils = entry.at("pencils").get<std::vector<std::string>>();
       if (entry.is_object() && entry.contains("pencils") && pencils.size() < 2) {
         throw Error("region " + color + ": \"pencils\" needs at least two names");
       }
-      assignment.pencils.push_back(pencils);
+      presets.pencils.push_back(pencils);
     }
   } catch (const nlohmann::json::exception& error) {
-    throw Error("region presets '" + json_path + "': " + std::string(error.what()));
+    throw Error("region presets '" + source + "': " + std::string(error.what()));
   }
+  return presets;
+}
 
+std::vector<unsigned char> decode_region_map(const std::vector<unsigned char>& bytes, const std::string& source,
+                                             ImageSize expected, const std::map<std::uint32_t, unsigned char>& row_of_color) {
+  const auto declared = declared_image_size(bytes);
+  if (!declared) {
+    throw Error("region map '" + source + "' is not an image this tool reads (" + std::string(kReadableFormats) +
+                "), or its header is damaged");
+  }
+  const auto wrong_size = [&](ImageSize size) {
+    return Error("region map '" + source + "' is " + std::to_string(size.width) + "x" + std::to_string(size.height) +
+                 " but the image is " + std::to_string(expected.width) + "x" + std::to_string(expected.height));
+  };
+  // Checked from the header, so a map declaring a huge size is never decoded.
+  if (declared->width != expected.width || declared->height != expected.height) throw wrong_size(*declared);
   cv::Mat map;
-  {
+  try {
     const QuietStderr quiet;
-    map = cv::imread(map_path, cv::IMREAD_COLOR);
+    map = cv::imdecode(cv::Mat(1, static_cast<int>(bytes.size()), CV_8U, const_cast<unsigned char*>(bytes.data())),
+                       cv::IMREAD_COLOR);
+  } catch (const cv::Exception&) {
+    map.release();
   }
-  if (map.empty()) throw Error("region map '" + map_path + "' is missing or not an image");
-  if (map.cols != expected.width || map.rows != expected.height) {
-    throw Error("region map is " + std::to_string(map.cols) + "x" + std::to_string(map.rows) + " but the image is " +
-                std::to_string(expected.width) + "x" + std::to_string(expected.height));
-  }
-  auto rows = std::make_shared<std::vector<unsigned char>>(expected.pixels(), 0);
+  if (map.empty()) throw Error("region map '" + source + "' is not an image OpenCV can decode (damaged or cut short)");
+  if (map.cols != expected.width || map.rows != expected.height) throw wrong_size({map.cols, map.rows});
+  std::vector<unsigned char> rows(expected.pixels(), 0);
   for (int y = 0; y < map.rows; ++y) {
     for (int x = 0; x < map.cols; ++x) {
       const auto bgr = map.at<cv::Vec3b>(y, x);
       const std::uint32_t key = (static_cast<std::uint32_t>(bgr[2]) << 16) | (static_cast<std::uint32_t>(bgr[1]) << 8) | bgr[0];
       const auto found = row_of_color.find(key);
-      if (found != row_of_color.end()) (*rows)[static_cast<std::size_t>(y) * map.cols + x] = found->second;
+      if (found != row_of_color.end()) rows[static_cast<std::size_t>(y) * map.cols + x] = found->second;
     }
   }
-  assignment.map = rows;
+  return rows;
+}
+
+RegionAssignment load_region_map(const std::string& map_path, const std::string& json_path, ImageSize expected,
+                                 const StrokeParams& fallback) {
+  require_regular_file(json_path, "region presets", kMaxTextFileBytes);
+  require_regular_file(map_path, "region map");
+  const auto read = [](const std::string& path, const char* what) {
+    std::ifstream file(path, std::ios::binary);
+    std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+    if (!file.is_open() || file.bad()) throw Error(std::string(what) + " '" + path + "' cannot be read");
+    return bytes;
+  };
+  const auto json_bytes = read(json_path, "region presets");
+  auto presets = parse_region_presets(std::string(json_bytes.begin(), json_bytes.end()), json_path, fallback);
+  RegionAssignment assignment;
+  assignment.map = std::make_shared<const std::vector<unsigned char>>(
+      decode_region_map(read(map_path, "region map"), map_path, expected, presets.row_of_color));
+  assignment.rows = std::move(presets.rows);
+  assignment.pencils = std::move(presets.pencils);
   return assignment;
 }
 

@@ -1,4 +1,6 @@
 #pragma once
+#include <cstdint>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -21,6 +23,16 @@ struct RegionAssignment {
 // For colored pencil an entry may name its pencils instead (two: a fixed pair; more: a set to choose from):
 //   {"#ff0000": {"pencils": ["crimson", "lemon yellow"]}}
 // Throws pastel::Error for a map of another size, bad JSON, unknown presets or too many colours.
+// The two files' readers, from memory:
+struct RegionPresets {
+  std::vector<StrokeParams> rows;                 // row 0: `fallback` or the JSON's "default"
+  std::vector<std::vector<std::string>> pencils;  // per row
+  std::map<std::uint32_t, unsigned char> row_of_color;  // 0xrrggbb to its row
+};
+RegionPresets parse_region_presets(const std::string& json_text, const std::string& source, const StrokeParams& fallback);
+// Each pixel's row: the row of its colour, 0 for colours not named. The header must declare `expected`.
+std::vector<unsigned char> decode_region_map(const std::vector<unsigned char>& bytes, const std::string& source,
+                                             ImageSize expected, const std::map<std::uint32_t, unsigned char>& row_of_color);
 RegionAssignment load_region_map(const std::string& map_path, const std::string& json_path, ImageSize expected,
                                  const StrokeParams& fallback);
 

@@ -23,6 +23,7 @@ add_executable(pastel_tests
   test_lines.cpp
   test_style.cpp
   test_image_header.cpp
+  test_readers.cpp
   test_cli.cpp)
 target_include_directories(pastel_tests PRIVATE ${PROJECT_SOURCE_DIR})
 # Test arithmetic mixes ints, floats and doubles on purpose; the library keeps -Wconversion.

@@ -269,7 +269,7 @@ TEST_F(Cli, AppliesAPresetPerRegionOfALabelMap) {
   cv::imwrite(path("small-map.png"), cv::Mat(10, 10, CV_8UC3, cv::Scalar(0, 0, 255)));
   expect_refused("render " + path("photo.png") + " -o " + path("x.png") + " --regions " + path("small-map.png") +
                      " --region-presets " + path("map.json"),
-                 "region map is 10x10");
+                 "small-map.png' is 10x10 but the image is 64x48");
 }
 
 std::string file_bytes(const std::string& path) {

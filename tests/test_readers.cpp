@@ -1,0 +1,130 @@
+// The readers of what a user hands the tool, from memory as the fuzzing targets call them: images (their
+// size checked from the header before decoding, integer samples scaled by their type's range, damaged JPEGs
+// refused), the region presets JSON and the region map.
+#include <cstdint>
+#include <opencv2/imgcodecs.hpp>
+#include <string>
+#include <vector>
+
+#include "apps/image_header.hpp"
+#include "apps/image_io.hpp"
+#include "apps/region_map.hpp"
+#include "host/error.hpp"
+#include "tests/support.hpp"
+
+namespace pastel::test {
+namespace {
+
+constexpr std::size_t kAnyPixels = std::size_t{1} << 30;
+
+void expect_error(const std::function<void()>& call, const std::string& reason) {
+  try {
+    call();
+    ADD_FAILURE() << "accepted; expected: " << reason;
+  } catch (const Error& error) {
+    EXPECT_NE(std::string(error.what()).find(reason), std::string::npos) << error.what();
+  }
+}
+
+// A little-endian TIFF of one row of signed 32-bit gray samples, uncompressed, in one strip.
+std::vector<unsigned char> int32_tiff(const std::vector<std::int32_t>& samples) {
+  std::vector<unsigned char> tiff{'I', 'I', 42, 0, 8, 0, 0, 0};
+  const auto put = [&](std::uint32_t value, int bytes) {
+    for (int i = 0; i < bytes; ++i) tiff.push_back(static_cast<unsigned char>(value >> (8 * i)));
+  };
+  const std::uint32_t entries = 10, data = 8 + 2 + 12 * entries + 4;
+  const auto width = static_cast<std::uint32_t>(samples.size());
+  put(entries, 2);
+  const std::uint32_t tags[10][3] = {{256, 4, width}, {257, 4, 1},     {258, 3, 32},        {259, 3, 1},
+                                     {262, 3, 1},     {273, 4, data},  {277, 3, 1},         {278, 4, 1},
+                                     {279, 4, 4 * width}, {339, 3, 2}};  // SampleFormat 2: signed integer
+  for (const auto& tag : tags) {
+    put(tag[0], 2);
+    put(tag[1], 2);
+    put(1, 4);
+    put(tag[2], tag[1] == 3 ? 2 : 4);
+    if (tag[1] == 3) put(0, 2);
+  }
+  put(0, 4);  // no next directory
+  for (const auto sample : samples) put(static_cast<std::uint32_t>(sample), 4);
+  return tiff;
+}
+
+TEST(DecodeImage, ScalesSigned32BitSamplesByTheirFullRange) {
+  Fresh fresh;
+  std::vector<std::int32_t> samples{0, 1 << 30, 2147483647, -5};
+  for (int i = 0; i < 12; ++i) samples.push_back(fresh.integer(0, 2147483647));
+  const auto image = decode_image(int32_tiff(samples), "int32.tif", kAnyPixels);
+  ASSERT_EQ(image.channels, 1);
+  ASSERT_EQ(image.bytes_per_sample, 4);
+  ASSERT_EQ(image.size.width, static_cast<int>(samples.size()));
+  const auto* got = reinterpret_cast<const float*>(image.samples.data());
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    EXPECT_NEAR(got[i], samples[i] / 2147483647.0, 1e-6) << "sample " << i;  // 1.0 was 32768 x too bright
+  }
+}
+
+TEST(DecodeImage, RefusesFormatsItCannotSizeAndSizesOverTheLimit) {
+  std::vector<unsigned char> png;
+  ASSERT_TRUE(cv::imencode(".png", cv::Mat(30, 40, CV_8UC3, cv::Scalar(10, 20, 30)), png));
+  EXPECT_EQ(decode_image(png, "ok.png", 1200).size.width, 40);
+  expect_error([&] { decode_image(png, "big.png", 1199); }, "declares 40x30 pixels, more than the 1199");
+  const std::string gif = "GIF89a\x28\x00\x1e\x00";
+  expect_error([&] { decode_image({gif.begin(), gif.end()}, "x.gif", kAnyPixels); }, "not an image this tool reads");
+  expect_error([&] { decode_image({}, "empty.png", kAnyPixels); }, "is empty");
+  expect_error([&] { decode_image({png.begin(), png.begin() + 40}, "cut.png", kAnyPixels); }, "not an image OpenCV can decode");
+}
+
+// Every scan of a progressive JPEG and every restart interval is walked to the end-of-image marker; a file
+// cut anywhere after its header is refused.
+TEST(DecodeImage, RefusesAJpegCutShortWhateverItsLayout) {
+  Fresh fresh;
+  cv::Mat photo(37, 53, CV_8UC3);
+  cv::randu(photo, 0, 255);
+  for (const std::vector<int>& params :
+       {std::vector<int>{}, {cv::IMWRITE_JPEG_PROGRESSIVE, 1}, {cv::IMWRITE_JPEG_RST_INTERVAL, 2}}) {
+    std::vector<unsigned char> jpeg;
+    ASSERT_TRUE(cv::imencode(".jpg", photo, jpeg, params));
+    ASSERT_TRUE(jpeg_reaches_its_end(jpeg));
+    EXPECT_EQ(decode_image(jpeg, "whole.jpg", kAnyPixels).size.height, 37);
+    const auto cut = static_cast<std::size_t>(fresh.integer(300, static_cast<int>(jpeg.size()) - 2));
+    const std::vector<unsigned char> short_jpeg(jpeg.begin(), jpeg.begin() + static_cast<std::ptrdiff_t>(cut));
+    EXPECT_FALSE(jpeg_reaches_its_end(short_jpeg)) << "cut at " << cut << " of " << jpeg.size();
+    expect_error([&] { decode_image(short_jpeg, "cut.jpg", kAnyPixels); }, "Premature end of JPEG file");
+  }
+}
+
+TEST(RegionReaders, ReadPresetsAndMapsAndRefuseMismatches) {
+  const StrokeParams fallback = find_preset("building").stroke;
+  const auto presets = parse_region_presets(
+      R"({"#ff0000": "sky", "#00FF00": {"preset": "leaves", "l": 20}, "default": {"density": 2}})", "p.json", fallback);
+  ASSERT_EQ(presets.rows.size(), 3u);
+  EXPECT_EQ(presets.rows[0].density, 2.0f);
+  EXPECT_EQ(presets.rows[0].length, fallback.length);
+  const int red = presets.row_of_color.at(0xff0000), green = presets.row_of_color.at(0x00ff00);
+  EXPECT_EQ(presets.rows[green].length, 20.0f);
+  EXPECT_EQ(presets.rows[red].length, find_preset("sky").stroke.length);
+  cv::Mat map(4, 6, CV_8UC3, cv::Scalar(0, 0, 255));  // red, in OpenCV's BGR
+  map.at<cv::Vec3b>(1, 2) = cv::Vec3b(0, 255, 0);
+  map.at<cv::Vec3b>(3, 5) = cv::Vec3b(1, 2, 3);
+  std::vector<unsigned char> png;
+  ASSERT_TRUE(cv::imencode(".png", map, png));
+  const auto rows = decode_region_map(png, "map.png", {6, 4}, presets.row_of_color);
+  ASSERT_EQ(rows.size(), 24u);
+  EXPECT_EQ(rows[0], red);
+  EXPECT_EQ(rows[1 * 6 + 2], green);
+  EXPECT_EQ(rows[3 * 6 + 5], 0) << "a colour the JSON does not name takes the default row";
+  expect_error([&] { decode_region_map(png, "map.png", {4, 6}, presets.row_of_color); }, "is 6x4 but the image is 4x6");
+  for (const auto& [json, reason] : std::vector<std::pair<std::string, std::string>>{
+           {R"({"#12345g": "sky"})", "not of the form #rrggbb"},
+           {R"({"#123456": {"S": 4294967296}})", "\"S\" must be an integer in [0, 200]"},
+           {R"({"#123456": {"spread": 3}})", "unknown key \"spread\""},
+           {R"({"#123456": {"pencils": "red"}})", "region presets 'p.json'"},
+           {R"([1, 2])", "must be a JSON object"},
+           {R"({"#123456": "sky", "#123456": "sky")", "not valid JSON"}}) {
+    expect_error([&] { parse_region_presets(json, "p.json", fallback); }, reason);
+  }
+}
+
+}  // namespace
+}  // namespace pastel::test
