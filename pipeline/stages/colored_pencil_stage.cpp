@@ -1,6 +1,7 @@
 #include "pipeline/stages/colored_pencil_stage.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <boost/compute/types/fundamental.hpp>
 #include <limits>
 #include <memory>
@@ -14,6 +15,13 @@ namespace pastel {
 
 namespace {
 km::pastel_vec3 vec(const std::array<float, 3>& c) { return km::pastel_vec3_make(c[0], c[1], c[2]); }
+
+// The search's work: each candidate (region, ordered pair, transparency) costs its region's summary colours
+// on the device and about two more in the host's choice among them. About 35 s at the 1.75e7 a second
+// measured on a 2-core x86 CPU (PoCL); the default 24 pencils on 1024x678 take some 6e6.
+constexpr double kMaxSearchWork = 6e8;
+constexpr double kMeasuredSearchWorkPerSecond = 1.75e7;
+constexpr double kHostWorkPerCandidate = 2.0;
 
 std::size_t chunk_regions(std::size_t candidates_per_launch, std::size_t per_region) {
   return std::max<std::size_t>(1, candidates_per_launch / per_region);
@@ -36,6 +44,22 @@ ParameterList ColorSearchStage::parameters() const {
   return {{"palette", palette_.name},
           {"colours", std::to_string(palette_.pencils.size())},
           {"transparencies", std::to_string(options_.transparencies.size())}};
+}
+
+void ColorSearchStage::refuse_work_beyond_bound(std::size_t regions, std::size_t per_region, std::size_t width) const {
+  const double work =
+      static_cast<double>(regions) * static_cast<double>(per_region) * (static_cast<double>(width) + kHostWorkPerCandidate);
+  if (work <= kMaxSearchWork) return;
+  const auto rounded = [](double value) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.2g", value);
+    return std::string(text);
+  };
+  throw Error("the colored-pencil search would take " + rounded(work) + " steps (" + std::to_string(regions) +
+              " regions x " + std::to_string(per_region) + " pairs and transparencies x " + std::to_string(width) +
+              " colours; about " + rounded(work / kMeasuredSearchWorkPerSecond / 60.0) +
+              " min on a 2-core CPU); it takes at most " + rounded(kMaxSearchWork) +
+              ": use fewer regions (a larger --seg-k or --seg-min-size), a smaller --palette or fewer --transparency values");
 }
 
 void ColorSearchStage::run(StageContext& context) {
@@ -107,6 +131,7 @@ void ColorSearchStage::run(StageContext& context) {
   for (int c = 0; c < colours; ++c) pencil_lab[c] = km::pastel_xyz_to_lab(km::pastel_srgb_to_xyz(vec(palette_.pencils[c].srgb)));
   // Scored in chunks of regions; each region's winner, with the hue prior, chosen as its chunk comes back.
   const std::size_t per_region = static_cast<std::size_t>(colours) * colours * transparencies;
+  refuse_work_beyond_bound(regions, per_region, width);
   const std::size_t chunk = chunk_regions(options_.candidates_per_launch, per_region);
   const std::string defines = std::string(options_.fit_gamut ? "-DFIT_GAMUT " : "") + "-DCOLORS=" + std::to_string(width);
   auto kernel = context.kernel("colored_pencil.cl", "pair_errors", defines);

@@ -57,6 +57,8 @@ class ColorSearchStage : public Stage {
   void run(StageContext& context) override;
 
  private:
+  // Settings whose search would take minutes (every pixel its own region, say) are refused before it starts.
+  void refuse_work_beyond_bound(std::size_t regions, std::size_t per_region, std::size_t width) const;
   ImageSize size_;
   Palette palette_;
   ColorSearchOptions options_;
