@@ -46,7 +46,7 @@ class MemorySource : public ByteSource {
   explicit MemorySource(const std::vector<unsigned char>& bytes) : bytes_(bytes) {}
   bool read(std::uint64_t offset, unsigned char* out, std::size_t count) override {
     if (offset > bytes_.size() || count > bytes_.size() - offset) return false;
-    std::memcpy(out, bytes_.data() + offset, count);
+    if (count > 0) std::memcpy(out, bytes_.data() + offset, count);  // an empty vector's data() may be null
     return true;
   }
 

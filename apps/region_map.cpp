@@ -54,7 +54,8 @@ void read_number(const nlohmann::json& entry, const std::string& where, const ch
 StrokeParams stroke_from_json(const nlohmann::json& entry, const std::string& where, const StrokeParams& fallback) {
   if (entry.is_string()) return find_preset(entry.get<std::string>()).stroke;
   if (!entry.is_object()) throw Error(where + " must be a preset name or an object");
-  for (const auto& [key, value] : entry.items()) {
+  for (const auto& item : entry.items()) {
+    const std::string& key = item.key();
     static const char* known[] = {"preset", "pencils", "l", "w", "S", "T", "tau", "density"};
     if (std::find_if(std::begin(known), std::end(known), [&](const char* k) { return key == k; }) == std::end(known)) {
       throw Error(where + " has an unknown key \"" + key + "\" (known: preset, pencils, l, w, S, T, tau, density)");
