@@ -110,17 +110,21 @@ std::optional<ImageSize> tiff_size(ByteSource& source, bool little) {
   if (!directory) return std::nullopt;
   const auto entries = read(*directory, 2);
   if (!entries) return std::nullopt;
-  std::uint64_t width = 0, height = 0;
-  for (std::uint32_t e = 0; e < *entries && e < 512; ++e) {
+  // As libtiff reads them: the first of duplicated tags, one value of an unsigned integer type.
+  std::optional<std::uint32_t> width, height;
+  for (std::uint32_t e = 0; e < *entries && e < 4096; ++e) {
     const std::uint64_t at = *directory + 2 + 12ull * e;
-    const auto tag = read(at, 2), type = read(at + 2, 2);
-    if (!tag || !type) return std::nullopt;
-    const auto value = read(at + 8, *type == 3 ? 2 : 4);  // SHORT or LONG
-    if (!value) return std::nullopt;
-    if (*tag == 256) width = *value;
-    if (*tag == 257) height = *value;
+    const auto tag = read(at, 2), type = read(at + 2, 2), count = read(at + 4, 4);
+    if (!tag || !type || !count) return std::nullopt;
+    if (*tag != 256 && *tag != 257) continue;
+    const int bytes = *type == 1 ? 1 : *type == 3 ? 2 : *type == 4 ? 4 : 0;  // BYTE, SHORT, LONG
+    if (bytes == 0 || *count != 1) return std::nullopt;
+    auto& field = *tag == 256 ? width : height;
+    if (!field) field = read(at + 8, bytes);
+    if (!field) return std::nullopt;
   }
-  return sized(width, height);
+  if (!width || !height) return std::nullopt;
+  return sized(*width, *height);
 }
 
 std::optional<ImageSize> webp_size(ByteSource& source) {
@@ -192,7 +196,7 @@ std::optional<ImageSize> radiance_size(const std::string& header) {
   return std::nullopt;
 }
 
-// JPEG 2000: the codestream's SIZ segment (image extent less its offset), or a JP2 file's header box.
+// JPEG 2000: the codestream's SIZ segment (image extent less its offset), bare or in a JP2 file's box.
 std::optional<ImageSize> codestream_size(ByteSource& source, std::uint64_t at) {
   unsigned char siz[24];
   if (!source.read(at, siz, sizeof siz) || siz[2] != 0xff || siz[3] != 0x51) return std::nullopt;
@@ -202,7 +206,7 @@ std::optional<ImageSize> codestream_size(ByteSource& source, std::uint64_t at) {
   return sized(width - left, height - top);
 }
 
-std::optional<ImageSize> jp2_size(ByteSource& source, std::uint64_t begin, std::uint64_t end, int depth) {
+std::optional<ImageSize> jp2_size(ByteSource& source, std::uint64_t begin, std::uint64_t end) {
   std::uint64_t at = begin;
   for (int boxes = 0; boxes < 1000 && at + 8 <= end; ++boxes) {
     unsigned char box[16];
@@ -216,12 +220,7 @@ std::optional<ImageSize> jp2_size(ByteSource& source, std::uint64_t begin, std::
       length = end - at;
     }
     if (length < header || length > end - at) return std::nullopt;
-    if (starts_with(box + 4, "ihdr")) {
-      unsigned char extent[8];
-      if (!source.read(at + header, extent, sizeof extent)) return std::nullopt;
-      return sized(big_endian(extent + 4, 4), big_endian(extent, 4));
-    }
-    if (starts_with(box + 4, "jp2h") && depth == 0) return jp2_size(source, at + header, at + length, 1);
+    // The decoder takes the size from the codestream, whatever the header box says.
     if (starts_with(box + 4, "jp2c")) return codestream_size(source, at + header);
     at += length;
   }
@@ -239,7 +238,11 @@ std::optional<ImageSize> image_size(ByteSource& source, std::uint64_t length) {
   if (starts_with(head, "II\x2a") && head[3] == 0) return tiff_size(source, true);
   if (starts_with(head, "MM") && head[2] == 0 && head[3] == 42) return tiff_size(source, false);
   if (starts_with(head, "BM")) {
-    // BITMAPINFOHEADER: signed width and height (negative height: top-down rows).
+    // The info header's size says its kind: OS/2's 12 bytes hold 16-bit sizes; Windows' (36 bytes and
+    // more) signed 32-bit ones (a negative height: top-down rows).
+    const std::uint32_t info = little_endian(&head[14], 4);
+    if (info == 12) return sized(little_endian(&head[18], 2), little_endian(&head[20], 2));
+    if (info < 36) return std::nullopt;
     const auto width = static_cast<std::int32_t>(little_endian(&head[18], 4));
     const auto height = static_cast<std::int32_t>(little_endian(&head[22], 4));
     return sized(static_cast<std::uint64_t>(std::abs(static_cast<std::int64_t>(width))),
@@ -251,7 +254,7 @@ std::optional<ImageSize> image_size(ByteSource& source, std::uint64_t length) {
   }
   if (head[0] == 0xff && head[1] == 0x4f && head[2] == 0xff && head[3] == 0x51) return codestream_size(source, 0);
   static const unsigned char jp2[12] = {0, 0, 0, 0x0c, 'j', 'P', ' ', ' ', 0x0d, 0x0a, 0x87, 0x0a};
-  if (std::equal(jp2, jp2 + 12, head)) return jp2_size(source, 0, length, 0);
+  if (std::equal(jp2, jp2 + 12, head)) return jp2_size(source, 0, length);
   if (head[0] == 'P' && ((head[1] >= '1' && head[1] <= '7') || head[1] == 'F' || head[1] == 'f')) {
     const auto header = source.prefix(4096);
     return head[1] == '7' ? pam_size(header) : pnm_size(header);

@@ -11,7 +11,7 @@ namespace pastel {
 // The width and height an image declares, read from its header alone, so a huge image is refused before
 // anything is decoded or allocated. It knows every format this tool decodes: PNG (IHDR), JPEG (start of
 // frame), TIFF (first directory), BMP, WebP (VP8, VP8L, VP8X), the PNM family (PBM, PGM, PPM, PAM, PFM),
-// JPEG 2000 (codestream SIZ or JP2 ihdr), Sun raster and Radiance HDR. Nothing for anything else, for a
+// JPEG 2000 (the codestream's SIZ, bare or in JP2), Sun raster and Radiance HDR. Nothing for anything else, for a
 // header that cannot be read, or for a file that is not a regular one.
 std::optional<ImageSize> read_image_size(const std::string& path);
 std::optional<ImageSize> declared_image_size(const std::vector<unsigned char>& bytes);

@@ -204,6 +204,18 @@ TEST_F(Cli, ReadsJpegsAsTheyAreMeantAndRefusesDamagedOnes) {
   expect_refused("render " + path("cut.jpg") + " -o " + path("cut.png"), "is a damaged JPEG (Premature end of JPEG file)");
 }
 
+// The output's bit depth follows its extension whatever the letters' case: TIFF 16-bit, the others 8-bit.
+TEST_F(Cli, WritesTheBitDepthItsExtensionNamesInAnyCase) {
+  for (const auto& [name, depth] : std::vector<std::pair<std::string, int>>{
+           {"a.tif", CV_16U}, {"b.TIF", CV_16U}, {"c.Tiff", CV_16U}, {"d.PNG", CV_8U}, {"e.png", CV_8U}, {"f.JPG", CV_8U}}) {
+    const auto result = run("render " + path("photo.png") + " -o " + path(name) + " --style pencil");
+    ASSERT_EQ(result.status, 0) << name << ": " << result.err;
+    const cv::Mat written = cv::imread(path(name), cv::IMREAD_UNCHANGED);
+    ASSERT_FALSE(written.empty()) << name;
+    EXPECT_EQ(written.depth(), depth) << name;
+  }
+}
+
 TEST_F(Cli, ColoredPencilTakesPalettesHatchingBoundariesAndUserPairs) {
   std::ofstream(path("garden.gpl")) << "GIMP Palette\nName: garden\n255 0 0 poppy\n0 128 0 leaf\n250 220 40 sun\n";
   for (const std::string& extra : std::vector<std::string>{"--palette basic-12 --hatch-angle 0",

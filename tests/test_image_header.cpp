@@ -4,6 +4,7 @@
 #include <fstream>
 #include <iterator>
 #include <string>
+#include <utility>
 #include <vector>
 #include <opencv2/imgcodecs.hpp>
 
@@ -24,9 +25,10 @@ TEST(ImageHeader, ReadsTheSizeEachFormatDeclares) {
                                 ".ras", ".hdr"}) {
     const bool floating = std::string(extension) == ".pfm" || std::string(extension) == ".hdr";
     for (int trial = 0; trial < 3; ++trial) {
-      const int width = fresh.integer(1, 700), height = fresh.integer(1, 500);
-      const auto file = (folder / (std::string("image") + extension)).string();
       const std::string type = extension;
+      const int least = type == ".jp2" ? 33 : 1;  // OpenJPEG's default five resolutions need 32 pixels
+      const int width = fresh.integer(least, 700), height = fresh.integer(least, 500);
+      const auto file = (folder / (std::string("image") + extension)).string();
       const bool gray_only = type == ".pbm" || type == ".pgm", colour_only = type == ".ppm" || type == ".hdr";
       const int channels = gray_only || (trial == 0 && !colour_only) ? 1 : 3;
       const cv::Mat image(height, width, CV_MAKETYPE(floating ? CV_32F : CV_8U, channels), cv::Scalar::all(floating ? 0.4 : 90));
@@ -83,6 +85,20 @@ TEST(ImageHeader, ReadsTheLessCommonLayoutsOfEachHeader) {
   for (const std::uint32_t v : {4999u, 2999u})
     for (int shift = 0; shift < 24; shift += 8) extended.push_back(static_cast<unsigned char>(v >> shift));
   expect_size(extended, 5000, 3000);
+  // A TIFF directory naming the width twice: the first counts, as libtiff reads it (the fuzzer's first
+  // finding in the region map: the last one declared 5 wide where the decoder allocated 60424).
+  std::vector<unsigned char> tiff{'I', 'I', 42, 0, 8, 0, 0, 0, 3, 0};
+  for (const auto& [tag, value] : std::vector<std::pair<int, int>>{{256, 40}, {256, 5}, {257, 30}}) {
+    const unsigned char entry[12] = {static_cast<unsigned char>(tag & 0xff), static_cast<unsigned char>(tag >> 8), 3, 0, 1, 0, 0, 0,
+                                     static_cast<unsigned char>(value), 0, 0, 0};
+    tiff.insert(tiff.end(), entry, entry + 12);
+  }
+  expect_size(tiff, 40, 30);
+  tiff[8 + 2 + 2] = 5;  // the first width as a RATIONAL: not a size libtiff takes
+  EXPECT_FALSE(declared_image_size(tiff).has_value());
+  // OS/2's bitmap header: 16-bit sizes.
+  std::vector<unsigned char> os2{'B', 'M', 0, 0, 0, 0, 0, 0, 0, 0, 26, 0, 0, 0, 12, 0, 0, 0, 0x2c, 0x01, 0xc8, 0, 1, 0, 24, 0};
+  expect_size(os2, 300, 200);
   EXPECT_FALSE(declared_image_size(bytes("P6\n640")).has_value());
   EXPECT_FALSE(declared_image_size(bytes("#?RADIANCE\n\n+Z 3 -Y 2\n")).has_value());
   EXPECT_FALSE(declared_image_size(bytes("GIF89a\x10\0\x10\0")).has_value()) << "a format the tool does not read";
