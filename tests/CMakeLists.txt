@@ -35,4 +35,5 @@ target_compile_definitions(pastel_tests PRIVATE
 add_dependencies(pastel_tests pastel)
 
 include(GoogleTest)
-gtest_discover_tests(pastel_tests DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 900)
+# A GoogleTest skip is reported as skipped, never as a pass.
+gtest_discover_tests(pastel_tests DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 900 SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
