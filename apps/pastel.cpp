@@ -317,7 +317,7 @@ int render_command(RenderArguments& args) {
   rendering.report.wall_ms += analysis.wall_ms;
   outputs.add(args.output, "output", encode_image(args.output, rendering.picture));
   if (!args.profile.empty()) outputs.add(args.profile, "--profile", profile_json(runtime, rendering.report));
-  if (!args.dump_stages.empty()) dump_stages(runtime, executor, args.dump_stages, outputs);
+  if (!args.dump_stages.empty()) dump_stages(executor, args.dump_stages, outputs);
   if (!args.save_regions.empty()) {
     auto files = region_map_files(rendering.param_labels, image->size, options.region_strokes);
     outputs.add(args.save_regions, "--save-regions", std::move(files.map));

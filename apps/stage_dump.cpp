@@ -11,13 +11,6 @@ namespace pastel {
 
 namespace {
 
-template <class T>
-std::vector<T> read_all(Runtime& runtime, compute::buffer& buffer, std::size_t count) {
-  std::vector<T> values(count);
-  runtime.queue().enqueue_read_buffer(buffer, 0, count * sizeof(T), values.data());
-  return values;
-}
-
 void write(OutputFiles& outputs, const std::string& path, const cv::Mat& image) {
   std::vector<unsigned char> bytes;
   if (!cv::imencode(".png", image, bytes)) throw Error("could not encode stage dump '" + path + "'");
@@ -34,23 +27,21 @@ cv::Mat rgba_to_bgr8(const float* rgba, int width, int height) {
 
 }  // namespace
 
-void dump_stages(Runtime& runtime, const Executor& executor, const std::string& folder, OutputFiles& outputs) {
+void dump_stages(Executor& executor, const std::string& folder, OutputFiles& outputs) {
   namespace fs = std::filesystem;
   std::error_code error;
   if (fs::exists(folder, error) && !fs::is_directory(folder, error)) {
     throw Error("stage dump folder '" + folder + "' is a file");
   }
-  auto& mutable_executor = const_cast<Executor&>(executor);
   for (const auto& spec : executor.retained()) {
     if (spec.view == View::None) continue;
-    auto& buffer = mutable_executor.buffer(spec.name);
     const int w = spec.width;
     const int h = spec.height;
     const std::size_t pixels = static_cast<std::size_t>(w) * h;
     const fs::path base = fs::path(folder) / spec.name;
     switch (spec.view) {
       case View::Gray: {
-        auto values = read_all<float>(runtime, buffer, pixels);
+        auto values = executor.read<float>(spec.name, pixels);
         cv::Mat gray(h, w, CV_32F, values.data());
         cv::Mat out;
         gray.convertTo(out, CV_8U, 255.0);
@@ -58,12 +49,12 @@ void dump_stages(Runtime& runtime, const Executor& executor, const std::string& 
         break;
       }
       case View::Rgba: {
-        auto values = read_all<float>(runtime, buffer, 4 * pixels);
+        auto values = executor.read<float>(spec.name, 4 * pixels);
         write(outputs, base.string() + ".png", rgba_to_bgr8(values.data(), w, h));
         break;
       }
       case View::Flow: {
-        auto values = read_all<float>(runtime, buffer, 2 * pixels);
+        auto values = executor.read<float>(spec.name, 2 * pixels);
         cv::Mat hsv(h, w, CV_8UC3);
         for (std::size_t i = 0; i < pixels; ++i) {
           const float x = values[2 * i];
@@ -83,23 +74,23 @@ void dump_stages(Runtime& runtime, const Executor& executor, const std::string& 
       case View::Labels: {
         cv::Mat out(h, w, CV_16U);
         if (spec.bytes == pixels * 4) {
-          const auto values = read_all<std::uint32_t>(runtime, buffer, pixels);
+          const auto values = executor.read<std::uint32_t>(spec.name, pixels);
           for (std::size_t i = 0; i < pixels; ++i) out.at<std::uint16_t>(static_cast<int>(i / w), static_cast<int>(i % w)) = static_cast<std::uint16_t>(std::min<std::uint32_t>(values[i], 65535));
         } else {
-          const auto values = read_all<unsigned char>(runtime, buffer, pixels);
+          const auto values = executor.read<unsigned char>(spec.name, pixels);
           for (std::size_t i = 0; i < pixels; ++i) out.at<std::uint16_t>(static_cast<int>(i / w), static_cast<int>(i % w)) = values[i];
         }
         write(outputs, base.string() + ".png", out);
         break;
       }
       case View::Mask: {
-        auto values = read_all<unsigned char>(runtime, buffer, pixels);
+        auto values = executor.read<unsigned char>(spec.name, pixels);
         cv::Mat mask(h, w, CV_8U, values.data());
         write(outputs, base.string() + ".png", mask * 255);
         break;
       }
       case View::Layers: {
-        auto values = read_all<float>(runtime, buffer, 4 * pixels * static_cast<std::size_t>(spec.planes));
+        auto values = executor.read<float>(spec.name, 4 * pixels * static_cast<std::size_t>(spec.planes));
         for (int layer = 0; layer < spec.planes; ++layer) {
           const float* plane = values.data() + 4 * pixels * static_cast<std::size_t>(layer);
           cv::Mat density(h, w, CV_8U);

@@ -92,10 +92,12 @@ std::string describe_device(const compute::device& device) {
          std::to_string(device.global_memory_size() >> 20) + " MiB)";
 }
 
-Runtime::Runtime(const compute::device& device)
+Runtime::Runtime(const compute::device& device, QueueOrder order)
     : device_(device),
       context_(device),
-      queue_(context_, device, compute::command_queue::enable_profiling),
+      queue_(context_, device,
+             compute::command_queue::enable_profiling |
+                 (order == QueueOrder::OutOfOrder ? compute::command_queue::enable_out_of_order_execution : 0)),
       programs_(context_),
       memory_limit_(device.global_memory_size()) {
   const std::size_t available = available_memory();

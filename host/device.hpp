@@ -23,11 +23,16 @@ boost::compute::device choose_device(const std::string& spec);
 
 std::string describe_device(const boost::compute::device& device);
 
-// One device, its context, a profiling in-order queue and the program cache: what every stage runs on.
+// Whether the queue may run commands in any order their wait lists allow. The executor orders every
+// command by events, so pictures do not depend on it; the tests render on both.
+enum class QueueOrder { InOrder, OutOfOrder };
+
+// One device, its context, a profiling queue and the program cache: what every stage runs on.
 class Runtime {
  public:
-  explicit Runtime(const boost::compute::device& device);
-  explicit Runtime(const std::string& device_spec) : Runtime(choose_device(device_spec)) {}
+  explicit Runtime(const boost::compute::device& device, QueueOrder order = QueueOrder::InOrder);
+  explicit Runtime(const std::string& device_spec, QueueOrder order = QueueOrder::InOrder)
+      : Runtime(choose_device(device_spec), order) {}
 
   const boost::compute::device& device() const { return device_; }
   boost::compute::context& context() { return context_; }

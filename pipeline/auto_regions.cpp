@@ -89,13 +89,11 @@ RegionFeatures features_of(const FeatureSums& s, double image_pixels, std::array
 }
 
 // Runs `graph`, keeping its buffer `name`, and reads `count` floats of it.
-std::vector<float> run_and_read(Runtime& runtime, Executor& executor, Graph& graph, const std::string& name,
+std::vector<float> run_and_read(Executor& executor, Graph& graph, const std::string& name,
                                 std::size_t count, RunReport& report) {
   graph.keep(name);
   report = executor.run(graph);
-  std::vector<float> values(count);
-  runtime.queue().enqueue_read_buffer(executor.buffer(name), 0, count * sizeof(float), values.data());
-  return values;
+  return executor.read<float>(name, count);
 }
 
 }  // namespace
@@ -168,7 +166,7 @@ AutoRegions analyse_regions(Runtime& runtime, std::shared_ptr<const RawImage> im
   const ImageSize small = downscale.small_size();
   Executor reducer(runtime);
   RunReport reduce_report;
-  const auto small_rgba = run_and_read(runtime, reducer, reduce, "analysis-rgb", 4 * small.pixels(), reduce_report);
+  const auto small_rgba = run_and_read(reducer, reduce, "analysis-rgb", 4 * small.pixels(), reduce_report);
   auto small_image = std::make_shared<RawImage>();
   small_image->size = small;
   small_image->channels = 3;
@@ -188,7 +186,7 @@ AutoRegions analyse_regions(Runtime& runtime, std::shared_ptr<const RawImage> im
   analyse.emplace<PixelFeaturesStage>(small);
   Executor analyser(runtime);
   RunReport analyse_report;
-  const auto features = run_and_read(runtime, analyser, analyse, "pixel-features", 8 * small.pixels(), analyse_report);
+  const auto features = run_and_read(analyser, analyse, "pixel-features", 8 * small.pixels(), analyse_report);
   const auto& labels = *analyser.board().get<std::shared_ptr<const std::vector<std::uint32_t>>>("labels");
   const auto& table = *analyser.board().get<std::shared_ptr<const RegionTable>>("regions");
 

@@ -25,6 +25,21 @@ compute::kernel StageContext::kernel(const std::string& file, const std::string&
   return runtime_.programs().kernel(file, name, options);
 }
 
+compute::wait_list StageContext::next_waits() const {
+  compute::wait_list waits;
+  if (!events_.empty()) {
+    waits.insert(events_.back());
+  } else {
+    for (const auto& event : wait_for_) waits.insert(event);
+  }
+  return waits;
+}
+
+void StageContext::record(const compute::event& event, const std::string& label) {
+  events_.push_back(event);
+  labels_.push_back(label);
+}
+
 void StageContext::launch(const compute::kernel& kernel, std::size_t global_x, std::size_t global_y, std::size_t local_x,
                           std::size_t local_y) {
   if (global_x == 0) return;
@@ -33,15 +48,59 @@ void StageContext::launch(const compute::kernel& kernel, std::size_t global_x, s
   const std::size_t global[2] = {round_up(global_x, local_x), round_up(global_y == 0 ? 1 : global_y, local[1])};
   const cl_uint dims = global_y == 0 ? 1 : 2;
   const std::size_t* local_size = local_x == 0 ? nullptr : local;
-  std::vector<cl_event> waits;
-  for (const auto& event : wait_for_) waits.push_back(event.get());
+  const auto waits = next_waits();
   cl_event raw = nullptr;
-  const cl_int status =
-      clEnqueueNDRangeKernel(queue().get(), kernel.get(), dims, nullptr, global, local_size,
-                             static_cast<cl_uint>(waits.size()), waits.empty() ? nullptr : waits.data(), &raw);
+  const cl_int status = clEnqueueNDRangeKernel(runtime_.queue().get(), kernel.get(), dims, nullptr, global, local_size,
+                                               static_cast<cl_uint>(waits.size()), waits.get_event_ptr(), &raw);
   if (status != CL_SUCCESS) throw_opencl_error(stage_, "clEnqueueNDRangeKernel(" + kernel.name() + ")", status);
-  events_.emplace_back(raw, false);
-  labels_.push_back(kernel.name());
+  record(compute::event(raw, false), kernel.name());
+}
+
+void StageContext::write(compute::buffer& buffer, std::size_t offset, std::size_t bytes, const void* data) {
+  if (bytes == 0) return;
+  try {
+    record(runtime_.queue().enqueue_write_buffer(buffer, offset, bytes, data, next_waits()), "transfers");
+  } catch (const compute::opencl_error& error) {
+    throw_opencl_error(stage_, "clEnqueueWriteBuffer", error.error_code());
+  }
+}
+
+void StageContext::read(compute::buffer& buffer, std::size_t offset, std::size_t bytes, void* data) {
+  if (bytes == 0) return;
+  try {
+    record(runtime_.queue().enqueue_read_buffer(buffer, offset, bytes, data, next_waits()), "transfers");
+  } catch (const compute::opencl_error& error) {
+    throw_opencl_error(stage_, "clEnqueueReadBuffer", error.error_code());
+  }
+}
+
+compute::event StageContext::read_async(compute::buffer& buffer, std::size_t offset, std::size_t bytes, void* data) {
+  try {
+    record(runtime_.queue().enqueue_read_buffer_async(buffer, offset, bytes, data, next_waits()), "transfers");
+  } catch (const compute::opencl_error& error) {
+    throw_opencl_error(stage_, "clEnqueueReadBuffer", error.error_code());
+  }
+  return events_.back();
+}
+
+void StageContext::fill(compute::buffer& buffer, const void* pattern, std::size_t pattern_bytes, std::size_t offset,
+                        std::size_t bytes) {
+  if (bytes == 0) return;
+  try {
+    record(runtime_.queue().enqueue_fill_buffer(buffer, pattern, pattern_bytes, offset, bytes, next_waits()), "transfers");
+  } catch (const compute::opencl_error& error) {
+    throw_opencl_error(stage_, "clEnqueueFillBuffer", error.error_code());
+  }
+}
+
+void StageContext::copy(compute::buffer& from, compute::buffer& to, std::size_t from_offset, std::size_t to_offset,
+                        std::size_t bytes) {
+  if (bytes == 0) return;
+  try {
+    record(runtime_.queue().enqueue_copy_buffer(from, to, from_offset, to_offset, bytes, next_waits()), "transfers");
+  } catch (const compute::opencl_error& error) {
+    throw_opencl_error(stage_, "clEnqueueCopyBuffer", error.error_code());
+  }
 }
 
 void StageContext::host_work(const std::function<void()>& work) {
@@ -89,12 +148,12 @@ std::vector<Stage*> Executor::order(const Graph& graph) const {
   return ordered;
 }
 
-compute::buffer Executor::acquire(std::size_t bytes, const std::string& name) {
+Executor::Pooled Executor::acquire(std::size_t bytes, const std::string& name) {
   bytes = std::max<std::size_t>(bytes, 4);
   // Best fit among freed buffers, but never waste more than half of one.
   const auto found = pool_.lower_bound(bytes);
   if (found != pool_.end() && found->first <= 2 * bytes) {
-    compute::buffer reused = found->second;
+    Pooled reused = found->second;
     pool_.erase(found);
     return reused;
   }
@@ -109,7 +168,7 @@ compute::buffer Executor::acquire(std::size_t bytes, const std::string& name) {
     compute::buffer created(runtime_.context(), bytes);
     allocated_bytes_ += bytes;
     peak_bytes_ = std::max(peak_bytes_, allocated_bytes_);
-    return created;
+    return {created, {}};
   } catch (const compute::opencl_error& error) {
     throw_opencl_error("executor", "clCreateBuffer(" + name + ")", error.error_code());
   }
@@ -118,7 +177,8 @@ compute::buffer Executor::acquire(std::size_t bytes, const std::string& name) {
 void Executor::release(const std::string& name) {
   const auto found = live_.find(name);
   if (found == live_.end()) return;
-  pool_.emplace(found->second.size(), found->second);
+  pool_.emplace(found->second.size(), Pooled{found->second, std::move(users_[name])});
+  users_.erase(name);
   live_.erase(found);
 }
 
@@ -151,8 +211,11 @@ RunReport Executor::run(Graph& graph) {
     }
     for (const auto& spec : stage.specs(board_)) {
       specs_[spec.name] = spec;
+      auto pooled = acquire(spec.bytes, spec.name);
+      wait_for.insert(wait_for.end(), pooled.users.begin(), pooled.users.end());
       live_.erase(spec.name);
-      live_.emplace(spec.name, acquire(spec.bytes, spec.name));
+      users_[spec.name].clear();
+      live_.emplace(spec.name, pooled.buffer);
       buffers[spec.name] = &live_.at(spec.name);
     }
     StageContext context(runtime_, board_, stage.name(), std::move(buffers), std::move(wait_for));
@@ -163,6 +226,10 @@ RunReport Executor::run(Graph& graph) {
     }
     events[i] = context.events();
     labels[i] = context.labels();
+    if (!events[i].empty()) {
+      for (const auto* names : {&stage.inputs(), &stage.outputs()})
+        for (const auto& name : *names) users_[name].push_back(events[i].back());
+    }
     timings[i].name = stage.name();
     timings[i].host_ms = context.host_ms();
 
@@ -186,6 +253,16 @@ RunReport Executor::run(Graph& graph) {
   report.wall_ms = elapsed_ms(start);
   report.peak_device_bytes = peak_bytes_;
   return report;
+}
+
+void Executor::read(const std::string& name, std::size_t bytes, void* data) {
+  compute::wait_list waits;
+  for (const auto& event : users_[name]) waits.insert(event);
+  try {
+    runtime_.queue().enqueue_read_buffer(buffer(name), 0, bytes, data, waits);
+  } catch (const compute::opencl_error& error) {
+    throw_opencl_error("executor", "clEnqueueReadBuffer(" + name + ")", error.error_code());
+  }
 }
 
 compute::buffer& Executor::buffer(const std::string& name) {

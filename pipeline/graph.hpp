@@ -3,6 +3,7 @@
 #include <boost/compute/buffer.hpp>
 #include <boost/compute/event.hpp>
 #include <boost/compute/kernel.hpp>
+#include <boost/compute/utility/wait_list.hpp>
 #include <functional>
 #include <map>
 #include <memory>
@@ -75,6 +76,9 @@ class Stage {
   std::vector<std::string> outputs_;
 };
 
+// Everything a stage enqueues goes through its context, which orders it: the stage's first command waits
+// for the producers of its inputs and for the last users of any recycled buffer it writes, each later one
+// for the one before. No command relies on the queue being in order.
 class StageContext {
  public:
   StageContext(Runtime& runtime, Blackboard& board, std::string stage, std::map<std::string, compute::buffer*> buffers,
@@ -87,21 +91,21 @@ class StageContext {
 
   compute::buffer& buffer(const std::string& name);
   Runtime& runtime() { return runtime_; }
-  compute::command_queue& queue() { return runtime_.queue(); }
   Blackboard& board() { return board_; }
   const std::string& stage() const { return stage_; }
 
   compute::kernel kernel(const std::string& file, const std::string& name, const std::string& options = "");
-  // Enqueues a 1-D or 2-D range after the producers of this stage's inputs; its device time is recorded.
-  // A local size of 0 lets the driver choose; otherwise the global size is rounded up to a multiple of it
-  // (kernels check their bounds).
+  // Enqueues a 1-D or 2-D range; its device time is recorded. A local size of 0 lets the driver choose;
+  // otherwise the global size is rounded up to a multiple of it (kernels check their bounds).
   void launch(const compute::kernel& kernel, std::size_t global_x, std::size_t global_y = 0, std::size_t local_x = 0,
               std::size_t local_y = 0);
-  // Records a command's event; its time is reported under `label` (a launch's label is its kernel).
-  void record(const compute::event& event, const std::string& label = "transfers") {
-    events_.push_back(event);
-    labels_.push_back(label);
-  }
+  // Transfers, timed as "transfers". write and read return when the host memory may be reused or read.
+  void write(compute::buffer& buffer, std::size_t offset, std::size_t bytes, const void* data);
+  void read(compute::buffer& buffer, std::size_t offset, std::size_t bytes, void* data);
+  // Returns at once; the event says when `data` holds the bytes (a later stage may wait on it).
+  compute::event read_async(compute::buffer& buffer, std::size_t offset, std::size_t bytes, void* data);
+  void fill(compute::buffer& buffer, const void* pattern, std::size_t pattern_bytes, std::size_t offset, std::size_t bytes);
+  void copy(compute::buffer& from, compute::buffer& to, std::size_t from_offset, std::size_t to_offset, std::size_t bytes);
   // Times work the stage does on the host (union-find, the dart set), counted in the stage's time.
   void host_work(const std::function<void()>& work);
 
@@ -110,6 +114,10 @@ class StageContext {
   double host_ms() const { return host_ms_; }
 
  private:
+  // What the next command waits for: the stage's previous command, or before the first the stage's inputs.
+  compute::wait_list next_waits() const;
+  void record(const compute::event& event, const std::string& label);
+
   Runtime& runtime_;
   Blackboard& board_;
   std::string stage_;
@@ -166,20 +174,35 @@ class Executor {
 
   const Blackboard& board() const { return board_; }
   compute::buffer& buffer(const std::string& name);
+  // Blocking read of a kept buffer, after every command that used it.
+  void read(const std::string& name, std::size_t bytes, void* data);
+  template <class T>
+  std::vector<T> read(const std::string& name, std::size_t count) {
+    std::vector<T> values(count);
+    if (count > 0) read(name, count * sizeof(T), values.data());
+    return values;
+  }
   const BufferSpec& spec(const std::string& name) const;
   std::vector<BufferSpec> retained() const;
 
  private:
+  // A freed buffer and the last commands of the stages that used it: whoever reuses it waits for those,
+  // so a writer never overwrites what a reader still reads.
+  struct Pooled {
+    compute::buffer buffer;
+    std::vector<compute::event> users;
+  };
   std::vector<Stage*> order(const Graph& graph) const;
-  compute::buffer acquire(std::size_t bytes, const std::string& name);
+  Pooled acquire(std::size_t bytes, const std::string& name);
   void release(const std::string& name);
 
   Runtime& runtime_;
   bool keep_everything_ = false;
   Blackboard board_;
   std::map<std::string, compute::buffer> live_;
+  std::map<std::string, std::vector<compute::event>> users_;  // each live buffer's stages' last commands
   std::map<std::string, BufferSpec> specs_;
-  std::multimap<std::size_t, compute::buffer> pool_;
+  std::multimap<std::size_t, Pooled> pool_;
   std::size_t allocated_bytes_ = 0;
   std::size_t peak_bytes_ = 0;
 };

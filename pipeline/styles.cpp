@@ -343,9 +343,8 @@ void build_graph(Graph& graph, Style style, std::shared_ptr<const RawImage> imag
   }
 }
 
-FloatImage read_rgb(Runtime& runtime, compute::buffer& buffer, ImageSize size) {
-  std::vector<float> rgba(4 * size.pixels());
-  runtime.queue().enqueue_read_buffer(buffer, 0, rgba.size() * sizeof(float), rgba.data());
+FloatImage read_rgb(Executor& executor, const std::string& buffer, ImageSize size) {
+  const auto rgba = executor.read<float>(buffer, 4 * size.pixels());
   FloatImage picture(size, 3);
   for (std::size_t i = 0; i < size.pixels(); ++i) {
     for (int c = 0; c < 3; ++c) picture.data[3 * i + c] = rgba[4 * i + c];
@@ -363,11 +362,9 @@ Rendering render(Runtime& runtime, Style style, std::shared_ptr<const RawImage> 
   Executor& run = executor ? *executor : local;
   Rendering rendering;
   rendering.report = run.run(graph);
-  rendering.picture = read_rgb(runtime, run.buffer("picture"), image->size);
+  rendering.picture = read_rgb(run, "picture", image->size);
   if (options.auto_map && (style == Style::Pastel || style == Style::Charcoal)) {
-    rendering.param_labels.resize(image->size.pixels());
-    runtime.queue().enqueue_read_buffer(run.buffer("param-labels"), 0, rendering.param_labels.size(),
-                                        rendering.param_labels.data());
+    rendering.param_labels = run.read<unsigned char>("param-labels", image->size.pixels());
   }
   return rendering;
 }

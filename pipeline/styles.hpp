@@ -148,6 +148,6 @@ Rendering render(Runtime& runtime, Style style, std::shared_ptr<const RawImage> 
                  Executor* executor = nullptr);
 
 // Reads an RGBA float buffer of `size` back as RGB.
-FloatImage read_rgb(Runtime& runtime, compute::buffer& buffer, ImageSize size);
+FloatImage read_rgb(Executor& executor, const std::string& buffer, ImageSize size);
 
 }  // namespace pastel

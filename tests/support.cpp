@@ -45,7 +45,7 @@ std::vector<BufferSpec> HostBuffers::specs(const Blackboard&) const {
 void HostBuffers::run(StageContext& context) {
   for (const auto& entry : buffers_) {
     if (entry.bytes.empty()) continue;
-    context.record(context.queue().enqueue_write_buffer(context.buffer(entry.name), 0, entry.bytes.size(), entry.bytes.data()));
+    context.write(context.buffer(entry.name), 0, entry.bytes.size(), entry.bytes.data());
   }
   for (const auto& put : board_values_) put(context.board());
 }

@@ -69,10 +69,7 @@ class HostBuffers : public Stage {
 
 template <class T>
 std::vector<T> read(Executor& executor, const std::string& name) {
-  auto& buffer = executor.buffer(name);
-  std::vector<T> values(executor.spec(name).bytes / sizeof(T));
-  if (!values.empty()) runtime().queue().enqueue_read_buffer(buffer, 0, values.size() * sizeof(T), values.data());
-  return values;
+  return executor.read<T>(name, executor.spec(name).bytes / sizeof(T));
 }
 
 // Runs `graph` keeping every buffer.

@@ -1,4 +1,6 @@
 // The stage graph: ordering, validation, buffer reuse by lifetime, per-stage timing.
+#include <boost/compute/program.hpp>
+
 #include "host/error.hpp"
 #include "tests/support.hpp"
 
@@ -13,9 +15,9 @@ class AddOne : public Stage {
   std::vector<BufferSpec> specs(const Blackboard&) const override { return {{out_, n_ * sizeof(float)}}; }
   void run(StageContext& context) override {
     std::vector<float> values(n_);
-    context.queue().enqueue_read_buffer(context.buffer(in_), 0, n_ * sizeof(float), values.data());
+    context.read(context.buffer(in_), 0, n_ * sizeof(float), values.data());
     for (auto& v : values) v += 1.0f;
-    context.record(context.queue().enqueue_write_buffer(context.buffer(out_), 0, n_ * sizeof(float), values.data()));
+    context.write(context.buffer(out_), 0, n_ * sizeof(float), values.data());
   }
 
  private:
@@ -52,6 +54,68 @@ TEST(Graph, ReusesBuffersWhoseLastReaderHasRun) {
   // A chain only ever needs its current input and output alive: two or three buffers, not seven.
   EXPECT_LE(report.peak_device_bytes, 3 * n * sizeof(float));
   EXPECT_EQ(read<float>(executor, "s6")[0], 6.0f);
+}
+
+// Reads `in` slowly into `out`: each item spins through a dependent chain first.
+class SlowCopy : public Stage {
+ public:
+  SlowCopy(std::string in, std::string out, std::size_t n, int spin)
+      : Stage("slow-copy", {in}, {out}), in_(std::move(in)), out_(std::move(out)), n_(n), spin_(spin) {}
+  std::vector<BufferSpec> specs(const Blackboard&) const override { return {{out_, n_ * sizeof(float)}}; }
+  void run(StageContext& context) override {
+    static const char* source = R"(
+      __kernel void slow_copy(__global const float* in, __global float* out, int spin) {
+        const int i = get_global_id(0);
+        float chain = 0.0f;
+        for (int k = 0; k < spin; ++k) chain = chain * 0.999f + 1e-7f;
+        out[i] = in[i] + (chain > 1e30f ? 1.0f : 0.0f);
+      })";
+    auto program = compute::program::build_with_source(source, context.runtime().context());
+    auto kernel = program.create_kernel("slow_copy");
+    kernel.set_args(context.buffer(in_), context.buffer(out_), spin_);
+    context.launch(kernel, n_);
+  }
+
+ private:
+  std::string in_, out_;
+  std::size_t n_;
+  int spin_;
+};
+
+// Writes `value` over all of `out` as soon as it may.
+class Fill : public Stage {
+ public:
+  Fill(std::string out, std::size_t n, float value) : Stage("fill-" + out, {}, {out}), out_(std::move(out)), n_(n), value_(value) {}
+  std::vector<BufferSpec> specs(const Blackboard&) const override { return {{out_, n_ * sizeof(float)}}; }
+  void run(StageContext& context) override { context.fill(context.buffer(out_), &value_, sizeof(value_), 0, n_ * sizeof(float)); }
+
+ private:
+  std::string out_;
+  std::size_t n_;
+  float value_;
+};
+
+// A buffer goes back to the pool when its last reader is enqueued, not when it has run: the next stage to
+// take it must wait for that reader. On a queue free to reorder, a fill of the recycled buffer would
+// otherwise land while the slow reader still reads it.
+TEST(Graph, ARecycledBufferIsNotWrittenWhileItsLastReaderRuns) {
+  Runtime any_order(runtime().device(), QueueOrder::OutOfOrder);
+  const std::size_t n = 4096;
+  for (int trial = 0; trial < 3; ++trial) {
+    Graph graph;
+    graph.emplace<HostBuffers>().add("source", std::vector<float>(n, 1.0f));
+    graph.emplace<SlowCopy>("source", "copy", n, 100000);
+    graph.emplace<Fill>("recycled", n, 7.0f);
+    graph.keep("copy");
+    graph.keep("recycled");
+    Executor executor(any_order);
+    executor.run(graph);
+    EXPECT_EQ(executor.spec("recycled").bytes, n * sizeof(float));
+    const auto copy = executor.read<float>("copy", n);
+    for (std::size_t i = 0; i < n; ++i) ASSERT_EQ(copy[i], 1.0f) << "item " << i << " trial " << trial;
+    const auto recycled = executor.read<float>("recycled", n);
+    for (std::size_t i = 0; i < n; ++i) ASSERT_EQ(recycled[i], 7.0f) << "item " << i;
+  }
 }
 
 TEST(Graph, RejectsMissingInputsCyclesAndDoubleWriters) {

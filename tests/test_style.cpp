@@ -139,6 +139,23 @@ TEST(PastelStyle, RejectsOutOfRangeOptions) {
   EXPECT_THROW(render(runtime(), Style::Pastel, image, options), Error);
 }
 
+// Every command a style enqueues is ordered by events, not by the queue: on a queue that runs whatever
+// its wait lists allow, in any order, every style draws the same picture, bit for bit, as in order.
+TEST(PastelStyle, EveryStyleDrawsTheSamePictureOnAnOutOfOrderQueue) {
+  Fresh fresh;
+  const auto image = synthetic_photo(fresh, {90, 60}, 3, 1);
+  auto options = small_options();
+  options.seed = fresh.seed();
+  Runtime any_order(runtime().device(), QueueOrder::OutOfOrder);
+  for (Style style : {Style::Pastel, Style::Pencil, Style::PencilClassic, Style::Charcoal, Style::ColoredPencil}) {
+    const auto in_order = render(runtime(), style, image, options).picture;
+    for (int trial = 0; trial < 2; ++trial) {
+      const auto picture = render(any_order, style, image, options).picture;
+      ASSERT_EQ(picture.data, in_order.data) << "style " << static_cast<int>(style) << " trial " << trial;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace pastel::test
 

@@ -46,10 +46,10 @@ void DartsStage::run(StageContext& context) {
   context.launch(keep_kernel, total);
   // The extra slot after the last candidate receives the total count from the scan.
   const cl_uint zero = 0;
-  context.record(context.queue().enqueue_fill_buffer(keep, &zero, sizeof(zero), total * sizeof(cl_uint), sizeof(zero)));
+  context.fill(keep, &zero, sizeof(zero), total * sizeof(cl_uint), sizeof(zero));
   exclusive_scan(context, keep, slots, context.buffer("dart-scan-totals"), total + 1);
   cl_uint count = 0;
-  context.record(context.queue().enqueue_read_buffer(slots, total * sizeof(cl_uint), sizeof(cl_uint), &count));
+  context.read(slots, total * sizeof(cl_uint), sizeof(cl_uint), &count);
   context.board().put("dart_count", static_cast<std::uint32_t>(count));
 
   auto compact = context.kernel("darts.cl", "compact_darts", grid_.defines());

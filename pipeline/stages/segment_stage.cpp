@@ -72,18 +72,12 @@ void SegmentSortStage::run(StageContext& context) {
     std::swap(keys_out, keys_spare);
     std::swap(ids_out, ids_spare);
   }
-  // The queue is in order: the reads follow the last pass.
+  // The reads follow the last pass; the union-find stage waits for them.
   auto sorted = std::make_shared<SortedEdges>();
   sorted->keys.resize(count);
   sorted->ids.resize(count);
-  try {
-    for (auto [buffer, host] : {std::pair{keys_in, &sorted->keys}, std::pair{ids_in, &sorted->ids}}) {
-      sorted->reads.push_back(
-          context.queue().enqueue_read_buffer_async(*buffer, 0, count * sizeof(std::uint32_t), host->data()));
-      context.record(sorted->reads.back());
-    }
-  } catch (const compute::opencl_error& error) {
-    throw_opencl_error(context.stage(), "clEnqueueReadBuffer(sorted edges)", error.error_code());
+  for (auto [buffer, host] : {std::pair{keys_in, &sorted->keys}, std::pair{ids_in, &sorted->ids}}) {
+    sorted->reads.push_back(context.read_async(*buffer, 0, count * sizeof(std::uint32_t), host->data()));
   }
   context.board().put("sorted-edges", sorted);
 }

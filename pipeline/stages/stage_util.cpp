@@ -37,7 +37,7 @@ void exclusive_scan(StageContext& context, compute::buffer& values, compute::buf
 
 compute::buffer upload_table(StageContext& context, const std::vector<float>& values) {
   compute::buffer buffer(context.runtime().context(), values.size() * sizeof(float));
-  context.record(context.queue().enqueue_write_buffer(buffer, 0, values.size() * sizeof(float), values.data()));
+  context.write(buffer, 0, values.size() * sizeof(float), values.data());
   return buffer;
 }
 

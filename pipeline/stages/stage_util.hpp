@@ -16,27 +16,16 @@ inline BufferSpec image_buffer(const std::string& name, ImageSize size, std::siz
           planes};
 }
 
-// Blocking, so `values` may go out of scope right after. A failure names the stage, the call and the buffer.
+// Blocking, so `values` may go out of scope right after.
 template <class T>
 void upload(StageContext& context, const std::string& buffer, const std::vector<T>& values) {
-  if (values.empty()) return;
-  try {
-    context.record(
-        context.queue().enqueue_write_buffer(context.buffer(buffer), 0, values.size() * sizeof(T), values.data()));
-  } catch (const compute::opencl_error& error) {
-    throw_opencl_error(context.stage(), "clEnqueueWriteBuffer(" + buffer + ")", error.error_code());
-  }
+  context.write(context.buffer(buffer), 0, values.size() * sizeof(T), values.data());
 }
 
 template <class T>
 std::vector<T> download(StageContext& context, const std::string& buffer, std::size_t count) {
   std::vector<T> values(count);
-  if (count == 0) return values;
-  try {
-    context.record(context.queue().enqueue_read_buffer(context.buffer(buffer), 0, count * sizeof(T), values.data()));
-  } catch (const compute::opencl_error& error) {
-    throw_opencl_error(context.stage(), "clEnqueueReadBuffer(" + buffer + ")", error.error_code());
-  }
+  context.read(context.buffer(buffer), 0, count * sizeof(T), values.data());
   return values;
 }
 

@@ -14,8 +14,7 @@ void StrokeParametersStage::run(StageContext& context) {
     upload(context, "param-labels", *map_);
   } else {
     const cl_uchar row_zero = 0;
-    context.record(
-        context.queue().enqueue_fill_buffer(context.buffer("param-labels"), &row_zero, 1, 0, size_.pixels()));
+    context.fill(context.buffer("param-labels"), &row_zero, 1, 0, size_.pixels());
   }
 }
 

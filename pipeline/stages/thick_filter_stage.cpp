@@ -281,8 +281,7 @@ void ThickFilterStage::run_fast(StageContext& context) {
       const std::size_t source_offset =
           (static_cast<std::size_t>(plane) * size_.pixels() + top * width) * bytes_per_pixel;
       const std::size_t target_offset = static_cast<std::size_t>(plane) * band_rows_held * width * bytes_per_pixel;
-      context.record(context.queue().enqueue_copy_buffer(context.buffer(from), context.buffer(to), source_offset,
-                                                         target_offset, rows * width * bytes_per_pixel));
+      context.copy(context.buffer(from), context.buffer(to), source_offset, target_offset, rows * width * bytes_per_pixel);
     }
   };
   const int band = band_rows(), halo = halo_rows();
@@ -304,7 +303,7 @@ void ThickFilterStage::run_fast(StageContext& context) {
       copy_rows("param-labels", "band-param-labels", 1, 1, top, rows, held_rows);
     }
     const float zero = 0.0f;
-    context.record(context.queue().enqueue_fill_buffer(sums, &zero, sizeof(zero), 0, sums.size()));
+    context.fill(sums, &zero, sizeof(zero), 0, sums.size());
     weigh.set_args(noise, luma, band_pixels, held_rows * size_.width, inverse_two_sigma_squared,
                    context.buffer("oriented-weighted"));
     context.launch(weigh, static_cast<std::size_t>(band_pixels));
