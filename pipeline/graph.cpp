@@ -56,51 +56,50 @@ void StageContext::launch(const compute::kernel& kernel, std::size_t global_x, s
   record(compute::event(raw, false), kernel.name());
 }
 
+template <class Enqueue>
+void StageContext::transfer(const char* call, const Enqueue& enqueue) {
+  try {
+    record(enqueue(next_waits()), "transfers");
+  } catch (const compute::opencl_error& error) {
+    throw_opencl_error(stage_, call, error.error_code());
+  }
+}
+
 void StageContext::write(compute::buffer& buffer, std::size_t offset, std::size_t bytes, const void* data) {
   if (bytes == 0) return;
-  try {
-    record(runtime_.queue().enqueue_write_buffer(buffer, offset, bytes, data, next_waits()), "transfers");
-  } catch (const compute::opencl_error& error) {
-    throw_opencl_error(stage_, "clEnqueueWriteBuffer", error.error_code());
-  }
+  transfer("clEnqueueWriteBuffer", [&](const compute::wait_list& waits) {
+    return runtime_.queue().enqueue_write_buffer(buffer, offset, bytes, data, waits);
+  });
 }
 
 void StageContext::read(compute::buffer& buffer, std::size_t offset, std::size_t bytes, void* data) {
   if (bytes == 0) return;
-  try {
-    record(runtime_.queue().enqueue_read_buffer(buffer, offset, bytes, data, next_waits()), "transfers");
-  } catch (const compute::opencl_error& error) {
-    throw_opencl_error(stage_, "clEnqueueReadBuffer", error.error_code());
-  }
+  transfer("clEnqueueReadBuffer", [&](const compute::wait_list& waits) {
+    return runtime_.queue().enqueue_read_buffer(buffer, offset, bytes, data, waits);
+  });
 }
 
 compute::event StageContext::read_async(compute::buffer& buffer, std::size_t offset, std::size_t bytes, void* data) {
-  try {
-    record(runtime_.queue().enqueue_read_buffer_async(buffer, offset, bytes, data, next_waits()), "transfers");
-  } catch (const compute::opencl_error& error) {
-    throw_opencl_error(stage_, "clEnqueueReadBuffer", error.error_code());
-  }
+  transfer("clEnqueueReadBuffer", [&](const compute::wait_list& waits) {
+    return runtime_.queue().enqueue_read_buffer_async(buffer, offset, bytes, data, waits);
+  });
   return events_.back();
 }
 
 void StageContext::fill(compute::buffer& buffer, const void* pattern, std::size_t pattern_bytes, std::size_t offset,
                         std::size_t bytes) {
   if (bytes == 0) return;
-  try {
-    record(runtime_.queue().enqueue_fill_buffer(buffer, pattern, pattern_bytes, offset, bytes, next_waits()), "transfers");
-  } catch (const compute::opencl_error& error) {
-    throw_opencl_error(stage_, "clEnqueueFillBuffer", error.error_code());
-  }
+  transfer("clEnqueueFillBuffer", [&](const compute::wait_list& waits) {
+    return runtime_.queue().enqueue_fill_buffer(buffer, pattern, pattern_bytes, offset, bytes, waits);
+  });
 }
 
 void StageContext::copy(compute::buffer& from, compute::buffer& to, std::size_t from_offset, std::size_t to_offset,
                         std::size_t bytes) {
   if (bytes == 0) return;
-  try {
-    record(runtime_.queue().enqueue_copy_buffer(from, to, from_offset, to_offset, bytes, next_waits()), "transfers");
-  } catch (const compute::opencl_error& error) {
-    throw_opencl_error(stage_, "clEnqueueCopyBuffer", error.error_code());
-  }
+  transfer("clEnqueueCopyBuffer", [&](const compute::wait_list& waits) {
+    return runtime_.queue().enqueue_copy_buffer(from, to, from_offset, to_offset, bytes, waits);
+  });
 }
 
 void StageContext::host_work(const std::function<void()>& work) {

@@ -117,6 +117,9 @@ class StageContext {
   // What the next command waits for: the stage's previous command, or before the first the stage's inputs.
   compute::wait_list next_waits() const;
   void record(const compute::event& event, const std::string& label);
+  // Enqueues a transfer after next_waits(), records it, and names the stage and `call` if it fails.
+  template <class Enqueue>
+  void transfer(const char* call, const Enqueue& enqueue);
 
   Runtime& runtime_;
   Blackboard& board_;
