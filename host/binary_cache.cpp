@@ -50,6 +50,13 @@ std::string BinaryCache::path(const std::string& key) const {
 std::optional<std::vector<unsigned char>> BinaryCache::load(const std::string& key) const {
   if (!enabled()) return std::nullopt;
   const std::string where = path(key);
+  // Only a regular file: opening a FIFO put there would block forever. Anything else is replaced.
+  std::error_code status_error;
+  const auto status = fs::symlink_status(where, status_error);
+  if (fs::exists(status) && !fs::is_regular_file(status)) {
+    fs::remove(where, status_error);
+    return std::nullopt;
+  }
   std::ifstream file(where, std::ios::binary);
   if (!file) return std::nullopt;
   const auto verified = [&]() -> std::optional<std::vector<unsigned char>> {

@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <cstdint>
 #include <cstdlib>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <random>
 #include <sstream>
 
@@ -43,16 +45,24 @@ std::uint64_t file_checksum(const fs::path& path, std::uint64_t* size) {
   return hash;
 }
 
+using Manifest = std::map<std::string, std::pair<std::uint64_t, std::uint64_t>>;
+
+// Written into the folder when the tool creates it: only a folder holding it is ever removed, so a `pocl`
+// folder of the user's own under the cache folder is never touched.
+constexpr const char* kOwnedMarker = "pastel-owned";
+// A manifest lists a line per file PoCL keeps (a few hundred at most); anything longer is damage.
+constexpr std::uintmax_t kMaxManifestBytes = 4u << 20;
+
+bool skipped(const std::string& name) { return name == kManifest || name == kOwnedMarker || name == "last_accessed"; }
+
 // Every file PoCL keeps, by path relative to the folder: (length, checksum). PoCL touches `last_accessed`
 // on every use, so those are not part of the record.
-std::map<std::string, std::pair<std::uint64_t, std::uint64_t>> survey(const fs::path& folder) {
-  std::map<std::string, std::pair<std::uint64_t, std::uint64_t>> files;
+Manifest survey(const fs::path& folder) {
+  Manifest files;
   std::error_code error;
   for (auto it = fs::recursive_directory_iterator(folder, error); !error && it != fs::recursive_directory_iterator();
        it.increment(error)) {
-    if (!it->is_regular_file(error)) continue;
-    const auto name = it->path().filename().string();
-    if (name == kManifest || name == "last_accessed") continue;
+    if (!it->is_regular_file(error) || skipped(it->path().filename().string())) continue;
     std::uint64_t size = 0;
     const auto checksum = file_checksum(it->path(), &size);
     files[fs::relative(it->path(), folder, error).string()] = {size, checksum};
@@ -60,10 +70,41 @@ std::map<std::string, std::pair<std::uint64_t, std::uint64_t>> survey(const fs::
   return files;
 }
 
-std::map<std::string, std::pair<std::uint64_t, std::uint64_t>> read_manifest(const fs::path& folder, bool* found) {
-  std::map<std::string, std::pair<std::uint64_t, std::uint64_t>> files;
-  std::ifstream file(folder / kManifest);
-  *found = static_cast<bool>(file);
+// Whether the folder holds what the manifest records: every recorded file with its length and checksum, and
+// (when `exactly`) nothing else. Lengths are compared before anything is read, and anything that is neither
+// a file nor a folder (a FIFO PoCL would block on) is damage.
+bool holds(const fs::path& folder, const Manifest& recorded, bool exactly) {
+  std::size_t matched = 0;
+  std::error_code error;
+  for (auto it = fs::recursive_directory_iterator(folder, error); !error && it != fs::recursive_directory_iterator();
+       it.increment(error)) {
+    const auto status = it->symlink_status(error);
+    if (fs::is_directory(status)) continue;
+    if (!fs::is_regular_file(status)) return false;
+    if (skipped(it->path().filename().string())) continue;
+    const auto entry = recorded.find(fs::relative(it->path(), folder, error).string());
+    if (entry == recorded.end()) {
+      if (exactly) return false;
+      continue;
+    }
+    if (it->file_size(error) != entry->second.first) return false;
+    std::uint64_t size = 0;
+    if (file_checksum(it->path(), &size) != entry->second.second) return false;
+    ++matched;
+  }
+  return !error && matched == recorded.size();
+}
+
+// The manifest, if it is a regular file of a sensible size (a FIFO would block, /dev/zero never ends).
+std::optional<Manifest> read_manifest(const fs::path& folder) {
+  const fs::path where = folder / kManifest;
+  std::error_code error;
+  if (!fs::is_regular_file(fs::symlink_status(where, error)) || fs::file_size(where, error) > kMaxManifestBytes) {
+    return std::nullopt;
+  }
+  std::ifstream file(where);
+  if (!file) return std::nullopt;
+  Manifest files;
   std::string line;
   while (std::getline(file, line)) {
     std::istringstream fields(line);
@@ -74,39 +115,67 @@ std::map<std::string, std::pair<std::uint64_t, std::uint64_t>> read_manifest(con
   return files;
 }
 
+// Marked, or (written before the marker was) holding the tool's manifest.
+bool owned(const fs::path& folder) {
+  std::error_code error;
+  return fs::is_regular_file(fs::symlink_status(folder / kOwnedMarker, error)) ||
+         fs::is_regular_file(fs::symlink_status(folder / kManifest, error));
+}
+
+void mark_owned(const fs::path& folder) {
+  std::error_code error;
+  fs::create_directories(folder, error);
+  std::ofstream(folder / kOwnedMarker) << "a PoCL kernel cache the pastel tool manages; it may remove this folder\n";
+}
+
+// A new folder for this run alone, under `parent`, that nothing else can have named.
+std::string private_folder(const fs::path& parent) {
+  std::error_code error;
+  fs::create_directories(parent, error);
+  std::string pattern = (parent / "pocl-run-XXXXXX").string();
+  if (::mkdtemp(pattern.data()) == nullptr) return {};
+  mark_owned(pattern);
+  return pattern;
+}
+
 }  // namespace
 
 PoclCacheGuard::PoclCacheGuard(const std::string& cache_folder) {
-  if (std::getenv("POCL_CACHE_DIR") || cache_folder.empty()) return;
-  const fs::path shared = fs::path(cache_folder) / "pocl";
+  if (std::getenv("POCL_CACHE_DIR")) return;  // the user's choice
   std::error_code error;
-  fs::create_directories(cache_folder, error);
-  lock_ = ::open((shared.string() + ".lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (lock_ < 0) return;  // no lock, no sharing: PoCL keeps its default folder
-  folder_ = shared.string();
-  bool found = false;
-  if (::flock(lock_, LOCK_EX | LOCK_NB) == 0) {
-    if (fs::exists(shared, error)) {
-      const auto recorded = read_manifest(shared, &found);
-      if (!found || recorded != survey(shared)) fs::remove_all(shared, error);
-    }
-    ::flock(lock_, LOCK_SH);
+  const auto use_private = [&](const fs::path& parent) {
+    folder_ = private_folder(parent);
+    own_folder_ = !folder_.empty();
+  };
+  if (cache_folder.empty()) {
+    // No cache of ours: PoCL still gets a folder only this run uses, not its unchecked default one.
+    use_private(fs::temp_directory_path(error));
   } else {
-    ::flock(lock_, LOCK_SH);
-    const auto recorded = read_manifest(shared, &found);
-    const auto present = survey(shared);
-    const bool damaged = std::any_of(recorded.begin(), recorded.end(), [&](const auto& entry) {
-      const auto it = present.find(entry.first);
-      return it == present.end() || it->second != entry.second;
-    });
-    if (damaged) {
-      folder_ = (fs::path(cache_folder) / ("pocl-" + std::to_string(::getpid()))).string();
-      own_folder_ = true;
-      fs::remove_all(folder_, error);
+    const fs::path shared = fs::path(cache_folder) / "pocl";
+    fs::create_directories(cache_folder, error);
+    lock_ = ::open((shared.string() + ".lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    const bool exists = fs::exists(fs::symlink_status(shared, error));
+    if (lock_ < 0 || (exists && !owned(shared))) {
+      use_private(cache_folder);  // no lock to share under, or a folder that is not ours
+    } else if (::flock(lock_, LOCK_EX | LOCK_NB) == 0) {
+      if (exists) {
+        const auto recorded = read_manifest(shared);
+        if (!recorded || !holds(shared, *recorded, true)) fs::remove_all(shared, error);
+      }
+      mark_owned(shared);
+      folder_ = shared.string();
+      ::flock(lock_, LOCK_SH);
+    } else {
+      ::flock(lock_, LOCK_SH);
+      const auto recorded = read_manifest(shared);
+      if (recorded && holds(shared, *recorded, false)) {
+        folder_ = shared.string();
+      } else {
+        use_private(cache_folder);
+      }
     }
   }
-  fs::create_directories(folder_, error);
-  ::setenv("POCL_CACHE_DIR", folder_.c_str(), 1);
+  if (!folder_.empty()) ::setenv("POCL_CACHE_DIR", folder_.c_str(), 1);
 }
 
 PoclCacheGuard::~PoclCacheGuard() {

@@ -6,13 +6,16 @@ namespace pastel {
 // PoCL keeps its own cache of compiled kernels (bitcode, shared objects per work-group size) and aborts the
 // process when a file there is damaged (an assertion on a truncated program.bc, a failed dlopen of a
 // truncated .so). Unless the user names a folder (POCL_CACHE_DIR), the tool gives PoCL a private one,
-// `pocl` under its own cache folder, and checks it before PoCL starts against the manifest written after
-// the last clean run (each file's path, length and checksum). Processes share the folder under a lock
-// (`pocl.lock`, flock): one that finds itself alone removes the folder when any file is missing, changed or
-// added since (a write cut short by a crash), so PoCL compiles afresh instead of loading it; one that starts
-// beside others checks only the recorded files (the others may be writing new ones) and, if one of those is
-// damaged, compiles into a folder of its own for this run. The last process out records the manifest.
-// Without a cache folder of our own (PASTEL_CACHE_DIR=off) PoCL is left alone.
+// `pocl` under its own cache folder, marked as the tool's (`pastel-owned`), and checks it before PoCL starts
+// against the manifest written after the last clean run (each file's path, length and checksum; lengths
+// first, so a huge file is not read). Processes share the folder under a lock (`pocl.lock`, flock): one that
+// finds itself alone removes the folder when any file is missing, changed or added since (a write cut short
+// by a crash), so PoCL compiles afresh instead of loading it; one that starts beside others checks only the
+// recorded files (the others may be writing new ones) and, if one of those is damaged, compiles into a new
+// folder of its own for this run (mkdtemp), removed at the end. So does a run that finds a `pocl` folder it
+// did not make (it is never touched), and a run without a cache folder of ours (PASTEL_CACHE_DIR=off: in
+// the temporary folder), so PoCL never loads from a folder nobody checked. A manifest that is not a regular
+// file of at most 4 MiB, and anything in the folder that is neither a file nor a folder, count as damage.
 class PoclCacheGuard {
  public:
   // Before the first OpenCL call of the process: checks the folder and points POCL_CACHE_DIR at it.
