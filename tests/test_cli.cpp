@@ -363,6 +363,41 @@ TEST_F(Cli, WritesThroughLinksAndNeverReplacesOrReadsSpecialFiles) {
                  "is also the");
 }
 
+// The tool removes only what it made: a `pocl` folder of the user's under the cache folder stays as it is
+// (a private one is used beside it and removed after). A FIFO where a program binary or PoCL's manifest
+// should be never blocks a run.
+TEST_F(Cli, LeavesFoldersItDidNotMakeAndNeverBlocksOnItsCache) {
+  const std::string mine = path("mine");
+  fs::create_directories(mine + "/pocl/lib");
+  std::ofstream(mine + "/pocl/README") << "my notes";
+  std::ofstream(mine + "/pocl/lib/main.c") << "int main() {}";
+  const std::string render = "render " + path("photo.png") + " --style pencil -o ";
+  const auto kept = run(render + path("a.png"), "-u POCL_CACHE_DIR PASTEL_CACHE_DIR=" + mine);
+  ASSERT_EQ(kept.status, 0) << kept.err;
+  EXPECT_EQ(file_bytes(mine + "/pocl/README"), "my notes");
+  EXPECT_EQ(file_bytes(mine + "/pocl/lib/main.c"), "int main() {}");
+  for (const auto& entry : fs::directory_iterator(mine)) {
+    EXPECT_EQ(entry.path().filename().string().rfind("pocl-run-", 0), std::string::npos) << entry.path();
+  }
+
+  const std::string cache = path("cache");
+  const std::string environment = "-u POCL_CACHE_DIR PASTEL_CACHE_DIR=" + cache;
+  ASSERT_EQ(run(render + path("b.png"), environment).status, 0);
+  std::size_t fifos = 0;
+  for (const auto& entry : fs::directory_iterator(cache)) {
+    if (entry.path().extension() != ".bin" || fifos > 0) continue;
+    fs::remove(entry.path());
+    ASSERT_EQ(::mkfifo(entry.path().c_str(), 0644), 0);
+    ++fifos;
+  }
+  ASSERT_EQ(fifos, 1u);
+  fs::remove(cache + "/pocl/pastel-manifest");
+  ASSERT_EQ(::mkfifo((cache + "/pocl/pastel-manifest").c_str(), 0644), 0);
+  const auto again = run(render + path("c.png"), environment);
+  EXPECT_EQ(again.status, 0) << again.err;
+  EXPECT_EQ(file_bytes(path("c.png")), file_bytes(path("b.png")));
+}
+
 // A commit that fails while moving its outputs into place gives back every file it had replaced.
 TEST_F(Cli, AFailedCommitRestoresWhatItReplaced) {
   std::ofstream(path("out.png")) << "the old picture";
@@ -447,6 +482,7 @@ TEST_F(Cli, SavedAutomaticRegionsRenderTheSamePictureAndCanBeEdited) {
     expect_refused("render " + photo + out + " --stroke-scale " + scale, "--stroke-scale");
   }
   expect_refused("render " + photo + out + " --grain nan", "--grain must be in [0, 2]");
+  expect_refused("render " + photo + out + " --filter-band-mib nan", "--filter-band-mib must be in [1, 65536]");
   for (const char* value : {"-0.1", "1.5", "nan", "''"}) {
     expect_refused("render " + photo + out + " --detail " + value, "--detail");
     expect_refused("render " + photo + out + " --lines " + value, "--lines");
