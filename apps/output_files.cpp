@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <array>
 #include <cstring>
 #include <filesystem>
@@ -40,17 +41,26 @@ fs::path resolved_target(const fs::path& path) {
   return target;
 }
 
+// Throws the reason (a full disk, a read-only folder) and leaves no file behind when it fails.
 void write_flushed(const fs::path& path, const std::vector<unsigned char>& bytes) {
   const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
-  if (fd < 0) throw Error("could not create '" + path.string() + "'");
+  if (fd < 0) throw Error(std::strerror(errno));
   std::size_t done = 0;
+  int failure = 0;
   while (done < bytes.size()) {
     const auto written = ::write(fd, bytes.data() + done, bytes.size() - done);
-    if (written <= 0) break;
+    if (written <= 0) {
+      failure = written < 0 ? errno : ENOSPC;
+      break;
+    }
     done += static_cast<std::size_t>(written);
   }
-  const bool flushed = done == bytes.size() && ::fsync(fd) == 0;
-  if (::close(fd) != 0 || !flushed) throw Error("could not write '" + path.string() + "'");
+  if (failure == 0 && ::fsync(fd) != 0) failure = errno;
+  if (::close(fd) != 0 && failure == 0) failure = errno;
+  if (failure != 0) {
+    ::unlink(path.c_str());
+    throw Error(std::strerror(failure));
+  }
 }
 
 // One output of a commit in progress. The handlers of interrupting signals undo it as a failure would, with
@@ -211,8 +221,8 @@ void OutputFiles::commit() {
       try {
         write_flushed(entry.temporary, file.bytes);
         entry.written = 1;
-      } catch (const Error&) {
-        throw Error("could not write " + file.what + " '" + file.path + "'");
+      } catch (const Error& reason) {
+        throw Error("could not write " + file.what + " '" + file.path + "': " + reason.what());
       }
       // A file about to be replaced keeps a second name until the commit is over, so a failure restores it.
       if (fs::exists(entry.target, error)) {
