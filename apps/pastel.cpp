@@ -261,6 +261,9 @@ int render_command(RenderArguments& args) {
   }
   options.coordination.darker = args.darker;
   options.filter.method = parse_filter_method(args.filter);
+  if (!(args.filter_band_mib >= 1.0 && args.filter_band_mib <= 65536.0)) {
+    throw Error("--filter-band-mib must be in [1, 65536] MiB");
+  }
   options.filter.band_bytes = static_cast<std::size_t>(args.filter_band_mib * 1048576.0);
   options.coordination.saturated_on_top = args.saturated_on == "top";
 

@@ -22,6 +22,13 @@ namespace pastel {
 
 namespace {
 
+// nlohmann's message without its "[json.exception.parse_error.101] " tag.
+std::string json_reason(const nlohmann::json::exception& error) {
+  const std::string text = error.what();
+  const auto tag_end = text.find("] ");
+  return tag_end == std::string::npos ? text : text.substr(tag_end + 2);
+}
+
 // The entry for colours the JSON does not name.
 constexpr const char* kDefaultKey = "default";
 
@@ -80,7 +87,7 @@ RegionPresets parse_region_presets(const std::string& json_text, const std::stri
   try {
     document = nlohmann::json::parse(json_text);
   } catch (const nlohmann::json::exception& error) {
-    throw Error("region presets '" + source + "' is not valid JSON: " + std::string(error.what()));
+    throw Error("region presets '" + source + "' is not valid JSON: " + json_reason(error));
   }
   if (!document.is_object()) throw Error("region presets '" + source + "' must be a JSON object");
 
@@ -108,7 +115,7 @@ RegionPresets parse_region_presets(const std::string& json_text, const std::stri
       presets.pencils.push_back(pencils);
     }
   } catch (const nlohmann::json::exception& error) {
-    throw Error("region presets '" + source + "': " + std::string(error.what()));
+    throw Error("region presets '" + source + "': " + json_reason(error));
   }
   return presets;
 }

@@ -58,8 +58,10 @@ const PencilPreset& find_pencil_preset(const std::string& name) {
 const Preset& find_preset(const std::string& name) { return find_named(presets(), name, "preset"); }
 
 namespace {
+// In float, as the fields hold them: 0.01 as a float is just under the double 0.01.
 void check_range(const char* what, double value, double low, double high) {
-  if (!(value >= low && value <= high)) {
+  const auto v = static_cast<float>(value);
+  if (!(v >= static_cast<float>(low) && v <= static_cast<float>(high))) {
     throw Error(std::string(what) + " must be in [" + std::to_string(low).substr(0, 5) + ", " +
                 std::to_string(high).substr(0, 6) + "], got " + std::to_string(value));
   }

@@ -115,6 +115,9 @@ TEST(RegionReaders, ReadPresetsAndMapsAndRefuseMismatches) {
   EXPECT_EQ(rows[1 * 6 + 2], green);
   EXPECT_EQ(rows[3 * 6 + 5], 0) << "a colour the JSON does not name takes the default row";
   expect_error([&] { decode_region_map(png, "map.png", {4, 6}, presets.row_of_color); }, "is 6x4 but the image is 4x6");
+  // A documented bound is inside the range, though the float field holds 0.01 a little under the double.
+  const auto lowest = parse_region_presets(R"({"#010203": {"density": 0.01, "l": 400, "w": 100}})", "p.json", fallback);
+  for (const auto& row : lowest.rows) EXPECT_NO_THROW(validate(row));
   for (const auto& [json, reason] : std::vector<std::pair<std::string, std::string>>{
            {R"({"#12345g": "sky"})", "not of the form #rrggbb"},
            {R"({"#123456": {"S": 4294967296}})", "\"S\" must be an integer in [0, 200]"},
