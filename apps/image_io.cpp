@@ -43,7 +43,7 @@ RawImage decode_image(const std::vector<unsigned char>& bytes, const std::string
   } catch (const cv::Exception&) {
     mat.release();
   }
-  if (mat.empty()) throw Error(input + " is not an image OpenCV can decode (damaged or cut short)");
+  if (mat.empty()) throw Error(input + " is not an image the decoders can read (damaged, cut short, or a variant of its format they do not support)");
   // libjpeg decodes corrupt data all the same, filling the rest with grey, and says so only on standard error.
   for (const char* damage : {"Premature end of JPEG file", "Corrupt JPEG data"}) {
     if (messages.find(damage) != std::string::npos) {

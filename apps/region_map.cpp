@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -84,11 +85,25 @@ StrokeParams stroke_from_json(const nlohmann::json& entry, const std::string& wh
 
 RegionPresets parse_region_presets(const std::string& json_text, const std::string& source, const StrokeParams& fallback) {
   nlohmann::json document;
+  // nlohmann keeps the last of two equal keys; a file that names one twice is refused instead.
+  std::vector<std::set<std::string>> keys_of_open_objects;
+  std::string named_twice;
+  const auto find_duplicates = [&](int, nlohmann::json::parse_event_t event, nlohmann::json& parsed) {
+    using Event = nlohmann::json::parse_event_t;
+    if (event == Event::object_start) keys_of_open_objects.emplace_back();
+    if (event == Event::object_end && !keys_of_open_objects.empty()) keys_of_open_objects.pop_back();
+    if (event == Event::key && !keys_of_open_objects.empty() &&
+        !keys_of_open_objects.back().insert(parsed.get<std::string>()).second && named_twice.empty()) {
+      named_twice = parsed.get<std::string>();
+    }
+    return true;
+  };
   try {
-    document = nlohmann::json::parse(json_text);
+    document = nlohmann::json::parse(json_text, find_duplicates);
   } catch (const nlohmann::json::exception& error) {
     throw Error("region presets '" + source + "' is not valid JSON: " + json_reason(error));
   }
+  if (!named_twice.empty()) throw Error("region presets '" + source + "' names \"" + named_twice + "\" twice");
   if (!document.is_object()) throw Error("region presets '" + source + "' must be a JSON object");
 
   RegionPresets presets;
@@ -141,7 +156,7 @@ std::vector<unsigned char> decode_region_map(const std::vector<unsigned char>& b
   } catch (const cv::Exception&) {
     map.release();
   }
-  if (map.empty()) throw Error("region map '" + source + "' is not an image OpenCV can decode (damaged or cut short)");
+  if (map.empty()) throw Error("region map '" + source + "' is not an image the decoders can read (damaged, cut short, or a variant of its format they do not support)");
   if (map.cols != expected.width || map.rows != expected.height) throw wrong_size({map.cols, map.rows});
   std::vector<unsigned char> rows(expected.pixels(), 0);
   for (int y = 0; y < map.rows; ++y) {

@@ -72,7 +72,7 @@ TEST(DecodeImage, RefusesFormatsItCannotSizeAndSizesOverTheLimit) {
   const std::string gif = "GIF89a\x28\x00\x1e\x00";
   expect_error([&] { decode_image({gif.begin(), gif.end()}, "x.gif", kAnyPixels); }, "not an image this tool reads");
   expect_error([&] { decode_image({}, "empty.png", kAnyPixels); }, "is empty");
-  expect_error([&] { decode_image({png.begin(), png.begin() + 40}, "cut.png", kAnyPixels); }, "not an image OpenCV can decode");
+  expect_error([&] { decode_image({png.begin(), png.begin() + 40}, "cut.png", kAnyPixels); }, "not an image the decoders can read (damaged, cut short");
 }
 
 // Every scan of a progressive JPEG and every restart interval is walked to the end-of-image marker; a file
@@ -124,7 +124,9 @@ TEST(RegionReaders, ReadPresetsAndMapsAndRefuseMismatches) {
            {R"({"#123456": {"spread": 3}})", "unknown key \"spread\""},
            {R"({"#123456": {"pencils": "red"}})", "region presets 'p.json'"},
            {R"([1, 2])", "must be a JSON object"},
-           {R"({"#123456": "sky", "#123456": "sky")", "not valid JSON"}}) {
+           {R"({"#123456": "sky", "#123456": "sky")", "not valid JSON"},
+           {R"({"#1abf13": "sky", "#1abf13": "leaves"})", "names \"#1abf13\" twice"},
+           {R"({"#1abf13": {"l": 3, "l": 4}})", "names \"l\" twice"}}) {
     expect_error([&] { parse_region_presets(json, "p.json", fallback); }, reason);
   }
 }
