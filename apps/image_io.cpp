@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <cctype>
 #include <filesystem>
-#include <fstream>
-#include <iterator>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -79,11 +77,7 @@ RawImage decode_image(const std::vector<unsigned char>& bytes, const std::string
 
 RawImage load_image(const std::string& path, std::size_t max_pixels) {
   require_regular_file(path, "input");
-  std::ifstream file(path, std::ios::binary);
-  if (!file.good()) throw Error("input '" + path + "' cannot be read");
-  std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
-  if (file.bad()) throw Error("input '" + path + "' cannot be read");
-  return decode_image(bytes, path, max_pixels);
+  return decode_image(read_file_bytes(path, "input"), path, max_pixels);
 }
 
 void check_image_type(const std::string& output) {

@@ -174,17 +174,11 @@ RegionAssignment load_region_map(const std::string& map_path, const std::string&
                                  const StrokeParams& fallback) {
   require_regular_file(json_path, "region presets", kMaxTextFileBytes);
   require_regular_file(map_path, "region map");
-  const auto read = [](const std::string& path, const char* what) {
-    std::ifstream file(path, std::ios::binary);
-    std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
-    if (!file.is_open() || file.bad()) throw Error(std::string(what) + " '" + path + "' cannot be read");
-    return bytes;
-  };
-  const auto json_bytes = read(json_path, "region presets");
+  const auto json_bytes = read_file_bytes(json_path, "region presets");
   auto presets = parse_region_presets(std::string(json_bytes.begin(), json_bytes.end()), json_path, fallback);
   RegionAssignment assignment;
   assignment.map = std::make_shared<const std::vector<unsigned char>>(
-      decode_region_map(read(map_path, "region map"), map_path, expected, presets.row_of_color));
+      decode_region_map(read_file_bytes(map_path, "region map"), map_path, expected, presets.row_of_color));
   assignment.rows = std::move(presets.rows);
   assignment.pencils = std::move(presets.pencils);
   return assignment;

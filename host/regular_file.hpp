@@ -1,7 +1,10 @@
 #pragma once
 #include <cstdint>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <string>
+#include <vector>
 
 #include "host/error.hpp"
 
@@ -28,6 +31,15 @@ inline void require_regular_file(const std::string& path, const std::string& wha
                   std::to_string(max_bytes >> 10) + " KiB such a file may have");
     }
   }
+}
+
+// The whole of a file require_regular_file has let through; `what` names it in the error.
+inline std::vector<unsigned char> read_file_bytes(const std::string& path, const std::string& what) {
+  std::ifstream file(path, std::ios::binary);
+  if (!file.is_open()) throw Error(what + " '" + path + "' cannot be read");
+  std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+  if (file.bad()) throw Error(what + " '" + path + "' cannot be read");
+  return bytes;
 }
 
 }  // namespace pastel

@@ -1,7 +1,6 @@
 #include "pipeline/stages/colored_pencil_stage.hpp"
 
 #include <algorithm>
-#include <cstdio>
 #include <boost/compute/types/fundamental.hpp>
 #include <limits>
 #include <memory>
@@ -50,15 +49,10 @@ void ColorSearchStage::refuse_work_beyond_bound(std::size_t regions, std::size_t
   const double work =
       static_cast<double>(regions) * static_cast<double>(per_region) * (static_cast<double>(width) + kHostWorkPerCandidate);
   if (work <= kMaxSearchWork) return;
-  const auto rounded = [](double value) {
-    char text[32];
-    std::snprintf(text, sizeof text, "%.2g", value);
-    return std::string(text);
-  };
-  throw Error("the colored-pencil search would take " + rounded(work) + " steps (" + std::to_string(regions) +
+  throw Error("the colored-pencil search would take " + rounded(work, 2) + " steps (" + std::to_string(regions) +
               " regions x " + std::to_string(per_region) + " pairs and transparencies x " + std::to_string(width) +
-              " colours; about " + rounded(work / kMeasuredSearchWorkPerSecond / 60.0) +
-              " min on a 2-core CPU); it takes at most " + rounded(kMaxSearchWork) +
+              " colours; about " + rounded(work / kMeasuredSearchWorkPerSecond / 60.0, 2) +
+              " min on a 2-core CPU); it takes at most " + rounded(kMaxSearchWork, 2) +
               ": use fewer regions (a larger --seg-k or --seg-min-size), a smaller --palette or fewer --transparency values");
 }
 

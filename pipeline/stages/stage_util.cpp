@@ -1,8 +1,15 @@
 #include "pipeline/stages/stage_util.hpp"
 
 #include <cmath>
+#include <cstdio>
 
 namespace pastel {
+
+std::string rounded(double value, int digits) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.*g", digits, value);
+  return text;
+}
 
 int gaussian_radius(float sigma) { return static_cast<int>(4.0f * sigma + 0.5f); }
 

@@ -32,6 +32,9 @@ std::vector<T> download(StageContext& context, const std::string& buffer, std::s
 // A small read-only table for a kernel argument (weights), written before the stage's next command.
 compute::buffer upload_table(StageContext& context, const std::vector<float>& values);
 
+// `value` to `digits` significant digits, for messages ("1.3e+11", "0.063").
+std::string rounded(double value, int digits);
+
 // scipy.ndimage's default truncation (4 sigma), so the segmentation blur matches scikit-image.
 int gaussian_radius(float sigma);
 std::vector<float> gaussian_weights(float sigma);

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <set>
 #include <string>
 #include <utility>
@@ -29,11 +28,6 @@ int angular_samples(float spread, float step) {
   return spread > 0.0f ? 2 * static_cast<int>(std::ceil(spread / step)) + 1 : 1;
 }
 
-std::string rounded(double value, int digits) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.*g", digits, value);
-  return text;
-}
 
 // One direction of the fast filter: its digital lines and the axis-parallel box under them.
 struct DirectionPass {
