@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <set>
@@ -23,12 +24,15 @@
 #include "pipeline/styles.hpp"
 #include "pipeline/palette.hpp"
 #include "pipeline/presets.hpp"
+#include "pipeline/stages/stage_util.hpp"
 
 namespace {
 
 using namespace pastel;
 
 constexpr float kColoredPencilSegmentK = 100.0f;
+// A default render of a 3000x2000 photo takes about 17 s on the reference CPU.
+constexpr double kAnnouncedRenderSeconds = 30.0;
 
 struct RenderArguments {
   std::string input;
@@ -199,6 +203,21 @@ void refuse_options_the_style_ignores(const RenderArguments& args, Style style) 
   }
 }
 
+// Settings in range can still multiply a render's time; whoever asked for them hears so before it starts.
+void announce_long_render(const RenderEstimate& estimate) {
+  if (estimate.seconds < kAnnouncedRenderSeconds) return;
+  static const std::map<std::string, std::string> raised_by{
+      {"thick-filter", "--filter-orientations, --filter-bins, --layers, --filter exact"},
+      {"etf", "--etf-radius, --etf-iterations"},
+      {"darts", "--density"},
+      {"bold-noise", "--density, --layers"},
+      {"lic", "--lic-length"}};
+  const auto options = raised_by.find(estimate.heaviest);
+  std::cerr << "pastel: note: this render takes about " << rounded(estimate.seconds, 2)
+            << " s on a 2-core CPU (less on a GPU), most of it in " << estimate.heaviest
+            << (options != raised_by.end() ? " (" + options->second + ")" : std::string()) << "\n";
+}
+
 int render_command(RenderArguments& args) {
   const Style style = parse_style(args.style);
   refuse_options_the_style_ignores(args, style);
@@ -312,6 +331,7 @@ int render_command(RenderArguments& args) {
       }
     }
   }
+  announce_long_render(estimate_render(style, image, options));
   Executor executor(runtime);
   executor.keep_everything(!args.dump_stages.empty());
   auto rendering = render(runtime, style, image, options, &executor);

@@ -113,6 +113,17 @@ Stage& Graph::add(std::unique_ptr<Stage> stage) {
   return *stages_.back();
 }
 
+std::pair<double, const Stage*> Graph::reference_seconds() const {
+  double total = 0.0, most = 0.0;
+  const Stage* heaviest = nullptr;
+  for (const auto& stage : stages_) {
+    const double seconds = stage->reference_seconds();
+    total += seconds;
+    if (seconds > most) most = seconds, heaviest = stage.get();
+  }
+  return {total, heaviest};
+}
+
 std::vector<Stage*> Executor::order(const Graph& graph) const {
   const auto& stages = graph.stages();
   std::map<std::string, std::size_t> producer;

@@ -65,6 +65,10 @@ class Stage {
   virtual std::vector<BufferSpec> specs(const Blackboard& board) const = 0;
   virtual ParameterList parameters() const { return {}; }
   virtual void run(StageContext& context) = 0;
+  // Seconds the stage takes on the reference device (PoCL on 2 x86 cores), from its measured cost per
+  // sample: long renders are announced before they start. Stages whose cost no option raises return 0
+  // (estimate_render counts them per pixel).
+  virtual double reference_seconds() const { return 0.0; }
 
  protected:
   // For stages whose outputs are only known as they are configured (the tests' host buffers).
@@ -143,6 +147,8 @@ class Graph {
 
   const std::vector<std::unique_ptr<Stage>>& stages() const { return stages_; }
   const std::vector<std::string>& kept() const { return kept_; }
+  // The stages' reference_seconds, summed, and the stage that takes the most of them.
+  std::pair<double, const Stage*> reference_seconds() const;
 
  private:
   std::vector<std::unique_ptr<Stage>> stages_;

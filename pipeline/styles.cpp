@@ -51,6 +51,24 @@ float default_line_strength(Style style) {
   return style == Style::Charcoal || style == Style::ColoredPencil ? 0.5f : 0.0f;
 }
 
+namespace {
+// The stages no option makes slower, per pixel, with reading the photo and writing the picture: a default
+// render's time at 1.5 MP less its stages' reference_seconds (pastel 5.3 s, pencil 2.2 s, colored pencil 5.1 s).
+double other_seconds_per_pixel(Style style) {
+  switch (style) {
+    case Style::Pastel:
+    case Style::Charcoal:
+      return 2.8e-6;
+    case Style::Pencil:
+    case Style::PencilClassic:
+      return 1.3e-6;
+    case Style::ColoredPencil:
+      return 3.3e-6;
+  }
+  return 0.0;
+}
+}  // namespace
+
 MemoryPerPixel memory_per_pixel(Style style) {
   switch (style) {
     case Style::Pastel:
@@ -350,6 +368,14 @@ FloatImage read_rgb(Executor& executor, const std::string& buffer, ImageSize siz
     for (int c = 0; c < 3; ++c) picture.data[3 * i + c] = rgba[4 * i + c];
   }
   return picture;
+}
+
+RenderEstimate estimate_render(Style style, std::shared_ptr<const RawImage> image, const StyleOptions& options) {
+  const auto pixels = static_cast<double>(image->size.pixels());
+  Graph graph;
+  build_graph(graph, style, std::move(image), options);
+  const auto [seconds, heaviest] = graph.reference_seconds();
+  return {seconds + other_seconds_per_pixel(style) * pixels, heaviest ? heaviest->name() : std::string()};
 }
 
 Rendering render(Runtime& runtime, Style style, std::shared_ptr<const RawImage> image, const StyleOptions& options,

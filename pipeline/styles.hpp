@@ -143,6 +143,14 @@ struct Rendering {
   RunReport report;
 };
 
+// How long a render takes on the reference device (PoCL on 2 x86 cores): the stages whose options raise
+// their cost, and a per-pixel figure for the rest. Builds the graph; allocates and runs nothing.
+struct RenderEstimate {
+  double seconds = 0.0;
+  std::string heaviest;  // the stage that takes the most of it
+};
+RenderEstimate estimate_render(Style style, std::shared_ptr<const RawImage> image, const StyleOptions& options);
+
 // Runs the style's graph on `runtime`; pass an executor to keep its buffers (stage dumps, tests).
 Rendering render(Runtime& runtime, Style style, std::shared_ptr<const RawImage> image, const StyleOptions& options,
                  Executor* executor = nullptr);

@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <functional>
 
 #include "host/error.hpp"
 #include "pipeline/styles.hpp"
@@ -137,6 +138,70 @@ TEST(PastelStyle, RejectsOutOfRangeOptions) {
   options = small_options();
   options.region_map = std::make_shared<std::vector<unsigned char>>(3, 0);
   EXPECT_THROW(render(runtime(), Style::Pastel, image, options), Error);
+}
+
+// A stage's share of the up-front estimate.
+double stage_seconds(Style style, std::shared_ptr<const RawImage> image, const StyleOptions& options,
+                     const std::string& name) {
+  Graph graph;
+  build_graph(graph, style, std::move(image), options);
+  double seconds = 0.0;
+  for (const auto& stage : graph.stages())
+    if (stage->name() == name) seconds += stage->reference_seconds();
+  return seconds;
+}
+
+// The up-front estimate the command line announces long renders by: each option that multiplies a stage's
+// work raises that stage's share and the whole, and the whole grows with the pixels.
+TEST(PastelStyle, EstimatesGrowWithEveryOptionThatSlowsARender) {
+  Fresh fresh;
+  const auto image = synthetic_photo(fresh, {120, 80}, 3, 1);
+  StyleOptions options;
+  options.region_strokes = {find_preset("building").stroke};
+  const auto base = estimate_render(Style::Pastel, image, options);
+  EXPECT_EQ(base.heaviest, "thick-filter");
+  const std::vector<std::pair<std::function<void(StyleOptions&)>, std::string>> heavier{
+      {[](StyleOptions& o) { o.filter.orientations = 64; }, "thick-filter"},
+      {[](StyleOptions& o) { o.filter.intensity_bins = 16; }, "thick-filter"},
+      {[](StyleOptions& o) { o.layers = 8; }, "thick-filter"},
+      {[](StyleOptions& o) { o.filter.method = FilterMethod::Exact; }, "thick-filter"},
+      {[](StyleOptions& o) { o.etf.radius = 20, o.etf.iterations = 10; }, "etf"},
+      {[](StyleOptions& o) { o.region_strokes[0].density = 8.0f; }, "darts"},
+      {[](StyleOptions& o) { o.region_strokes[0].density = 8.0f; }, "bold-noise"}};
+  for (const auto& [change, stage] : heavier) {
+    auto heavy = options;
+    change(heavy);
+    EXPECT_GT(stage_seconds(Style::Pastel, image, heavy, stage), 1.5 * stage_seconds(Style::Pastel, image, options, stage))
+        << stage;
+    EXPECT_GT(estimate_render(Style::Pastel, image, heavy).seconds, base.seconds) << stage;
+  }
+  auto pencil = options;
+  apply_pencil_preset(default_pencil_preset(Style::Pencil), pencil);
+  const auto lic = estimate_render(Style::Pencil, image, pencil);
+  pencil.pencil.lic.steps = 200;
+  const auto long_lic = estimate_render(Style::Pencil, image, pencil);
+  EXPECT_GT(long_lic.seconds, 1.5 * lic.seconds);
+  EXPECT_EQ(long_lic.heaviest, "lic");
+  // Four times the pixels, about four times the time.
+  const auto bigger = estimate_render(Style::Pastel, synthetic_photo(fresh, {240, 160}, 3, 1), options);
+  EXPECT_NEAR(bigger.seconds / base.seconds, 4.0, 0.4);
+}
+
+// The widest fast filter in range: 8 layers at 16 levels are 528 channels a pixel, which a driver-chosen
+// work-group of thousands once put on one CPU thread's stack (a crash at 128x128).
+TEST(PastelStyle, DrawsTheLargestFastFilterInRange) {
+  Fresh fresh;
+  for (ImageSize size : {ImageSize{128, 128}, ImageSize{256, 256}}) {
+    const auto image = synthetic_photo(fresh, size, 3, 1);
+    auto options = small_options();
+    options.layers = 8;
+    options.filter.intensity_bins = 16;
+    options.filter.orientations = 64;
+    options.seed = fresh.seed();
+    const auto picture = render(runtime(), Style::Pastel, image, options).picture;
+    ASSERT_EQ(picture.data.size(), size.pixels() * 3);
+    for (const float v : picture.data) ASSERT_TRUE(v >= 0.0f && v <= 1.0f);
+  }
 }
 
 // Every command a style enqueues is ordered by events, not by the queue: on a queue that runs whatever

@@ -5,6 +5,15 @@
 
 namespace pastel {
 
+namespace {
+// Per candidate dart: ranking, keeping and compacting it (--density 8 at 1.5 MP: 1.4M candidates, 55 ms).
+constexpr double kSecondsPerCandidate = 4e-8;
+}  // namespace
+
+double DartsStage::reference_seconds() const {
+  return kSecondsPerCandidate * static_cast<double>(grid_.candidates());
+}
+
 ParameterList DartsStage::parameters() const {
   return {{"per_tile", std::to_string(grid_.layout.per_tile)},
           {"tile", std::to_string(grid_.layout.tile)},

@@ -22,6 +22,7 @@ class DartsStage : public Stage {
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
   ParameterList parameters() const override;
   void run(StageContext& context) override;
+  double reference_seconds() const override;
 
  private:
   ImageSize size_;

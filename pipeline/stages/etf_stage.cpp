@@ -17,7 +17,15 @@ PaddedPlanes padded_planes(ImageSize size, int radius) {
   const int pad = std::max(radius, 1);
   return {pad, pad + (size.width + 7) / 8 * 8 + pad, size.height + 2 * pad};
 }
+
+// Per tap of the (2 radius + 1)^2 window, pixel and iteration (radius 20, 10 iterations: 2.4 s at 1.5 MP).
+constexpr double kSecondsPerTap = 9.3e-11;
 }  // namespace
+
+double EtfStage::reference_seconds() const {
+  const double window = 2.0 * options_.radius + 1;
+  return kSecondsPerTap * window * window * options_.iterations * static_cast<double>(size_.pixels());
+}
 
 std::vector<BufferSpec> EtfStage::specs(const Blackboard&) const {
   const auto planes = padded_planes(size_, options_.radius);

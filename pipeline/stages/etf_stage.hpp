@@ -24,6 +24,7 @@ class EtfStage : public Stage {
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
   ParameterList parameters() const override;
   void run(StageContext& context) override;
+  double reference_seconds() const override;
 
  private:
   ImageSize size_;

@@ -6,7 +6,17 @@ namespace pastel {
 
 namespace {
 std::size_t dart_count(const Blackboard& board) { return board.get<std::uint32_t>("dart_count"); }
+
+// Per dart a pixel looks at, candidates counted (--density 8 at 1.5 MP: 2.2e9, 0.41 s).
+constexpr double kSecondsPerVisitedDart = 1.9e-10;
 }  // namespace
+
+double BoldNoiseStage::reference_seconds() const {
+  const auto& layout = grid_.layout;
+  const double reach = (2.0 * layout.neighbour_cells() + 1) * layout.cell;
+  const double darts_per_pixel = layout.per_tile / (static_cast<double>(layout.tile) * layout.tile);
+  return kSecondsPerVisitedDart * reach * reach * darts_per_pixel * static_cast<double>(size_.pixels());
+}
 
 std::vector<BufferSpec> DartShapesStage::specs(const Blackboard& board) const {
   return {{"dart-shape", dart_count(board) * sizeof(float) * 4}, {"dart-size", dart_count(board) * sizeof(float) * 4}};

@@ -64,6 +64,7 @@ class BoldNoiseStage : public Stage {
         grid_(grid) {}
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
   void run(StageContext& context) override;
+  double reference_seconds() const override;
 
  private:
   ImageSize size_;

@@ -30,6 +30,15 @@ void PencilNoiseStage::run(StageContext& context) {
   context.launch(kernel, size_.pixels());
 }
 
+namespace {
+// Per sample of a streamline, two per step (--lic-length 100 at 1.5 MP: 1.09 s).
+constexpr double kSecondsPerLicSample = 3.6e-9;
+}  // namespace
+
+double LicStage::reference_seconds() const {
+  return kSecondsPerLicSample * (2.0 * options_.steps + 1) * static_cast<double>(size_.pixels());
+}
+
 std::vector<BufferSpec> LicStage::specs(const Blackboard&) const {
   return {image_buffer(output_, size_, sizeof(float), View::Gray)};
 }

@@ -22,6 +22,12 @@ constexpr std::size_t kColumnStrip = 8;  // columns per work-item of the column 
 // 2-core x86 CPU (PoCL), a few seconds on a GPU.
 constexpr double kMaxExactFilterSamples = 1.6e10;
 constexpr double kMeasuredExactSamplesPerSecond = 1.8e8;
+// The fast filter's time per pixel on that CPU, fitted to six runs at 1.5 MP (within 15%; 24 passes of 9
+// planes at 6 levels: 0.93 s, 128 passes at 16 levels: 5.7 s): the cross box per pass and plane, the
+// running sums per pass, plane and level, the level fit per plane and level.
+constexpr double kFastSecondsPerPassPlane = 6.1e-10;
+constexpr double kFastSecondsPerPassPlaneLevel = 1.3e-10;
+constexpr double kFastSecondsPerPlaneLevel = 5.0e-9;
 
 // Angular samples per stroke row, as both filters take them: 2 ceil(τ / step) + 1 over [-τ, τ].
 int angular_samples(float spread, float step) {
@@ -112,7 +118,7 @@ ThickFilterStage::ThickFilterStage(ImageSize size, int layers, ThickFilterOption
   }
 }
 
-void ThickFilterStage::refuse_exact_work_beyond_bound() const {
+std::pair<double, const StrokeRow*> ThickFilterStage::exact_samples() const {
   const float step = options_.angle_step_degrees * static_cast<float>(M_PI) / 180.0f;
   double most = 0.0;
   const StrokeRow* heaviest = nullptr;
@@ -120,7 +126,21 @@ void ThickFilterStage::refuse_exact_work_beyond_bound() const {
     const double samples = angular_samples(row.values[4], step) * (2.0 * row.values[2] + 1) * (2.0 * row.values[3] + 1);
     if (samples > most) most = samples, heaviest = &row;
   }
-  const double total = most * static_cast<double>(size_.pixels());
+  return {most * static_cast<double>(size_.pixels()), heaviest};
+}
+
+double ThickFilterStage::reference_seconds() const {
+  if (exact()) return exact_samples().first / kMeasuredExactSamplesPerSecond;
+  double passes = 0.0;
+  for (const auto& group : direction_groups(rows_, options_.orientations)) passes += static_cast<double>(group.passes.size());
+  const double planes = static_cast<double>(plane()), bins = static_cast<double>(levels());
+  const double per_pixel = kFastSecondsPerPassPlane * passes * planes +
+                           kFastSecondsPerPassPlaneLevel * passes * planes * bins + kFastSecondsPerPlaneLevel * planes * bins;
+  return per_pixel * static_cast<double>(size_.pixels());
+}
+
+void ThickFilterStage::refuse_exact_work_beyond_bound() const {
+  const auto [total, heaviest] = exact_samples();
   if (total <= kMaxExactFilterSamples) return;
   const auto& v = heaviest->values;
   throw Error("the exact thick filter would take " + rounded(total, 2) + " samples at S " + rounded(v[2], 4) +
@@ -300,7 +320,9 @@ void ThickFilterStage::run_fast(StageContext& context) {
     context.fill(sums, &zero, sizeof(zero), 0, sums.size());
     weigh.set_args(noise, luma, band_pixels, held_rows * size_.width, inverse_two_sigma_squared,
                    context.buffer("oriented-weighted"));
-    context.launch(weigh, static_cast<std::size_t>(band_pixels));
+    // Work-items hold CHANNELS floats each: a fixed group keeps PoCL from putting thousands of them on one
+    // thread's stack (8 layers at 16 levels overflowed it), as for the shares below.
+    context.launch(weigh, static_cast<std::size_t>(band_pixels), 0, 16);
     for (const auto& group : groups) {
       const auto& passes = group.passes;
       shares.set_args(direction, param_labels, context.buffer("strokes"), band_pixels, group.along, group.across,

@@ -46,6 +46,7 @@ class ThickFilterStage : public Stage {
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
   ParameterList parameters() const override;
   void run(StageContext& context) override;
+  double reference_seconds() const override;
 
  private:
   int levels() const;
@@ -62,6 +63,8 @@ class ThickFilterStage : public Stage {
   bool exact() const { return options_.method == FilterMethod::Exact || options_.sharp_boundaries; }
   // In-range settings the filter cannot draw in reasonable time, or at all, are refused when it is built.
   void refuse_exact_work_beyond_bound() const;
+  // The exact filter's samples over the image, and the stroke row that takes the most per pixel.
+  std::pair<double, const StrokeRow*> exact_samples() const;
   void refuse_unresolved_intensity_sigma() const;
   void run_exact(StageContext& context);
   void run_fast(StageContext& context);
