@@ -118,6 +118,19 @@ class SignalGuard {
   std::array<struct sigaction, 4> previous_{};
 };
 
+// Makes and removes a probe file in `folder`: what would stop the output's own write stops it now.
+void require_folder_takes_files(const fs::path& folder, const std::string& what) {
+  std::error_code error;
+  if (!fs::is_directory(folder, error)) return;  // check_target names a missing folder
+  std::string probe = (folder / ".pastel-probe-XXXXXX").string();
+  const int fd = ::mkstemp(probe.data());
+  if (fd < 0) {
+    throw Error("cannot write " + what + ": '" + folder.string() + "' takes no new file (" + std::strerror(errno) + ")");
+  }
+  ::close(fd);
+  ::unlink(probe.c_str());
+}
+
 }  // namespace
 
 OutputFiles::OutputFiles(std::vector<std::string> inputs) : inputs_(std::move(inputs)) {}
@@ -126,9 +139,42 @@ void OutputFiles::plan(const std::string& path, const std::string& what) {
   planned_.push_back({path, what, {}, false});
   try {
     check_target(planned_.back());
+    check_not_in_reserved_folder(planned_.back());
+    require_folder_takes_files(folder_of(resolved_target(path)), what + " '" + path + "'");
   } catch (...) {
     planned_.pop_back();
     throw;
+  }
+}
+
+void OutputFiles::plan_folder(const std::string& folder, const std::string& what) {
+  if (folder.empty()) throw Error(what + ": empty path");
+  std::error_code error;
+  const auto status = fs::status(folder, error);
+  if (fs::exists(status) && !fs::is_directory(status)) throw Error(what + " '" + folder + "' is a file, not a folder");
+  for (const auto* files : {&planned_, &pending_}) {
+    for (const auto& file : *files) {
+      if (same_file(folder, file.path)) throw Error(what + " '" + folder + "' is also the " + file.what);
+    }
+  }
+  folders_.push_back({folder, what, {}, false});
+  for (const auto* files : {&planned_, &pending_}) {
+    for (const auto& file : *files) check_not_in_reserved_folder(file);
+  }
+  // A folder still to be made is made in its nearest existing parent.
+  fs::path existing = folder;
+  while (!fs::exists(existing, error) && existing.has_parent_path() && existing.parent_path() != existing)
+    existing = existing.parent_path();
+  require_folder_takes_files(fs::exists(existing, error) ? existing : fs::path("."), what + " '" + folder + "'");
+}
+
+void OutputFiles::check_not_in_reserved_folder(const Pending& file) const {
+  const fs::path folder = folder_of(resolved_target(file.path));
+  for (const auto& reserved : folders_) {
+    if (same_file(folder.string(), reserved.path)) {
+      throw Error(file.what + " '" + file.path + "' is inside the " + reserved.what + " '" + reserved.path +
+                  "', whose files the run names: give it a folder of its own");
+    }
   }
 }
 

@@ -21,7 +21,12 @@ class OutputFiles {
 
   // Refuses a target now (same checks as at commit, against the inputs and every output planned or queued so
   // far), so a bad command fails before it renders; the target then counts as one of this run's outputs.
+  // Its folder must also take a new file now (a probe is made and removed): an output into /proc or a
+  // read-only folder fails before the render, not after.
   void plan(const std::string& path, const std::string& what);
+  // A folder whose files the run names later (the stage dumps): no file in it, nor the folder itself, may be
+  // another output, and an existing one must be a folder that takes new files.
+  void plan_folder(const std::string& folder, const std::string& what);
 
   // Queues a file. `create_folder`: its folder may be made at commit (a stage dump folder).
   void add(const std::string& path, const std::string& what, std::vector<unsigned char> bytes,
@@ -39,10 +44,12 @@ class OutputFiles {
     bool create_folder;
   };
   void check_target(const Pending& file) const;
+  void check_not_in_reserved_folder(const Pending& file) const;
 
   std::vector<std::string> inputs_;
   std::vector<Pending> planned_;  // outputs named before their bytes exist
   std::vector<Pending> pending_;
+  std::vector<Pending> folders_;  // planned folders (path, what)
 };
 
 }  // namespace pastel

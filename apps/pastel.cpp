@@ -1,6 +1,7 @@
 // The `pastel` command-line tool: parse, load, run a style, save. Everything else lives in the library.
 #include <CLI/CLI.hpp>
 #include <chrono>
+#include <cmath>
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
@@ -31,6 +32,8 @@ namespace {
 using namespace pastel;
 
 constexpr float kColoredPencilSegmentK = 100.0f;
+// Below a twentieth every stroke is at its least (1 pixel wide, 1 long): smaller scales change nothing.
+constexpr double kLeastStrokeScale = 0.05, kMostStrokeScale = 20.0;
 // A default render of a 3000x2000 photo takes about 17 s on the reference CPU.
 constexpr double kAnnouncedRenderSeconds = 30.0;
 
@@ -181,15 +184,17 @@ void refuse_options_the_style_ignores(const RenderArguments& args, Style style) 
   const auto with = [](std::vector<Style> a, const std::vector<Style>& b) { return a.insert(a.end(), b.begin(), b.end()), a; };
   const std::vector<std::pair<std::vector<std::string>, std::vector<Style>>> table{
       {{"--stroke-scale", "--detail", "--save-regions", "--length", "--width", "--along", "--across", "--tau", "--density",
-        "--layers", "--composite", "--etf-radius", "--etf-iterations", "--coordination", "--darker", "--saturated-on",
-        "--jitter", "--intensity-sigma", "--angle-sigma", "--filter", "--filter-orientations", "--filter-bins",
+        "--etf-radius", "--etf-iterations", "--coordination", "--jitter", "--intensity-sigma", "--angle-sigma", "--filter", "--filter-orientations", "--filter-bins",
         "--filter-band-mib"},
        strokes},
+      // Charcoal sets its own layer, compositing, colour rule and grain.
+      {{"--layers", "--composite", "--saturated-on", "--darker"}, {S::Pastel}},
+      {{"--grain"}, {S::Pastel, S::Pencil, S::PencilClassic, S::ColoredPencil}},
       {{"--sharp-boundaries"}, with(strokes, pencils)},
       {{"--lines"}, with(strokes, colored)},
-      {{"--lambda1", "--lambda2", "--noise-max", "--noise-min", "--variation-threshold", "--lic-step", "--outline", "--tone",
-        "--outline-source"},
-       pencils},
+      {{"--regions", "--region-presets"}, with(strokes, colored)},
+      {{"--lambda1", "--lambda2", "--noise-max", "--noise-min"}, {S::Pencil}},  // the classic noise follows the tone
+      {{"--variation-threshold", "--lic-step", "--outline", "--tone", "--outline-source"}, pencils},
       {{"--lic-length"}, with(pencils, colored)},
       {{"--palette", "--hatch-angle", "--hue-prior", "--boundaries", "--km-mode", "--fit-gamut", "--transparency"}, colored}};
   for (const auto& [names, styles] : table) {
@@ -201,6 +206,41 @@ void refuse_options_the_style_ignores(const RenderArguments& args, Style style) 
       throw Error(name + " applies to " + which + ", not " + args.style);
     }
   }
+  // The exact filter (chosen, or for sharp boundaries) has no directions, levels or bands to set.
+  if (args.filter == "exact" || args.options.filter.sharp_boundaries) {
+    for (const char* name : {"--filter-orientations", "--filter-bins", "--filter-band-mib"}) {
+      if (args.given.count(name)) {
+        throw Error(std::string(name) + " applies to the fast thick filter, not " +
+                    (args.filter == "exact" ? "--filter exact" : "--sharp-boundaries (its filter is the exact one)"));
+      }
+    }
+  }
+}
+
+// Settings each in range that together leave the paper blank, or are contradictory, are refused.
+void refuse_settings_that_draw_nothing(const StyleOptions& options, Style style) {
+  if (style != Style::Pencil) return;
+  const auto& noise = options.pencil.noise;
+  if (noise.min1 >= 0.0f && noise.min1 > noise.max1) {
+    throw Error("--noise-min " + rounded(noise.min1, 4) + " is above --noise-max " + rounded(noise.max1, 4) +
+                " (the dark level over the light one)");
+  }
+  const bool one_level = (noise.lambda1 == 0.0f && noise.lambda2 == 0.0f) || noise.min1 == noise.max1;
+  if (one_level && options.pencil.outline == 0.0f && options.pencil.tone.strength == 0.0f) {
+    throw Error("these pencil settings draw nothing but paper: noise of one level (--lambda1 and --lambda2 0, or "
+                "--noise-min equal to --noise-max), no outlines (--outline 0) and no tone (--tone 0); raise one of them");
+  }
+}
+
+// A palette whose every pencil is the paper's colour draws nothing that shows.
+void refuse_invisible_palette(const Palette& palette, const std::array<float, 3>& paper) {
+  constexpr float kVisible = 0.05f;  // in sRGB units: about 12 of 255
+  for (const auto& pencil : palette.pencils) {
+    const float distance = std::hypot(pencil.srgb[0] - paper[0], pencil.srgb[1] - paper[1], pencil.srgb[2] - paper[2]);
+    if (distance >= kVisible) return;
+  }
+  throw Error("palette '" + palette.name + "': every pencil is within " + rounded(kVisible * 255, 2) +
+              " of 255 of the paper's colour, so nothing would show");
 }
 
 // Settings in range can still multiply a render's time; whoever asked for them hears so before it starts.
@@ -234,6 +274,7 @@ int render_command(RenderArguments& args) {
     outputs.plan(args.save_regions, "--save-regions");
     outputs.plan(save_presets, "--save-regions JSON");
   }
+  if (!args.dump_stages.empty()) outputs.plan_folder(args.dump_stages, "--dump-stages folder");
   if (args.regions.empty() != args.region_presets.empty()) {
     throw Error("--regions and --region-presets go together");
   }
@@ -246,6 +287,7 @@ int render_command(RenderArguments& args) {
   auto& options = args.options;
   const bool pencil = style == Style::Pencil || style == Style::PencilClassic;
   if (pencil) apply_pencil_arguments(args, style, options);
+  refuse_settings_that_draw_nothing(options, style);
   const bool strokes_style = style == Style::Pastel || style == Style::Charcoal;
   const std::string named_preset = style == Style::Charcoal ? "charcoal" : "building";
   const std::string stroke_preset = !pencil && !args.preset.empty() ? args.preset : strokes_style ? "auto" : named_preset;
@@ -265,6 +307,7 @@ int render_command(RenderArguments& args) {
   }
   if (style == Style::ColoredPencil) {
     options.colored.palette = load_palette(args.palette);
+    refuse_invisible_palette(options.colored.palette, options.composite.paper_color);
     options.colored.sharp_boundaries = args.boundaries == "sharp";
     if (args.hatch) options.colored.hatch_degrees = *args.hatch;
     if (args.hue_prior) options.colored.search.hue_prior = *args.hue_prior;
@@ -309,6 +352,9 @@ int render_command(RenderArguments& args) {
   const double most_pixels = std::min(static_cast<double>(runtime.memory_limit()) / static_cast<double>(per_pixel.device),
                                       host_memory > 0 ? static_cast<double>(host_memory) / static_cast<double>(per_pixel.host) : 1e18);
   auto image = std::make_shared<RawImage>(load_image(args.input, static_cast<std::size_t>(most_pixels)));
+  if (args.stroke_scale && !(*args.stroke_scale >= kLeastStrokeScale && *args.stroke_scale <= kMostStrokeScale)) {
+    throw Error("--stroke-scale must be in [" + rounded(kLeastStrokeScale, 3) + ", " + rounded(kMostStrokeScale, 3) + "]");
+  }
   if (strokes_style) options.stroke_scale = args.stroke_scale.value_or(automatic_stroke_scale(image->size));
   AutoRegions analysis;
   if (automatic) {
@@ -318,7 +364,8 @@ int render_command(RenderArguments& args) {
     for (auto& region_stroke : options.region_strokes) region_stroke = apply_stroke_arguments(args, region_stroke);
   }
   if (!args.regions.empty()) {
-    auto assignment = load_region_map(args.regions, args.region_presets, image->size, stroke);
+    auto assignment = load_region_map(args.regions, args.region_presets, image->size, stroke,
+                                      style == Style::ColoredPencil ? RegionEntries::Pencils : RegionEntries::Strokes);
     for (const auto& row : assignment.rows) validate(row);
     options.region_strokes = assignment.rows;
     options.region_map = assignment.map;
@@ -366,6 +413,46 @@ std::string one_line(const std::string& message) {
     }
   }
   return out;
+}
+
+// CLI11's messages in the tool's own words: the flag, what it takes, what it got.
+std::string parse_error_line(const CLI::ParseError& error, const CLI::App& render) {
+  const std::string message = error.what();
+  const auto after = [&](const std::string& prefix) { return message.substr(prefix.size()); };
+  if (dynamic_cast<const CLI::ConversionError*>(&error) && message.rfind("Could not convert: ", 0) == 0) {
+    const std::string rest = after("Could not convert: ");
+    const auto equals = rest.find(" = ");
+    const std::string name = rest.substr(0, equals), value = equals == std::string::npos ? "" : rest.substr(equals + 3);
+    std::string kind = "a number";
+    try {
+      const auto* option = render.get_option(name);
+      const std::string type = option->get_type_name();
+      if (type.find("UINT") != std::string::npos) {
+        kind = "a whole number from 0 to 4294967295";
+      } else if (type.find("INT") != std::string::npos) {
+        kind = "a whole number";
+      }
+      if (option->get_expected_max() > 1) kind += " or a comma-separated list of them";
+    } catch (const CLI::Error&) {
+    }
+    return name + " takes " + kind + ", not '" + value + "'";
+  }
+  if (dynamic_cast<const CLI::RequiredError*>(&error)) {
+    if (message == "A subcommand is required" || message.find("subcommand") != std::string::npos)
+      return "say what to do: pastel render PHOTO -o OUT, or pastel devices, presets or palettes (pastel --help)";
+    if (message == "input is required") return "no input photo given: pastel render PHOTO -o OUT";
+    if (message == "--output is required") return "no output path given: pastel render PHOTO -o OUT";
+  }
+  if (dynamic_cast<const CLI::ArgumentMismatch*>(&error) && message.find(" required ") != std::string::npos &&
+      message.find("missing") != std::string::npos) {
+    return message.substr(0, message.find(':')) + " needs a value";
+  }
+  if (dynamic_cast<const CLI::ExtrasError*>(&error)) {
+    const auto colon = message.find(": ");
+    return "unexpected argument" + (colon == std::string::npos ? std::string() : " '" + message.substr(colon + 2) + "'") +
+           " (pastel --help, pastel render --help)";
+  }
+  return message;
 }
 
 int main(int argc, char** argv) {
@@ -419,8 +506,7 @@ int main(int argc, char** argv) {
   render->add_option("--filter", args.filter, "thick filter: fast (running sums) or exact (eq. 4 sample by sample)");
   render->add_option("--filter-orientations", o.filter.orientations, "fast thick filter: directions over 180 degrees");
   render->add_option("--filter-bins", o.filter.intensity_bins, "fast thick filter: intensity levels of the bilateral weight");
-  render->add_option("--filter-band-mib", args.filter_band_mib, "fast thick filter: working memory per band of rows (MiB)")
-      ->check(CLI::Range(1.0, 65536.0));
+  render->add_option("--filter-band-mib", args.filter_band_mib, "fast thick filter: working memory per band of rows (MiB)");
   render->add_option("--grain", o.composite.grain, "how much more pigment the paper's peaks catch");
   render->add_option("--lambda1", args.lambda1, "pencil: Sun & Huang's λ1 (pixels at or below their region's mean)");
   render->add_option("--lambda2", args.lambda2, "pencil: Sun & Huang's λ2 (pixels above their region's mean)");
@@ -465,7 +551,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForAllHelp& help) {
     return app.exit(help);
   } catch (const CLI::ParseError& error) {
-    std::cerr << "pastel: error: " << one_line(error.what()) << "\n";
+    std::cerr << "pastel: error: " << one_line(parse_error_line(error, *render)) << "\n";
     return 2;
   }
   try {

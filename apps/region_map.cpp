@@ -59,8 +59,16 @@ void read_number(const nlohmann::json& entry, const std::string& where, const ch
   field = static_cast<Field>(number);
 }
 
+StrokeParams preset_named(const std::string& name, const std::string& where) {
+  try {
+    return find_preset(name).stroke;
+  } catch (const Error& error) {
+    throw Error(where + ": " + error.what());
+  }
+}
+
 StrokeParams stroke_from_json(const nlohmann::json& entry, const std::string& where, const StrokeParams& fallback) {
-  if (entry.is_string()) return find_preset(entry.get<std::string>()).stroke;
+  if (entry.is_string()) return preset_named(entry.get<std::string>(), where);
   if (!entry.is_object()) throw Error(where + " must be a preset name or an object");
   for (const auto& item : entry.items()) {
     const std::string& key = item.key();
@@ -70,7 +78,7 @@ StrokeParams stroke_from_json(const nlohmann::json& entry, const std::string& wh
     }
   }
   if (entry.contains("preset") && !entry.at("preset").is_string()) throw Error(where + " \"preset\" must be a name");
-  StrokeParams stroke = entry.contains("preset") ? find_preset(entry.at("preset").get<std::string>()).stroke : fallback;
+  StrokeParams stroke = entry.contains("preset") ? preset_named(entry.at("preset").get<std::string>(), where) : fallback;
   // The ranges validate() accepts.
   read_number(entry, where, "l", 1, 400, stroke.length);
   read_number(entry, where, "w", 1, 100, stroke.width);
@@ -83,7 +91,20 @@ StrokeParams stroke_from_json(const nlohmann::json& entry, const std::string& wh
 
 }  // namespace
 
-RegionPresets parse_region_presets(const std::string& json_text, const std::string& source, const StrokeParams& fallback) {
+namespace {
+void refuse_what_the_style_ignores(const nlohmann::json& entry, const std::string& where, RegionEntries reads) {
+  const bool pencils = entry.is_object() && entry.contains("pencils");
+  const bool strokes = entry.is_string() || (entry.is_object() && entry.size() > (pencils ? 1u : 0u));
+  if (reads == RegionEntries::Pencils && strokes) {
+    throw Error(where + " sets stroke parameters (a preset, l, w, S, T, tau, density), which colored-pencil does not "
+                "read: it takes \"pencils\" only");
+  }
+  if (reads == RegionEntries::Strokes && pencils) throw Error(where + " names \"pencils\", which only colored-pencil reads");
+}
+}  // namespace
+
+RegionPresets parse_region_presets(const std::string& json_text, const std::string& source, const StrokeParams& fallback,
+                                   RegionEntries reads) {
   nlohmann::json document;
   // nlohmann keeps the last of two equal keys; a file that names one twice is refused instead.
   std::vector<std::set<std::string>> keys_of_open_objects;
@@ -113,6 +134,7 @@ RegionPresets parse_region_presets(const std::string& json_text, const std::stri
     if (document.contains(kDefaultKey)) {
       const auto& entry = document.at(kDefaultKey);
       if (entry.is_object() && entry.contains("pencils")) throw Error("region \"default\" cannot name pencils");
+      refuse_what_the_style_ignores(entry, "region \"default\"", reads);
       presets.rows[0] = stroke_from_json(entry, "region \"default\"", fallback);
     }
     for (const auto& [color, entry] : document.items()) {
@@ -120,6 +142,7 @@ RegionPresets parse_region_presets(const std::string& json_text, const std::stri
       if (presets.rows.size() >= 256) throw Error("at most 255 region colours are supported");
       const auto key = parse_color(color);
       if (presets.row_of_color.count(key)) throw Error("region colour " + color + " is named twice (hex digits ignore case)");
+      refuse_what_the_style_ignores(entry, "region " + color, reads);
       presets.row_of_color[key] = static_cast<unsigned char>(presets.rows.size());
       presets.rows.push_back(stroke_from_json(entry, "region " + color, fallback));
       std::vector<std::string> pencils;
@@ -131,6 +154,8 @@ RegionPresets parse_region_presets(const std::string& json_text, const std::stri
     }
   } catch (const nlohmann::json::exception& error) {
     throw Error("region presets '" + source + "': " + json_reason(error));
+  } catch (const Error& error) {
+    throw Error("region presets '" + source + "': " + error.what());
   }
   return presets;
 }
@@ -171,11 +196,11 @@ std::vector<unsigned char> decode_region_map(const std::vector<unsigned char>& b
 }
 
 RegionAssignment load_region_map(const std::string& map_path, const std::string& json_path, ImageSize expected,
-                                 const StrokeParams& fallback) {
+                                 const StrokeParams& fallback, RegionEntries reads) {
   require_regular_file(json_path, "region presets", kMaxTextFileBytes);
   require_regular_file(map_path, "region map");
   const auto json_bytes = read_file_bytes(json_path, "region presets");
-  auto presets = parse_region_presets(std::string(json_bytes.begin(), json_bytes.end()), json_path, fallback);
+  auto presets = parse_region_presets(std::string(json_bytes.begin(), json_bytes.end()), json_path, fallback, reads);
   RegionAssignment assignment;
   assignment.map = std::make_shared<const std::vector<unsigned char>>(
       decode_region_map(read_file_bytes(map_path, "region map"), map_path, expected, presets.row_of_color));

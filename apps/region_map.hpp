@@ -29,12 +29,16 @@ struct RegionPresets {
   std::vector<std::vector<std::string>> pencils;  // per row
   std::map<std::uint32_t, unsigned char> row_of_color;  // 0xrrggbb to its row
 };
-RegionPresets parse_region_presets(const std::string& json_text, const std::string& source, const StrokeParams& fallback);
+// What the style reads of an entry: stroke parameters (pastel, charcoal) or pencils (colored pencil); an
+// entry that sets what the style does not read is refused rather than ignored.
+enum class RegionEntries { Any, Strokes, Pencils };
+RegionPresets parse_region_presets(const std::string& json_text, const std::string& source, const StrokeParams& fallback,
+                                   RegionEntries reads = RegionEntries::Any);
 // Each pixel's row: the row of its colour, 0 for colours not named. The header must declare `expected`.
 std::vector<unsigned char> decode_region_map(const std::vector<unsigned char>& bytes, const std::string& source,
                                              ImageSize expected, const std::map<std::uint32_t, unsigned char>& row_of_color);
 RegionAssignment load_region_map(const std::string& map_path, const std::string& json_path, ImageSize expected,
-                                 const StrokeParams& fallback);
+                                 const StrokeParams& fallback, RegionEntries reads = RegionEntries::Any);
 
 struct RegionMapFiles {
   std::vector<unsigned char> map;      // PNG: a colour per region

@@ -5,6 +5,7 @@
 
 #include "host/error.hpp"
 #include "pipeline/named.hpp"
+#include "pipeline/stages/stage_util.hpp"
 
 namespace pastel {
 
@@ -62,8 +63,8 @@ namespace {
 void check_range(const char* what, double value, double low, double high) {
   const auto v = static_cast<float>(value);
   if (!(v >= static_cast<float>(low) && v <= static_cast<float>(high))) {
-    throw Error(std::string(what) + " must be in [" + std::to_string(low).substr(0, 5) + ", " +
-                std::to_string(high).substr(0, 6) + "], got " + std::to_string(value));
+    throw Error(std::string(what) + " must be in [" + rounded(low, 6) + ", " + rounded(high, 6) + "], got " +
+                rounded(value, 9));
   }
 }
 }  // namespace
@@ -74,7 +75,7 @@ void validate(const StrokeParams& stroke) {
   check_range("filter length -S", stroke.along, 0, 200);
   check_range("filter width -T", stroke.across, 0, 50);
   check_range("angular spread --tau", stroke.spread_degrees, 0, 90);
-  check_range("density", stroke.density, 0.01, 8);
+  check_range("coverage --density", stroke.density, 0.01, 8);
 }
 
 double automatic_stroke_scale(ImageSize size) {

@@ -259,7 +259,15 @@ TEST_F(Cli, AppliesAPresetPerRegionOfALabelMap) {
   std::ofstream(path("bad.json")) << R"({"#ff0000": "no-such-preset"})";
   expect_refused("render " + path("photo.png") + " -o " + path("x.png") + " --regions " + path("map.png") +
                      " --region-presets " + path("bad.json"),
-                 "unknown preset");
+                 "region presets '" + path("bad.json") + "': region #ff0000: unknown preset 'no-such-preset'");
+  // What the style does not read is refused, not ignored: pencils for pastel, strokes for colored pencil.
+  std::ofstream(path("pencils.json")) << R"({"#ff0000": {"pencils": ["crimson", "lemon yellow"]}})";
+  expect_refused("render " + path("photo.png") + " -o " + path("x.png") + " --regions " + path("map.png") +
+                     " --region-presets " + path("pencils.json"),
+                 "region #ff0000 names \"pencils\", which only colored-pencil reads");
+  expect_refused("render " + path("photo.png") + " -o " + path("x.png") + " --style colored-pencil --regions " +
+                     path("map.png") + " --region-presets " + path("map.json"),
+                 "sets stroke parameters (a preset, l, w, S, T, tau, density), which colored-pencil does not read");
   // Every value is checked as parsed, with the JSON path that holds it.
   const std::vector<std::pair<std::string, std::string>> bad_json = {
       {R"({"#ff0000": {"S": 4294967296}})", "\"S\" must be an integer in [0, 200]"},
@@ -325,14 +333,21 @@ TEST_F(Cli, NeverWritesOverAnInputOrAnotherOutput) {
   EXPECT_EQ(std::distance(fs::directory_iterator(path("dump")), fs::directory_iterator()), 1);
   expect_refused("render " + photo + " -o " + path("dump-new/paper.png") + " --dump-stages " + path("dump-new"),
                  "does not exist");
+  // Any other output in the dump folder, before the render: the stages name its files.
   fs::create_directories(path("dump2"));
   expect_refused("render " + photo + " -o " + path("dump2/paper.png") + " --dump-stages " + path("dump2"),
-                 "is also the output");
+                 "is inside the --dump-stages folder");
+  expect_refused("render " + photo + out + " --profile " + path("dump2/p.json") + " --dump-stages " + path("dump2"),
+                 "is inside the --dump-stages folder");
   EXPECT_TRUE(fs::is_empty(path("dump2")));
+  std::ofstream(path("notes.txt")) << "a file";
+  expect_refused("render " + photo + out + " --dump-stages " + path("notes.txt"), "is a file, not a folder");
+  expect_refused("render " + photo + out + " --dump-stages " + path("out.png"), "is also the output");
 
-  // A write that fails after the render (a profile into /proc) leaves neither the picture nor a dump.
+  // A folder that takes no file (/proc) is found before the render, for a file and for a dump folder.
   expect_refused("render " + photo + out + " --dump-stages " + path("dump3") + " --profile /proc/pastel-profile.json",
-                 "could not write --profile");
+                 "cannot write --profile '/proc/pastel-profile.json': '/proc' takes no new file");
+  expect_refused("render " + photo + out + " --dump-stages /proc/pastel-dump/stages", "'/proc' takes no new file");
 
   EXPECT_EQ(file_bytes(photo), original);
   EXPECT_TRUE(fs::is_symlink(path("link.png")));
@@ -535,6 +550,26 @@ TEST_F(Cli, RefusesBadInputsCleanly) {
   expect_refused("render " + photo + out + " --style pencil -S 20", "--along applies to pastel, charcoal, not pencil");
   expect_refused("render " + photo + out + " --stroke-scale 2 --style colored-pencil", "--stroke-scale applies to");
   expect_refused("render " + photo + out + " --tone 0.5", "--tone applies to pencil, pencil-classic, not pastel");
+  // Charcoal sets its own layer, compositing, colour rule and grain; pencil-classic's noise follows the tone.
+  for (const char* option : {"--layers 3", "--composite alpha", "--saturated-on bottom", "--darker", "--grain 0.5"})
+    expect_refused("render " + photo + out + " --style charcoal " + option, "applies to");
+  for (const char* option : {"--lambda1 0.3", "--lambda2 0.3", "--noise-min 10", "--noise-max 200"})
+    expect_refused("render " + photo + out + " --style pencil-classic " + option, "applies to pencil, not pencil-classic");
+  expect_refused("render " + photo + out + " --style pencil --regions a.png --region-presets a.json",
+                 "--regions applies to pastel, charcoal, colored-pencil, not pencil");
+  expect_refused("render " + photo + out + " --filter exact --filter-bins 8", "--filter-bins applies to the fast thick filter");
+  expect_refused("render " + photo + out + " --sharp-boundaries --filter-orientations 16",
+                 "--filter-orientations applies to the fast thick filter, not --sharp-boundaries");
+  // Each in range, together blank paper or a contradiction.
+  for (const char* blank : {"--noise-min 255 --noise-max 255 --outline 0 --tone 0", "--lambda1 0 --lambda2 0 --outline 0 --tone 0",
+                            "--lic-length 0 --outline 0 --tone 0 --noise-min 255"})
+    expect_refused("render " + photo + out + " --style pencil " + blank, "these pencil settings draw nothing but paper");
+  expect_refused("render " + photo + out + " --style pencil --noise-max 100 --noise-min 200",
+                 "--noise-min 200 is above --noise-max 100");
+  std::ofstream(path("white.gpl")) << "GIMP Palette\n250 245 230 cream\n246 240 224 ivory\n";
+  expect_refused("render " + photo + out + " --style colored-pencil --palette " + path("white.gpl"),
+                 "every pencil is within 13 of 255 of the paper's colour");
+  expect_refused("render " + photo + out + " --stroke-scale 1e-300", "--stroke-scale must be in [0.05, 20]");
   // A palette or region JSON far larger than any real one is refused before it is read.
   std::ofstream(path("big.gpl")) << "GIMP Palette\n" << std::string(2 << 20, '#');
   expect_refused("render " + photo + out + " --style colored-pencil --palette " + path("big.gpl"), "KiB such a file may have");
@@ -560,7 +595,17 @@ TEST_F(Cli, RefusesBadInputsCleanly) {
   expect_refused("render " + photo + out + " --layers 99", "--layers");
   expect_refused("render " + photo + out + " --seg-k -5", "--seg-k");
   expect_refused("render " + photo + out + " --composite screen", "--composite");
-  expect_refused("render " + photo + out + " -S lots", "--along = lots");
+  // CLI11's refusals in the tool's words: what the flag takes, what it got.
+  expect_refused("render " + photo + out + " -S lots", "--along takes a whole number, not 'lots'");
+  expect_refused("render " + photo + out + " -S 2.5", "--along takes a whole number, not '2.5'");
+  expect_refused("render " + photo + out + " --seed -1", "--seed takes a whole number from 0 to 4294967295, not '-1'");
+  expect_refused("render " + photo + out + " --grain abc", "--grain takes a number, not 'abc'");
+  expect_refused("render " + photo + out + " --filter-band-mib 0.5", "--filter-band-mib must be in [1, 65536] MiB");
+  expect_refused("render " + photo + out + " --nope", "unexpected argument '--nope'");
+  expect_refused("", "say what to do: pastel render PHOTO -o OUT");
+  expect_refused("render", "no input photo given");
+  expect_refused("render " + photo + " -o", "--output needs a value");
+  expect_refused("render " + photo + out + " --density 1e9", "coverage --density must be in [0.01, 8], got 1e+09");
   expect_refused("render " + photo + " -o " + photo, "is the input");
   expect_refused("render " + photo + " -o " + path("no/such/folder/out.png"), "does not exist");
   expect_refused("render " + photo + " -o " + path("out.xyz"), "not an image type this tool writes");
@@ -575,7 +620,7 @@ TEST_F(Cli, RefusesBadInputsCleanly) {
   nan_image.at<cv::Vec3f>(3, 4)[1] = std::numeric_limits<float>::quiet_NaN();
   ASSERT_TRUE(cv::imwrite(path("nan.pfm"), nan_image));
   expect_refused("render " + path("nan.pfm") + " -o " + path("out.png"), "has NaN or infinite samples");
-  expect_refused("render " + photo, "--output");
+  expect_refused("render " + photo, "no output path given");
 }
 
 }  // namespace
