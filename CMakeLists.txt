@@ -96,7 +96,7 @@ target_include_directories(pastel_core SYSTEM PUBLIC ${Boost_INCLUDE_DIRS})
 target_link_libraries(pastel_core PUBLIC OpenCL::OpenCL pastel_kernels Threads::Threads)
 
 # The readers of everything a user hands the tool (images, region maps and presets), apart from the tool.
-add_library(pastel_io apps/image_io.cpp apps/image_header.cpp apps/region_map.cpp)
+add_library(pastel_io apps/image_io.cpp apps/image_header.cpp apps/exif_orientation.cpp apps/region_map.cpp)
 target_include_directories(pastel_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(pastel_io PUBLIC pastel_core ${OpenCV_LIBS} nlohmann_json::nlohmann_json)
 

@@ -64,6 +64,64 @@ TEST(DecodeImage, ScalesSigned32BitSamplesByTheirFullRange) {
   }
 }
 
+std::uint32_t png_crc(const unsigned char* data, std::size_t size) {
+  std::uint32_t crc = 0xffffffffu;
+  for (std::size_t i = 0; i < size; ++i) {
+    crc ^= data[i];
+    for (int bit = 0; bit < 8; ++bit) crc = (crc >> 1) ^ (0xedb88320u & (0u - (crc & 1u)));
+  }
+  return ~crc;
+}
+
+// `png` with an eXIf chunk after IHDR whose IFD0 holds only the orientation, in either byte order.
+std::vector<unsigned char> with_exif_orientation(std::vector<unsigned char> png, int orientation, bool little) {
+  std::vector<unsigned char> exif = little ? std::vector<unsigned char>{'I', 'I', 42, 0, 8, 0, 0, 0, 1, 0, 0x12, 0x01, 3, 0, 1, 0, 0, 0}
+                                           : std::vector<unsigned char>{'M', 'M', 0, 42, 0, 0, 0, 8, 0, 1, 0x01, 0x12, 0, 3, 0, 0, 0, 1};
+  const auto value = static_cast<unsigned char>(orientation);
+  const std::vector<unsigned char> tail = little ? std::vector<unsigned char>{value, 0, 0, 0, 0, 0, 0, 0}
+                                                 : std::vector<unsigned char>{0, value, 0, 0, 0, 0, 0, 0};
+  exif.insert(exif.end(), tail.begin(), tail.end());
+  std::vector<unsigned char> chunk;
+  const auto put_be = [&](std::uint32_t v) {
+    for (int i = 3; i >= 0; --i) chunk.push_back(static_cast<unsigned char>(v >> (8 * i)));
+  };
+  put_be(static_cast<std::uint32_t>(exif.size()));
+  chunk.insert(chunk.end(), {'e', 'X', 'I', 'f'});
+  chunk.insert(chunk.end(), exif.begin(), exif.end());
+  put_be(png_crc(chunk.data() + 4, chunk.size() - 4));
+  png.insert(png.begin() + 8 + 25, chunk.begin(), chunk.end());  // the signature, then IHDR's 25 bytes
+  return png;
+}
+
+// OpenCV decodes PNGs as stored; the tool turns them as their EXIF orientation says, each of the eight
+// against the mapping the EXIF specification gives (stored pixel for each pixel as seen).
+TEST(DecodeImage, TurnsPngsAsTheirExifOrientationSays) {
+  Fresh fresh;
+  const int w = fresh.integer(2, 9), h = fresh.integer(2, 9);
+  cv::Mat stored(h, w, CV_8UC3);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      for (int c = 0; c < 3; ++c) stored.at<cv::Vec3b>(y, x)[c] = static_cast<uchar>(fresh.integer(0, 255));
+  std::vector<unsigned char> png;
+  ASSERT_TRUE(cv::imencode(".png", stored, png));
+  for (int orientation = 1; orientation <= 8; ++orientation) {
+    const auto image = decode_image(with_exif_orientation(png, orientation, fresh.integer(0, 1) == 1), "exif.png", kAnyPixels);
+    const bool turned = orientation >= 5;
+    ASSERT_EQ(image.size.width, turned ? h : w) << orientation;
+    ASSERT_EQ(image.size.height, turned ? w : h) << orientation;
+    for (int y = 0; y < image.size.height; ++y)
+      for (int x = 0; x < image.size.width; ++x) {
+        const std::pair<int, int> from[9] = {{0, 0},          {x, y},          {w - 1 - x, y}, {w - 1 - x, h - 1 - y}, {x, h - 1 - y},
+                                             {y, x},          {y, h - 1 - x},  {w - 1 - y, h - 1 - x}, {w - 1 - y, x}};
+        const auto [sx, sy] = from[orientation];
+        for (int c = 0; c < 3; ++c) {
+          ASSERT_EQ(image.samples[(static_cast<std::size_t>(y) * image.size.width + x) * 3 + c], stored.at<cv::Vec3b>(sy, sx)[c])
+              << "orientation " << orientation << " at " << x << "," << y;
+        }
+      }
+  }
+}
+
 TEST(DecodeImage, RefusesFormatsItCannotSizeAndSizesOverTheLimit) {
   std::vector<unsigned char> png;
   ASSERT_TRUE(cv::imencode(".png", cv::Mat(30, 40, CV_8UC3, cv::Scalar(10, 20, 30)), png));

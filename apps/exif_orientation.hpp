@@ -1,0 +1,11 @@
+#pragma once
+#include <vector>
+
+namespace pastel {
+
+// The EXIF orientation (1 to 8; 1, as stored, when there is none or it cannot be read) of a PNG (its eXIf
+// chunk) or a WebP (its EXIF chunk): OpenCV turns JPEGs and TIFFs as theirs say, but decodes these as
+// stored, so a portrait photo saved as PNG or WebP by a phone or an editor would render on its side.
+int png_or_webp_exif_orientation(const std::vector<unsigned char>& bytes);
+
+}  // namespace pastel
