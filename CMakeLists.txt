@@ -14,6 +14,8 @@ option(PASTEL_FUZZ "Build the libFuzzer targets (clang), everything instrumented
 
 find_package(OpenCL REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+# TIFFs whose samples OpenCV refuses (32-bit unsigned, 16- and 64-bit float) are read with libtiff.
+find_package(TIFF REQUIRED)
 find_package(Boost 1.74 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
@@ -96,9 +98,10 @@ target_include_directories(pastel_core SYSTEM PUBLIC ${Boost_INCLUDE_DIRS})
 target_link_libraries(pastel_core PUBLIC OpenCL::OpenCL pastel_kernels Threads::Threads)
 
 # The readers of everything a user hands the tool (images, region maps and presets), apart from the tool.
-add_library(pastel_io apps/image_io.cpp apps/image_header.cpp apps/exif_orientation.cpp apps/region_map.cpp)
+add_library(pastel_io apps/image_io.cpp apps/image_header.cpp apps/exif_orientation.cpp apps/tiff_samples.cpp
+                      apps/region_map.cpp)
 target_include_directories(pastel_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(pastel_io PUBLIC pastel_core ${OpenCV_LIBS} nlohmann_json::nlohmann_json)
+target_link_libraries(pastel_io PUBLIC pastel_core ${OpenCV_LIBS} TIFF::TIFF nlohmann_json::nlohmann_json)
 
 add_executable(pastel apps/pastel.cpp apps/output_files.cpp apps/stage_dump.cpp)
 target_link_libraries(pastel PRIVATE pastel_io CLI11::CLI11 nlohmann_json::nlohmann_json)

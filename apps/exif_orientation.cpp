@@ -3,6 +3,8 @@
 #include <cstdint>
 #include <cstring>
 
+#include <opencv2/core.hpp>
+
 namespace pastel {
 
 namespace {
@@ -62,6 +64,19 @@ int webp_orientation(const std::vector<unsigned char>& bytes) {
 }
 
 }  // namespace
+
+void apply_exif_orientation(cv::Mat& mat, int orientation) {
+  switch (orientation) {
+    case 2: cv::flip(mat, mat, 1); break;
+    case 3: cv::rotate(mat, mat, cv::ROTATE_180); break;
+    case 4: cv::flip(mat, mat, 0); break;
+    case 5: cv::transpose(mat, mat); break;
+    case 6: cv::rotate(mat, mat, cv::ROTATE_90_CLOCKWISE); break;
+    case 7: cv::transpose(mat, mat), cv::rotate(mat, mat, cv::ROTATE_180); break;
+    case 8: cv::rotate(mat, mat, cv::ROTATE_90_COUNTERCLOCKWISE); break;
+    default: break;
+  }
+}
 
 int png_or_webp_exif_orientation(const std::vector<unsigned char>& bytes) {
   static const unsigned char png_signature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};

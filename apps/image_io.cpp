@@ -8,6 +8,7 @@
 
 #include "apps/exif_orientation.hpp"
 #include "apps/image_header.hpp"
+#include "apps/tiff_samples.hpp"
 #include "host/error.hpp"
 #include "host/quiet_stderr.hpp"
 #include "host/regular_file.hpp"
@@ -15,21 +16,6 @@
 namespace pastel {
 namespace fs = std::filesystem;
 
-namespace {
-// Turns a picture stored as EXIF orientation `orientation` says into the way it is meant to be seen.
-void apply_exif_orientation(cv::Mat& mat, int orientation) {
-  switch (orientation) {
-    case 2: cv::flip(mat, mat, 1); break;
-    case 3: cv::rotate(mat, mat, cv::ROTATE_180); break;
-    case 4: cv::flip(mat, mat, 0); break;
-    case 5: cv::transpose(mat, mat); break;
-    case 6: cv::rotate(mat, mat, cv::ROTATE_90_CLOCKWISE); break;
-    case 7: cv::transpose(mat, mat), cv::rotate(mat, mat, cv::ROTATE_180); break;
-    case 8: cv::rotate(mat, mat, cv::ROTATE_90_COUNTERCLOCKWISE); break;
-    default: break;
-  }
-}
-}  // namespace
 
 RawImage decode_image(const std::vector<unsigned char>& bytes, const std::string& name, std::size_t max_pixels) {
   const std::string input = "input '" + name + "'";
@@ -50,17 +36,21 @@ RawImage decode_image(const std::vector<unsigned char>& bytes, const std::string
   std::string messages;
   try {
     const QuietStderr quiet;
-    // A JPEG (no alpha to keep) is read as its EXIF orientation says, as viewers show it: a portrait phone
-    // photo stands upright; IMREAD_UNCHANGED would ignore the orientation. TIFFs are turned either way; PNGs
-    // and WebPs (alpha kept) are turned below.
-    const int flags = cv::IMREAD_ANYDEPTH | cv::IMREAD_ANYCOLOR | (is_jpeg(bytes) ? 0 : cv::IMREAD_UNCHANGED);
-    mat = cv::imdecode(cv::Mat(1, static_cast<int>(bytes.size()), CV_8U, const_cast<unsigned char*>(bytes.data())), flags);
+    if (is_tiff(bytes)) {
+      mat = decode_tiff(bytes);
+    } else {
+      // A JPEG (no alpha to keep) is read as its EXIF orientation says, as viewers show it: a portrait phone
+      // photo stands upright; IMREAD_UNCHANGED would ignore the orientation. PNGs and WebPs (alpha kept) are
+      // turned here.
+      const int flags = cv::IMREAD_ANYDEPTH | cv::IMREAD_ANYCOLOR | (is_jpeg(bytes) ? 0 : cv::IMREAD_UNCHANGED);
+      mat = cv::imdecode(cv::Mat(1, static_cast<int>(bytes.size()), CV_8U, const_cast<unsigned char*>(bytes.data())), flags);
+      if (!mat.empty()) apply_exif_orientation(mat, png_or_webp_exif_orientation(bytes));
+    }
     messages = quiet.text();
   } catch (const cv::Exception&) {
     mat.release();
   }
   if (mat.empty()) throw Error(input + " is not an image the decoders can read (damaged, cut short, or a variant of its format they do not support)");
-  apply_exif_orientation(mat, png_or_webp_exif_orientation(bytes));
   // libjpeg decodes corrupt data all the same, filling the rest with grey, and says so only on standard error.
   for (const char* damage : {"Premature end of JPEG file", "Corrupt JPEG data"}) {
     if (messages.find(damage) != std::string::npos) {

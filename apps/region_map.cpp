@@ -15,6 +15,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "apps/image_header.hpp"
+#include "apps/tiff_samples.hpp"
 #include "host/error.hpp"
 #include "host/quiet_stderr.hpp"
 #include "host/regular_file.hpp"
@@ -160,6 +161,19 @@ RegionPresets parse_region_presets(const std::string& json_text, const std::stri
   return presets;
 }
 
+namespace {
+// A TIFF map as OpenCV's IMREAD_COLOR would give it: 8-bit BGR, alpha dropped, gray repeated.
+cv::Mat tiff_as_8bit_bgr(const cv::Mat& decoded) {
+  if (decoded.empty()) return {};
+  cv::Mat eight;
+  decoded.convertTo(eight, CV_8U, decoded.depth() == CV_32F ? 255.0 : 1.0);
+  if (eight.channels() == 3) return eight;
+  cv::Mat bgr;
+  cv::cvtColor(eight, bgr, eight.channels() == 1 ? cv::COLOR_GRAY2BGR : cv::COLOR_BGRA2BGR);
+  return bgr;
+}
+}  // namespace
+
 std::vector<unsigned char> decode_region_map(const std::vector<unsigned char>& bytes, const std::string& source,
                                              ImageSize expected, const std::map<std::uint32_t, unsigned char>& row_of_color) {
   const auto declared = declared_image_size(bytes);
@@ -176,8 +190,12 @@ std::vector<unsigned char> decode_region_map(const std::vector<unsigned char>& b
   cv::Mat map;
   try {
     const QuietStderr quiet;
-    map = cv::imdecode(cv::Mat(1, static_cast<int>(bytes.size()), CV_8U, const_cast<unsigned char*>(bytes.data())),
-                       cv::IMREAD_COLOR);
+    if (is_tiff(bytes)) {
+      map = tiff_as_8bit_bgr(decode_tiff(bytes));
+    } else {
+      map = cv::imdecode(cv::Mat(1, static_cast<int>(bytes.size()), CV_8U, const_cast<unsigned char*>(bytes.data())),
+                         cv::IMREAD_COLOR);
+    }
   } catch (const cv::Exception&) {
     map.release();
   }

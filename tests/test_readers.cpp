@@ -1,7 +1,14 @@
 // The readers of what a user hands the tool, from memory as the fuzzing targets call them: images (their
 // size checked from the header before decoding, integer samples scaled by their type's range, damaged JPEGs
 // refused), the region presets JSON and the region map.
+#include <tiffio.h>
+#include <unistd.h>
+
 #include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <opencv2/imgcodecs.hpp>
 #include <string>
 #include <vector>
@@ -118,6 +125,137 @@ TEST(DecodeImage, TurnsPngsAsTheirExifOrientationSays) {
           ASSERT_EQ(image.samples[(static_cast<std::size_t>(y) * image.size.width + x) * 3 + c], stored.at<cv::Vec3b>(sy, sx)[c])
               << "orientation " << orientation << " at " << x << "," << y;
         }
+      }
+  }
+}
+
+// A TIFF layout OpenCV's decoder refuses and libtiff reads.
+struct TiffLayout {
+  int channels, bits, format;
+  bool tiled, separate;
+};
+
+float to_half_and_back(float value, std::uint16_t& half) {
+  // Values in [0, 1] as halves: 10 mantissa bits below the leading one, from exponent -14 up.
+  if (value < 6.1035e-5f) {
+    half = static_cast<std::uint16_t>(std::lround(value * 16777216.0f));
+    return half / 16777216.0f;
+  }
+  const int exponent = static_cast<int>(std::floor(std::log2(value)));
+  auto mantissa = static_cast<int>(std::lround((value / std::ldexp(1.0f, exponent) - 1.0f) * 1024.0f));
+  int e = exponent;
+  if (mantissa == 1024) mantissa = 0, ++e;
+  half = static_cast<std::uint16_t>(((e + 15) << 10) | mantissa);
+  return std::ldexp(1.0f + mantissa / 1024.0f, e);
+}
+
+// Writes `values` (height x width x channels in [0, 1], TIFF's channel order) as `layout`; returns the file's
+// bytes and, in `expected`, each sample as the layout holds it, over its type's positive range.
+std::vector<unsigned char> layout_tiff(const TiffLayout& layout, int width, int height, const std::vector<float>& values,
+                                       std::vector<float>& expected) {
+  const auto file = std::filesystem::temp_directory_path() / ("pastel-layout-" + std::to_string(::getpid()) + ".tif");
+  TIFF* tiff = TIFFOpen(file.c_str(), "w");
+  TIFFSetField(tiff, TIFFTAG_IMAGEWIDTH, width);
+  TIFFSetField(tiff, TIFFTAG_IMAGELENGTH, height);
+  TIFFSetField(tiff, TIFFTAG_SAMPLESPERPIXEL, layout.channels);
+  TIFFSetField(tiff, TIFFTAG_BITSPERSAMPLE, layout.bits);
+  TIFFSetField(tiff, TIFFTAG_SAMPLEFORMAT, layout.format);
+  TIFFSetField(tiff, TIFFTAG_PLANARCONFIG, layout.separate ? PLANARCONFIG_SEPARATE : PLANARCONFIG_CONTIG);
+  TIFFSetField(tiff, TIFFTAG_PHOTOMETRIC, layout.channels >= 3 ? PHOTOMETRIC_RGB : PHOTOMETRIC_MINISBLACK);
+  if (layout.channels == 2 || layout.channels == 4) {
+    const std::uint16_t extra = EXTRASAMPLE_UNASSALPHA;
+    TIFFSetField(tiff, TIFFTAG_EXTRASAMPLES, 1, &extra);
+  }
+  TIFFSetField(tiff, TIFFTAG_COMPRESSION, layout.tiled ? COMPRESSION_ADOBE_DEFLATE : COMPRESSION_NONE);
+  if (layout.tiled) {
+    TIFFSetField(tiff, TIFFTAG_TILEWIDTH, 16);
+    TIFFSetField(tiff, TIFFTAG_TILELENGTH, 16);
+  } else {
+    TIFFSetField(tiff, TIFFTAG_ROWSPERSTRIP, 3);
+  }
+  const int bytes = layout.bits / 8;
+  expected.assign(values.size(), 0.0f);
+  // The whole image per plane, packed as the layout stores it, then cut into tiles or rows.
+  const int planes = layout.separate ? layout.channels : 1, per_pixel = layout.separate ? 1 : layout.channels;
+  std::vector<std::vector<unsigned char>> packed(planes, std::vector<unsigned char>(static_cast<std::size_t>(width) * height * per_pixel * bytes));
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    const std::size_t pixel = i / layout.channels;
+    const int channel = static_cast<int>(i % layout.channels);
+    unsigned char* at = packed[layout.separate ? channel : 0].data() + (pixel * per_pixel + (layout.separate ? 0 : channel)) * bytes;
+    const double v = values[i];
+    if (layout.format == SAMPLEFORMAT_IEEEFP && layout.bits == 16) {
+      std::uint16_t half;
+      expected[i] = to_half_and_back(values[i], half);
+      std::memcpy(at, &half, 2);
+    } else if (layout.format == SAMPLEFORMAT_IEEEFP) {
+      const double d = v;
+      const float f = values[i];
+      expected[i] = f;
+      if (layout.bits == 64) std::memcpy(at, &d, 8); else std::memcpy(at, &f, 4);
+    } else {
+      const bool is_signed = layout.format == SAMPLEFORMAT_INT;
+      const double range = std::ldexp(1.0, layout.bits - (is_signed ? 1 : 0)) - 1.0;
+      const auto whole = static_cast<std::uint64_t>(std::llround(v * range));
+      expected[i] = static_cast<float>(static_cast<double>(whole) / range);
+      std::memcpy(at, &whole, static_cast<std::size_t>(bytes));  // little-endian host
+    }
+  }
+  const std::size_t row_bytes = static_cast<std::size_t>(width) * per_pixel * bytes;
+  for (int plane = 0; plane < planes; ++plane) {
+    if (layout.tiled) {
+      std::vector<unsigned char> tile(16 * 16 * per_pixel * bytes);
+      for (int ty = 0; ty < height; ty += 16)
+        for (int tx = 0; tx < width; tx += 16) {
+          std::fill(tile.begin(), tile.end(), 0);
+          for (int y = 0; y < 16 && ty + y < height; ++y)
+            for (int x = 0; x < 16 && tx + x < width; ++x)
+              std::memcpy(tile.data() + (static_cast<std::size_t>(y) * 16 + x) * per_pixel * bytes,
+                          packed[plane].data() + (static_cast<std::size_t>(ty + y) * width + tx + x) * per_pixel * bytes,
+                          static_cast<std::size_t>(per_pixel * bytes));
+          TIFFWriteTile(tiff, tile.data(), tx, ty, 0, static_cast<std::uint16_t>(plane));
+        }
+    } else {
+      for (int y = 0; y < height; ++y)
+        TIFFWriteScanline(tiff, packed[plane].data() + y * row_bytes, y, static_cast<std::uint16_t>(plane));
+    }
+  }
+  TIFFClose(tiff);
+  std::ifstream in(file, std::ios::binary);
+  std::vector<unsigned char> contents((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::filesystem::remove(file);
+  return contents;
+}
+
+// TIFF layouts OpenCV's decoder refused, as libtiff reads them: every sample where it belongs (BGR order,
+// gray and alpha as BGRA), scaled by its type's range, in strips or tiles, either planar layout.
+TEST(DecodeImage, ReadsEveryTiffSampleLayout) {
+  Fresh fresh;
+  const std::vector<TiffLayout> layouts{{3, 32, SAMPLEFORMAT_UINT, false, false}, {1, 32, SAMPLEFORMAT_UINT, false, false},
+                                        {3, 32, SAMPLEFORMAT_INT, false, false},  {3, 16, SAMPLEFORMAT_IEEEFP, false, false},
+                                        {3, 64, SAMPLEFORMAT_IEEEFP, false, false}, {4, 64, SAMPLEFORMAT_IEEEFP, true, true},
+                                        {2, 32, SAMPLEFORMAT_UINT, true, false},  {3, 32, SAMPLEFORMAT_UINT, false, true},
+                                        {3, 8, SAMPLEFORMAT_UINT, false, false},  {3, 16, SAMPLEFORMAT_UINT, true, false},
+                                        {1, 16, SAMPLEFORMAT_UINT, false, false}, {4, 8, SAMPLEFORMAT_INT, false, true}};
+  for (const auto& layout : layouts) {
+    const int width = fresh.integer(1, 40), height = fresh.integer(1, 40);
+    std::vector<float> values(static_cast<std::size_t>(width) * height * layout.channels);
+    for (auto& v : values) v = fresh.uniform();
+    std::vector<float> expected;
+    const auto bytes = layout_tiff(layout, width, height, values, expected);
+    const std::string name = std::to_string(layout.channels) + "x" + std::to_string(layout.bits) + " format " +
+                             std::to_string(layout.format) + (layout.tiled ? " tiled" : "") + (layout.separate ? " planar" : "");
+    const auto image = decode_image(bytes, "layout.tif", kAnyPixels);
+    ASSERT_EQ(image.size.width, width) << name;
+    ASSERT_EQ(image.size.height, height) << name;
+    ASSERT_EQ(image.channels, layout.channels == 2 ? 4 : layout.channels) << name;
+    ASSERT_EQ(image.bytes_per_sample, 4) << name;
+    const auto* got = reinterpret_cast<const float*>(image.samples.data());
+    for (int p = 0; p < width * height; ++p)
+      for (int c = 0; c < image.channels; ++c) {
+        // TIFF's R, G, B (A) as OpenCV's B, G, R (A); gray and alpha as gray three times and alpha.
+        const int from = layout.channels == 2 ? (c == 3 ? 1 : 0) : layout.channels >= 3 && c < 3 ? 2 - c : c;
+        ASSERT_NEAR(got[p * image.channels + c], expected[static_cast<std::size_t>(p) * layout.channels + from], 1e-6f)
+            << name << " pixel " << p << " channel " << c;
       }
   }
 }
