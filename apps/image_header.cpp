@@ -162,6 +162,9 @@ std::optional<ImageSize> pnm_size(const std::string& header) {
       if (++digits > 12) return std::nullopt;
       value = value * 10 + static_cast<std::uint64_t>(header[at] - '0');
     }
+    // A comment glued to a number ("1146#...") is read one way here and another by OpenCV's decoder, which
+    // then sized the picture from other digits (2 GB for a 25-byte map): such a header is refused.
+    if (at < header.size() && header[at] == '#') return std::nullopt;
   }
   return sized(values[0], values[1]);
 }

@@ -66,6 +66,11 @@ TEST(ImageHeader, ReadsTheLessCommonLayoutsOfEachHeader) {
     EXPECT_EQ(size->height, height);
   };
   expect_size(bytes("P6\n# a comment\n 640 # another\n480\n255\n"), 640, 480);
+  // A comment glued to a number is read differently by OpenCV's decoder (a 25-byte map it sized at 2 GB):
+  // refused, where the same comment after a space is read.
+  EXPECT_FALSE(declared_image_size(bytes("P4\n1146#666081\n4\n")).has_value());
+  EXPECT_FALSE(declared_image_size(bytes("P5\n16\n4#c\n255\n")).has_value());
+  expect_size(bytes("P5\n16 #c\n4\n255\n"), 16, 4);
   expect_size(bytes("P7\nWIDTH 31\nHEIGHT 17\nDEPTH 3\nMAXVAL 255\nENDHDR\n"), 31, 17);
   expect_size(bytes("#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n+X 300 -Y 200\n"), 300, 200);
   expect_size(bytes("#?RGBE\n\n-Y 20 +X 10\n"), 10, 20);
