@@ -11,6 +11,8 @@
 #include <optional>
 #include <set>
 
+#include <unistd.h>
+
 #include "apps/image_header.hpp"
 #include "apps/image_io.hpp"
 #include "apps/output_files.hpp"
@@ -27,6 +29,8 @@
 #include "pipeline/presets.hpp"
 #include "pipeline/stages/stage_util.hpp"
 
+std::string one_line(const std::string& message);
+
 namespace {
 
 using namespace pastel;
@@ -38,8 +42,9 @@ constexpr double kLeastStrokeScale = 0.05, kMostStrokeScale = 20.0;
 constexpr double kAnnouncedRenderSeconds = 30.0;
 
 struct RenderArguments {
-  std::string input;
-  std::string output;
+  std::vector<std::string> inputs;  // photos, or folders of them (a batch with --output-dir)
+  std::string input;                // the photo render_photo renders
+  std::string output, output_dir;
   std::string style = "pastel";
   std::string preset;  // default: the style's own (auto for pastel and charcoal, pencil, pencil-classic)
   std::optional<float> length, width, spread, density;
@@ -258,23 +263,29 @@ void announce_long_render(const RenderEstimate& estimate) {
             << (options != raised_by.end() ? " (" + options->second + ")" : std::string()) << "\n";
 }
 
-int render_command(RenderArguments& args) {
+enum class RenderStep { CheckOptions, Render };
+
+// One photo into args.output, on `runtime`; CheckOptions stops once every option is checked, before the
+// photo or an output is looked at (a batch checks its options once, not once per photo).
+void render_photo(RenderArguments args, Runtime& runtime, RenderStep stop_after = RenderStep::Render) {
   const Style style = parse_style(args.style);
   refuse_options_the_style_ignores(args, style);
-  if (args.output.empty()) throw Error("no output path given (-o)");
   OutputFiles outputs(input_files(args));
-  outputs.plan(args.output, "output");
-  check_image_type(args.output);
-  if (!args.profile.empty()) outputs.plan(args.profile, "--profile");
   const std::string save_presets = region_presets_path(args.save_regions);
-  if (!args.save_regions.empty()) {
-    if (lowercase_extension(args.save_regions) != ".png") {
-      throw Error("--save-regions '" + args.save_regions + "' must be a .png (a lossless map reads back exactly)");
+  if (stop_after == RenderStep::Render) {
+    if (args.output.empty()) throw Error("no output path given (-o)");
+    outputs.plan(args.output, "output");
+    check_image_type(args.output);
+    if (!args.profile.empty()) outputs.plan(args.profile, "--profile");
+    if (!args.save_regions.empty()) {
+      if (lowercase_extension(args.save_regions) != ".png") {
+        throw Error("--save-regions '" + args.save_regions + "' must be a .png (a lossless map reads back exactly)");
+      }
+      outputs.plan(args.save_regions, "--save-regions");
+      outputs.plan(save_presets, "--save-regions JSON");
     }
-    outputs.plan(args.save_regions, "--save-regions");
-    outputs.plan(save_presets, "--save-regions JSON");
+    if (!args.dump_stages.empty()) outputs.plan_folder(args.dump_stages, "--dump-stages folder");
   }
-  if (!args.dump_stages.empty()) outputs.plan_folder(args.dump_stages, "--dump-stages folder");
   if (args.regions.empty() != args.region_presets.empty()) {
     throw Error("--regions and --region-presets go together");
   }
@@ -329,11 +340,10 @@ int render_command(RenderArguments& args) {
   options.filter.band_bytes = static_cast<std::size_t>(args.filter_band_mib * 1048576.0);
   options.coordination.saturated_on_top = args.saturated_on == "top";
 
-  Runtime runtime(args.device);
-  if (!(args.memory_limit_mib >= 0.0 && args.memory_limit_mib <= 1e9)) {
-    throw Error("--device-memory-limit must be in [0, 1e9] MiB (0: the device's own)");
+  if (stop_after == RenderStep::CheckOptions) {
+    validate(options, ImageSize{1, 1});  // the library's own ranges; none depends on the photo's size
+    return;
   }
-  if (args.memory_limit_mib > 0.0) runtime.set_memory_limit(static_cast<std::size_t>(args.memory_limit_mib * 1048576.0));
   // An image too large for this run's memory is refused from its header, before anything is decoded.
   const auto per_pixel = memory_per_pixel(style);
   const std::size_t host_memory = available_memory();
@@ -394,6 +404,133 @@ int render_command(RenderArguments& args) {
     outputs.add(save_presets, "--save-regions JSON", std::move(files.presets));
   }
   outputs.commit();
+}
+
+// A batch's photos: files as given, folders as the files in them whose extension names an image type the
+// tool reads, in name order.
+std::vector<std::string> batch_photos(const std::vector<std::string>& given) {
+  static const std::set<std::string> image_extensions{".png", ".jpg", ".jpeg", ".tif", ".tiff", ".webp", ".bmp",
+                                                      ".ppm", ".pgm", ".pnm", ".pfm", ".jp2", ".hdr"};
+  std::vector<std::string> photos;
+  for (const auto& name : given) {
+    std::error_code error;
+    if (!std::filesystem::is_directory(name, error)) {
+      photos.push_back(name);
+      continue;
+    }
+    std::vector<std::string> found;
+    for (const auto& entry : std::filesystem::directory_iterator(name, error))
+      if (entry.is_regular_file(error) && image_extensions.count(lowercase_extension(entry.path().string())))
+        found.push_back(entry.path().string());
+    if (error) throw Error("cannot list the folder '" + name + "': " + error.message());
+    std::sort(found.begin(), found.end());
+    photos.insert(photos.end(), found.begin(), found.end());
+  }
+  return photos;
+}
+
+// Where a batch's photo goes: DIR/NAME.png for each input NAME.EXT; two inputs of one name are refused.
+std::vector<std::string> batch_outputs(const std::vector<std::string>& photos, const std::string& folder) {
+  std::map<std::string, std::string> named;
+  std::vector<std::string> outputs;
+  for (const auto& photo : photos) {
+    const auto output = (std::filesystem::path(folder) / std::filesystem::path(photo).stem()).string() + ".png";
+    if (!named.emplace(output, photo).second) {
+      throw Error("'" + named[output] + "' and '" + photo + "' would both be written to '" + output + "'");
+    }
+    outputs.push_back(output);
+  }
+  return outputs;
+}
+
+// Progress on standard error: one line rewritten in place on a terminal, a line per photo otherwise.
+class BatchProgress {
+ public:
+  explicit BatchProgress(std::size_t total) : total_(total), terminal_(::isatty(2) == 1) {}
+  void done(std::size_t finished, const std::string& photo, double photo_seconds) {
+    const double elapsed = seconds_since(start_), rate = static_cast<double>(finished) / std::max(elapsed, 1e-9);
+    const double left = static_cast<double>(total_ - finished) / std::max(rate, 1e-9);
+    if (terminal_) {
+      std::cerr << "\r\033[K[" << finished << "/" << total_ << "] " << rounded(rate, 3) << " images/s, about "
+                << rounded(left, 2) << " s left" << std::flush;
+    } else {
+      std::cerr << "pastel: [" << finished << "/" << total_ << "] " << one_line(photo) << " in "
+                << rounded(photo_seconds, 3) << " s\n";
+    }
+  }
+  void failed(std::size_t finished, const std::string& photo, const std::string& reason) {
+    std::cerr << (terminal_ ? "\r\033[K" : "") << "pastel: [" << finished << "/" << total_ << "] failed: "
+              << one_line(photo) << ": " << one_line(reason) << "\n";
+  }
+  double elapsed() const { return seconds_since(start_); }
+  void finish() const {
+    if (terminal_) std::cerr << "\n";
+  }
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  static double seconds_since(Clock::time_point start) {
+    return std::chrono::duration<double>(Clock::now() - start).count();
+  }
+  std::size_t total_;
+  bool terminal_;
+  Clock::time_point start_ = Clock::now();
+};
+
+int render_batch(const RenderArguments& args, Runtime& runtime) {
+  for (const char* option : {"--profile", "--dump-stages", "--save-regions", "--regions", "--region-presets"}) {
+    if (args.given.count(option)) throw Error(std::string(option) + " is for one photo, not a batch (--output-dir)");
+  }
+  if (!args.output.empty()) throw Error("-o names one picture; with --output-dir each photo becomes DIR/NAME.png");
+  std::error_code error;
+  if (!std::filesystem::is_directory(args.output_dir, error)) {
+    throw Error("--output-dir '" + args.output_dir + "' " +
+                (std::filesystem::exists(args.output_dir, error) ? "is not a folder" : "does not exist"));
+  }
+  render_photo(args, runtime, RenderStep::CheckOptions);
+  const auto photos = batch_photos(args.inputs);
+  if (photos.empty()) throw Error("no photos to render: the folders given hold no image files");
+  const auto outputs = batch_outputs(photos, args.output_dir);
+  BatchProgress progress(photos.size());
+  std::vector<std::string> failed;
+  for (std::size_t i = 0; i < photos.size(); ++i) {
+    RenderArguments one = args;
+    one.input = photos[i];
+    one.output = outputs[i];
+    const auto start = std::chrono::steady_clock::now();
+    try {
+      render_photo(one, runtime);
+      progress.done(i + 1, photos[i], std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    } catch (const std::exception& reason) {
+      progress.failed(i + 1, photos[i], reason.what());
+      failed.push_back(photos[i]);
+    }
+  }
+  progress.finish();
+  const std::size_t written = photos.size() - failed.size();
+  std::string summary = "pastel: " + std::to_string(written) + " of " + std::to_string(photos.size()) +
+                        " photos written to '" + args.output_dir + "' in " + rounded(progress.elapsed(), 3) + " s (" +
+                        rounded(static_cast<double>(written) / std::max(progress.elapsed(), 1e-9), 3) + " images/s)";
+  if (!failed.empty()) {
+    summary += "; failed:";
+    for (const auto& photo : failed) summary += " '" + photo + "'";
+  }
+  std::cerr << one_line(summary) << "\n";
+  return failed.empty() ? 0 : 1;
+}
+
+int render_command(RenderArguments& args) {
+  if (args.inputs.size() > 1 && args.output_dir.empty()) {
+    throw Error("several photos need --output-dir DIR (each becomes DIR/NAME.png); one photo takes -o");
+  }
+  if (!(args.memory_limit_mib >= 0.0 && args.memory_limit_mib <= 1e9)) {
+    throw Error("--device-memory-limit must be in [0, 1e9] MiB (0: the device's own)");
+  }
+  Runtime runtime(args.device);
+  if (args.memory_limit_mib > 0.0) runtime.set_memory_limit(static_cast<std::size_t>(args.memory_limit_mib * 1048576.0));
+  if (!args.output_dir.empty()) return render_batch(args, runtime);
+  args.input = args.inputs.front();
+  render_photo(args, runtime);
   return 0;
 }
 
@@ -465,8 +602,10 @@ int main(int argc, char** argv) {
 
   RenderArguments args;
   auto& o = args.options;
-  render->add_option("input", args.input, "input photograph")->required();
-  render->add_option("-o,--output", args.output, "output image (.png, .jpg, .tif)")->required();
+  render->add_option("input", args.inputs, "input photograph; with --output-dir, photos and folders of them")->required();
+  render->add_option("-o,--output", args.output, "output image (.png, .jpg, .tif)");
+  render->add_option("--output-dir", args.output_dir,
+                     "render every input (photos, folders of them) into this folder as NAME.png, with progress");
   render->add_option("--style", args.style, "pastel, pencil, pencil-classic, charcoal or colored-pencil");
   render->add_option("--preset", args.preset,
                      "the style's preset, see `pastel presets`; auto (pastel, charcoal): chosen per region");

@@ -10,6 +10,7 @@ usage: bench/report.py [--build build] [--repetitions 5] [--out bench/README.md]
        bench/report.py --only gmic      (re-measure one section into the existing report)
        bench/report.py --only fidelity PHOTO...   (the gallery and its fidelity table, into the existing report)
        bench/report.py --only defaults  (the whole styles and default renders, into the existing report)
+       bench/report.py --only batch [PHOTO...]  (a 16-photo batch against 16 processes, into the existing report)
 Extra photos are added to the accuracy table (at 320 pixels wide) and to the gallery's fidelity table (contact
 sheets in out/gallery/; Debian's python3-opencv and python3-skimage). G'MIC (Debian's `gmic`) is timed and
 shown when installed."""
@@ -371,6 +372,44 @@ def gmic_section(cli, repetitions):
                       table(["G'MIC filter", "size", "ms", "ours", "ms", "ours / G'MIC"], rows)])
 
 
+def batch_section(cli, photos, repetitions):
+    """16 different 1024x678 pictures (crops and mirror images of the photos given, or of the sample) through one
+    `--output-dir` batch against 16 `pastel render` processes, alternating, median wall time of each."""
+    import cv2  # python3-opencv, installed by ./bootstrap bench
+    log("timing a batch of 16 against 16 processes ...")
+    sources = [cv2.imread(p) for p in (photos or [os.path.join(ROOT, "examples", "coffee.png")])]
+    with tempfile.TemporaryDirectory() as folder:
+        inputs = []
+        for i in range(16):
+            image = sources[i % len(sources)]
+            h, w = image.shape[:2]
+            crop = image[(i // len(sources)) % 4 * h // 16:, (i * 5) % 8 * w // 32:]
+            if i % 2:
+                crop = cv2.flip(crop, 1)
+            inputs.append(os.path.join(folder, f"photo{i:02d}.png"))
+            cv2.imwrite(inputs[-1], cv2.resize(crop, (1024, 678), interpolation=cv2.INTER_AREA))
+        out = os.path.join(folder, "out")
+        os.makedirs(out)
+        subprocess.run([cli, "render", inputs[0], "-o", os.path.join(out, "warm.png")], check=True, capture_output=True)
+        batch, separate = [], []
+        for _ in range(repetitions):
+            start = time.monotonic()
+            subprocess.run([cli, "render", *inputs, "--output-dir", out], check=True, capture_output=True)
+            batch.append(time.monotonic() - start)
+            start = time.monotonic()
+            for path in inputs:
+                subprocess.run([cli, "render", path, "-o", os.path.join(out, os.path.basename(path))], check=True,
+                               capture_output=True)
+            separate.append(time.monotonic() - start)
+    b, s = statistics.median(batch), statistics.median(separate)
+    rows = [["16 `pastel render` processes", f"{s * 1000:.0f}", f"{16 / s:.2f}", "1.00"],
+            ["one batch: `pastel render` 16 photos `--output-dir`", f"{b * 1000:.0f}", f"{16 / b:.2f}", f"{s / b:.2f}"]]
+    return "\n".join(["## Batches", "",
+                      f"16 different 1024x678 pictures, pastel default, median wall time of {repetitions} runs of each, "
+                      "alternating: one process keeps its device, its compiled programs and its caches across the "
+                      "photos.", "", table(["run", "ms", "images/s", "throughput ratio"], rows)])
+
+
 def replace_section(text, title, section, before):
     """`text` with the section headed `title` replaced by `section` (put before the one headed `before` when
     absent)."""
@@ -399,7 +438,7 @@ def main():
     parser.add_argument("--repetitions", type=int, default=5)
     parser.add_argument("--out", default=os.path.join(ROOT, "bench", "README.md"))
     parser.add_argument("--filter", default="", help="only benchmarks matching this regex")
-    parser.add_argument("--only", choices=["gmic", "fidelity", "defaults"],
+    parser.add_argument("--only", choices=["gmic", "fidelity", "defaults", "batch"],
                         help="re-measure one section into the existing report")
     parser.add_argument("photos", nargs="*")
     args = parser.parse_args()
@@ -408,6 +447,11 @@ def main():
         with open(args.out) as file:
             text = replace_section(file.read(), "## G'MIC, same run", gmic_section(cli, 3),
                                    "## Every Table 1 preset")
+        write_atomically(args.out, text)
+        return
+    if args.only == "batch":
+        with open(args.out) as file:
+            text = replace_section(file.read(), "## Batches", batch_section(cli, args.photos, 3), "## Cold and warm start")
         write_atomically(args.out, text)
         return
     if args.only == "defaults":
@@ -442,7 +486,7 @@ def main():
     fidelity = fidelity_section(cli, [os.path.join(ROOT, "examples", "coffee.png")] + args.photos)
     sections = [limits, styles_section(r), defaults_section(r), fidelity, gmic_section(cli, 3), presets_section(r),
                 filter_section(r), segmentation_section(r), roofline_section(r, gbps, gflops), stages_section(r),
-                scaling_section(r), cold, accuracy]
+                scaling_section(r), batch_section(cli, args.photos, 3), cold, accuracy]
     write_atomically(args.out, "\n\n".join(["\n".join(header)] + [s for s in sections if s]) + "\n")
 
 

@@ -504,6 +504,46 @@ TEST_F(Cli, SavedAutomaticRegionsRenderTheSamePictureAndCanBeEdited) {
   }
 }
 
+// A batch writes each good photo as one render of it would, reports the bad ones and exits non-zero.
+TEST_F(Cli, RendersABatchIntoAFolderAndReportsTheBadPhotos) {
+  fs::create_directories(path("photos"));
+  fs::create_directories(path("out"));
+  write_subject(path("photos/subject.png"));
+  cv::Mat other(40, 56, CV_8UC3);
+  cv::randu(other, 0, 255);
+  cv::imwrite(path("photos/noise.jpg"), other);
+  std::ofstream(path("photos/broken.png")) << "not an image";
+  std::ofstream(path("photos/notes.txt")) << "not a photo either: no image extension, so a folder skips it";
+  const auto batch = run("render " + path("photos") + " " + path("photo.png") + " " + path("missing.png") +
+                         " --style pencil --output-dir " + path("out"));
+  EXPECT_EQ(batch.status, 1) << batch.err;
+  EXPECT_NE(batch.err.find("3 of 5 photos written"), std::string::npos) << batch.err;
+  EXPECT_NE(batch.err.find("failed: " + path("photos/broken.png") + ": input"), std::string::npos) << batch.err;
+  EXPECT_NE(batch.err.find("failed: " + path("missing.png") + ": input"), std::string::npos) << batch.err;
+  for (const char* name : {"subject", "noise", "photo"}) {
+    const std::string source = std::string(name) == "photo" ? path("photo.png")
+                               : std::string(name) == "noise" ? path("photos/noise.jpg") : path("photos/subject.png");
+    const auto single = run("render " + source + " --style pencil -o " + path(std::string("single-") + name + ".png"));
+    ASSERT_EQ(single.status, 0) << single.err;
+    EXPECT_EQ(file_bytes(path(std::string("out/") + name + ".png")), file_bytes(path(std::string("single-") + name + ".png")))
+        << name;
+  }
+  EXPECT_FALSE(fs::exists(path("out/broken.png")));
+  EXPECT_FALSE(fs::exists(path("out/notes.png")));
+  // Refused before any photo is read: the folder, the names, options for one photo, options out of range.
+  const std::string photo = path("photo.png");
+  expect_refused("render " + photo + " " + path("photos/subject.png"), "several photos need --output-dir DIR");
+  expect_refused("render " + photo + " --output-dir " + path("nowhere"), "--output-dir '" + path("nowhere") + "' does not exist");
+  expect_refused("render " + photo + " --output-dir " + photo, "is not a folder");
+  expect_refused("render " + photo + " --output-dir " + path("out") + " -o " + path("x.png"), "-o names one picture");
+  expect_refused("render " + photo + " --output-dir " + path("out") + " --profile " + path("p.json"),
+                 "--profile is for one photo, not a batch");
+  fs::create_directories(path("again"));
+  write_subject(path("again/photo.png"));
+  expect_refused("render " + photo + " " + path("again/photo.png") + " --output-dir " + path("out"), "would both be written to");
+  expect_refused("render " + photo + " " + path("photos") + " --output-dir " + path("out") + " --layers 99", "--layers");
+}
+
 TEST_F(Cli, ListsPresetsAndDevices) {
   const auto presets = run("presets");
   ASSERT_EQ(presets.status, 0);
