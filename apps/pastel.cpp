@@ -211,6 +211,9 @@ void refuse_options_the_style_ignores(const RenderArguments& args, Style style) 
       throw Error(name + " applies to " + which + ", not " + args.style);
     }
   }
+  if (args.options.filter.sharp_boundaries && args.given.count("--filter") && args.filter == "fast") {
+    throw Error("--sharp-boundaries draws with the exact thick filter; it cannot go with --filter fast");
+  }
   // The exact filter (chosen, or for sharp boundaries) has no directions, levels or bands to set.
   if (args.filter == "exact" || args.options.filter.sharp_boundaries) {
     for (const char* name : {"--filter-orientations", "--filter-bins", "--filter-band-mib"}) {
@@ -249,16 +252,17 @@ void refuse_invisible_palette(const Palette& palette, const std::array<float, 3>
 }
 
 // Settings in range can still multiply a render's time; whoever asked for them hears so before it starts.
-void announce_long_render(const RenderEstimate& estimate) {
+void announce_long_render(const RenderEstimate& estimate, const RenderArguments& args) {
   if (estimate.seconds < kAnnouncedRenderSeconds) return;
-  static const std::map<std::string, std::string> raised_by{
-      {"thick-filter", "--filter-orientations, --filter-bins, --layers, --filter exact"},
+  const bool exact = args.filter == "exact" || args.options.filter.sharp_boundaries;
+  const std::map<std::string, std::string> raised_by{
+      {"thick-filter", exact ? "-S, -T, --tau" : "--filter-orientations, --filter-bins, --layers"},
       {"etf", "--etf-radius, --etf-iterations"},
       {"darts", "--density"},
       {"bold-noise", "--density, --layers"},
       {"lic", "--lic-length"}};
   const auto options = raised_by.find(estimate.heaviest);
-  std::cerr << "pastel: note: this render takes about " << rounded(estimate.seconds, 2)
+  std::cerr << "pastel: note: " << one_line(args.input) << ": this render takes about " << rounded(estimate.seconds, 2)
             << " s on a 2-core CPU (less on a GPU), most of it in " << estimate.heaviest
             << (options != raised_by.end() ? " (" + options->second + ")" : std::string()) << "\n";
 }
@@ -388,7 +392,7 @@ void render_photo(RenderArguments args, Runtime& runtime, RenderStep stop_after 
       }
     }
   }
-  announce_long_render(estimate_render(style, image, options));
+  announce_long_render(estimate_render(style, image, options), args);
   Executor executor(runtime);
   executor.keep_everything(!args.dump_stages.empty());
   auto rendering = render(runtime, style, image, options, &executor);
@@ -419,9 +423,11 @@ std::vector<std::string> batch_photos(const std::vector<std::string>& given) {
       continue;
     }
     std::vector<std::string> found;
-    for (const auto& entry : std::filesystem::directory_iterator(name, error))
-      if (entry.is_regular_file(error) && image_extensions.count(lowercase_extension(entry.path().string())))
+    for (const auto& entry : std::filesystem::directory_iterator(name, error)) {
+      std::error_code entry_error;  // an entry that cannot be followed (a link loop) is skipped, as a FIFO is
+      if (entry.is_regular_file(entry_error) && image_extensions.count(lowercase_extension(entry.path().string())))
         found.push_back(entry.path().string());
+    }
     if (error) throw Error("cannot list the folder '" + name + "': " + error.message());
     std::sort(found.begin(), found.end());
     photos.insert(photos.end(), found.begin(), found.end());
@@ -488,6 +494,7 @@ int render_batch(const RenderArguments& args, Runtime& runtime) {
                 (std::filesystem::exists(args.output_dir, error) ? "is not a folder" : "does not exist"));
   }
   render_photo(args, runtime, RenderStep::CheckOptions);
+  OutputFiles({}).plan_folder(args.output_dir, "--output-dir");  // one line if it takes no file, not one per photo
   const auto photos = batch_photos(args.inputs);
   if (photos.empty()) throw Error("no photos to render: the folders given hold no image files");
   const auto outputs = batch_outputs(photos, args.output_dir);
@@ -579,6 +586,9 @@ std::string parse_error_line(const CLI::ParseError& error, const CLI::App& rende
       return "say what to do: pastel render PHOTO -o OUT, or pastel devices, presets or palettes (pastel --help)";
     if (message == "input is required") return "no input photo given: pastel render PHOTO -o OUT";
     if (message == "--output is required") return "no output path given: pastel render PHOTO -o OUT";
+  }
+  if (dynamic_cast<const CLI::ArgumentMismatch*>(&error) && message.find("At Most 1 required") != std::string::npos) {
+    return message.substr(0, message.find(':')) + " is given more than once; give it once";
   }
   if (dynamic_cast<const CLI::ArgumentMismatch*>(&error) && message.find(" required ") != std::string::npos &&
       message.find("missing") != std::string::npos) {

@@ -120,13 +120,14 @@ bool read_samples(TIFF* tiff, std::uint32_t width, std::uint32_t height, int cha
   return true;
 }
 
-// Palette, bilevel, min-is-white, YCbCr, CMYK and the like, as libtiff renders them to 8-bit RGBA, turned
-// as the file's orientation says; BGR, or BGRA where the file has more than its colour channels.
-cv::Mat rgba_image(TIFF* tiff, std::uint32_t width, std::uint32_t height, int channels) {
+// Palette, bilevel, gray under 8 bits, min-is-white, YCbCr, CMYK and the like, as libtiff renders them to
+// 8-bit RGBA, turned as the file's orientation says; BGR, or BGRA where the file has more than its colour
+// channels. libtiff is asked for the rows as stored (its own turning knows flips, not the transposed 5 to 8).
+cv::Mat rgba_image(TIFF* tiff, std::uint32_t width, std::uint32_t height, int channels, int orientation) {
   char message[1024];
   if (!TIFFRGBAImageOK(tiff, message)) return {};
   std::vector<std::uint32_t> raster(static_cast<std::size_t>(width) * height);
-  if (!TIFFReadRGBAImageOriented(tiff, width, height, raster.data(), ORIENTATION_TOPLEFT, 0)) return {};
+  if (!TIFFReadRGBAImageOriented(tiff, width, height, raster.data(), orientation, 0)) return {};
   std::uint16_t extra = 0, *kinds = nullptr;
   TIFFGetFieldDefaulted(tiff, TIFFTAG_EXTRASAMPLES, &extra, &kinds);
   const bool alpha = extra > 0 && channels > 1;
@@ -140,6 +141,7 @@ cv::Mat rgba_image(TIFF* tiff, std::uint32_t width, std::uint32_t height, int ch
       out[2] = static_cast<unsigned char>(TIFFGetR(p));
       if (alpha) out[3] = static_cast<unsigned char>(TIFFGetA(p));
     }
+  apply_exif_orientation(mat, orientation);
   return mat;
 }
 
@@ -168,17 +170,29 @@ cv::Mat decode_tiff(const std::vector<unsigned char>& bytes) {
     TIFFGetFieldDefaulted(tiff, TIFFTAG_SAMPLEFORMAT, &format);
     TIFFGetFieldDefaulted(tiff, TIFFTAG_PLANARCONFIG, &planar);
     TIFFGetFieldDefaulted(tiff, TIFFTAG_ORIENTATION, &orientation);
+    if (orientation < 1 || orientation > 8) orientation = 1;  // an unknown value: as stored
     std::uint16_t photometric = PHOTOMETRIC_MINISBLACK;
     TIFFGetFieldDefaulted(tiff, TIFFTAG_PHOTOMETRIC, &photometric);
     const bool sized = width > 0 && height > 0 && width <= (1u << 30) / std::max<std::uint32_t>(height, 1);
     const bool samples_as_stored =
-        (photometric == PHOTOMETRIC_MINISBLACK && channels <= 2) || (photometric == PHOTOMETRIC_RGB && channels >= 3);
+        ((photometric == PHOTOMETRIC_MINISBLACK && channels <= 2) || (photometric == PHOTOMETRIC_RGB && channels >= 3)) &&
+        channels <= 4 && readable_layout(bits, format);
+    std::uint16_t extra = 0, *kinds = nullptr;
+    TIFFGetFieldDefaulted(tiff, TIFFTAG_EXTRASAMPLES, &extra, &kinds);
+    const bool premultiplied = extra > 0 && kinds && kinds[0] == EXTRASAMPLE_ASSOCALPHA;
     std::vector<float> samples;
     if (sized && !samples_as_stored) {
-      mat = rgba_image(tiff, width, height, channels);
-    } else if (sized && channels >= 1 && channels <= 4 && readable_layout(bits, format)) {
+      mat = rgba_image(tiff, width, height, channels, orientation);
+    } else if (sized) {
       samples.assign(static_cast<std::size_t>(width) * height * channels, 0.0f);
       if (read_samples(tiff, width, height, channels, bits, format, planar == PLANARCONFIG_SEPARATE, samples)) {
+        // Associated alpha: the colour was stored multiplied by it; the pipeline takes it straight, as PNG's.
+        if (premultiplied && (channels == 2 || channels == 4)) {
+          for (std::size_t p = 0; p < samples.size(); p += static_cast<std::size_t>(channels)) {
+            const float alpha = samples[p + static_cast<std::size_t>(channels) - 1];
+            for (int c = 0; c + 1 < channels; ++c) samples[p + static_cast<std::size_t>(c)] = alpha > 0.0f ? samples[p + static_cast<std::size_t>(c)] / alpha : 0.0f;
+          }
+        }
         cv::Mat stored(static_cast<int>(height), static_cast<int>(width), CV_32FC(channels), samples.data());
         if (channels == 2) {  // gray and alpha
           cv::Mat parts[2];

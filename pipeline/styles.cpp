@@ -144,7 +144,7 @@ void validate(const StyleOptions& options, ImageSize size) {
   for (float level : {pencil.noise.max1, pencil.noise.max2})
     require(level >= 0.0f && level <= 255.0f, "--noise-max must be in [0, 255]");
   for (float level : {pencil.noise.min1, pencil.noise.min2})
-    require(level <= 255.0f, "--noise-min must be at most 255 (negative: the region mean)");
+    require(level == -1.0f || (level >= 0.0f && level <= 255.0f), "--noise-min must be in [0, 255], or -1 for the region's mean");
   require(pencil.lic.steps >= 0 && pencil.lic.steps <= 200, "--lic-length must be in [0, 200]");
   require(pencil.lic.step > 0.05f && pencil.lic.step <= 4.0f, "--lic-step must be in (0.05, 4]");
   require(pencil.outline >= 0.0f && pencil.outline <= 1.0f, "--outline must be in [0, 1]");

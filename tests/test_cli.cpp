@@ -514,6 +514,7 @@ TEST_F(Cli, RendersABatchIntoAFolderAndReportsTheBadPhotos) {
   cv::imwrite(path("photos/noise.jpg"), other);
   std::ofstream(path("photos/broken.png")) << "not an image";
   std::ofstream(path("photos/notes.txt")) << "not a photo either: no image extension, so a folder skips it";
+  fs::create_symlink("self.png", path("photos/self.png"));  // a link loop is skipped, as a FIFO would be
   const auto batch = run("render " + path("photos") + " " + path("photo.png") + " " + path("missing.png") +
                          " --style pencil --output-dir " + path("out"));
   EXPECT_EQ(batch.status, 1) << batch.err;
@@ -610,6 +611,9 @@ TEST_F(Cli, RefusesBadInputsCleanly) {
   expect_refused("render " + photo + out + " --style colored-pencil --palette " + path("white.gpl"),
                  "every pencil is within 13 of 255 of the paper's colour");
   expect_refused("render " + photo + out + " --stroke-scale 1e-300", "--stroke-scale must be in [0.05, 20]");
+  expect_refused("render " + photo + out + " --style pencil --style charcoal", "--style is given more than once");
+  expect_refused("render " + photo + out + " --sharp-boundaries --filter fast", "cannot go with --filter fast");
+  expect_refused("render " + photo + out + " --style pencil --noise-min -2", "--noise-min must be in [0, 255], or -1");
   // A palette or region JSON far larger than any real one is refused before it is read.
   std::ofstream(path("big.gpl")) << "GIMP Palette\n" << std::string(2 << 20, '#');
   expect_refused("render " + photo + out + " --style colored-pencil --palette " + path("big.gpl"), "KiB such a file may have");

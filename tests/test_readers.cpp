@@ -8,6 +8,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iterator>
 #include <opencv2/imgcodecs.hpp>
 #include <string>
@@ -129,6 +130,14 @@ TEST(DecodeImage, TurnsPngsAsTheirExifOrientationSays) {
   }
 }
 
+// A file's bytes, the file then removed.
+std::vector<unsigned char> take_file(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::vector<unsigned char> contents((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::filesystem::remove(file);
+  return contents;
+}
+
 // A TIFF layout OpenCV's decoder refuses and libtiff reads.
 struct TiffLayout {
   int channels, bits, format;
@@ -220,10 +229,7 @@ std::vector<unsigned char> layout_tiff(const TiffLayout& layout, int width, int 
     }
   }
   TIFFClose(tiff);
-  std::ifstream in(file, std::ios::binary);
-  std::vector<unsigned char> contents((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  std::filesystem::remove(file);
-  return contents;
+  return take_file(file);
 }
 
 // TIFF layouts OpenCV's decoder refused, as libtiff reads them: every sample where it belongs (BGR order,
@@ -257,6 +263,80 @@ TEST(DecodeImage, ReadsEveryTiffSampleLayout) {
         ASSERT_NEAR(got[p * image.channels + c], expected[static_cast<std::size_t>(p) * layout.channels + from], 1e-6f)
             << name << " pixel " << p << " channel " << c;
       }
+  }
+}
+
+// An 8-bit TIFF written row by row through libtiff with the tags `tag` sets; its bytes.
+std::vector<unsigned char> tagged_tiff(int width, int height, int channels, const std::vector<unsigned char>& rows,
+                                       const std::function<void(TIFF*)>& tag) {
+  const auto file = std::filesystem::temp_directory_path() / ("pastel-tagged-" + std::to_string(::getpid()) + ".tif");
+  TIFF* tiff = TIFFOpen(file.c_str(), "w");
+  TIFFSetField(tiff, TIFFTAG_IMAGEWIDTH, width);
+  TIFFSetField(tiff, TIFFTAG_IMAGELENGTH, height);
+  TIFFSetField(tiff, TIFFTAG_SAMPLESPERPIXEL, channels);
+  TIFFSetField(tiff, TIFFTAG_BITSPERSAMPLE, 8);
+  TIFFSetField(tiff, TIFFTAG_PLANARCONFIG, PLANARCONFIG_CONTIG);
+  tag(tiff);
+  for (int y = 0; y < height; ++y)
+    TIFFWriteScanline(tiff, const_cast<unsigned char*>(rows.data()) + static_cast<std::size_t>(y) * width * channels, y, 0);
+  TIFFClose(tiff);
+  return take_file(file);
+}
+
+// The kinds libtiff renders to RGBA (a palette here) are turned as their orientation tag says, the
+// transposing 5 to 8 included (libtiff's own turning only flips); associated alpha is taken out of the colour.
+TEST(DecodeImage, TurnsRenderedTiffsAndTakesAssociatedAlphaOut) {
+  Fresh fresh;
+  const int w = fresh.integer(2, 9), h = fresh.integer(2, 9);
+  std::vector<unsigned char> indices(static_cast<std::size_t>(w) * h);
+  for (auto& index : indices) index = static_cast<unsigned char>(fresh.integer(0, 255));
+  std::vector<std::uint16_t> red(256), green(256), blue(256);
+  for (int i = 0; i < 256; ++i) red[i] = static_cast<std::uint16_t>(i * 257), green[i] = static_cast<std::uint16_t>((255 - i) * 257),
+                                blue[i] = static_cast<std::uint16_t>((i * 7 % 256) * 257);
+  for (int orientation = 1; orientation <= 8; ++orientation) {
+    const auto bytes = tagged_tiff(w, h, 1, indices, [&](TIFF* tiff) {
+      TIFFSetField(tiff, TIFFTAG_PHOTOMETRIC, PHOTOMETRIC_PALETTE);
+      TIFFSetField(tiff, TIFFTAG_COLORMAP, red.data(), green.data(), blue.data());
+      TIFFSetField(tiff, TIFFTAG_ORIENTATION, orientation);
+    });
+    const auto image = decode_image(bytes, "palette.tif", kAnyPixels);
+    const bool turned = orientation >= 5;
+    ASSERT_EQ(image.size.width, turned ? h : w) << orientation;
+    ASSERT_EQ(image.channels, 3);
+    for (int y = 0; y < image.size.height; ++y)
+      for (int x = 0; x < image.size.width; ++x) {
+        const std::pair<int, int> from[9] = {{0, 0}, {x, y}, {w - 1 - x, y}, {w - 1 - x, h - 1 - y}, {x, h - 1 - y},
+                                             {y, x}, {y, h - 1 - x}, {w - 1 - y, h - 1 - x}, {w - 1 - y, x}};
+        const int index = indices[static_cast<std::size_t>(from[orientation].second) * w + from[orientation].first];
+        const unsigned char* bgr = image.samples.data() + (static_cast<std::size_t>(y) * image.size.width + x) * 3;
+        ASSERT_EQ(bgr[2], red[index] >> 8) << "orientation " << orientation;
+        ASSERT_EQ(bgr[1], green[index] >> 8) << "orientation " << orientation;
+      }
+  }
+  // RGBA with associated alpha: colour stored times alpha comes back straight.
+  std::vector<unsigned char> rgba, straight;
+  for (int i = 0; i < w * h; ++i) {
+    const int alpha = fresh.integer(1, 255);
+    for (int c = 0; c < 3; ++c) {
+      const int value = fresh.integer(0, 255);
+      straight.push_back(static_cast<unsigned char>(value));
+      rgba.push_back(static_cast<unsigned char>(std::lround(value * alpha / 255.0)));
+    }
+    rgba.push_back(static_cast<unsigned char>(alpha));
+    straight.push_back(static_cast<unsigned char>(alpha));
+  }
+  const auto bytes = tagged_tiff(w, h, 4, rgba, [](TIFF* tiff) {
+    TIFFSetField(tiff, TIFFTAG_PHOTOMETRIC, PHOTOMETRIC_RGB);
+    const std::uint16_t extra = EXTRASAMPLE_ASSOCALPHA;
+    TIFFSetField(tiff, TIFFTAG_EXTRASAMPLES, 1, &extra);
+  });
+  const auto image = decode_image(bytes, "associated.tif", kAnyPixels);
+  ASSERT_EQ(image.channels, 4);
+  const auto* got = reinterpret_cast<const float*>(image.samples.data());
+  for (int i = 0; i < w * h; ++i) {
+    const float alpha = straight[static_cast<std::size_t>(i) * 4 + 3] / 255.0f;
+    for (int c = 0; c < 3; ++c)  // BGR; the stored product was rounded to 1/255
+      EXPECT_NEAR(got[i * 4 + c], straight[static_cast<std::size_t>(i) * 4 + 2 - c] / 255.0f, 0.5f / 255.0f / alpha + 1e-5f);
   }
 }
 
