@@ -545,22 +545,32 @@ int render_command(RenderArguments& args) {
 
 // An error is one line whatever names it quotes: control characters (a newline in a file name) are shown
 // as escapes.
+// Bytes that are not UTF-8 (a file name in another encoding) are escaped as well, so a terminal shows the line
+// as it is.
 std::string one_line(const std::string& message) {
   std::string out;
-  for (const unsigned char c : message) {
-    if (c >= 0x20 && c != 0x7f) {
-      out += static_cast<char>(c);
-    } else {
-      char escape[8];
-      std::snprintf(escape, sizeof(escape), c == '\n' ? "\\n" : c == '\t' ? "\\t" : "\\x%02x", c);
-      out += escape;
+  for (std::size_t i = 0; i < message.size();) {
+    const auto c = static_cast<unsigned char>(message[i]);
+    // The length of a well-formed UTF-8 sequence starting here, 0 if there is none.
+    std::size_t length = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xe ? 3 : (c >> 3) == 0x1e ? 4 : 0;
+    for (std::size_t k = 1; k < length; ++k)
+      if (i + k >= message.size() || (static_cast<unsigned char>(message[i + k]) >> 6) != 0x2) length = 0;
+    if (length > 1 || (length == 1 && c >= 0x20 && c != 0x7f)) {
+      out.append(message, i, length);
+      i += length;
+      continue;
     }
+    char escape[8];
+    std::snprintf(escape, sizeof(escape), c == '\n' ? "\\n" : c == '\t' ? "\\t" : "\\x%02x", c);
+    out += escape;
+    ++i;
   }
   return out;
 }
 
 // CLI11's messages in the tool's own words: the flag, what it takes, what it got.
-std::string parse_error_line(const CLI::ParseError& error, const CLI::App& render) {
+std::string parse_error_line(const CLI::ParseError& error, const CLI::App& render,
+                             const std::vector<std::string>& arguments) {
   const std::string message = error.what();
   const auto after = [&](const std::string& prefix) { return message.substr(prefix.size()); };
   if (dynamic_cast<const CLI::ConversionError*>(&error) && message.rfind("Could not convert: ", 0) == 0) {
@@ -584,7 +594,15 @@ std::string parse_error_line(const CLI::ParseError& error, const CLI::App& rende
   if (dynamic_cast<const CLI::RequiredError*>(&error)) {
     if (message == "A subcommand is required" || message.find("subcommand") != std::string::npos)
       return "say what to do: pastel render PHOTO -o OUT, or pastel devices, presets or palettes (pastel --help)";
-    if (message == "input is required") return "no input photo given: pastel render PHOTO -o OUT";
+    if (message == "input is required") {
+      // CLI11 names the missing photo before an unknown option ("render --bogus"): the option is the mistake.
+      for (const auto& argument : arguments) {
+        const auto name = argument.substr(0, argument.find('='));
+        if (argument.size() > 1 && argument[0] == '-' && !render.get_option_no_throw(name))
+          return "unexpected argument '" + argument + "' (pastel --help, pastel render --help)";
+      }
+      return "no input photo given: pastel render PHOTO -o OUT";
+    }
     if (message == "--output is required") return "no output path given: pastel render PHOTO -o OUT";
   }
   if (dynamic_cast<const CLI::ArgumentMismatch*>(&error) && message.find("At Most 1 required") != std::string::npos) {
@@ -700,7 +718,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForAllHelp& help) {
     return app.exit(help);
   } catch (const CLI::ParseError& error) {
-    std::cerr << "pastel: error: " << one_line(parse_error_line(error, *render)) << "\n";
+    std::cerr << "pastel: error: " << one_line(parse_error_line(error, *render, {argv + 1, argv + argc})) << "\n";
     return 2;
   }
   try {

@@ -658,6 +658,10 @@ TEST_F(Cli, RefusesBadInputsCleanly) {
   expect_refused("render " + photo + " -o " + path("out.exr"), "not an image type this tool writes");
   // A newline in a name stays one line; a memory limit that is no number is refused.
   expect_refused("render '" + path("two\nlines.png") + "' -o " + path("out.png"), "two\\nlines.png' does not exist");
+  // A byte that is not UTF-8 is escaped too; UTF-8 itself is shown as it is.
+  expect_refused("render '" + path("latin\xe9.png") + "' -o " + path("out.png"), "latin\\xe9.png' does not exist");
+  expect_refused("render '" + path("caf\xc3\xa9.png") + "' -o " + path("out.png"), "caf\xc3\xa9.png' does not exist");
+  expect_refused("render --bogus", "unexpected argument '--bogus'");
   expect_refused("render " + photo + " -o " + path("out.png") + " --device-memory-limit nan", "--device-memory-limit must be in");
   // A float image with a NaN sample (a portable float map: OpenCV's float TIFF writer loses the NaN).
   cv::Mat nan_image(8, 8, CV_32FC3, cv::Scalar::all(0.5));
