@@ -311,4 +311,9 @@ bool jpeg_reaches_its_end(const std::vector<unsigned char>& bytes) {
 
 bool is_jpeg(const std::vector<unsigned char>& bytes) { return bytes.size() >= 2 && bytes[0] == 0xff && bytes[1] == 0xd8; }
 
+bool is_tiff(const std::vector<unsigned char>& bytes) {
+  return bytes.size() >= 4 && ((bytes[0] == 'I' && bytes[1] == 'I' && bytes[2] == 42 && bytes[3] == 0) ||
+                               (bytes[0] == 'M' && bytes[1] == 'M' && bytes[2] == 0 && bytes[3] == 42));
+}
+
 }  // namespace pastel

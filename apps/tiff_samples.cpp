@@ -11,6 +11,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "apps/exif_orientation.hpp"
+#include "apps/image_header.hpp"
 
 namespace pastel {
 
@@ -146,11 +147,6 @@ cv::Mat rgba_image(TIFF* tiff, std::uint32_t width, std::uint32_t height, int ch
 }
 
 }  // namespace
-
-bool is_tiff(const std::vector<unsigned char>& bytes) {
-  return bytes.size() >= 4 && ((bytes[0] == 'I' && bytes[1] == 'I' && bytes[2] == 42 && bytes[3] == 0) ||
-                               (bytes[0] == 'M' && bytes[1] == 'M' && bytes[2] == 0 && bytes[3] == 42));
-}
 
 cv::Mat decode_tiff(const std::vector<unsigned char>& bytes) {
   if (!is_tiff(bytes)) return {};

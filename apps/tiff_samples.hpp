@@ -5,9 +5,6 @@
 
 namespace pastel {
 
-// Whether the bytes start as a TIFF does (either byte order).
-bool is_tiff(const std::vector<unsigned char>& bytes);
-
 // Every TIFF is read by libtiff from memory, not by OpenCV's decoder, which refuses many sample layouts (32-bit
 // unsigned, 16- and 64-bit float, 3- or 4-channel 32-bit integer) and sizes its strip buffer from a hostile
 // RowsPerStrip (a 130-byte file asked for 2 GB). Gray and RGB samples of 8 to 64 bits, integer or float, in
