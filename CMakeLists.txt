@@ -64,6 +64,7 @@ add_library(pastel_core
   host/memory_budget.cpp
   host/error.cpp
   pipeline/graph.cpp
+  pipeline/placement.cpp
   pipeline/image.cpp
   pipeline/presets.cpp
   pipeline/palette.cpp

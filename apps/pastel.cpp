@@ -67,6 +67,7 @@ struct RenderArguments {
   std::string filter = "fast";
   double filter_band_mib = 512.0;
   std::string device;
+  std::string place;  // STAGE=DEVICE,...
   std::string regions, region_presets;
   std::string profile, dump_stages, save_regions;
   std::optional<double> stroke_scale;
@@ -122,20 +123,111 @@ int list_palettes_command() {
   return 0;
 }
 
-std::vector<unsigned char> profile_json(const Runtime& runtime, const RunReport& report) {
-  nlohmann::json stages = nlohmann::json::array();
-  for (const auto& stage : report.stages) {
-    stages.push_back({{"name", stage.name},
-                      {"ms", stage.ms()},
-                      {"device_ms", stage.device_ms},
-                      {"host_ms", stage.host_ms},
-                      {"commands", stage.command_ms},
-                      {"command_counts", stage.command_count}});
+// The devices of --device, each with its context, queue and programs, and where each stage runs on them.
+struct Devices {
+  std::vector<std::unique_ptr<Runtime>> runtimes;
+  std::unique_ptr<Placement> placement;
+  // Where the per-pixel stages, and most of the memory, are.
+  Runtime& main() const { return *placement->devices()[placement->fastest()]; }
+};
+
+// "--place STAGE=DEVICE,...": DEVICE as --device takes it, one of --device's.
+void apply_placement(const std::string& place, Placement& placement) {
+  std::size_t begin = 0;
+  while (begin <= place.size() && !place.empty()) {
+    const std::size_t comma = std::min(place.find(',', begin), place.size());
+    const std::string entry = place.substr(begin, comma - begin);
+    const std::size_t equals = entry.find('=');
+    if (equals == std::string::npos || equals == 0 || equals + 1 == entry.size()) {
+      throw Error("--place takes STAGE=DEVICE entries separated by commas, not '" + entry + "'");
+    }
+    const std::string stage = entry.substr(0, equals);
+    compute::device device;
+    try {
+      device = choose_device(entry.substr(equals + 1));
+    } catch (const Error& error) {
+      throw Error("--place '" + entry + "': " + error.what());
+    }
+    const auto& devices = placement.devices();
+    std::size_t index = devices.size();
+    for (std::size_t i = 0; i < devices.size(); ++i)
+      if (devices[i]->device().id() == device.id()) index = i;
+    if (index == devices.size()) {
+      throw Error("--place '" + entry + "': device '" + device.name() + "' is not one of --device's");
+    }
+    if (placement.overrides().count(stage)) throw Error("--place names stage '" + stage + "' twice");
+    placement.place(stage, index);
+    begin = comma + 1;
   }
-  const nlohmann::json document = {{"device", runtime.device().name()},
-                                   {"stages", stages},
+}
+
+// Every --place stage must be one the style's graph has (built here for a small stand-in photo).
+void check_placed_stages(const Placement& placement, Style style, const StyleOptions& options) {
+  if (placement.overrides().empty()) return;
+  auto stand_in = std::make_shared<RawImage>();
+  stand_in->size = {64, 64};
+  stand_in->channels = 3;
+  stand_in->bytes_per_sample = 1;
+  stand_in->samples.assign(64 * 64 * 3, 128);
+  Graph graph;
+  build_graph(graph, style, stand_in, options);
+  std::set<std::string> names;
+  for (const auto& stage : graph.stages()) names.insert(stage->name());
+  // The automatic strokes replace the stroke table by per-region rows, chosen once the photo is read.
+  if (names.count("stroke-parameters")) names.insert("auto-param-labels");
+  for (const auto& [stage, device] : placement.overrides()) {
+    if (names.count(stage)) continue;
+    std::string known;
+    for (const auto& name : names) known += (known.empty() ? "" : ", ") + name;
+    throw Error("--place: style " + style_name(style) + " has no stage '" + stage + "' (its stages: " + known + ")");
+  }
+}
+
+// The stage times, and the run's timeline as Chrome trace events ("traceEvents": chrome://tracing and
+// Perfetto open the file as it is), one lane for the host and one per device.
+std::vector<unsigned char> profile_json(const Devices& devices, const RunReport& report) {
+  const auto& placed = devices.placement->devices();
+  const auto timings = [&](const std::vector<StageTiming>& list) {
+    nlohmann::json entries = nlohmann::json::array();
+    for (const auto& stage : list) {
+      entries.push_back({{"name", stage.name},
+                         {"device", placed[stage.device]->device().name()},
+                         {"device_index", stage.device},
+                         {"ms", stage.ms()},
+                         {"device_ms", stage.device_ms},
+                         {"host_ms", stage.host_ms},
+                         {"commands", stage.command_ms},
+                         {"command_counts", stage.command_count}});
+    }
+    return entries;
+  };
+  nlohmann::json device_names = nlohmann::json::array();
+  nlohmann::json trace = nlohmann::json::array();
+  const auto lane_name = [&](int lane, const std::string& name) {
+    trace.push_back({{"name", "thread_name"}, {"ph", "M"}, {"pid", 1}, {"tid", lane + 1}, {"args", {{"name", name}}}});
+  };
+  lane_name(TimelineSpan::kHost, "host");
+  for (std::size_t d = 0; d < placed.size(); ++d) {
+    device_names.push_back(placed[d]->device().name());
+    lane_name(static_cast<int>(d), "device " + std::to_string(d) + ": " + placed[d]->device().name());
+  }
+  for (const auto& span : report.timeline) {
+    trace.push_back({{"name", span.stage + ": " + span.command},
+                     {"cat", span.stage},
+                     {"ph", "X"},
+                     {"pid", 1},
+                     {"tid", span.lane + 1},
+                     {"ts", span.start_us},
+                     {"dur", std::max(0.0, span.end_us - span.start_us)}});
+  }
+  const nlohmann::json document = {{"device", devices.main().device().name()},
+                                   {"devices", device_names},
+                                   {"stages", timings(report.stages)},
+                                   {"transfers", timings(report.transfers)},
                                    {"total_ms", report.wall_ms},
-                                   {"peak_device_bytes", report.peak_device_bytes}};
+                                   {"peak_device_bytes", report.peak_device_bytes},
+                                   {"displayTimeUnit", "ms"},
+                                   {"traceEvents", trace}};
   const std::string text = document.dump(2) + "\n";
   return {text.begin(), text.end()};
 }
@@ -271,7 +363,8 @@ enum class RenderStep { CheckOptions, Render };
 
 // One photo into args.output, on `runtime`; CheckOptions stops once every option is checked, before the
 // photo or an output is looked at (a batch checks its options once, not once per photo).
-void render_photo(RenderArguments args, Runtime& runtime, RenderStep stop_after = RenderStep::Render) {
+void render_photo(RenderArguments args, const Devices& devices, RenderStep stop_after = RenderStep::Render) {
+  Runtime& runtime = devices.main();
   const Style style = parse_style(args.style);
   refuse_options_the_style_ignores(args, style);
   OutputFiles outputs(input_files(args));
@@ -344,10 +437,9 @@ void render_photo(RenderArguments args, Runtime& runtime, RenderStep stop_after 
   options.filter.band_bytes = static_cast<std::size_t>(args.filter_band_mib * 1048576.0);
   options.coordination.saturated_on_top = args.saturated_on == "top";
 
-  if (stop_after == RenderStep::CheckOptions) {
-    validate(options, ImageSize{1, 1});  // the library's own ranges; none depends on the photo's size
-    return;
-  }
+  validate(options, ImageSize{1, 1});  // the library's own ranges; none depends on the photo's size
+  check_placed_stages(*devices.placement, style, options);
+  if (stop_after == RenderStep::CheckOptions) return;
   // An image too large for this run's memory is refused from its header, before anything is decoded.
   const auto per_pixel = memory_per_pixel(style);
   const std::size_t host_memory = available_memory();
@@ -373,7 +465,7 @@ void render_photo(RenderArguments args, Runtime& runtime, RenderStep stop_after 
   AutoRegions analysis;
   if (automatic) {
     const float detail = options.detail.strength;
-    analysis = use_automatic_strokes(runtime, image, options);
+    analysis = use_automatic_strokes(*devices.placement, image, options);
     options.detail.strength = detail;
     for (auto& region_stroke : options.region_strokes) region_stroke = apply_stroke_arguments(args, region_stroke);
   }
@@ -393,14 +485,14 @@ void render_photo(RenderArguments args, Runtime& runtime, RenderStep stop_after 
     }
   }
   announce_long_render(estimate_render(style, image, options), args);
-  Executor executor(runtime);
+  Executor executor(*devices.placement);
   executor.keep_everything(!args.dump_stages.empty());
-  auto rendering = render(runtime, style, image, options, &executor);
+  auto rendering = render(*devices.placement, style, image, options, &executor);
   auto& stages = rendering.report.stages;
   stages.insert(stages.begin(), analysis.stages.begin(), analysis.stages.end());
   rendering.report.wall_ms += analysis.wall_ms;
   outputs.add(args.output, "output", encode_image(args.output, rendering.picture));
-  if (!args.profile.empty()) outputs.add(args.profile, "--profile", profile_json(runtime, rendering.report));
+  if (!args.profile.empty()) outputs.add(args.profile, "--profile", profile_json(devices, rendering.report));
   if (!args.dump_stages.empty()) dump_stages(executor, args.dump_stages, outputs);
   if (!args.save_regions.empty()) {
     auto files = region_map_files(rendering.param_labels, image->size, options.region_strokes);
@@ -483,7 +575,7 @@ class BatchProgress {
   Clock::time_point start_ = Clock::now();
 };
 
-int render_batch(const RenderArguments& args, Runtime& runtime) {
+int render_batch(const RenderArguments& args, const Devices& devices) {
   for (const char* option : {"--profile", "--dump-stages", "--save-regions", "--regions", "--region-presets"}) {
     if (args.given.count(option)) throw Error(std::string(option) + " is for one photo, not a batch (--output-dir)");
   }
@@ -493,7 +585,7 @@ int render_batch(const RenderArguments& args, Runtime& runtime) {
     throw Error("--output-dir '" + args.output_dir + "' " +
                 (std::filesystem::exists(args.output_dir, error) ? "is not a folder" : "does not exist"));
   }
-  render_photo(args, runtime, RenderStep::CheckOptions);
+  render_photo(args, devices, RenderStep::CheckOptions);
   OutputFiles({}).plan_folder(args.output_dir, "--output-dir");  // one line if it takes no file, not one per photo
   const auto photos = batch_photos(args.inputs);
   if (photos.empty()) throw Error("no photos to render: the folders given hold no image files");
@@ -506,7 +598,7 @@ int render_batch(const RenderArguments& args, Runtime& runtime) {
     one.output = outputs[i];
     const auto start = std::chrono::steady_clock::now();
     try {
-      render_photo(one, runtime);
+      render_photo(one, devices);
       progress.done(i + 1, photos[i], std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
     } catch (const std::exception& reason) {
       progress.failed(i + 1, photos[i], reason.what());
@@ -533,11 +625,24 @@ int render_command(RenderArguments& args) {
   if (!(args.memory_limit_mib >= 0.0 && args.memory_limit_mib <= 1e9)) {
     throw Error("--device-memory-limit must be in [0, 1e9] MiB (0: the device's own)");
   }
-  Runtime runtime(args.device);
-  if (args.memory_limit_mib > 0.0) runtime.set_memory_limit(static_cast<std::size_t>(args.memory_limit_mib * 1048576.0));
-  if (!args.output_dir.empty()) return render_batch(args, runtime);
+  Devices devices;
+  std::vector<Runtime*> placed;
+  try {
+    for (const auto& device : choose_devices(args.device)) {
+      devices.runtimes.push_back(std::make_unique<Runtime>(device));
+      placed.push_back(devices.runtimes.back().get());
+    }
+  } catch (const Error& error) {
+    throw Error("--device '" + args.device + "': " + error.what());
+  }
+  for (auto& runtime : devices.runtimes) {
+    if (args.memory_limit_mib > 0.0) runtime->set_memory_limit(static_cast<std::size_t>(args.memory_limit_mib * 1048576.0));
+  }
+  devices.placement = std::make_unique<Placement>(placed);
+  apply_placement(args.place, *devices.placement);
+  if (!args.output_dir.empty()) return render_batch(args, devices);
   args.input = args.inputs.front();
-  render_photo(args, runtime);
+  render_photo(args, devices);
   return 0;
 }
 
@@ -656,7 +761,11 @@ int main(int argc, char** argv) {
   render->add_option("--layers", o.layers, "number of pigment layers");
   render->add_option("--composite", args.composite, "layer rendering: media (participating media) or alpha");
   render->add_option("--seed", o.seed, "seed of every random choice");
-  render->add_option("--device", args.device, "OpenCL device: index, cpu, gpu or a name substring");
+  render->add_option("--device", args.device,
+                     "OpenCL device(s): an index, cpu, gpu or a name substring; several separated by commas");
+  render->add_option("--place", args.place,
+                     "STAGE=DEVICE,...: run these stages there (default: per-pixel stages on the fastest device, "
+                     "host-heavy ones on another CPU device)");
   render->add_option("--seg-sigma", o.segment.sigma, "segmentation Gaussian sigma");
   render->add_option("--seg-k", o.segment.k, "segmentation scale k");
   render->add_option("--seg-min-size", o.segment.min_size, "segmentation minimum region size");

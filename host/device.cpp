@@ -85,6 +85,25 @@ compute::device choose_device(const std::string& spec) {
   throw Error("no OpenCL device matches '" + spec + "' (see `pastel devices`)");
 }
 
+std::vector<compute::device> choose_devices(const std::string& specs) {
+  std::vector<compute::device> chosen;
+  std::size_t begin = 0;
+  while (true) {
+    const std::size_t comma = specs.find(',', begin);
+    const std::string spec = specs.substr(begin, comma == std::string::npos ? std::string::npos : comma - begin);
+    if (spec.empty() && (comma != std::string::npos || !chosen.empty())) {
+      throw Error("'" + specs + "' has an empty entry (devices are separated by single commas)");
+    }
+    const compute::device device = choose_device(spec);
+    for (const auto& earlier : chosen) {
+      if (earlier.id() == device.id()) throw Error("'" + specs + "' names device '" + device.name() + "' twice");
+    }
+    chosen.push_back(device);
+    if (comma == std::string::npos) return chosen;
+    begin = comma + 1;
+  }
+}
+
 std::string describe_device(const compute::device& device) {
   const char* type = (device.type() & CL_DEVICE_TYPE_GPU) ? "GPU" : (device.type() & CL_DEVICE_TYPE_CPU) ? "CPU" : "other";
   return device.name() + " (" + type + ", " + device.platform().name() + ", " +

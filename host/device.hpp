@@ -21,6 +21,10 @@ std::vector<DeviceEntry> list_devices();
 // spec: "" (first GPU, else first CPU), an index, "cpu", "gpu", or a substring of the device or platform name.
 boost::compute::device choose_device(const std::string& spec);
 
+// Several devices: choose_device's specs separated by commas ("0,1", "gpu,cpu"); one device listed twice,
+// or an empty entry, is refused.
+std::vector<boost::compute::device> choose_devices(const std::string& specs);
+
 std::string describe_device(const boost::compute::device& device);
 
 // Whether the queue may run commands in any order their wait lists allow. The executor orders every

@@ -152,7 +152,7 @@ std::vector<StrokeParams> stroke_table(const AutoRegions& regions) {
   return table;
 }
 
-AutoRegions analyse_regions(Runtime& runtime, std::shared_ptr<const RawImage> image, const AutoRegionOptions& options) {
+AutoRegions analyse_regions(const Placement& placement, std::shared_ptr<const RawImage> image, const AutoRegionOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   AutoRegions result;
   const ImageSize size = image->size;
@@ -164,7 +164,7 @@ AutoRegions analyse_regions(Runtime& runtime, std::shared_ptr<const RawImage> im
   reduce.emplace<LoadStage>(image, options.paper_color);
   const auto& downscale = reduce.emplace<ReduceStage>(size, factor, "analysis-rgb");
   const ImageSize small = downscale.small_size();
-  Executor reducer(runtime);
+  Executor reducer(placement);
   RunReport reduce_report;
   const auto small_rgba = run_and_read(reducer, reduce, "analysis-rgb", 4 * small.pixels(), reduce_report);
   auto small_image = std::make_shared<RawImage>();
@@ -184,7 +184,7 @@ AutoRegions analyse_regions(Runtime& runtime, std::shared_ptr<const RawImage> im
   sobel.iterations = 0;
   add_segmentation(analyse, small, options.segment, [&] { analyse.emplace<EtfStage>(small, sobel); });
   analyse.emplace<PixelFeaturesStage>(small);
-  Executor analyser(runtime);
+  Executor analyser(placement);
   RunReport analyse_report;
   const auto features = run_and_read(analyser, analyse, "pixel-features", 8 * small.pixels(), analyse_report);
   const auto& labels = *analyser.board().get<std::shared_ptr<const std::vector<std::uint32_t>>>("labels");
@@ -255,10 +255,10 @@ AutoRegions analyse_regions(Runtime& runtime, std::shared_ptr<const RawImage> im
   return result;
 }
 
-AutoRegions use_automatic_strokes(Runtime& runtime, std::shared_ptr<const RawImage> image, StyleOptions& options) {
+AutoRegions use_automatic_strokes(const Placement& placement, std::shared_ptr<const RawImage> image, StyleOptions& options) {
   AutoRegionOptions auto_options;
   auto_options.paper_color = options.composite.paper_color;
-  auto analysis = analyse_regions(runtime, std::move(image), auto_options);
+  auto analysis = analyse_regions(placement, std::move(image), auto_options);
   options.region_strokes = stroke_table(analysis);
   options.auto_map = analysis.map;
   options.region_map.reset();

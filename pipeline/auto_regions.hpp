@@ -61,11 +61,11 @@ constexpr float kAutoDetailStrength = 0.5f;
 
 // Reduces the photo, segments it, merges the regions into coarse ones (Ward, on colour and detail),
 // measures their features (per-pixel work on the device) and chooses each one's strokes.
-AutoRegions analyse_regions(Runtime& runtime, std::shared_ptr<const RawImage> image, const AutoRegionOptions& options);
+AutoRegions analyse_regions(const Placement& placement, std::shared_ptr<const RawImage> image, const AutoRegionOptions& options);
 
 // The defaults of `pastel render` for pastel and charcoal (--preset auto): the analysis, with its stroke
 // table and map put in `options`, and the detail pass at kAutoDetailStrength. Returns the analysis (its
 // stages and time); the stroke scale is the caller's.
-AutoRegions use_automatic_strokes(Runtime& runtime, std::shared_ptr<const RawImage> image, StyleOptions& options);
+AutoRegions use_automatic_strokes(const Placement& placement, std::shared_ptr<const RawImage> image, StyleOptions& options);
 
 }  // namespace pastel

@@ -106,6 +106,7 @@ void StageContext::host_work(const std::function<void()>& work) {
   const auto start = std::chrono::steady_clock::now();
   work();
   host_ms_ += elapsed_ms(start);
+  host_spans_.emplace_back(start, std::chrono::steady_clock::now());
 }
 
 Stage& Graph::add(std::unique_ptr<Stage> stage) {
@@ -158,89 +159,153 @@ std::vector<Stage*> Executor::order(const Graph& graph) const {
   return ordered;
 }
 
-Executor::Pooled Executor::acquire(std::size_t bytes, const std::string& name) {
+Executor::Executor(Placement placement)
+    : placement_(std::move(placement)), pools_(placement_.devices().size()) {}
+
+std::vector<double> Executor::device_clock_offsets(std::chrono::steady_clock::time_point start) {
+  std::vector<double> offsets;
+  for (auto* runtime : placement_.devices()) {
+    try {
+      const auto enqueued = std::chrono::steady_clock::now();
+      const compute::event marker = runtime->queue().enqueue_marker();
+      marker.wait();
+      const auto queued = static_cast<double>(marker.get_profiling_info<cl_ulong>(CL_PROFILING_COMMAND_QUEUED));
+      offsets.push_back(std::chrono::duration<double, std::nano>(enqueued - start).count() - queued);
+    } catch (const compute::opencl_error& error) {
+      throw_opencl_error("executor", "clEnqueueMarkerWithWaitList", error.error_code());
+    }
+  }
+  return offsets;
+}
+
+Executor::Pooled Executor::acquire(std::size_t device, std::size_t bytes, const std::string& name) {
   bytes = std::max<std::size_t>(bytes, 4);
+  auto& pool = pools_[device];
   // Best fit among freed buffers, but never waste more than half of one.
-  const auto found = pool_.lower_bound(bytes);
-  if (found != pool_.end() && found->first <= 2 * bytes) {
+  const auto found = pool.free.lower_bound(bytes);
+  if (found != pool.free.end() && found->first <= 2 * bytes) {
     Pooled reused = found->second;
-    pool_.erase(found);
+    pool.free.erase(found);
     return reused;
   }
-  const auto& device = runtime_.device();
-  if (bytes > device.get_info<cl_ulong>(CL_DEVICE_MAX_MEM_ALLOC_SIZE) ||
-      allocated_bytes_ + bytes > runtime_.memory_limit()) {
-    throw Error("the image needs more memory than device '" + device.name() + "' can hold (buffer '" + name +
-                "' of " + std::to_string(bytes >> 20) + " MiB on top of " + std::to_string(allocated_bytes_ >> 20) +
-                " MiB, limit " + std::to_string(runtime_.memory_limit() >> 20) + " MiB); try a smaller image");
+  Runtime& runtime = *placement_.devices()[device];
+  const auto& cl_device = runtime.device();
+  if (bytes > cl_device.get_info<cl_ulong>(CL_DEVICE_MAX_MEM_ALLOC_SIZE) ||
+      pool.allocated_bytes + bytes > runtime.memory_limit()) {
+    throw Error("the image needs more memory than device '" + cl_device.name() + "' can hold (buffer '" + name +
+                "' of " + std::to_string(bytes >> 20) + " MiB on top of " + std::to_string(pool.allocated_bytes >> 20) +
+                " MiB, limit " + std::to_string(runtime.memory_limit() >> 20) + " MiB); try a smaller image");
   }
   try {
-    compute::buffer created(runtime_.context(), bytes);
-    allocated_bytes_ += bytes;
-    peak_bytes_ = std::max(peak_bytes_, allocated_bytes_);
+    compute::buffer created(runtime.context(), bytes);
+    pool.allocated_bytes += bytes;
+    pool.peak_bytes = std::max(pool.peak_bytes, pool.allocated_bytes);
     return {created, {}};
   } catch (const compute::opencl_error& error) {
     throw_opencl_error("executor", "clCreateBuffer(" + name + ")", error.error_code());
   }
 }
 
+Executor::Copy& Executor::copy_on(std::size_t device, const std::string& name, TransferLog& log) {
+  Live& live = live_.at(name);
+  const auto existing = live.copies.find(device);
+  if (existing != live.copies.end()) return existing->second;
+  Copy& home = live.copies.at(live.home);
+  const std::size_t bytes = std::max<std::size_t>(specs_.at(name).bytes, 4);
+  Pooled target = acquire(device, bytes, name);
+  Runtime& from = *placement_.devices()[live.home];
+  Runtime& to = *placement_.devices()[device];
+  auto staging = std::make_shared<std::vector<unsigned char>>(bytes);
+  staging_.push_back(staging);
+  try {
+    compute::wait_list after_writer;
+    if (home.ready.get()) after_writer.insert(home.ready);
+    // Devices of different contexts cannot wait on each other's events, so the host waits for the read
+    // before it enqueues the write. (A user event completed by a thread once the read is done would keep
+    // the host free, but PoCL 3.1 deadlocks completing a user event whose waiter is on its basic device.)
+    const compute::event read = from.queue().enqueue_read_buffer_async(home.buffer, 0, bytes, staging->data(), after_writer);
+    home.users.push_back(read);
+    read.wait();
+    compute::wait_list before_write;
+    for (const auto& user : target.users) before_write.insert(user);
+    const compute::event write = to.queue().enqueue_write_buffer_async(target.buffer, 0, bytes, staging->data(), before_write);
+    to.queue().flush();
+    log.push_back({name, live.home, read});
+    log.push_back({name, device, write});
+    return live.copies.emplace(device, Copy{target.buffer, write, {}}).first->second;
+  } catch (const compute::opencl_error& error) {
+    throw_opencl_error("executor", "copying '" + name + "' to device '" + to.device().name() + "'", error.error_code());
+  }
+}
+
 void Executor::release(const std::string& name) {
   const auto found = live_.find(name);
   if (found == live_.end()) return;
-  pool_.emplace(found->second.size(), Pooled{found->second, std::move(users_[name])});
-  users_.erase(name);
+  for (auto& [device, copy] : found->second.copies) {
+    if (copy.ready.get()) copy.users.push_back(copy.ready);
+    pools_[device].free.emplace(copy.buffer.size(), Pooled{copy.buffer, std::move(copy.users)});
+  }
   live_.erase(found);
 }
 
 RunReport Executor::run(Graph& graph) {
   const auto start = std::chrono::steady_clock::now();
   const auto stages = order(graph);
+  const auto& devices = placement_.devices();
 
   std::map<std::string, std::size_t> last_use;
-  std::map<std::string, std::size_t> produced_by;
   for (std::size_t i = 0; i < stages.size(); ++i) {
-    for (const auto& name : stages[i]->outputs()) {
-      produced_by[name] = i;
-      last_use[name] = i;
-    }
-    for (const auto& name : stages[i]->inputs()) last_use[name] = i;
+    for (const auto* names : {&stages[i]->outputs(), &stages[i]->inputs()})
+      for (const auto& name : *names) last_use[name] = i;
   }
   const std::set<std::string> kept(graph.kept().begin(), graph.kept().end());
 
   std::vector<std::vector<compute::event>> events(stages.size());
   std::vector<StageTiming> timings(stages.size());
   std::vector<std::vector<std::string>> labels(stages.size());
+  std::vector<TransferLog> transfers(devices.size());
+  const auto clock_offsets = device_clock_offsets(start);
+  std::vector<std::vector<StageContext::HostSpan>> host_spans(stages.size());
   for (std::size_t i = 0; i < stages.size(); ++i) {
     Stage& stage = *stages[i];
+    const std::size_t device = placement_.device_for(stage);
     std::map<std::string, compute::buffer*> buffers;
     std::vector<compute::event> wait_for;
     for (const auto& name : stage.inputs()) {
-      buffers[name] = &live_.at(name);
-      const auto& producer_events = events[produced_by.at(name)];
-      if (!producer_events.empty()) wait_for.push_back(producer_events.back());
+      if (stage.holds_only(name) && !live_.at(name).copies.count(device)) continue;
+      Copy& copy = copy_on(device, name, transfers[device]);
+      buffers[name] = &copy.buffer;
+      if (copy.ready.get()) wait_for.push_back(copy.ready);
     }
     for (const auto& spec : stage.specs(board_)) {
       specs_[spec.name] = spec;
-      auto pooled = acquire(spec.bytes, spec.name);
+      auto pooled = acquire(device, spec.bytes, spec.name);
       wait_for.insert(wait_for.end(), pooled.users.begin(), pooled.users.end());
       live_.erase(spec.name);
-      users_[spec.name].clear();
-      live_.emplace(spec.name, pooled.buffer);
-      buffers[spec.name] = &live_.at(spec.name);
+      Live& live = live_[spec.name];
+      live.home = device;
+      buffers[spec.name] = &live.copies.emplace(device, Copy{pooled.buffer, {}, {}}).first->second.buffer;
     }
-    StageContext context(runtime_, board_, stage.name(), std::move(buffers), std::move(wait_for));
+    StageContext context(*devices[device], board_, stage.name(), std::move(buffers), std::move(wait_for));
     try {
       stage.run(context);
+      devices[device]->queue().flush();
     } catch (const compute::opencl_error& error) {
       throw_opencl_error(stage.name(), "an OpenCL call", error.error_code());
     }
     events[i] = context.events();
     labels[i] = context.labels();
+    host_spans[i] = context.host_spans();
     if (!events[i].empty()) {
-      for (const auto* names : {&stage.inputs(), &stage.outputs()})
-        for (const auto& name : *names) users_[name].push_back(events[i].back());
+      const auto& last = events[i].back();
+      for (const auto& name : stage.outputs()) live_.at(name).copies.at(device).ready = last;
+      for (const auto& name : stage.inputs()) {
+        auto& copies = live_.at(name).copies;
+        if (copies.count(device)) copies.at(device).users.push_back(last);
+      }
     }
     timings[i].name = stage.name();
+    timings[i].device = device;
     timings[i].host_ms = context.host_ms();
 
     if (keep_everything_) continue;
@@ -248,28 +313,65 @@ RunReport Executor::run(Graph& graph) {
       if (last == i && !kept.count(name)) release(name);
     }
   }
-  runtime_.queue().finish();
+  for (auto* device : devices) device->queue().finish();
+  staging_.clear();
 
+  const auto device_ms = [](const compute::event& event) {
+    return static_cast<double>(event.duration<std::chrono::nanoseconds>().count()) / 1e6;
+  };
   RunReport report;
+  const auto on_timeline = [&](const std::string& stage, const std::string& command, std::size_t device,
+                               const compute::event& event) {
+    const auto at = [&](cl_profiling_info when) {
+      return (static_cast<double>(event.get_profiling_info<cl_ulong>(when)) + clock_offsets[device]) / 1e3;
+    };
+    report.timeline.push_back(
+        {stage, command, static_cast<int>(device), at(CL_PROFILING_COMMAND_START), at(CL_PROFILING_COMMAND_END)});
+  };
+  const auto since_start_us = [&](std::chrono::steady_clock::time_point t) {
+    return std::chrono::duration<double, std::micro>(t - start).count();
+  };
   for (std::size_t i = 0; i < stages.size(); ++i) {
+    for (const auto& [from, to] : host_spans[i]) {
+      report.timeline.push_back({timings[i].name, "host work", TimelineSpan::kHost, since_start_us(from), since_start_us(to)});
+    }
     for (std::size_t e = 0; e < events[i].size(); ++e) {
-      const double ms = static_cast<double>(events[i][e].duration<std::chrono::nanoseconds>().count()) / 1e6;
+      on_timeline(timings[i].name, labels[i][e], timings[i].device, events[i][e]);
+      const double ms = device_ms(events[i][e]);
       timings[i].device_ms += ms;
       timings[i].command_ms[labels[i][e]] += ms;
       ++timings[i].command_count[labels[i][e]];
     }
   }
+  for (std::size_t d = 0; d < devices.size(); ++d) {
+    if (transfers[d].empty()) continue;
+    StageTiming timing;
+    timing.name = "transfers to " + devices[d]->device().name();
+    timing.device = d;
+    for (const auto& [name, on, event] : transfers[d]) {
+      on_timeline(timing.name, name, on, event);
+      const double ms = device_ms(event);
+      timing.device_ms += ms;
+      timing.command_ms[name] += ms;
+      ++timing.command_count[name];
+    }
+    report.transfers.push_back(std::move(timing));
+  }
   report.stages = std::move(timings);
   report.wall_ms = elapsed_ms(start);
-  report.peak_device_bytes = peak_bytes_;
+  for (const auto& pool : pools_) report.peak_device_bytes += pool.peak_bytes;
   return report;
 }
 
 void Executor::read(const std::string& name, std::size_t bytes, void* data) {
+  const auto found = live_.find(name);
+  if (found == live_.end()) throw std::logic_error("buffer '" + name + "' was not kept after the run");
+  const Copy& home = found->second.copies.at(found->second.home);
   compute::wait_list waits;
-  for (const auto& event : users_[name]) waits.insert(event);
+  if (home.ready.get()) waits.insert(home.ready);
+  for (const auto& event : home.users) waits.insert(event);
   try {
-    runtime_.queue().enqueue_read_buffer(buffer(name), 0, bytes, data, waits);
+    placement_.devices()[found->second.home]->queue().enqueue_read_buffer(home.buffer, 0, bytes, data, waits);
   } catch (const compute::opencl_error& error) {
     throw_opencl_error("executor", "clEnqueueReadBuffer(" + name + ")", error.error_code());
   }
@@ -278,7 +380,7 @@ void Executor::read(const std::string& name, std::size_t bytes, void* data) {
 compute::buffer& Executor::buffer(const std::string& name) {
   const auto found = live_.find(name);
   if (found == live_.end()) throw std::logic_error("buffer '" + name + "' was not kept after the run");
-  return found->second;
+  return found->second.copies.at(found->second.home).buffer;
 }
 
 const BufferSpec& Executor::spec(const std::string& name) const { return specs_.at(name); }

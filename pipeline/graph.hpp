@@ -1,9 +1,11 @@
 #pragma once
+#include <algorithm>
 #include <any>
 #include <boost/compute/buffer.hpp>
 #include <boost/compute/event.hpp>
 #include <boost/compute/kernel.hpp>
 #include <boost/compute/utility/wait_list.hpp>
+#include <chrono>
 #include <functional>
 #include <map>
 #include <memory>
@@ -12,6 +14,7 @@
 #include <vector>
 
 #include "host/device.hpp"
+#include "pipeline/placement.hpp"
 
 namespace pastel {
 namespace compute = boost::compute;
@@ -69,15 +72,25 @@ class Stage {
   // sample: long renders are announced before they start. Stages whose cost no option raises return 0
   // (estimate_render counts them per pixel).
   virtual double reference_seconds() const { return 0.0; }
+  // Where the default placement puts the stage.
+  virtual Affinity affinity() const { return Affinity::Device; }
+  // Inputs the stage waits for on the host (through events it was handed on the blackboard) rather than
+  // reading them with device commands: they order the stage and keep the buffer alive, but are not copied
+  // to the stage's device.
+  bool holds_only(const std::string& input) const {
+    return std::find(held_.begin(), held_.end(), input) != held_.end();
+  }
 
  protected:
   // For stages whose outputs are only known as they are configured (the tests' host buffers).
   void add_output(const std::string& name) { outputs_.push_back(name); }
+  void hold_only(const std::string& input) { held_.push_back(input); }
 
  private:
   std::string name_;
   std::vector<std::string> inputs_;
   std::vector<std::string> outputs_;
+  std::vector<std::string> held_;
 };
 
 // Everything a stage enqueues goes through its context, which orders it: the stage's first command waits
@@ -113,9 +126,11 @@ class StageContext {
   // Times work the stage does on the host (union-find, the dart set), counted in the stage's time.
   void host_work(const std::function<void()>& work);
 
+  using HostSpan = std::pair<std::chrono::steady_clock::time_point, std::chrono::steady_clock::time_point>;
   const std::vector<compute::event>& events() const { return events_; }
   const std::vector<std::string>& labels() const { return labels_; }
   double host_ms() const { return host_ms_; }
+  const std::vector<HostSpan>& host_spans() const { return host_spans_; }
 
  private:
   // What the next command waits for: the stage's previous command, or before the first the stage's inputs.
@@ -133,6 +148,7 @@ class StageContext {
   std::vector<compute::event> events_;
   std::vector<std::string> labels_;
   double host_ms_ = 0.0;
+  std::vector<HostSpan> host_spans_;
 };
 
 class Graph {
@@ -157,6 +173,7 @@ class Graph {
 
 struct StageTiming {
   std::string name;
+  std::size_t device = 0;  // its position in the placement's devices
   double device_ms = 0.0;  // summed OpenCL profiling times of the stage's commands
   double host_ms = 0.0;    // host work the stage declared
   std::map<std::string, double> command_ms;  // device_ms by kernel ("transfers" for reads, writes, fills)
@@ -164,24 +181,40 @@ struct StageTiming {
   double ms() const { return device_ms + host_ms; }
 };
 
-struct RunReport {
-  std::vector<StageTiming> stages;
-  double wall_ms = 0.0;
-  std::size_t peak_device_bytes = 0;
+// One command, or one piece of a stage's host work, on the run's timeline.
+struct TimelineSpan {
+  static constexpr int kHost = -1;
+  std::string stage, command;
+  int lane = kHost;  // the device's position in the placement, or kHost
+  double start_us = 0.0, end_us = 0.0;  // since the run began (device clocks aligned to the host's)
 };
 
-// Orders the graph, allocates device buffers by lifetime (a freed buffer is reused by a later one that
-// fits), chains each stage after its producers with events, and records every stage's time.
+struct RunReport {
+  std::vector<StageTiming> stages;
+  // The copies between devices the executor inserted, one entry per destination device ("transfers to
+  // DEVICE"), its command_ms by buffer; empty when every stage ran on one device.
+  std::vector<StageTiming> transfers;
+  std::vector<TimelineSpan> timeline;
+  double wall_ms = 0.0;
+  std::size_t peak_device_bytes = 0;  // summed over the devices
+};
+
+// Orders the graph, places each stage on its device, allocates device buffers by lifetime (a freed buffer is
+// reused by a later one that fits), chains each stage after its producers with events, copies a buffer to
+// another device when a stage there reads it, and records every stage's time.
 class Executor {
  public:
-  explicit Executor(Runtime& runtime) : runtime_(runtime) {}
+  explicit Executor(Runtime& runtime) : Executor(Placement(runtime)) {}
+  explicit Executor(Placement placement);
 
   // Keep every buffer alive after the run, for --dump-stages and the tests.
   void keep_everything(bool keep) { keep_everything_ = keep; }
 
   RunReport run(Graph& graph);
 
+  const Placement& placement() const { return placement_; }
   const Blackboard& board() const { return board_; }
+  // A kept buffer, on the device of the stage that wrote it.
   compute::buffer& buffer(const std::string& name);
   // Blocking read of a kept buffer, after every command that used it.
   void read(const std::string& name, std::size_t bytes, void* data);
@@ -195,25 +228,51 @@ class Executor {
   std::vector<BufferSpec> retained() const;
 
  private:
-  // A freed buffer and the last commands of the stages that used it: whoever reuses it waits for those,
-  // so a writer never overwrites what a reader still reads.
+  // A freed buffer and the last commands that used it: whoever reuses it waits for those, so a writer never
+  // overwrites what a reader still reads.
   struct Pooled {
     compute::buffer buffer;
     std::vector<compute::event> users;
   };
+  // One device's copy of a buffer: the command after which it holds the data there, and the last commands
+  // of the stages (and transfers) that used it there since.
+  struct Copy {
+    compute::buffer buffer;
+    compute::event ready;
+    std::vector<compute::event> users;
+  };
+  struct Live {
+    std::size_t home = 0;  // the device of the stage that wrote it
+    std::map<std::size_t, Copy> copies;
+  };
+  struct DevicePool {
+    std::multimap<std::size_t, Pooled> free;
+    std::size_t allocated_bytes = 0;
+    std::size_t peak_bytes = 0;
+  };
   std::vector<Stage*> order(const Graph& graph) const;
-  Pooled acquire(std::size_t bytes, const std::string& name);
+  // Per device, what turns its profiling clock into nanoseconds since `start` on the host's.
+  std::vector<double> device_clock_offsets(std::chrono::steady_clock::time_point start);
+  Pooled acquire(std::size_t device, std::size_t bytes, const std::string& name);
+  // The buffer's copy on `device`, made (through host memory) if the stage that wrote it ran elsewhere.
+  // The transfer's read (on the buffer's home device) and write, under the buffer's name.
+  struct TransferCommand {
+    std::string buffer;
+    std::size_t device;
+    compute::event event;
+  };
+  using TransferLog = std::vector<TransferCommand>;
+  Copy& copy_on(std::size_t device, const std::string& name, TransferLog& log);
   void release(const std::string& name);
 
-  Runtime& runtime_;
+  Placement placement_;
   bool keep_everything_ = false;
   Blackboard board_;
-  std::map<std::string, compute::buffer> live_;
-  std::map<std::string, std::vector<compute::event>> users_;  // each live buffer's stages' last commands
+  std::map<std::string, Live> live_;
   std::map<std::string, BufferSpec> specs_;
-  std::multimap<std::size_t, Pooled> pool_;
-  std::size_t allocated_bytes_ = 0;
-  std::size_t peak_bytes_ = 0;
+  std::vector<DevicePool> pools_;
+  // Host memory a transfer passes through, held until the run has finished.
+  std::vector<std::shared_ptr<std::vector<unsigned char>>> staging_;
 };
 
 }  // namespace pastel

@@ -378,13 +378,13 @@ RenderEstimate estimate_render(Style style, std::shared_ptr<const RawImage> imag
   return {seconds + other_seconds_per_pixel(style) * pixels, heaviest ? heaviest->name() : std::string()};
 }
 
-Rendering render(Runtime& runtime, Style style, std::shared_ptr<const RawImage> image, const StyleOptions& options,
+Rendering render(const Placement& placement, Style style, std::shared_ptr<const RawImage> image, const StyleOptions& options,
                  Executor* executor) {
   validate(*image);
   validate(options, image->size);
   Graph graph;
   build_graph(graph, style, image, options);
-  Executor local(runtime);
+  Executor local(placement);
   Executor& run = executor ? *executor : local;
   Rendering rendering;
   rendering.report = run.run(graph);

@@ -151,8 +151,9 @@ struct RenderEstimate {
 };
 RenderEstimate estimate_render(Style style, std::shared_ptr<const RawImage> image, const StyleOptions& options);
 
-// Runs the style's graph on `runtime`; pass an executor to keep its buffers (stage dumps, tests).
-Rendering render(Runtime& runtime, Style style, std::shared_ptr<const RawImage> image, const StyleOptions& options,
+// Runs the style's graph on the placement's devices (a Runtime: all on it); pass an executor to keep its
+// buffers (stage dumps, tests).
+Rendering render(const Placement& placement, Style style, std::shared_ptr<const RawImage> image, const StyleOptions& options,
                  Executor* executor = nullptr);
 
 // Reads an RGBA float buffer of `size` back as RGB.

@@ -4,6 +4,7 @@ add_executable(pastel_tests
   support.cpp
   oracles.cpp
   test_graph.cpp
+  test_placement.cpp
   test_binary_cache.cpp
   test_limits.cpp
   test_scan.cpp
@@ -37,3 +38,9 @@ add_dependencies(pastel_tests pastel)
 include(GoogleTest)
 # A GoogleTest skip is reported as skipped, never as a pass.
 gtest_discover_tests(pastel_tests DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 900 SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
+
+# The placements again over two devices of one kind (two PoCL pthread devices), whatever POCL_DEVICES the
+# suite runs under.
+add_test(NAME Placement.OnTwoPthreadDevices COMMAND pastel_tests --gtest_filter=Placement.*)
+set_tests_properties(Placement.OnTwoPthreadDevices PROPERTIES
+  ENVIRONMENT "POCL_DEVICES=pthread pthread;PASTEL_TEST_DEVICE=0" TIMEOUT 900 SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")

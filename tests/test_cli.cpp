@@ -56,10 +56,10 @@ class Cli : public ::testing::Test {
   }
 
   // A refused command: non-zero, one line on stderr, and nothing left in the folder but what was there.
-  void expect_refused(const std::string& arguments, const std::string& reason) {
+  void expect_refused(const std::string& arguments, const std::string& reason, const std::string& environment = "") {
     std::set<std::string> before;
     for (const auto& entry : fs::directory_iterator(dir_)) before.insert(entry.path().filename().string());
-    const auto result = run(arguments);
+    const auto result = run(arguments, environment);
     EXPECT_NE(result.status, 0) << arguments;
     EXPECT_EQ(std::count(result.err.begin(), result.err.end(), '\n'), 1) << arguments << ": " << result.err;
     EXPECT_NE(result.err.find(reason), std::string::npos) << arguments << ": " << result.err;
@@ -98,6 +98,64 @@ TEST_F(Cli, RendersTheBundledSampleAndLeavesTheInputAlone) {
                            "thick-filter", "paper", "composite"}) {
     EXPECT_TRUE(names.count(name)) << name;
   }
+}
+
+std::string file_bytes(const std::string& name);
+
+// Two PoCL devices of one kind, whatever the suite runs under.
+const char* const kTwoDevices = "POCL_DEVICES='pthread pthread'";
+
+TEST_F(Cli, RendersOnTwoDevicesTheSamePictureAsOnOneAndTracesBoth) {
+  for (const char* style : {"pastel", "pencil", "colored-pencil"}) {
+    const std::string photo = path("photo.png"), style_option = std::string(" --style ") + style;
+    ASSERT_EQ(run("render " + photo + " -o " + path("one.png") + " --device 0" + style_option, kTwoDevices).status, 0);
+    const auto two = run("render " + photo + " -o " + path("two.png") + " --device 0,1 --place etf=1 --profile " +
+                             path("p.json") + style_option,
+                         kTwoDevices);
+    ASSERT_EQ(two.status, 0) << two.err;
+    EXPECT_EQ(file_bytes(path("one.png")), file_bytes(path("two.png"))) << style;
+    std::ifstream profile(path("p.json"));
+    const auto json = nlohmann::json::parse(profile);
+    ASSERT_EQ(json.at("devices").size(), 2u);
+    std::set<int> stage_devices;
+    for (const auto& stage : json.at("stages")) {
+      stage_devices.insert(stage.at("device_index").get<int>());
+      if (stage.at("name") == "etf") {
+        EXPECT_EQ(stage.at("device_index"), 1);
+      }
+    }
+    EXPECT_EQ(stage_devices.size(), 2u) << style;
+    EXPECT_FALSE(json.at("transfers").empty());
+    // Chrome trace events: complete spans on the host's lane and on each device's, lanes named.
+    std::set<int> lanes;
+    std::size_t named = 0;
+    for (const auto& event : json.at("traceEvents")) {
+      if (event.at("ph") == "M") ++named;
+      if (event.at("ph") != "X") continue;
+      lanes.insert(event.at("tid").get<int>());
+      EXPECT_GE(event.at("dur").get<double>(), 0.0);
+    }
+    EXPECT_EQ(named, 3u);
+    EXPECT_EQ(lanes, (std::set<int>{0, 1, 2})) << style;
+    fs::remove(path("p.json"));
+  }
+}
+
+TEST_F(Cli, RefusesBadDeviceListsAndPlacements) {
+  const std::string render = "render " + path("photo.png") + " -o " + path("out.png");
+  expect_refused(render + " --device 0,0", "--device '0,0': '0,0' names device", kTwoDevices);
+  expect_refused(render + " --device 0,", "has an empty entry", kTwoDevices);
+  expect_refused(render + " --device 0,7", "--device '0,7': device index 7 is out of range", kTwoDevices);
+  expect_refused(render + " --device 0,1 --place nope=1", "--place: style pastel has no stage 'nope' (its stages:", kTwoDevices);
+  expect_refused(render + " --style pencil --place thick-filter=0", "style pencil has no stage 'thick-filter'", kTwoDevices);
+  expect_refused(render + " --place etf", "--place takes STAGE=DEVICE entries", kTwoDevices);
+  expect_refused(render + " --place =0", "--place takes STAGE=DEVICE entries", kTwoDevices);
+  expect_refused(render + " --place etf=9", "--place 'etf=9': device index 9 is out of range", kTwoDevices);
+  expect_refused(render + " --device 0 --place etf=1", "--place 'etf=1': device '", kTwoDevices);
+  expect_refused(render + " --device 0,1 --place etf=0,etf=1", "--place names stage 'etf' twice", kTwoDevices);
+  std::filesystem::create_directories(path("out"));
+  expect_refused("render " + path("photo.png") + " --output-dir " + path("out") + " --place nope=0", "has no stage 'nope'",
+                 kTwoDevices);
 }
 
 TEST_F(Cli, DumpsEveryStageWithLabelsAs16Bit) {

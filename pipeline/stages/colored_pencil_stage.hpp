@@ -53,6 +53,7 @@ class ColorSearchStage : public Stage {
         palette_(std::move(palette)),
         options_(std::move(options)) {}
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
+  Affinity affinity() const override { return Affinity::Host; }
   ParameterList parameters() const override;
   void run(StageContext& context) override;
 

@@ -73,8 +73,12 @@ class SegmentUnionFindStage : public Stage {
  public:
   // `labels`: the buffer and blackboard name of the result ("labels", or "segment-labels" when reduced).
   SegmentUnionFindStage(ImageSize size, SegmentOptions options, const std::string& labels = "labels")
-      : Stage("segment-union-find", {"sorted-keys", "sorted-ids"}, {labels}), size_(size), options_(options), labels_(labels) {}
+      : Stage("segment-union-find", {"sorted-keys", "sorted-ids"}, {labels}), size_(size), options_(options), labels_(labels) {
+    hold_only("sorted-keys");
+    hold_only("sorted-ids");
+  }
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
+  Affinity affinity() const override { return Affinity::Host; }
   ParameterList parameters() const override {
     return {{"k", std::to_string(options_.k)}, {"min_size", std::to_string(options_.min_size)}};
   }
@@ -91,8 +95,11 @@ class SegmentUnionFindStage : public Stage {
 class SegmentExpandStage : public Stage {
  public:
   SegmentExpandStage(ImageSize small, ImageSize size, int factor)
-      : Stage("segment-expand", {"segment-labels"}, {"labels"}), small_(small), size_(size), factor_(factor) {}
+      : Stage("segment-expand", {"segment-labels"}, {"labels"}), small_(small), size_(size), factor_(factor) {
+    hold_only("segment-labels");
+  }
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
+  Affinity affinity() const override { return Affinity::Host; }
   void run(StageContext& context) override;
 
  private:
@@ -109,6 +116,7 @@ class SegmentRegionsStage : public Stage {
         size_(size),
         options_(options) {}
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
+  Affinity affinity() const override { return Affinity::Host; }
   void run(StageContext& context) override;
 
  private:

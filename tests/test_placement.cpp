@@ -1,0 +1,164 @@
+// Stages on several devices: the default placement, and the same picture under any placement.
+#include <algorithm>
+#include <cmath>
+
+#include "pipeline/auto_regions.hpp"
+#include "pipeline/styles.hpp"
+#include "tests/support.hpp"
+
+namespace pastel::test {
+namespace {
+
+// A second device beside the tests' own: another listed device when there is one (PoCL's basic beside
+// pthread on CI), else the same device through a context of its own. Either way every edge between the two
+// is a transfer through host memory.
+Runtime& second_runtime() {
+  static std::unique_ptr<Runtime> second;
+  if (!second) {
+    compute::device other = runtime().device();
+    for (const auto& entry : list_devices()) {
+      if (entry.device.id() != runtime().device().id()) {
+        other = entry.device;
+        break;
+      }
+    }
+    second = std::make_unique<Runtime>(other);
+    std::printf("second device: %s%s\n", other.name().c_str(),
+                other.id() == runtime().device().id() ? " (the first, in another context)" : "");
+  }
+  return *second;
+}
+
+std::shared_ptr<RawImage> shapes_photo(Fresh& fresh, ImageSize size) {
+  const double cx = fresh.uniform(0.3f, 0.7f) * size.width, cy = fresh.uniform(0.3f, 0.7f) * size.height;
+  const double noise_seed = fresh.uniform(0.0f, 100.0f);
+  return painted_photo(size, [&](int x, int y) -> std::array<double, 3> {
+    const bool disc = std::hypot(x - cx, y - cy) < size.height / 3.0;
+    const bool bar = y > size.height * 3 / 4;
+    const double ripple = 0.04 * std::sin(0.7 * x + 0.3 * y + noise_seed);
+    return {disc ? 0.2 : 0.6 + ripple, bar ? 0.3 : 0.5 - 0.3 * x / size.width + ripple, disc ? 0.8 : 0.3 + ripple};
+  });
+}
+
+std::vector<std::string> stage_names(Style style, std::shared_ptr<const RawImage> image, const StyleOptions& options) {
+  Graph graph;
+  build_graph(graph, style, std::move(image), options);
+  std::vector<std::string> names;
+  for (const auto& stage : graph.stages()) names.push_back(stage->name());
+  return names;
+}
+
+struct Placed {
+  FloatImage picture;
+  std::size_t transfers = 0;
+  std::set<std::size_t> devices_used;
+};
+
+Placed render_placed(const Placement& placement, Style style, std::shared_ptr<const RawImage> image, StyleOptions options) {
+  if (style == Style::Pastel) use_automatic_strokes(placement, image, options);
+  Executor executor(placement);
+  auto rendering = render(placement, style, image, options, &executor);
+  Placed placed;
+  placed.picture = std::move(rendering.picture);
+  for (const auto& timing : rendering.report.transfers) placed.transfers += timing.command_count.size();
+  for (const auto& stage : rendering.report.stages) placed.devices_used.insert(stage.device);
+  return placed;
+}
+
+TEST(Placement, PutsPerPixelStagesOnTheFastestDeviceAndHostStagesBesideTheHost) {
+  Runtime& first = runtime();
+  Runtime& second = second_runtime();
+  Placement placement({&first, &second});
+  // Equal devices: the first listed is the fastest, the other CPU device takes the host stages.
+  const bool equal = first.device().compute_units() == second.device().compute_units() &&
+                     first.device().clock_frequency() == second.device().clock_frequency();
+  if (equal) {
+    EXPECT_EQ(placement.fastest(), 0u);
+  }
+  EXPECT_NE(placement.beside_host(), placement.fastest());
+  Fresh fresh;
+  const auto image = shapes_photo(fresh, {64, 48});
+  Graph graph;
+  build_graph(graph, Style::Pastel, image, StyleOptions{});
+  for (const auto& stage : graph.stages()) {
+    const bool host = stage->affinity() == Affinity::Host;
+    EXPECT_EQ(placement.device_for(*stage), host ? placement.beside_host() : placement.fastest()) << stage->name();
+  }
+  placement.place("etf", placement.beside_host());
+  for (const auto& stage : graph.stages()) {
+    if (stage->name() == "etf") {
+      EXPECT_EQ(placement.device_for(*stage), placement.beside_host());
+    }
+  }
+  // A lone device takes everything.
+  Placement alone(second);
+  for (const auto& stage : graph.stages()) EXPECT_EQ(alone.device_for(*stage), 0u);
+}
+
+// Every style, on one device and under several placements over two: the same picture, bit for bit (the two
+// are PoCL CPU devices, whose kernels round alike).
+TEST(Placement, EveryStyleDrawsTheSamePictureUnderEveryPlacement) {
+  Fresh fresh;
+  const auto image = shapes_photo(fresh, {80, 56});
+  StyleOptions options;
+  options.seed = fresh.seed();
+  options.region_strokes[0].along = 8;  // keep the test fast
+  options.lines.strength = 0.4f;
+  Runtime& first = runtime();
+  Runtime& second = second_runtime();
+  for (const Style style : {Style::Pastel, Style::Pencil, Style::PencilClassic, Style::Charcoal, Style::ColoredPencil}) {
+    SCOPED_TRACE(style_name(style));
+    const auto alone = render_placed(first, style, image, options);
+    EXPECT_EQ(alone.transfers, 0u);
+
+    Placement by_default({&first, &second});
+    Placement reversed({&second, &first});
+    // Stage by stage, alternately: every edge crosses between the devices.
+    Placement alternating({&first, &second});
+    const auto names = stage_names(style, image, options);
+    for (std::size_t i = 0; i < names.size(); ++i) alternating.place(names[i], i % 2);
+    if (style == Style::Pastel) alternating.place("auto-param-labels", 1);
+    const auto all_on_second = render_placed(second, style, image, options);
+    for (const auto* placement : {&by_default, &reversed, &alternating}) {
+      const auto placed = render_placed(*placement, style, image, options);
+      EXPECT_GT(placed.transfers, 0u);
+      EXPECT_EQ(placed.devices_used.size(), 2u);
+      ASSERT_EQ(placed.picture.data.size(), alone.picture.data.size());
+      EXPECT_EQ(placed.picture.data, alone.picture.data);
+    }
+    EXPECT_EQ(all_on_second.picture.data, alone.picture.data);
+  }
+}
+
+// Stages that only wait on the host for what an earlier stage read back (union-find's sorted edges) take
+// no copy of those buffers, wherever they run.
+TEST(Placement, CopiesOnlyWhatAStageReadsOnItsDevice) {
+  Fresh fresh;
+  const auto image = shapes_photo(fresh, {64, 48});
+  StyleOptions options;
+  options.seed = fresh.seed();
+  Placement placement({&runtime(), &second_runtime()});
+  Executor executor(placement);
+  const auto report = render(placement, Style::Pencil, image, options, &executor).report;
+  std::set<std::string> copied;
+  for (const auto& timing : report.transfers)
+    for (const auto& [buffer, ms] : timing.command_ms) copied.insert(buffer);
+  EXPECT_FALSE(copied.count("sorted-keys"));
+  EXPECT_FALSE(copied.count("sorted-ids"));
+  // The region statistics beside the host read the photo and the gradient made on the fastest device.
+  EXPECT_TRUE(copied.count("rgb"));
+  EXPECT_TRUE(copied.count("gradient"));
+  // Every command is on the timeline, each within the run.
+  ASSERT_FALSE(report.timeline.empty());
+  std::set<int> lanes;
+  for (const auto& span : report.timeline) {
+    lanes.insert(span.lane);
+    EXPECT_LE(span.start_us, span.end_us + 1.0) << span.stage << " " << span.command;
+    EXPECT_LE(span.end_us, report.wall_ms * 1e3 + 1e4) << span.stage << " " << span.command;
+  }
+  EXPECT_TRUE(lanes.count(TimelineSpan::kHost));
+  EXPECT_TRUE(lanes.count(0) && lanes.count(1));
+}
+
+}  // namespace
+}  // namespace pastel::test
