@@ -11,6 +11,7 @@ usage: bench/report.py [--build build] [--repetitions 5] [--out bench/README.md]
        bench/report.py --only fidelity PHOTO...   (the gallery and its fidelity table, into the existing report)
        bench/report.py --only defaults  (the whole styles and default renders, into the existing report)
        bench/report.py --only batch [PHOTO...]  (a 16-photo batch against 16 processes, into the existing report)
+       bench/report.py --only devices [PHOTO]  (one render on one device and on two, into the existing report)
 Extra photos are added to the accuracy table (at 320 pixels wide) and to the gallery's fidelity table (contact
 sheets in out/gallery/; Debian's python3-opencv and python3-skimage). G'MIC (Debian's `gmic`) is timed and
 shown when installed."""
@@ -410,6 +411,44 @@ def batch_section(cli, photos, repetitions):
                       "photos.", "", table(["run", "ms", "images/s", "throughput ratio"], rows)])
 
 
+def devices_section(cli, photos, repetitions):
+    """One 1024x678 render per style on one PoCL device against the same render placed over two (the default
+    placement), median of the render's own time (`--profile` total_ms) over `repetitions` alternating runs."""
+    import cv2  # python3-opencv, installed by ./bootstrap bench
+    log("timing renders on one and two devices ...")
+    source = cv2.imread(photos[0] if photos else os.path.join(ROOT, "examples", "coffee.png"))
+    setups = [("one device: PoCL pthread", "pthread basic", "pthread"),
+              ("pthread + basic (default placement)", "pthread basic", "pthread,basic"),
+              ("two pthread devices (default placement)", "pthread pthread", "0,1")]
+    rows = []
+    with tempfile.TemporaryDirectory() as folder:
+        photo = os.path.join(folder, "photo.png")
+        cv2.imwrite(photo, cv2.resize(source, (1024, 678), interpolation=cv2.INTER_AREA))
+        for style in ["pastel", "pencil", "colored-pencil"]:
+            times = {label: [] for label, _, _ in setups}
+            for repetition in range(repetitions + 1):  # the first round warms the caches
+                for label, pocl, devices in setups:
+                    profile = os.path.join(folder, "profile.json")
+                    subprocess.run([cli, "render", photo, "-o", os.path.join(folder, "out.png"), "--style", style,
+                                    "--device", devices, "--profile", profile], check=True, capture_output=True,
+                                   env=dict(os.environ, POCL_DEVICES=pocl))
+                    with open(profile) as file:
+                        if repetition:
+                            times[label].append(json.load(file)["total_ms"])
+            alone = statistics.median(times[setups[0][0]])
+            for label, _, _ in setups:
+                t = statistics.median(times[label])
+                rows.append([style, label, f"{t:.0f}", f"{alone / t:.2f}"])
+    return "\n".join(["## Devices", "",
+                      f"One 1024x678 render per style, median of {repetitions} alternating runs of the render itself "
+                      "(`--profile` total_ms, decoding and encoding excluded). With two devices the per-pixel stages "
+                      "run on the fastest and the host-heavy ones (union-find, region statistics, the pencil search) "
+                      "on the other, so that one works beside the host while the first runs ETF, paper and the lines; "
+                      "buffers cross through host memory. On this 2-core machine both PoCL devices share the same two "
+                      "cores, so the target is no slowdown, not a speed-up.", "",
+                      table(["style", "devices", "ms", "speed vs one device"], rows)])
+
+
 def replace_section(text, title, section, before):
     """`text` with the section headed `title` replaced by `section` (put before the one headed `before` when
     absent)."""
@@ -438,7 +477,7 @@ def main():
     parser.add_argument("--repetitions", type=int, default=5)
     parser.add_argument("--out", default=os.path.join(ROOT, "bench", "README.md"))
     parser.add_argument("--filter", default="", help="only benchmarks matching this regex")
-    parser.add_argument("--only", choices=["gmic", "fidelity", "defaults", "batch"],
+    parser.add_argument("--only", choices=["gmic", "fidelity", "defaults", "batch", "devices"],
                         help="re-measure one section into the existing report")
     parser.add_argument("photos", nargs="*")
     args = parser.parse_args()
@@ -452,6 +491,11 @@ def main():
     if args.only == "batch":
         with open(args.out) as file:
             text = replace_section(file.read(), "## Batches", batch_section(cli, args.photos, 3), "## Cold and warm start")
+        write_atomically(args.out, text)
+        return
+    if args.only == "devices":
+        with open(args.out) as file:
+            text = replace_section(file.read(), "## Devices", devices_section(cli, args.photos, 3), "## Cold and warm start")
         write_atomically(args.out, text)
         return
     if args.only == "defaults":
@@ -486,7 +530,8 @@ def main():
     fidelity = fidelity_section(cli, [os.path.join(ROOT, "examples", "coffee.png")] + args.photos)
     sections = [limits, styles_section(r), defaults_section(r), fidelity, gmic_section(cli, 3), presets_section(r),
                 filter_section(r), segmentation_section(r), roofline_section(r, gbps, gflops), stages_section(r),
-                scaling_section(r), batch_section(cli, args.photos, 3), cold, accuracy]
+                scaling_section(r), batch_section(cli, args.photos, 3), devices_section(cli, args.photos, 3), cold,
+                accuracy]
     write_atomically(args.out, "\n\n".join(["\n".join(header)] + [s for s in sections if s]) + "\n")
 
 

@@ -187,8 +187,8 @@ AutoRegions analyse_regions(const Placement& placement, std::shared_ptr<const Ra
   Executor analyser(placement);
   RunReport analyse_report;
   const auto features = run_and_read(analyser, analyse, "pixel-features", 8 * small.pixels(), analyse_report);
-  const auto& labels = *analyser.board().get<std::shared_ptr<const std::vector<std::uint32_t>>>("labels");
-  const auto& table = *analyser.board().get<std::shared_ptr<const RegionTable>>("regions");
+  const auto& labels = *analyser.board().get(board::kLabels);
+  const auto& table = *analyser.board().get(board::kRegions);
 
   std::vector<FeatureSums> fine(table.regions.size());
   for (int y = 0; y < small.height; ++y) {

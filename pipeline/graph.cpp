@@ -21,6 +21,22 @@ compute::buffer& StageContext::buffer(const std::string& name) {
   return *found->second;
 }
 
+void StageContext::require_declared(const std::vector<std::string>& declared, const char* key, const char* access) const {
+  if (std::find(declared.begin(), declared.end(), key) == declared.end()) {
+    throw std::logic_error("stage '" + stage_ + "' may not " + access + " blackboard entry '" + key + "' it did not declare");
+  }
+}
+
+compute::buffer StageContext::table(const void* data, std::size_t bytes) {
+  try {
+    compute::buffer created(runtime_.context(), std::max<std::size_t>(bytes, 4));
+    write(created, 0, bytes, data);
+    return created;
+  } catch (const compute::opencl_error& error) {
+    throw_opencl_error(stage_, "clCreateBuffer(table)", error.error_code());
+  }
+}
+
 compute::kernel StageContext::kernel(const std::string& file, const std::string& name, const std::string& options) {
   return runtime_.programs().kernel(file, name, options);
 }
@@ -127,22 +143,28 @@ std::pair<double, const Stage*> Graph::reference_seconds() const {
 
 std::vector<Stage*> Executor::order(const Graph& graph) const {
   const auto& stages = graph.stages();
-  std::map<std::string, std::size_t> producer;
-  for (std::size_t i = 0; i < stages.size(); ++i) {
-    for (const auto& name : stages[i]->outputs()) {
-      if (!producer.emplace(name, i).second) throw std::logic_error("two stages write buffer '" + name + "'");
-    }
-  }
   std::vector<std::set<std::size_t>> needs(stages.size());
-  for (std::size_t i = 0; i < stages.size(); ++i) {
-    for (const auto& name : stages[i]->inputs()) {
-      const auto found = producer.find(name);
-      if (found == producer.end()) {
-        throw std::logic_error("stage '" + stages[i]->name() + "' reads '" + name + "' that no stage writes");
+  // Buffers and blackboard entries alike: one writer each, written before any stage reads them.
+  const auto add_edges = [&](const char* what, const std::vector<std::string>& (Stage::*outputs)() const,
+                             const std::vector<std::string>& (Stage::*inputs)() const) {
+    std::map<std::string, std::size_t> producer;
+    for (std::size_t i = 0; i < stages.size(); ++i) {
+      for (const auto& name : ((*stages[i]).*outputs)()) {
+        if (!producer.emplace(name, i).second) throw std::logic_error(std::string("two stages write ") + what + " '" + name + "'");
       }
-      needs[i].insert(found->second);
     }
-  }
+    for (std::size_t i = 0; i < stages.size(); ++i) {
+      for (const auto& name : ((*stages[i]).*inputs)()) {
+        const auto found = producer.find(name);
+        if (found == producer.end()) {
+          throw std::logic_error("stage '" + stages[i]->name() + "' reads " + what + " '" + name + "' that no stage writes");
+        }
+        needs[i].insert(found->second);
+      }
+    }
+  };
+  add_edges("buffer", &Stage::outputs, &Stage::inputs);
+  add_edges("blackboard entry", &Stage::board_outputs, &Stage::board_inputs);
   // Kahn's algorithm, always taking the earliest-added ready stage, so the order is stable.
   std::vector<Stage*> ordered;
   std::vector<bool> done(stages.size(), false);
@@ -286,7 +308,7 @@ RunReport Executor::run(Graph& graph) {
       live.home = device;
       buffers[spec.name] = &live.copies.emplace(device, Copy{pooled.buffer, {}, {}}).first->second.buffer;
     }
-    StageContext context(*devices[device], board_, stage.name(), std::move(buffers), std::move(wait_for));
+    StageContext context(*devices[device], board_, stage, std::move(buffers), std::move(wait_for));
     try {
       stage.run(context);
       devices[device]->queue().flush();

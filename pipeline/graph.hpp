@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "host/device.hpp"
+#include "pipeline/board_keys.hpp"
 #include "pipeline/placement.hpp"
 
 namespace pastel {
@@ -33,18 +34,19 @@ struct BufferSpec {
 
 using ParameterList = std::vector<std::pair<std::string, std::string>>;
 
-// Host-side values one stage hands to later ones (the region table, the dart count): small things that
-// decide the size of later buffers, never pixel data.
+// Host-side values one stage hands to later ones (board_keys.hpp): counts that decide the size of later
+// buffers, the region table, and the host copies of results host stages work on (the labels); never a
+// device buffer.
 class Blackboard {
  public:
   template <class T>
-  void put(const std::string& key, T value) {
-    values_[key] = std::move(value);
+  void put(const BoardKey<T>& key, T value) {
+    values_[key.name] = std::move(value);
   }
   template <class T>
-  const T& get(const std::string& key) const {
-    const auto found = values_.find(key);
-    if (found == values_.end()) throw std::logic_error("blackboard has no '" + key + "'");
+  const T& get(const BoardKey<T>& key) const {
+    const auto found = values_.find(key.name);
+    if (found == values_.end()) throw std::logic_error(std::string("blackboard has no '") + key.name + "'");
     return std::any_cast<const T&>(found->second);
   }
 
@@ -63,6 +65,9 @@ class Stage {
   const std::string& name() const { return name_; }
   const std::vector<std::string>& inputs() const { return inputs_; }
   const std::vector<std::string>& outputs() const { return outputs_; }
+  // The blackboard entries the stage gets (in specs or run) and puts.
+  const std::vector<std::string>& board_inputs() const { return board_inputs_; }
+  const std::vector<std::string>& board_outputs() const { return board_outputs_; }
   // One spec per output, asked just before the stage runs: sizes may depend on what earlier stages put on
   // the blackboard (how many regions, how many darts).
   virtual std::vector<BufferSpec> specs(const Blackboard& board) const = 0;
@@ -85,12 +90,22 @@ class Stage {
   // For stages whose outputs are only known as they are configured (the tests' host buffers).
   void add_output(const std::string& name) { outputs_.push_back(name); }
   void hold_only(const std::string& input) { held_.push_back(input); }
+  template <class T>
+  void reads(const BoardKey<T>& key) {
+    board_inputs_.push_back(key.name);
+  }
+  template <class T>
+  void writes(const BoardKey<T>& key) {
+    board_outputs_.push_back(key.name);
+  }
 
  private:
   std::string name_;
   std::vector<std::string> inputs_;
   std::vector<std::string> outputs_;
   std::vector<std::string> held_;
+  std::vector<std::string> board_inputs_;
+  std::vector<std::string> board_outputs_;
 };
 
 // Everything a stage enqueues goes through its context, which orders it: the stage's first command waits
@@ -98,17 +113,30 @@ class Stage {
 // for the one before. No command relies on the queue being in order.
 class StageContext {
  public:
-  StageContext(Runtime& runtime, Blackboard& board, std::string stage, std::map<std::string, compute::buffer*> buffers,
+  StageContext(Runtime& runtime, Blackboard& board, const Stage& stage, std::map<std::string, compute::buffer*> buffers,
                std::vector<compute::event> wait_for)
       : runtime_(runtime),
         board_(board),
-        stage_(std::move(stage)),
+        declared_(stage),
+        stage_(stage.name()),
         buffers_(std::move(buffers)),
         wait_for_(std::move(wait_for)) {}
 
   compute::buffer& buffer(const std::string& name);
-  Runtime& runtime() { return runtime_; }
-  Blackboard& board() { return board_; }
+  // A small read-only table (weights) in the stage's device memory, written before the stage's next command;
+  // it lives as long as a kernel holds it.
+  compute::buffer table(const void* data, std::size_t bytes);
+  // The blackboard, for the entries the stage declared.
+  template <class T>
+  const T& get(const BoardKey<T>& key) const {
+    require_declared(declared_.board_inputs(), key.name, "get");
+    return board_.get(key);
+  }
+  template <class T>
+  void put(const BoardKey<T>& key, T value) {
+    require_declared(declared_.board_outputs(), key.name, "put");
+    board_.put(key, std::move(value));
+  }
   const std::string& stage() const { return stage_; }
 
   compute::kernel kernel(const std::string& file, const std::string& name, const std::string& options = "");
@@ -133,6 +161,7 @@ class StageContext {
   const std::vector<HostSpan>& host_spans() const { return host_spans_; }
 
  private:
+  void require_declared(const std::vector<std::string>& declared, const char* key, const char* access) const;
   // What the next command waits for: the stage's previous command, or before the first the stage's inputs.
   compute::wait_list next_waits() const;
   void record(const compute::event& event, const std::string& label);
@@ -142,6 +171,7 @@ class StageContext {
 
   Runtime& runtime_;
   Blackboard& board_;
+  const Stage& declared_;
   std::string stage_;
   std::map<std::string, compute::buffer*> buffers_;
   std::vector<compute::event> wait_for_;

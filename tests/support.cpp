@@ -47,7 +47,7 @@ void HostBuffers::run(StageContext& context) {
     if (entry.bytes.empty()) continue;
     context.write(context.buffer(entry.name), 0, entry.bytes.size(), entry.bytes.data());
   }
-  for (const auto& put : board_values_) put(context.board());
+  for (const auto& put : board_values_) put(context);
 }
 
 Executor run_all(Graph& graph) {

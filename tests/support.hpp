@@ -51,8 +51,9 @@ class HostBuffers : public Stage {
     return *this;
   }
   template <class T>
-  HostBuffers& put(const std::string& key, T value) {
-    board_values_.push_back([key, value](Blackboard& board) { board.put(key, value); });
+  HostBuffers& put(const BoardKey<T>& key, T value) {
+    writes(key);
+    board_values_.push_back([key, value](StageContext& context) { context.put(key, value); });
     return *this;
   }
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
@@ -64,7 +65,7 @@ class HostBuffers : public Stage {
     std::vector<unsigned char> bytes;
   };
   std::vector<Entry> buffers_;
-  std::vector<std::function<void(Blackboard&)>> board_values_;
+  std::vector<std::function<void(StageContext&)>> board_values_;
 };
 
 template <class T>

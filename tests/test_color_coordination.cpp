@@ -24,7 +24,7 @@ Coordinated coordinate(const std::array<float, 3>& c, std::size_t darts, ColorCo
     for (int ch = 0; ch < 3; ++ch) rgb[4 * k + ch] = c[ch];
   }
   Graph graph;
-  graph.emplace<HostBuffers>().add("dart-ids", ids).add("dart-shape", shape).add("rgb", rgb).put("dart_count", static_cast<std::uint32_t>(darts));
+  graph.emplace<HostBuffers>().add("dart-ids", ids).add("dart-shape", shape).add("rgb", rgb).put(board::kDartCount, static_cast<std::uint32_t>(darts));
   graph.emplace<ColorCoordinationStage>(size, layers, options, seed);
   auto executor = run_all(graph);
   return {read<float>(executor, "dart-color")};

@@ -212,11 +212,11 @@ PencilPair oracle_search(const std::vector<WeightedColor>& colors, const Palette
 std::vector<PencilPair> search(const ImageSize& size, const std::vector<float>& rgb, const std::vector<std::uint32_t>& labels,
                                int regions, const Palette& palette, const ColorSearchOptions& options) {
   Graph graph;
-  graph.emplace<HostBuffers>().add("rgb", rgb).add("labels", labels).put("region_count", static_cast<std::uint32_t>(regions))
-      .put("labels", std::shared_ptr<const std::vector<std::uint32_t>>(std::make_shared<std::vector<std::uint32_t>>(labels)));
+  graph.emplace<HostBuffers>().add("rgb", rgb).add("labels", labels).put(board::kRegionCount, static_cast<std::uint32_t>(regions))
+      .put(board::kLabels, HostLabels(std::make_shared<std::vector<std::uint32_t>>(labels)));
   graph.emplace<ColorSearchStage>(size, palette, options);
   auto executor = run_all(graph);
-  return *executor.board().get<std::shared_ptr<const std::vector<PencilPair>>>("pencil_pairs");
+  return *executor.board().get(board::kPencilPairs);
 }
 
 km::pastel_vec3 xyz_of_pixel(const std::vector<float>& rgb, std::size_t i) {
@@ -442,7 +442,7 @@ TEST(KmComposite, BlendsNeighbouringRegionsPencilsAndFollowsTheFormulas) {
     options.density_is_thickness = thickness;
     Graph graph;
     graph.emplace<HostBuffers>().add("lic-bottom", lic_bottom).add("lic-top", lic_top).add("paper", paper).add("labels", labels)
-        .add("pencil-pairs", std::vector<float>(16)).put("region_count", std::uint32_t{4}).put("pencil_pairs", std::shared_ptr<const std::vector<PencilPair>>(pairs));
+        .add("pencil-pairs", std::vector<float>(16)).put(board::kRegionCount, std::uint32_t{4}).put(board::kPencilPairs, std::shared_ptr<const std::vector<PencilPair>>(pairs));
     graph.emplace<KmCompositeStage>(size, palette, options);
     auto executor = run_all(graph);
     const auto picture = read<float>(executor, "picture");
@@ -550,11 +550,11 @@ TEST(ColorSearch, KeepsTheUsersPairWhereTheRegionMapNamesOne) {
   options.region_map = map;
   options.allowed_by_row = {{}, {4, 0}};  // row 1: scarlet and lemon yellow, whatever the colours
   Graph graph;
-  graph.emplace<HostBuffers>().add("rgb", rgb).add("labels", labels).put("region_count", std::uint32_t{2})
-      .put("labels", std::shared_ptr<const std::vector<std::uint32_t>>(std::make_shared<std::vector<std::uint32_t>>(labels)));
+  graph.emplace<HostBuffers>().add("rgb", rgb).add("labels", labels).put(board::kRegionCount, std::uint32_t{2})
+      .put(board::kLabels, HostLabels(std::make_shared<std::vector<std::uint32_t>>(labels)));
   graph.emplace<ColorSearchStage>(size, palette, options);
   auto executor = run_all(graph);
-  const auto& pairs = *executor.board().get<std::shared_ptr<const std::vector<PencilPair>>>("pencil_pairs");
+  const auto& pairs = *executor.board().get(board::kPencilPairs);
   const std::set<int> chosen{pairs[1].bottom, pairs[1].top};
   EXPECT_EQ(chosen, (std::set<int>{0, 4}));
 }

@@ -84,7 +84,7 @@ Selection select(ImageSize size, const std::vector<StrokeParams>& strokes, const
   graph.emplace<StrokeParametersStage>(size, rows, std::make_shared<const std::vector<unsigned char>>(map));
   graph.emplace<DartsStage>(size, selection.grid, seed);
   auto executor = run_all(graph);
-  const auto count = executor.board().get<std::uint32_t>("dart_count");
+  const auto count = executor.board().get(board::kDartCount);
   selection.ids = read<std::uint32_t>(executor, "dart-ids");
   selection.ids.resize(count);
   selection.ranges = read<std::uint32_t>(executor, "cell-ranges");
@@ -184,7 +184,7 @@ TEST(Darts, ShapesTakeCentreDirectionJitterAndSizeFromTheirRegion) {
   graph.emplace<DartsStage>(size, grid, fresh.seed());
   graph.emplace<DartShapesStage>(size, grid, fresh.seed(), jitter);
   auto executor = run_all(graph);
-  const auto count = executor.board().get<std::uint32_t>("dart_count");
+  const auto count = executor.board().get(board::kDartCount);
   const auto ids = read<std::uint32_t>(executor, "dart-ids");
   const auto shape = read<float>(executor, "dart-shape");
   const auto extent = read<float>(executor, "dart-size");

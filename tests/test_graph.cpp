@@ -1,6 +1,4 @@
 // The stage graph: ordering, validation, buffer reuse by lifetime, per-stage timing.
-#include <boost/compute/program.hpp>
-
 #include "host/error.hpp"
 #include "tests/support.hpp"
 
@@ -63,15 +61,7 @@ class SlowCopy : public Stage {
       : Stage("slow-copy", {in}, {out}), in_(std::move(in)), out_(std::move(out)), n_(n), spin_(spin) {}
   std::vector<BufferSpec> specs(const Blackboard&) const override { return {{out_, n_ * sizeof(float)}}; }
   void run(StageContext& context) override {
-    static const char* source = R"(
-      __kernel void slow_copy(__global const float* in, __global float* out, int spin) {
-        const int i = get_global_id(0);
-        float chain = 0.0f;
-        for (int k = 0; k < spin; ++k) chain = chain * 0.999f + 1e-7f;
-        out[i] = in[i] + (chain > 1e30f ? 1.0f : 0.0f);
-      })";
-    auto program = compute::program::build_with_source(source, context.runtime().context());
-    auto kernel = program.create_kernel("slow_copy");
+    auto kernel = context.kernel("limits.cl", "slow_copy");
     kernel.set_args(context.buffer(in_), context.buffer(out_), spin_);
     context.launch(kernel, n_);
   }
@@ -115,6 +105,75 @@ TEST(Graph, ARecycledBufferIsNotWrittenWhileItsLastReaderRuns) {
     for (std::size_t i = 0; i < n; ++i) ASSERT_EQ(copy[i], 1.0f) << "item " << i << " trial " << trial;
     const auto recycled = executor.read<float>("recycled", n);
     for (std::size_t i = 0; i < n; ++i) ASSERT_EQ(recycled[i], 7.0f) << "item " << i;
+  }
+}
+
+// Counts its input's floats onto the blackboard, or reads that count back into `out` (with `declare` false,
+// without declaring the entry).
+class CountOnBoard : public Stage {
+ public:
+  enum class Role { Put, Get };
+  CountOnBoard(Role role, std::string buffer, bool declare = true)
+      : Stage(role == Role::Put ? "count-put" : "count-get", role == Role::Put ? std::vector<std::string>{buffer} : std::vector<std::string>{},
+              role == Role::Get ? std::vector<std::string>{buffer} : std::vector<std::string>{}),
+        role_(role),
+        buffer_(std::move(buffer)) {
+    if (!declare) return;
+    if (role == Role::Put) writes(board::kDartCount);
+    if (role == Role::Get) reads(board::kDartCount);
+  }
+  std::vector<BufferSpec> specs(const Blackboard& board) const override {
+    if (role_ == Role::Put) return {};
+    return {{buffer_, board.get(board::kDartCount) * sizeof(float)}};
+  }
+  void run(StageContext& context) override {
+    if (role_ == Role::Put) {
+      context.put(board::kDartCount, static_cast<std::uint32_t>(context.buffer(buffer_).size() / sizeof(float)));
+    } else {
+      const std::vector<float> ones(context.get(board::kDartCount), 1.0f);
+      context.write(context.buffer(buffer_), 0, ones.size() * sizeof(float), ones.data());
+    }
+  }
+
+ private:
+  Role role_;
+  std::string buffer_;
+};
+
+TEST(Graph, OrdersStagesByTheBlackboardEntriesTheyDeclareAndRefusesUndeclaredOnes) {
+  Fresh fresh;
+  const auto n = static_cast<std::size_t>(fresh.integer(1, 5000));
+  {
+    // The reader is added first; only the blackboard edge puts it after the writer.
+    Graph graph;
+    graph.emplace<CountOnBoard>(CountOnBoard::Role::Get, "copy");
+    graph.emplace<CountOnBoard>(CountOnBoard::Role::Put, "source");
+    graph.emplace<HostBuffers>().add("source", std::vector<float>(n, 2.0f));
+    graph.keep("copy");
+    Executor executor(runtime());
+    const auto report = executor.run(graph);
+    EXPECT_EQ(report.stages.back().name, "count-get");
+    EXPECT_EQ(read<float>(executor, "copy"), std::vector<float>(n, 1.0f));
+  }
+  {
+    Graph graph;
+    graph.emplace<CountOnBoard>(CountOnBoard::Role::Get, "copy");
+    Executor executor(runtime());
+    EXPECT_THROW(executor.run(graph), std::logic_error);  // no stage writes the entry
+  }
+  {
+    Graph graph;
+    graph.emplace<HostBuffers>().add("source", std::vector<float>(n, 2.0f));
+    graph.emplace<CountOnBoard>(CountOnBoard::Role::Put, "source", false);
+    Executor executor(runtime());
+    EXPECT_THROW(executor.run(graph), std::logic_error);  // put without declaring it
+  }
+  {
+    Graph graph;
+    graph.emplace<CountOnBoard>(CountOnBoard::Role::Put, "source");
+    graph.emplace<HostBuffers>().add("source", std::vector<float>(n, 2.0f)).put(board::kDartCount, std::uint32_t{3});
+    Executor executor(runtime());
+    EXPECT_THROW(executor.run(graph), std::logic_error);  // two writers
   }
 }
 

@@ -289,7 +289,7 @@ TEST(PencilStyle, OrientationRulePicksTheRegionMeanExactlyBelowTheThreshold) {
     StyleOptions options;
     options.pencil.flat_threshold = 0.0f;  // Sun & Huang's rule as the paper has it
     render(runtime(), style, image, options, &executor);
-    const auto& table = *executor.board().get<std::shared_ptr<const RegionTable>>("regions");
+    const auto& table = *executor.board().get(board::kRegions);
     const auto labels = read<std::uint32_t>(executor, "labels");
     const auto direction = read<float>(executor, "direction");
     const auto own = read<float>(executor, "etf");
@@ -331,7 +331,7 @@ TEST(PencilStyle, FlatPixelsOfTexturedRegionsTakeTheRegionsDirection) {
   executor.keep_everything(true);
   StyleOptions options;
   render(runtime(), Style::Pencil, image, options, &executor);
-  const auto& table = *executor.board().get<std::shared_ptr<const RegionTable>>("regions");
+  const auto& table = *executor.board().get(board::kRegions);
   const auto labels = read<std::uint32_t>(executor, "labels");
   const auto direction = read<float>(executor, "direction");
   const auto own = read<float>(executor, "etf");
@@ -464,7 +464,7 @@ TEST(CharcoalStyle, DepositsMonochromeDarkerPigmentOnOneLayer) {
   render(runtime(), Style::Charcoal, image, options, &executor);
   EXPECT_EQ(executor.spec("noise").planes, 1);
   const auto colours = read<float>(executor, "dart-color");
-  const auto count = executor.board().get<std::uint32_t>("dart_count");
+  const auto count = executor.board().get(board::kDartCount);
   ASSERT_GT(count, 0u);
   for (std::uint32_t k = 0; k < count; ++k) {
     ASSERT_EQ(colours[4 * k], colours[4 * k + 1]);

@@ -54,8 +54,8 @@ SegmentRun run_segmentation(const std::vector<float>& rgba, ImageSize size, cons
   run.sorted_ids = read<std::uint32_t>(executor, "sorted-ids");
   run.labels = read<std::uint32_t>(executor, "labels");
   run.boundaries = read<unsigned char>(executor, "boundaries");
-  run.regions = executor.board().get<std::uint32_t>("region_count");
-  run.table = executor.board().get<std::shared_ptr<const RegionTable>>("regions");
+  run.regions = executor.board().get(board::kRegionCount);
+  run.table = executor.board().get(board::kRegions);
   return run;
 }
 
@@ -125,7 +125,7 @@ TEST(Segmentation, ReducedIsTheOracleOnTheReducedPhotoCarriedBack) {
     const auto want = oracle::felzenszwalb(blurred, small, options.k / area,
                                            std::max(1, static_cast<int>(std::lround(static_cast<float>(options.min_size) / area))),
                                            options.key_scale);
-    EXPECT_EQ(executor.board().get<std::uint32_t>("region_count"), want.regions);
+    EXPECT_EQ(executor.board().get(board::kRegionCount), want.regions);
     for (int y = 0; y < size.height; ++y)
       for (int x = 0; x < size.width; ++x)
         ASSERT_EQ(labels[static_cast<std::size_t>(y) * size.width + x],

@@ -119,7 +119,7 @@ TEST(PastelStyle, RegionMapSelectsEachRegionsPreset) {
   render(runtime(), Style::Pastel, image, options, &executor);
   EXPECT_EQ(read<unsigned char>(executor, "param-labels"), *map);
   // Tiny skin darts (2 x 1) on the right are many more than building darts (35 x 3) on the left.
-  const auto count = executor.board().get<std::uint32_t>("dart_count");
+  const auto count = executor.board().get(board::kDartCount);
   const auto shapes = read<float>(executor, "dart-shape");
   std::size_t right = 0;
   for (std::uint32_t k = 0; k < count; ++k) right += shapes[4 * k] >= 40.0f;

@@ -28,7 +28,7 @@ std::size_t chunk_regions(std::size_t candidates_per_launch, std::size_t per_reg
 }  // namespace
 
 std::vector<BufferSpec> ColorSearchStage::specs(const Blackboard& board) const {
-  const std::size_t regions = board.get<std::uint32_t>("region_count");
+  const std::size_t regions = board.get(board::kRegionCount);
   const std::size_t colours = palette_.pencils.size();
   const std::size_t per_region = colours * colours * options_.transparencies.size();
   const std::size_t candidates = std::min(regions, chunk_regions(options_.candidates_per_launch, per_region)) * per_region;
@@ -57,8 +57,8 @@ void ColorSearchStage::refuse_work_beyond_bound(std::size_t regions, std::size_t
 }
 
 void ColorSearchStage::run(StageContext& context) {
-  const auto regions = context.board().get<std::uint32_t>("region_count");
-  const auto& labels = *context.board().get<std::shared_ptr<const std::vector<std::uint32_t>>>("labels");
+  const auto regions = context.get(board::kRegionCount);
+  const auto& labels = *context.get(board::kLabels);
   const auto rgb = download<float>(context, "rgb", 4 * size_.pixels());
   const int colours = static_cast<int>(palette_.pencils.size());
   const int transparencies = static_cast<int>(options_.transparencies.size());
@@ -202,7 +202,7 @@ void ColorSearchStage::run(StageContext& context) {
   });
   upload(context, "pencil-pairs", pair_table);
   upload(context, "pencil-gamuts", gamut_table);
-  context.board().put("pencil_pairs", std::shared_ptr<const std::vector<PencilPair>>(pairs));
+  context.put(board::kPencilPairs, std::shared_ptr<const std::vector<PencilPair>>(pairs));
 }
 
 std::vector<BufferSpec> PencilDensitiesStage::specs(const Blackboard&) const {
@@ -218,14 +218,14 @@ void PencilDensitiesStage::run(StageContext& context) {
 }
 
 std::vector<BufferSpec> KmCompositeStage::specs(const Blackboard& board) const {
-  const std::size_t regions = board.get<std::uint32_t>("region_count");
+  const std::size_t regions = board.get(board::kRegionCount);
   return {image_buffer(target_, size_, sizeof(float) * 4, View::Rgba),
           {"pencil-primaries", regions * 4 * sizeof(float) * 4},
           {"pencil-pigments", regions * 4 * sizeof(float) * 4}};
 }
 
 void KmCompositeStage::run(StageContext& context) {
-  const auto& pairs = *context.board().get<std::shared_ptr<const std::vector<PencilPair>>>("pencil_pairs");
+  const auto& pairs = *context.get(board::kPencilPairs);
   std::vector<float> primaries, pigments;
   context.host_work([&] {
     const auto& c = options_.paper_color;

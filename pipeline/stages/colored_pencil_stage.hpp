@@ -51,7 +51,11 @@ class ColorSearchStage : public Stage {
                "pencil-gamuts"}),
         size_(size),
         palette_(std::move(palette)),
-        options_(std::move(options)) {}
+        options_(std::move(options)) {
+    reads(board::kRegionCount);
+    reads(board::kLabels);
+    writes(board::kPencilPairs);
+  }
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
   Affinity affinity() const override { return Affinity::Host; }
   ParameterList parameters() const override;
@@ -100,7 +104,10 @@ class KmCompositeStage : public Stage {
         size_(size),
         palette_(std::move(palette)),
         options_(options),
-        target_(std::move(target)) {}
+        target_(std::move(target)) {
+    reads(board::kRegionCount);
+    reads(board::kPencilPairs);
+  }
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
   void run(StageContext& context) override;
 

@@ -59,7 +59,7 @@ void DartsStage::run(StageContext& context) {
   exclusive_scan(context, keep, slots, context.buffer("dart-scan-totals"), total + 1);
   cl_uint count = 0;
   context.read(slots, total * sizeof(cl_uint), sizeof(cl_uint), &count);
-  context.board().put("dart_count", static_cast<std::uint32_t>(count));
+  context.put(board::kDartCount, static_cast<std::uint32_t>(count));
 
   auto compact = context.kernel("darts.cl", "compact_darts", grid_.defines());
   compact.set_args(keep, slots, context.buffer("dart-ids"));

@@ -18,7 +18,9 @@ class DartsStage : public Stage {
                "dart-ids", "cell-ranges"}),
         size_(size),
         grid_(grid),
-        seed_(seed) {}
+        seed_(seed) {
+    writes(board::kDartCount);
+  }
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
   ParameterList parameters() const override;
   void run(StageContext& context) override;

@@ -40,7 +40,8 @@ ParameterList LinesStage::parameters() const {
 
 void LinesStage::run(StageContext& context) {
   int reach = 0;
-  const auto across_weights = upload_table(context, dog_weights(options_.sigma_c, options_.rho, &reach));
+  const auto weights = dog_weights(options_.sigma_c, options_.rho, &reach);
+  const auto across_weights = context.table(weights.data(), weights.size() * sizeof(float));
   const auto width = static_cast<std::size_t>(size_.width), height = static_cast<std::size_t>(size_.height);
   auto across = context.kernel("lines.cl", "dog_across");
   across.set_args(context.buffer("luma"), context.buffer("etf"), size_.width, size_.height, across_weights, reach,

@@ -5,7 +5,7 @@
 namespace pastel {
 
 namespace {
-std::size_t dart_count(const Blackboard& board) { return board.get<std::uint32_t>("dart_count"); }
+std::size_t dart_count(const Blackboard& board) { return board.get(board::kDartCount); }
 
 // Per dart a pixel looks at, candidates counted (--density 8 at 1.5 MP: 2.2e9, 0.41 s).
 constexpr double kSecondsPerVisitedDart = 1.9e-10;
@@ -23,7 +23,7 @@ std::vector<BufferSpec> DartShapesStage::specs(const Blackboard& board) const {
 }
 
 void DartShapesStage::run(StageContext& context) {
-  const auto count = static_cast<cl_uint>(dart_count(context.board()));
+  const auto count = static_cast<cl_uint>(context.get(board::kDartCount));
   auto kernel = context.kernel("darts.cl", "dart_shapes", grid_.defines());
   kernel.set_args(context.buffer("dart-ids"), count, context.buffer("dart-positions"),
                   static_cast<cl_uint>(grid_.layout.per_tile),
@@ -45,7 +45,7 @@ ParameterList ColorCoordinationStage::parameters() const {
 }
 
 void ColorCoordinationStage::run(StageContext& context) {
-  const auto count = static_cast<cl_uint>(dart_count(context.board()));
+  const auto count = static_cast<cl_uint>(context.get(board::kDartCount));
   std::string defines = "-DLAYERS=" + std::to_string(layers_);
   if (options_.darker) defines += " -DDARKER";
   if (!options_.saturated_on_top) defines += " -DSATURATED_BELOW";

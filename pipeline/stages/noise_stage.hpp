@@ -16,7 +16,9 @@ class DartShapesStage : public Stage {
         size_(size),
         grid_(grid),
         seed_(seed),
-        jitter_(jitter_radians) {}
+        jitter_(jitter_radians) {
+    reads(board::kDartCount);
+  }
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
   void run(StageContext& context) override;
 
@@ -42,7 +44,9 @@ class ColorCoordinationStage : public Stage {
         size_(size),
         layers_(layers),
         options_(options),
-        seed_(seed) {}
+        seed_(seed) {
+    reads(board::kDartCount);
+  }
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
   ParameterList parameters() const override;
   void run(StageContext& context) override;

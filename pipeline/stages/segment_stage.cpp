@@ -79,7 +79,7 @@ void SegmentSortStage::run(StageContext& context) {
   for (auto [buffer, host] : {std::pair{keys_in, &sorted->keys}, std::pair{ids_in, &sorted->ids}}) {
     sorted->reads.push_back(context.read_async(*buffer, 0, count * sizeof(std::uint32_t), host->data()));
   }
-  context.board().put("sorted-edges", sorted);
+  context.put(board::kSortedEdges, sorted);
 }
 
 std::vector<BufferSpec> SegmentUnionFindStage::specs(const Blackboard&) const {
@@ -87,7 +87,7 @@ std::vector<BufferSpec> SegmentUnionFindStage::specs(const Blackboard&) const {
 }
 
 void SegmentUnionFindStage::run(StageContext& context) {
-  const auto sorted = context.board().get<std::shared_ptr<SortedEdges>>("sorted-edges");
+  const auto sorted = context.get(board::kSortedEdges);
   try {
     for (auto& read : sorted->reads) read.wait();
   } catch (const compute::opencl_error& error) {
@@ -100,8 +100,8 @@ void SegmentUnionFindStage::run(StageContext& context) {
   context.host_work(
       [&] { *labels = felzenszwalb_from_sorted_edges(keys, ids, size_.width, size_.height, options_, &region_count); });
   upload(context, labels_, *labels);
-  context.board().put("region_count", region_count);
-  context.board().put(labels_, std::shared_ptr<const std::vector<std::uint32_t>>(labels));
+  context.put(board::kRegionCount, region_count);
+  context.put(labels_ == "labels" ? board::kLabels : board::kReducedLabels, HostLabels(labels));
 }
 
 std::vector<BufferSpec> SegmentExpandStage::specs(const Blackboard&) const {
@@ -109,7 +109,7 @@ std::vector<BufferSpec> SegmentExpandStage::specs(const Blackboard&) const {
 }
 
 void SegmentExpandStage::run(StageContext& context) {
-  const auto& small = *context.board().get<std::shared_ptr<const std::vector<std::uint32_t>>>("segment-labels");
+  const auto& small = *context.get(board::kReducedLabels);
   auto labels = std::make_shared<std::vector<std::uint32_t>>(size_.pixels());
   context.host_work([&] {
     for (int y = 0; y < size_.height; ++y)
@@ -118,11 +118,11 @@ void SegmentExpandStage::run(StageContext& context) {
             small[static_cast<std::size_t>(y / factor_) * small_.width + x / factor_];
   });
   upload(context, "labels", *labels);
-  context.board().put("labels", std::shared_ptr<const std::vector<std::uint32_t>>(labels));
+  context.put(board::kLabels, HostLabels(labels));
 }
 
 std::vector<BufferSpec> SegmentRegionsStage::specs(const Blackboard& board) const {
-  const auto regions = board.get<std::uint32_t>("region_count");
+  const auto regions = board.get(board::kRegionCount);
   return {{"region-color", regions * sizeof(float) * 4},
           {"region-flow", regions * sizeof(float) * 4},
           image_buffer("boundaries", size_, 1, View::Mask)};
@@ -133,8 +133,8 @@ void SegmentRegionsStage::run(StageContext& context) {
   boundary.set_args(context.buffer("labels"), size_.width, size_.height, context.buffer("boundaries"));
   context.launch(boundary, static_cast<std::size_t>(size_.width), static_cast<std::size_t>(size_.height));
 
-  const auto region_count = context.board().get<std::uint32_t>("region_count");
-  const auto& labels = *context.board().get<std::shared_ptr<const std::vector<std::uint32_t>>>("labels");
+  const auto region_count = context.get(board::kRegionCount);
+  const auto& labels = *context.get(board::kLabels);
   const auto rgb = download<float>(context, "rgb", 4 * size_.pixels());
   const auto luma = download<float>(context, "luma", size_.pixels());
   const auto gradient = download<float>(context, "gradient", 2 * size_.pixels());
@@ -158,7 +158,7 @@ void SegmentRegionsStage::run(StageContext& context) {
   });
   upload(context, "region-color", color);
   upload(context, "region-flow", flow);
-  context.board().put("regions", std::shared_ptr<const RegionTable>(table));
+  context.put(board::kRegions, std::shared_ptr<const RegionTable>(table));
 }
 
 }  // namespace pastel

@@ -58,7 +58,9 @@ class SegmentSortStage : public Stage {
   explicit SegmentSortStage(ImageSize size)
       : Stage("segment-sort", {"edge-keys", "edge-ids"},
               {"sorted-keys", "sorted-ids", "sort-scratch-keys", "sort-scratch-ids", "sort-histogram"}),
-        size_(size) {}
+        size_(size) {
+    writes(board::kSortedEdges);
+  }
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
   void run(StageContext& context) override;
 
@@ -76,6 +78,9 @@ class SegmentUnionFindStage : public Stage {
       : Stage("segment-union-find", {"sorted-keys", "sorted-ids"}, {labels}), size_(size), options_(options), labels_(labels) {
     hold_only("sorted-keys");
     hold_only("sorted-ids");
+    reads(board::kSortedEdges);
+    writes(board::kRegionCount);
+    writes(labels == "labels" ? board::kLabels : board::kReducedLabels);
   }
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
   Affinity affinity() const override { return Affinity::Host; }
@@ -97,6 +102,8 @@ class SegmentExpandStage : public Stage {
   SegmentExpandStage(ImageSize small, ImageSize size, int factor)
       : Stage("segment-expand", {"segment-labels"}, {"labels"}), small_(small), size_(size), factor_(factor) {
     hold_only("segment-labels");
+    reads(board::kReducedLabels);
+    writes(board::kLabels);
   }
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
   Affinity affinity() const override { return Affinity::Host; }
@@ -114,7 +121,11 @@ class SegmentRegionsStage : public Stage {
   SegmentRegionsStage(ImageSize size, SegmentOptions options)
       : Stage("segment-regions", {"labels", "rgb", "luma", "gradient"}, {"region-color", "region-flow", "boundaries"}),
         size_(size),
-        options_(options) {}
+        options_(options) {
+    reads(board::kRegionCount);
+    reads(board::kLabels);
+    writes(board::kRegions);
+  }
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
   Affinity affinity() const override { return Affinity::Host; }
   void run(StageContext& context) override;

@@ -42,16 +42,10 @@ void exclusive_scan(StageContext& context, compute::buffer& values, compute::buf
   context.launch(add_offsets, count);
 }
 
-compute::buffer upload_table(StageContext& context, const std::vector<float>& values) {
-  compute::buffer buffer(context.runtime().context(), values.size() * sizeof(float));
-  context.write(buffer, 0, values.size() * sizeof(float), values.data());
-  return buffer;
-}
-
 void gaussian_blur(StageContext& context, compute::buffer& source, compute::buffer& scratch, compute::buffer& target,
                    ImageSize size, float sigma, const std::string& pixel_type) {
   const auto weights = gaussian_weights(sigma);
-  const auto weight_buffer = upload_table(context, weights);
+  const auto weight_buffer = context.table(weights.data(), weights.size() * sizeof(float));
   const int radius = gaussian_radius(sigma);
   const std::string options = "-DPIXEL=" + pixel_type;
   auto pass = context.kernel("gradient.cl", "blur_pass", options);

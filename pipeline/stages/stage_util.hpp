@@ -29,9 +29,6 @@ std::vector<T> download(StageContext& context, const std::string& buffer, std::s
   return values;
 }
 
-// A small read-only table for a kernel argument (weights), written before the stage's next command.
-compute::buffer upload_table(StageContext& context, const std::vector<float>& values);
-
 // `value` to `digits` significant digits, for messages ("1.3e+11", "0.063").
 std::string rounded(double value, int digits);
 
