@@ -123,6 +123,12 @@ int list_palettes_command() {
   return 0;
 }
 
+std::string style_help() {
+  std::string help = "the drawing to make:";
+  for (const auto& def : style_registry()) help += std::string("\n  ") + def.name + ": " + def.summary;
+  return help;
+}
+
 // The devices of --device, each with its context, queue and programs, and where each stage runs on them.
 struct Devices {
   std::vector<std::unique_ptr<Runtime>> runtimes;
@@ -276,30 +282,30 @@ void apply_pencil_arguments(const RenderArguments& args, Style style, StyleOptio
 
 // The options only some styles read: naming one for another style would be silently ignored.
 void refuse_options_the_style_ignores(const RenderArguments& args, Style style) {
-  using S = Style;
-  const std::vector<Style> strokes{S::Pastel, S::Charcoal}, pencils{S::Pencil, S::PencilClassic}, colored{S::ColoredPencil};
-  const auto with = [](std::vector<Style> a, const std::vector<Style>& b) { return a.insert(a.end(), b.begin(), b.end()), a; };
-  const std::vector<std::pair<std::vector<std::string>, std::vector<Style>>> table{
+  using P = OptionPart;
+  // Which part of the options each flag sets; the registry says which styles read that part.
+  const std::vector<std::pair<std::vector<std::string>, OptionPart>> table{
       {{"--stroke-scale", "--detail", "--save-regions", "--length", "--width", "--along", "--across", "--tau", "--density",
         "--etf-radius", "--etf-iterations", "--coordination", "--jitter", "--intensity-sigma", "--angle-sigma", "--filter", "--filter-orientations", "--filter-bins",
         "--filter-band-mib"},
-       strokes},
-      // Charcoal sets its own layer, compositing, colour rule and grain.
-      {{"--layers", "--composite", "--saturated-on", "--darker"}, {S::Pastel}},
-      {{"--grain"}, {S::Pastel, S::Pencil, S::PencilClassic, S::ColoredPencil}},
-      {{"--sharp-boundaries"}, with(strokes, pencils)},
-      {{"--lines"}, with(strokes, colored)},
-      {{"--regions", "--region-presets"}, with(strokes, colored)},
-      {{"--lambda1", "--lambda2", "--noise-max", "--noise-min"}, {S::Pencil}},  // the classic noise follows the tone
-      {{"--variation-threshold", "--lic-step", "--outline", "--tone", "--outline-source"}, pencils},
-      {{"--lic-length"}, with(pencils, colored)},
-      {{"--palette", "--hatch-angle", "--hue-prior", "--boundaries", "--km-mode", "--fit-gamut", "--transparency"}, colored}};
-  for (const auto& [names, styles] : table) {
-    if (std::find(styles.begin(), styles.end(), style) != styles.end()) continue;
+       P::Strokes},
+      {{"--layers", "--composite", "--saturated-on", "--darker"}, P::Layering},
+      {{"--grain"}, P::Grain},
+      {{"--sharp-boundaries"}, P::SharpBoundaries},
+      {{"--lines"}, P::Lines},
+      {{"--regions", "--region-presets"}, P::RegionMaps},
+      {{"--lambda1", "--lambda2", "--noise-max", "--noise-min"}, P::PencilNoise},
+      {{"--variation-threshold", "--lic-step", "--outline", "--tone", "--outline-source"}, P::PencilShading},
+      {{"--lic-length"}, P::LicLength},
+      {{"--palette", "--hatch-angle", "--hue-prior", "--boundaries", "--km-mode", "--fit-gamut", "--transparency"},
+       P::PencilSearch}};
+  for (const auto& [names, part] : table) {
+    if (style_def(style).reads_part(part)) continue;
     for (const auto& name : names) {
       if (!args.given.count(name)) continue;
       std::string which;
-      for (const auto s : styles) which += (which.empty() ? "" : ", ") + style_name(s);
+      for (const auto& def : style_registry())
+        if (def.reads_part(part)) which += (which.empty() ? "" : ", ") + std::string(def.name);
       throw Error(name + " applies to " + which + ", not " + args.style);
     }
   }
@@ -406,7 +412,7 @@ void render_photo(RenderArguments args, const Devices& devices, RenderStep stop_
   }
   // The detail pass belongs to the automatic choice; named presets render as the paper has them.
   options.detail.strength = args.detail.value_or(stroke_preset == "auto" && strokes_style ? kAutoDetailStrength : 0.0f);
-  options.lines.strength = args.lines.value_or(default_line_strength(style));
+  options.lines.strength = args.lines.value_or(style_def(style).line_strength);
   StrokeParams stroke = apply_stroke_arguments(args, find_preset(stroke_preset == "auto" ? named_preset : stroke_preset).stroke);
   options.region_strokes = {stroke};
   options.composite.mode = args.composite == "alpha" ? Compositing::Alpha : Compositing::Media;
@@ -441,7 +447,7 @@ void render_photo(RenderArguments args, const Devices& devices, RenderStep stop_
   check_placed_stages(*devices.placement, style, options);
   if (stop_after == RenderStep::CheckOptions) return;
   // An image too large for this run's memory is refused from its header, before anything is decoded.
-  const auto per_pixel = memory_per_pixel(style);
+  const auto per_pixel = style_def(style).memory;
   const std::size_t host_memory = available_memory();
   const auto check_size = [&](ImageSize size) {
     const auto pixels = static_cast<double>(size.width) * static_cast<double>(size.height);
@@ -739,7 +745,7 @@ int main(int argc, char** argv) {
   render->add_option("-o,--output", args.output, "output image (.png, .jpg, .tif)");
   render->add_option("--output-dir", args.output_dir,
                      "render every input (photos, folders of them) into this folder as NAME.png, with progress");
-  render->add_option("--style", args.style, "pastel, pencil, pencil-classic, charcoal or colored-pencil");
+  render->add_option("--style", args.style, style_help());
   render->add_option("--preset", args.preset,
                      "the style's preset, see `pastel presets`; auto (pastel, charcoal): chosen per region");
   render->add_option("--stroke-scale", args.stroke_scale,

@@ -5,6 +5,8 @@
 // Times are device time per stage from the executor's OpenCL profiling (plus declared host work).
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+
 #include <map>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -52,7 +54,7 @@ StyleOptions style_options(Style style) {
   if (style == Style::Charcoal) options.region_strokes = {find_preset("charcoal").stroke};
   if (style == Style::ColoredPencil) {
     options.segment.k = 100;
-    options.lines.strength = default_line_strength(style);
+    options.lines.strength = style_def(style).line_strength;
   }
   return options;
 }
@@ -96,7 +98,7 @@ void BM_Default(benchmark::State& state, Style style) {
   StyleOptions options;
   if (strokes) options.stroke_scale = automatic_stroke_scale(image->size);
   else apply_pencil_preset(default_pencil_preset(style), options);
-  options.lines.strength = default_line_strength(style);
+  options.lines.strength = style_def(style).line_strength;
   const auto draw = [&](const std::shared_ptr<const RawImage>& photo, StyleOptions run) {
     const double analysis_ms = strokes ? use_automatic_strokes(bench_runtime(), photo, run).wall_ms : 0.0;
     return std::make_pair(analysis_ms, render(bench_runtime(), style, photo, run));
@@ -266,21 +268,27 @@ void sizes(benchmark::internal::Benchmark* bench) {
   bench->Args({512, 512})->Args({1024, 678})->Args({1920, 1080})->UseManualTime()->Unit(benchmark::kMillisecond);
 }
 
-// One iteration per repetition: bench/report.py asks for several repetitions and prints their median.
-BENCHMARK_CAPTURE(BM_Style, pastel, Style::Pastel)->Apply(sizes)->Iterations(1);
-BENCHMARK_CAPTURE(BM_Default, pastel, Style::Pastel)->Apply(sizes)->Iterations(1);
-BENCHMARK_CAPTURE(BM_Default, charcoal, Style::Charcoal)->Apply(sizes)->Iterations(1);
-BENCHMARK_CAPTURE(BM_Style, pencil, Style::Pencil)->Apply(sizes)->Iterations(1);
-BENCHMARK_CAPTURE(BM_Default, pencil, Style::Pencil)->Apply(sizes)->Iterations(1);
-BENCHMARK_CAPTURE(BM_Style, pencil_classic, Style::PencilClassic)->Apply(sizes)->Iterations(1);
-BENCHMARK_CAPTURE(BM_Default, pencil_classic, Style::PencilClassic)->Apply(sizes)->Iterations(1);
-BENCHMARK_CAPTURE(BM_Style, charcoal, Style::Charcoal)->Apply(sizes)->Iterations(1);
-BENCHMARK(BM_OpenCVPencilSketch)->Apply(sizes)->Iterations(1);
 // The colored-pencil paper's picture size, and the common one.
 void colored_sizes(benchmark::internal::Benchmark* bench) {
   bench->Args({640, 480})->Args({1024, 678})->UseManualTime()->Unit(benchmark::kMillisecond);
 }
-BENCHMARK_CAPTURE(BM_Style, colored_pencil, Style::ColoredPencil)->Apply(colored_sizes)->Iterations(1);
+
+// Every style of the registry; one iteration per repetition (bench/report.py asks for several repetitions
+// and prints their median). A style with the per-region pencil search runs at its paper's size and the
+// common one, and its default is its style run.
+const bool styles_registered = [] {
+  for (const auto& def : style_registry()) {
+    std::string name = def.name;
+    std::replace(name.begin(), name.end(), '-', '_');
+    const bool search = def.reads_part(OptionPart::PencilSearch);
+    benchmark::RegisterBenchmark(("BM_Style/" + name).c_str(), BM_Style, def.style)
+        ->Apply(search ? colored_sizes : sizes)
+        ->Iterations(1);
+    if (!search) benchmark::RegisterBenchmark(("BM_Default/" + name).c_str(), BM_Default, def.style)->Apply(sizes)->Iterations(1);
+  }
+  return true;
+}();
+BENCHMARK(BM_OpenCVPencilSketch)->Apply(sizes)->Iterations(1);
 BENCHMARK(BM_ColorSearch)->Apply(colored_sizes)->Iterations(1);
 BENCHMARK(BM_Segmentation)->Apply(sizes)->Iterations(1);
 BENCHMARK(BM_OpenCVGraphSegmentation)->Apply(sizes)->Iterations(1);

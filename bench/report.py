@@ -442,7 +442,7 @@ def devices_section(cli, photos, repetitions):
     return "\n".join(["## Devices", "",
                       f"One 1024x678 render per style, median of {repetitions} alternating runs of the render itself "
                       "(`--profile` total_ms, decoding and encoding excluded). With two devices the per-pixel stages "
-                      "run on the fastest and the host-heavy ones (union-find, region statistics, the pencil search) "
+                      "run on the fastest and the host-heavy ones (union-find, region statistics) "
                       "on the other, so that one works beside the host while the first runs ETF, paper and the lines; "
                       "buffers cross through host memory. On this 2-core machine both PoCL devices share the same two "
                       "cores, so the target is no slowdown, not a speed-up.", "",

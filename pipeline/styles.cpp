@@ -24,66 +24,60 @@ void require(bool ok, const std::string& message) {
 }
 }  // namespace
 
-namespace {
-const std::pair<const char*, Style> kStyleNames[] = {{"pastel", Style::Pastel},
-                                                     {"pencil", Style::Pencil},
-                                                     {"pencil-classic", Style::PencilClassic},
-                                                     {"charcoal", Style::Charcoal},
-                                                     {"colored-pencil", Style::ColoredPencil}};
-}  // namespace
+const std::vector<StyleDef>& style_registry() {
+  using P = OptionPart;
+  const auto parts = [](std::initializer_list<OptionPart> list) {
+    unsigned bits = 0;
+    for (const auto part : list) bits |= static_cast<unsigned>(part);
+    return bits;
+  };
+  const unsigned strokes = parts({P::Strokes, P::SharpBoundaries, P::Lines, P::RegionMaps});
+  const unsigned pencil = parts({P::Grain, P::SharpBoundaries, P::PencilShading, P::LicLength});
+  // Device memory: the executor's peak at 1024x678 was pastel with its automatic strokes 495 B a pixel, charcoal
+  // 323, pencil 102, pencil-classic 141, colored pencil 143. Line strength: charcoal's accents and colored
+  // pencil's dark-pencil contours at 0.5 (edge recall 0.47 without them, 0.84 with, on seven photos). Other
+  // seconds: from default renders at 1.5 MP of 5.3 s (pastel), 2.2 s (pencil), 5.1 s (colored pencil).
+  static const std::vector<StyleDef> registry{
+      {Style::Pastel, "pastel", "colour pastel (Yang & Min): bold-noise strokes, the thick filter along the flow, layered",
+       strokes | parts({P::Layering, P::Grain}), 0.0f, {560, 64}, 2.8e-6, build_pastel_graph},
+      {Style::Pencil, "pencil", "graphite pencil (Sun & Huang): noise smeared by LIC along region directions",
+       pencil | parts({P::PencilNoise}), 0.0f, {120, 64}, 1.3e-6,
+       [](Graph& graph, std::shared_ptr<const RawImage> image, const StyleOptions& options) {
+         build_pencil_graph(graph, std::move(image), options, false);
+       }},
+      {Style::PencilClassic, "pencil-classic", "graphite pencil: the LIC filter of Mao et al. that Sun & Huang improve on",
+       pencil, 0.0f, {160, 64}, 1.3e-6,
+       [](Graph& graph, std::shared_ptr<const RawImage> image, const StyleOptions& options) {
+         build_pencil_graph(graph, std::move(image), options, true);
+       }},
+      {Style::Charcoal, "charcoal", "the pastel strokes, monochrome and darker, on one layer", strokes, 0.5f,
+       {370, 64}, 2.8e-6,
+       [](Graph& graph, std::shared_ptr<const RawImage> image, const StyleOptions& options) {
+         build_pastel_graph(graph, std::move(image), charcoal_options(options));
+       }},
+      {Style::ColoredPencil, "colored-pencil",
+       "coloured pencil (Yamamoto, Mao & Imamiya): a pencil pair per region, hatched, Kubelka-Munk",
+       parts({P::Grain, P::Lines, P::RegionMaps, P::LicLength, P::PencilSearch}), 0.5f, {170, 64}, 3.3e-6,
+       build_colored_pencil_graph}};
+  return registry;
+}
+
+const StyleDef& style_def(Style style) {
+  for (const auto& def : style_registry())
+    if (def.style == style) return def;
+  throw std::logic_error("a style missing from the registry");
+}
 
 Style parse_style(const std::string& name) {
   std::string known;
-  for (const auto& [text, style] : kStyleNames) {
-    if (name == text) return style;
-    known += (known.empty() ? "" : ", ") + std::string(text);
+  for (const auto& def : style_registry()) {
+    if (name == def.name) return def.style;
+    known += (known.empty() ? "" : ", ") + std::string(def.name);
   }
   throw Error("unknown style '" + name + "' (known: " + known + ")");
 }
 
-std::string style_name(Style style) {
-  for (const auto& [text, value] : kStyleNames)
-    if (value == style) return text;
-  return "?";
-}
-
-float default_line_strength(Style style) {
-  return style == Style::Charcoal || style == Style::ColoredPencil ? 0.5f : 0.0f;
-}
-
-namespace {
-// The stages no option makes slower, per pixel, with reading the photo and writing the picture: a default
-// render's time at 1.5 MP less its stages' reference_seconds (pastel 5.3 s, pencil 2.2 s, colored pencil 5.1 s).
-double other_seconds_per_pixel(Style style) {
-  switch (style) {
-    case Style::Pastel:
-    case Style::Charcoal:
-      return 2.8e-6;
-    case Style::Pencil:
-    case Style::PencilClassic:
-      return 1.3e-6;
-    case Style::ColoredPencil:
-      return 3.3e-6;
-  }
-  return 0.0;
-}
-}  // namespace
-
-MemoryPerPixel memory_per_pixel(Style style) {
-  switch (style) {
-    case Style::Pastel:
-      return {560, 64};
-    case Style::Charcoal:
-      return {370, 64};
-    case Style::Pencil:
-      return {120, 64};
-    case Style::PencilClassic:
-      return {160, 64};
-    case Style::ColoredPencil:
-      return {170, 64};
-  }
-  return {};
-}
+std::string style_name(Style style) { return style_def(style).name; }
 
 const PencilPreset& default_pencil_preset(Style style) {
   return find_pencil_preset(style == Style::PencilClassic ? "pencil-classic" : "pencil-drawn");
@@ -344,21 +338,7 @@ StyleOptions charcoal_options(StyleOptions options) {
 }
 
 void build_graph(Graph& graph, Style style, std::shared_ptr<const RawImage> image, const StyleOptions& options) {
-  switch (style) {
-    case Style::Pastel:
-      build_pastel_graph(graph, std::move(image), options);
-      break;
-    case Style::Charcoal:
-      build_pastel_graph(graph, std::move(image), charcoal_options(options));
-      break;
-    case Style::Pencil:
-    case Style::PencilClassic:
-      build_pencil_graph(graph, std::move(image), options, style == Style::PencilClassic);
-      break;
-    case Style::ColoredPencil:
-      build_colored_pencil_graph(graph, std::move(image), options);
-      break;
-  }
+  style_def(style).build(graph, std::move(image), options);
 }
 
 FloatImage read_rgb(Executor& executor, const std::string& buffer, ImageSize size) {
@@ -375,7 +355,7 @@ RenderEstimate estimate_render(Style style, std::shared_ptr<const RawImage> imag
   Graph graph;
   build_graph(graph, style, std::move(image), options);
   const auto [seconds, heaviest] = graph.reference_seconds();
-  return {seconds + other_seconds_per_pixel(style) * pixels, heaviest ? heaviest->name() : std::string()};
+  return {seconds + style_def(style).other_seconds_per_pixel * pixels, heaviest ? heaviest->name() : std::string()};
 }
 
 Rendering render(const Placement& placement, Style style, std::shared_ptr<const RawImage> image, const StyleOptions& options,

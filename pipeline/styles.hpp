@@ -95,14 +95,11 @@ const PencilPreset& default_pencil_preset(Style style);
 // Sets the options a pencil preset holds.
 void apply_pencil_preset(const PencilPreset& preset, StyleOptions& options);
 
-// What a render of the style holds per pixel at its peak, on the device and on the host: the device figures
-// are the executor's peak at 1024x678 (pastel with its automatic strokes 495 B, charcoal 323, pencil 102,
-// pencil-classic 141, colored pencil 143) with some margin; the host keeps the decoded photo, the picture
-// read back and its encoding.
+// What a render of the style holds per pixel at its peak, on the device and on the host (the decoded photo,
+// the picture read back and its encoding).
 struct MemoryPerPixel {
   std::size_t device = 0, host = 64;
 };
-MemoryPerPixel memory_per_pixel(Style style);
 
 // Throws pastel::Error for options out of range.
 void validate(const StyleOptions& options, ImageSize size);
@@ -127,13 +124,43 @@ void build_pencil_graph(Graph& graph, std::shared_ptr<const RawImage> image, con
 // densities, white noise and LIC per layer (the top one at the hatching angle), paper, Kubelka-Munk.
 void build_colored_pencil_graph(Graph& graph, std::shared_ptr<const RawImage> image, const StyleOptions& options);
 
-// How dark a style's flow-line contours are by default (the command line's --lines): 0.5 for charcoal's
-// accents and colored pencil's dark-pencil contours (edge recall 0.47 without them, 0.84 with, on seven
-// photos), none for pastel.
-float default_line_strength(Style style);
-
 // Charcoal (pastel paper Fig. 19/23): monochrome darker bold noise on one layer.
 StyleOptions charcoal_options(StyleOptions options);
+
+// The parts of StyleOptions a style reads beyond what every style does (the photo, seed, paper colour,
+// segmentation): the command line refuses an option of a part the chosen style does not read.
+enum class OptionPart : unsigned {
+  Strokes = 1u << 0,           // stroke sizes and presets, ETF, colour coordination, the thick filter, detail
+  Layering = 1u << 1,          // layers, compositing mode, colour rule (charcoal sets its own)
+  Grain = 1u << 2,             // paper grain (charcoal sets its own)
+  SharpBoundaries = 1u << 3,   // filter.sharp_boundaries
+  Lines = 1u << 4,             // flow-line contours
+  RegionMaps = 1u << 5,        // a user region map and its presets
+  PencilNoise = 1u << 6,       // pencil.noise (pencil-classic's follows the tone)
+  PencilShading = 1u << 7,     // variation threshold, LIC step, outline, tone, outline source
+  LicLength = 1u << 8,         // pencil.lic.steps or colored.lic.steps
+  PencilSearch = 1u << 9,      // the colored-pencil palette, search, hatching and Kubelka-Munk composite
+};
+
+// One style: everything the command line, the benchmarks and the tests need to know of it, in one entry
+// (style_registry() in styles.cpp).
+struct StyleDef {
+  Style style;
+  const char* name;
+  const char* summary;  // for --help
+  unsigned reads;       // OptionPart bits
+  float line_strength;  // the default darkness of its flow-line contours (--lines); 0 for none
+  // Peak memory per pixel: the device figure is the executor's peak at 1024x678 with some margin.
+  MemoryPerPixel memory;
+  // Seconds per pixel on the reference device of the stages no option makes slower, with reading the photo
+  // and writing the picture: a default render's time at 1.5 MP less its stages' reference_seconds.
+  double other_seconds_per_pixel;
+  void (*build)(Graph& graph, std::shared_ptr<const RawImage> image, const StyleOptions& options);
+  bool reads_part(OptionPart part) const { return (reads & static_cast<unsigned>(part)) != 0; }
+};
+
+const std::vector<StyleDef>& style_registry();
+const StyleDef& style_def(Style style);
 
 void build_graph(Graph& graph, Style style, std::shared_ptr<const RawImage> image, const StyleOptions& options);
 

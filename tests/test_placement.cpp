@@ -106,7 +106,8 @@ TEST(Placement, EveryStyleDrawsTheSamePictureUnderEveryPlacement) {
   options.lines.strength = 0.4f;
   Runtime& first = runtime();
   Runtime& second = second_runtime();
-  for (const Style style : {Style::Pastel, Style::Pencil, Style::PencilClassic, Style::Charcoal, Style::ColoredPencil}) {
+  for (const auto& def : style_registry()) {
+    const Style style = def.style;
     SCOPED_TRACE(style_name(style));
     const auto alone = render_placed(first, style, image, options);
     EXPECT_EQ(alone.transfers, 0u);

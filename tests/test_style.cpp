@@ -78,7 +78,8 @@ TEST(PastelStyle, EveryStyleRendersAtAPowerOfTwoSize) {
   Fresh fresh;
   const ImageSize size{512, 512};
   const auto image = synthetic_photo(fresh, size, 3, 1);
-  for (Style style : {Style::Pastel, Style::Pencil, Style::PencilClassic, Style::Charcoal, Style::ColoredPencil}) {
+  for (const auto& def : style_registry()) {
+    const Style style = def.style;
     const auto picture = render(runtime(), style, image, small_options()).picture;
     ASSERT_EQ(picture.data.size(), 3 * size.pixels());
     EXPECT_TRUE(std::all_of(picture.data.begin(), picture.data.end(), [](float v) { return v >= 0 && v <= 1; }));
@@ -212,7 +213,8 @@ TEST(PastelStyle, EveryStyleDrawsTheSamePictureOnAnOutOfOrderQueue) {
   auto options = small_options();
   options.seed = fresh.seed();
   Runtime any_order(runtime().device(), QueueOrder::OutOfOrder);
-  for (Style style : {Style::Pastel, Style::Pencil, Style::PencilClassic, Style::Charcoal, Style::ColoredPencil}) {
+  for (const auto& def : style_registry()) {
+    const Style style = def.style;
     const auto in_order = render(runtime(), style, image, options).picture;
     for (int trial = 0; trial < 2; ++trial) {
       const auto picture = render(any_order, style, image, options).picture;

@@ -57,7 +57,6 @@ class ColorSearchStage : public Stage {
     writes(board::kPencilPairs);
   }
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
-  Affinity affinity() const override { return Affinity::Host; }
   ParameterList parameters() const override;
   void run(StageContext& context) override;
 
