@@ -9,6 +9,7 @@
 #include <array>
 #include <cstring>
 #include <filesystem>
+#include <mutex>
 #include <random>
 
 #include "host/error.hpp"
@@ -221,6 +222,9 @@ void OutputFiles::add(const std::string& path, const std::string& what, std::vec
 }
 
 void OutputFiles::commit() {
+  // The signal handlers undo the one commit in progress (commit_entries): a batch's threads commit in turn.
+  static std::mutex one_commit_at_a_time;
+  const std::lock_guard<std::mutex> lock(one_commit_at_a_time);
   for (const auto& file : pending_) check_target(file);
   std::random_device entropy;
   const auto beside = [&](const fs::path& target, const char* kind) {

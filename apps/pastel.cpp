@@ -10,6 +10,8 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <set>
+#include <thread>
+#include <atomic>
 
 #include <unistd.h>
 
@@ -23,6 +25,7 @@
 #include "host/error.hpp"
 #include "host/memory_budget.hpp"
 #include "host/pocl_cache.hpp"
+#include "host/quiet_stderr.hpp"
 #include "pipeline/auto_regions.hpp"
 #include "pipeline/styles.hpp"
 #include "pipeline/palette.hpp"
@@ -164,6 +167,35 @@ void apply_placement(const std::string& place, Placement& placement) {
     if (placement.overrides().count(stage)) throw Error("--place names stage '" + stage + "' twice");
     placement.place(stage, index);
     begin = comma + 1;
+  }
+}
+
+// The library's own ranges (none depends on the photo's size), its messages naming the flags that set the
+// fields.
+void validate_with_flag_names(const StyleOptions& options) {
+  static const std::pair<const char*, const char*> kFlags[] = {
+      {"composite.grain", "--grain"}, {"lines.strength", "--lines"}, {"detail.strength", "--detail"},
+      {"stroke_scale", "--stroke-scale"}, {"etf.radius", "--etf-radius"}, {"etf.iterations", "--etf-iterations"},
+      {"segment.sigma", "--seg-sigma"}, {"segment.k", "--seg-k"}, {"segment.min_size", "--seg-min-size"},
+      {"segment.reduction", "the segmentation's reduction"}, {"layers", "--layers"},
+      {"coordination.strength", "--coordination"}, {"jitter_degrees", "--jitter"},
+      {"filter.intensity_sigma", "--intensity-sigma"}, {"filter.angle_sigma_ratio", "--angle-sigma"},
+      {"filter.orientations", "--filter-orientations"}, {"filter.intensity_bins", "--filter-bins"},
+      {"pencil.noise.lambda1", "--lambda1"}, {"pencil.noise.lambda2", "--lambda2"}, {"pencil.noise.max", "--noise-max"},
+      {"pencil.noise.min", "--noise-min"}, {"pencil.lic.steps", "--lic-length"}, {"pencil.lic.step", "--lic-step"},
+      {"pencil.outline", "--outline"}, {"pencil.tone.strength", "--tone"},
+      {"colored.search.transparencies", "--transparency"}, {"colored.search.hue_prior", "--hue-prior"},
+      {"colored.hatch_degrees", "--hatch-angle"}, {"colored.lic.steps", "--lic-length"},
+      {"segment.variation_threshold", "--variation-threshold"}};
+  try {
+    validate(options, ImageSize{1, 1});
+  } catch (const Error& error) {
+    const std::string message = error.what();
+    for (const auto& [field, flag] : kFlags) {
+      const std::string prefix = std::string(field) + " ";
+      if (message.rfind(prefix, 0) == 0) throw Error(flag + message.substr(std::string(field).size()));
+    }
+    throw;
   }
 }
 
@@ -360,6 +392,7 @@ void announce_long_render(const RenderEstimate& estimate, const RenderArguments&
       {"bold-noise", "--density, --layers"},
       {"lic", "--lic-length"}};
   const auto options = raised_by.find(estimate.heaviest);
+  const std::lock_guard<std::recursive_mutex> lock(stderr_mutex());
   std::cerr << "pastel: note: " << one_line(args.input) << ": this render takes about " << rounded(estimate.seconds, 2)
             << " s on a 2-core CPU (less on a GPU), most of it in " << estimate.heaviest
             << (options != raised_by.end() ? " (" + options->second + ")" : std::string()) << "\n";
@@ -443,7 +476,7 @@ void render_photo(RenderArguments args, const Devices& devices, RenderStep stop_
   options.filter.band_bytes = static_cast<std::size_t>(args.filter_band_mib * 1048576.0);
   options.coordination.saturated_on_top = args.saturated_on == "top";
 
-  validate(options, ImageSize{1, 1});  // the library's own ranges; none depends on the photo's size
+  validate_with_flag_names(options);
   check_placed_stages(*devices.placement, style, options);
   if (stop_after == RenderStep::CheckOptions) return;
   // An image too large for this run's memory is refused from its header, before anything is decoded.
@@ -582,8 +615,11 @@ class BatchProgress {
 };
 
 int render_batch(const RenderArguments& args, const Devices& devices) {
-  for (const char* option : {"--profile", "--dump-stages", "--save-regions", "--regions", "--region-presets"}) {
-    if (args.given.count(option)) throw Error(std::string(option) + " is for one photo, not a batch (--output-dir)");
+  for (const char* option : {"--profile", "--dump-stages", "--save-regions", "--regions", "--region-presets", "--place"}) {
+    if (args.given.count(option)) {
+      throw Error(std::string(option) + " is for one photo, not a batch (--output-dir" +
+                  (std::string(option) == "--place" ? ": each photo renders whole on one of the devices)" : ")"));
+    }
   }
   if (!args.output.empty()) throw Error("-o names one picture; with --output-dir each photo becomes DIR/NAME.png");
   std::error_code error;
@@ -597,21 +633,44 @@ int render_batch(const RenderArguments& args, const Devices& devices) {
   if (photos.empty()) throw Error("no photos to render: the folders given hold no image files");
   const auto outputs = batch_outputs(photos, args.output_dir);
   BatchProgress progress(photos.size());
-  std::vector<std::string> failed;
-  for (std::size_t i = 0; i < photos.size(); ++i) {
-    RenderArguments one = args;
-    one.input = photos[i];
-    one.output = outputs[i];
-    const auto start = std::chrono::steady_clock::now();
-    try {
-      render_photo(one, devices);
-      progress.done(i + 1, photos[i], std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
-    } catch (const std::exception& reason) {
-      progress.failed(i + 1, photos[i], reason.what());
-      failed.push_back(photos[i]);
+  // One worker per device, each rendering whole photos on its device and taking the next photo when done:
+  // decoding, host work and kernels of different photos overlap across the devices.
+  std::atomic<std::size_t> next{0};
+  std::size_t finished = 0;
+  std::vector<std::optional<std::string>> failures(photos.size());
+  const auto work = [&](Runtime& runtime) {
+    Devices one_device;
+    one_device.placement = std::make_unique<Placement>(runtime);
+    for (std::size_t i = next++; i < photos.size(); i = next++) {
+      RenderArguments one = args;
+      one.input = photos[i];
+      one.output = outputs[i];
+      const auto start = std::chrono::steady_clock::now();
+      std::optional<std::string> failure;
+      try {
+        render_photo(one, one_device);
+      } catch (const std::exception& reason) {
+        failure = reason.what();
+      }
+      const std::lock_guard<std::recursive_mutex> lock(stderr_mutex());
+      ++finished;
+      if (failure) {
+        progress.failed(finished, photos[i], *failure);
+      } else {
+        progress.done(finished, photos[i], std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+      }
+      failures[i] = std::move(failure);
     }
-  }
+  };
+  const auto& placed = devices.placement->devices();
+  std::vector<std::thread> workers;
+  for (std::size_t d = 1; d < placed.size(); ++d) workers.emplace_back(work, std::ref(*placed[d]));
+  work(*placed[0]);
+  for (auto& worker : workers) worker.join();
   progress.finish();
+  std::vector<std::string> failed;
+  for (std::size_t i = 0; i < photos.size(); ++i)
+    if (failures[i]) failed.push_back(photos[i]);
   const std::size_t written = photos.size() - failed.size();
   std::string summary = "pastel: " + std::to_string(written) + " of " + std::to_string(photos.size()) +
                         " photos written to '" + args.output_dir + "' in " + rounded(progress.elapsed(), 3) + " s (" +

@@ -392,23 +392,33 @@ def batch_section(cli, photos, repetitions):
         out = os.path.join(folder, "out")
         os.makedirs(out)
         subprocess.run([cli, "render", inputs[0], "-o", os.path.join(out, "warm.png")], check=True, capture_output=True)
-        batch, separate = [], []
+        batch, separate, two_devices = [], [], []
+        two_pthreads = dict(os.environ, POCL_DEVICES="pthread pthread")
         for _ in range(repetitions):
             start = time.monotonic()
             subprocess.run([cli, "render", *inputs, "--output-dir", out], check=True, capture_output=True)
             batch.append(time.monotonic() - start)
             start = time.monotonic()
+            subprocess.run([cli, "render", *inputs, "--output-dir", out, "--device", "0,1"], check=True,
+                           capture_output=True, env=two_pthreads)
+            two_devices.append(time.monotonic() - start)
+            start = time.monotonic()
             for path in inputs:
                 subprocess.run([cli, "render", path, "-o", os.path.join(out, os.path.basename(path))], check=True,
                                capture_output=True)
             separate.append(time.monotonic() - start)
-    b, s = statistics.median(batch), statistics.median(separate)
+    b, s, t = statistics.median(batch), statistics.median(separate), statistics.median(two_devices)
     rows = [["16 `pastel render` processes", f"{s * 1000:.0f}", f"{16 / s:.2f}", "1.00"],
-            ["one batch: `pastel render` 16 photos `--output-dir`", f"{b * 1000:.0f}", f"{16 / b:.2f}", f"{s / b:.2f}"]]
+            ["one batch: `pastel render` 16 photos `--output-dir`", f"{b * 1000:.0f}", f"{16 / b:.2f}", f"{s / b:.2f}"],
+            ["one batch over two PoCL pthread devices (`--device 0,1`)", f"{t * 1000:.0f}", f"{16 / t:.2f}",
+             f"{s / t:.2f}"]]
     return "\n".join(["## Batches", "",
                       f"16 different 1024x678 pictures, pastel default, median wall time of {repetitions} runs of each, "
                       "alternating: one process keeps its device, its compiled programs and its caches across the "
-                      "photos.", "", table(["run", "ms", "images/s", "throughput ratio"], rows)])
+                      "photos. Over two devices each renders whole photos, one after another from a shared list, so "
+                      "one photo's decoding, encoding and host work (union-find, region statistics) overlap the "
+                      "other's kernels; here both devices share the same 2 cores.", "",
+                      table(["run", "ms", "images/s", "throughput ratio"], rows)])
 
 
 def devices_section(cli, photos, repetitions):

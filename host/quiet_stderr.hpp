@@ -3,18 +3,26 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <mutex>
 #include <string>
 
 namespace pastel {
 
+// Held by whoever writes to standard error or swaps it (QuietStderr), so a batch's threads neither lose
+// nor interleave each other's lines.
+inline std::recursive_mutex& stderr_mutex() {
+  static std::recursive_mutex mutex;
+  return mutex;
+}
+
 // Keeps standard error off the terminal for its lifetime: image libraries print their own warnings and
 // errors there ("libpng warning: iCCP: known incorrect sRGB profile", "libpng error: Read Error", libjpeg's
 // "Premature end of JPEG file") before, or instead of, the one line the tool gives. What they printed is
-// kept (an anonymous temporary file) for the caller to judge. Single-threaded use only (it swaps the
-// process's file descriptor 2).
+// kept (an anonymous temporary file) for the caller to judge. It swaps the process's file descriptor 2, so
+// it holds stderr_mutex() for its lifetime: another thread's line waits rather than vanishes.
 class QuietStderr {
  public:
-  QuietStderr() {
+  QuietStderr() : lock_(stderr_mutex()) {
     std::fflush(stderr);
     saved_ = ::dup(2);
     capture_ = std::tmpfile();
@@ -50,6 +58,7 @@ class QuietStderr {
   }
 
  private:
+  std::lock_guard<std::recursive_mutex> lock_;
   int saved_ = -1;
   std::FILE* capture_ = nullptr;
 };

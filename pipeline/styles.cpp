@@ -108,54 +108,54 @@ void validate(const StyleOptions& options, ImageSize size) {
       require(row < options.region_strokes.size(), "an automatic region names a stroke row that is not given");
     }
   }
-  require(options.composite.grain >= 0.0f && options.composite.grain <= 2.0f, "--grain must be in [0, 2]");
-  require(options.lines.strength >= 0.0f && options.lines.strength <= 1.0f, "--lines must be in [0, 1]");
-  require(options.detail.strength >= 0.0f && options.detail.strength <= 1.0f, "--detail must be in [0, 1]");
-  require(options.stroke_scale > 0.0 && options.stroke_scale <= 20.0, "--stroke-scale must be in (0, 20]");
-  require(options.etf.radius >= 1 && options.etf.radius <= 20, "--etf-radius must be in [1, 20]");
-  require(options.etf.iterations >= 0 && options.etf.iterations <= 10, "--etf-iterations must be in [0, 10]");
-  require(options.segment.sigma >= 0.1f && options.segment.sigma <= 10.0f, "--seg-sigma must be in [0.1, 10]");
-  require(options.segment.k > 0.0f && options.segment.k <= 1e6f, "--seg-k must be in (0, 1e6]");
-  require(options.segment.min_size >= 1 && options.segment.min_size <= 1000000, "--seg-min-size must be in [1, 1e6]");
-  require(options.segment.reduction >= 1 && options.segment.reduction <= 4, "the segmentation's reduction must be in [1, 4]");
-  require(options.layers >= 1 && options.layers <= 8, "--layers must be in [1, 8]");
+  require(options.composite.grain >= 0.0f && options.composite.grain <= 2.0f, "composite.grain must be in [0, 2]");
+  require(options.lines.strength >= 0.0f && options.lines.strength <= 1.0f, "lines.strength must be in [0, 1]");
+  require(options.detail.strength >= 0.0f && options.detail.strength <= 1.0f, "detail.strength must be in [0, 1]");
+  require(options.stroke_scale > 0.0 && options.stroke_scale <= 20.0, "stroke_scale must be in (0, 20]");
+  require(options.etf.radius >= 1 && options.etf.radius <= 20, "etf.radius must be in [1, 20]");
+  require(options.etf.iterations >= 0 && options.etf.iterations <= 10, "etf.iterations must be in [0, 10]");
+  require(options.segment.sigma >= 0.1f && options.segment.sigma <= 10.0f, "segment.sigma must be in [0.1, 10]");
+  require(options.segment.k > 0.0f && options.segment.k <= 1e6f, "segment.k must be in (0, 1e6]");
+  require(options.segment.min_size >= 1 && options.segment.min_size <= 1000000, "segment.min_size must be in [1, 1e6]");
+  require(options.segment.reduction >= 1 && options.segment.reduction <= 4, "segment.reduction must be in [1, 4]");
+  require(options.layers >= 1 && options.layers <= 8, "layers must be in [1, 8]");
   require(options.coordination.strength >= 0.0f && options.coordination.strength <= 1.0f,
-          "--coordination must be in [0, 1]");
-  require(options.jitter_degrees >= 0.0f && options.jitter_degrees <= 90.0f, "--jitter must be in [0, 90]");
+          "coordination.strength must be in [0, 1]");
+  require(options.jitter_degrees >= 0.0f && options.jitter_degrees <= 90.0f, "jitter_degrees must be in [0, 90]");
   require(options.filter.intensity_sigma > 0.0f && options.filter.intensity_sigma <= 10.0f,
-          "--intensity-sigma must be in (0, 10]");
+          "filter.intensity_sigma must be in (0, 10]");
   require(options.filter.angle_sigma_ratio > 0.0f && options.filter.angle_sigma_ratio <= 10.0f,
-          "--angle-sigma must be in (0, 10]");
+          "filter.angle_sigma_ratio must be in (0, 10]");
   require(options.filter.orientations == 0 ||
               (options.filter.orientations >= 4 && options.filter.orientations <= kMaxFilterOrientations),
-          "--filter-orientations must be 0 (from S and T) or in [4, 64]");
+          "filter.orientations must be 0 (from S and T) or in [4, 64]");
   require(
       options.filter.intensity_bins == 0 || (options.filter.intensity_bins >= 2 && options.filter.intensity_bins <= 16),
-      "--filter-bins must be 0 (from --intensity-sigma) or in [2, 16]");
+      "filter.intensity_bins must be 0 (from --intensity-sigma) or in [2, 16]");
   const auto& pencil = options.pencil;
-  require(pencil.noise.lambda1 >= 0.0f && pencil.noise.lambda1 <= 1.0f, "--lambda1 must be in [0, 1]");
-  require(pencil.noise.lambda2 >= 0.0f && pencil.noise.lambda2 <= 1.0f, "--lambda2 must be in [0, 1]");
+  require(pencil.noise.lambda1 >= 0.0f && pencil.noise.lambda1 <= 1.0f, "pencil.noise.lambda1 must be in [0, 1]");
+  require(pencil.noise.lambda2 >= 0.0f && pencil.noise.lambda2 <= 1.0f, "pencil.noise.lambda2 must be in [0, 1]");
   for (float level : {pencil.noise.max1, pencil.noise.max2})
-    require(level >= 0.0f && level <= 255.0f, "--noise-max must be in [0, 255]");
+    require(level >= 0.0f && level <= 255.0f, "pencil.noise.max must be in [0, 255]");
   for (float level : {pencil.noise.min1, pencil.noise.min2})
-    require(level == -1.0f || (level >= 0.0f && level <= 255.0f), "--noise-min must be in [0, 255], or -1 for the region's mean");
-  require(pencil.lic.steps >= 0 && pencil.lic.steps <= 200, "--lic-length must be in [0, 200]");
-  require(pencil.lic.step > 0.05f && pencil.lic.step <= 4.0f, "--lic-step must be in (0.05, 4]");
-  require(pencil.outline >= 0.0f && pencil.outline <= 1.0f, "--outline must be in [0, 1]");
-  require(pencil.tone.strength >= 0.0f && pencil.tone.strength <= 1.0f, "--tone must be in [0, 1]");
+    require(level == -1.0f || (level >= 0.0f && level <= 255.0f), "pencil.noise.min must be in [0, 255], or -1 for the region's mean");
+  require(pencil.lic.steps >= 0 && pencil.lic.steps <= 200, "pencil.lic.steps must be in [0, 200]");
+  require(pencil.lic.step > 0.05f && pencil.lic.step <= 4.0f, "pencil.lic.step must be in (0.05, 4]");
+  require(pencil.outline >= 0.0f && pencil.outline <= 1.0f, "pencil.outline must be in [0, 1]");
+  require(pencil.tone.strength >= 0.0f && pencil.tone.strength <= 1.0f, "pencil.tone.strength must be in [0, 1]");
   const auto& colored = options.colored;
   require(colored.palette.pencils.size() >= 2 && colored.palette.pencils.size() <= 64,
           "a palette needs 2 to 64 colours");
   require(!colored.search.transparencies.empty(), "at least one transparency");
   // Each one multiplies the search: 8 keep a 24-pencil search within seconds.
-  require(colored.search.transparencies.size() <= 8, "--transparency takes at most 8 values");
+  require(colored.search.transparencies.size() <= 8, "colored.search.transparencies takes at most 8 values");
   for (float t : colored.search.transparencies)
-    require(t > 0.0f && t < 1.0f, "--transparency values must be in (0, 1)");
-  require(colored.search.hue_prior >= 0.0f && colored.search.hue_prior <= 4.0f, "--hue-prior must be in [0, 4]");
-  require(colored.hatch_degrees >= -180.0f && colored.hatch_degrees <= 180.0f, "--hatch-angle must be in [-180, 180]");
-  require(colored.lic.steps >= 0 && colored.lic.steps <= 200, "--lic-length must be in [0, 200]");
+    require(t > 0.0f && t < 1.0f, "colored.search.transparencies values must be in (0, 1)");
+  require(colored.search.hue_prior >= 0.0f && colored.search.hue_prior <= 4.0f, "colored.search.hue_prior must be in [0, 4]");
+  require(colored.hatch_degrees >= -180.0f && colored.hatch_degrees <= 180.0f, "colored.hatch_degrees must be in [-180, 180]");
+  require(colored.lic.steps >= 0 && colored.lic.steps <= 200, "colored.lic.steps must be in [0, 200]");
   require(options.segment.variation_threshold >= 0.0f && options.segment.variation_threshold <= 1.0f,
-          "--variation-threshold must be in [0, 1]");
+          "segment.variation_threshold must be in [0, 1]");
 }
 
 namespace {

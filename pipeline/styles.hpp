@@ -101,7 +101,8 @@ struct MemoryPerPixel {
   std::size_t device = 0, host = 64;
 };
 
-// Throws pastel::Error for options out of range.
+// Throws pastel::Error for options out of range, naming the field as StyleOptions spells it ("etf.radius must
+// be in [1, 20]"); front ends map the name to their own (the command line's --etf-radius).
 void validate(const StyleOptions& options, ImageSize size);
 
 // Felzenszwalb-Huttenlocher segmentation of "rgb" into "labels", the region table and "boundaries"; the

@@ -153,9 +153,6 @@ TEST_F(Cli, RefusesBadDeviceListsAndPlacements) {
   expect_refused(render + " --place etf=9", "--place 'etf=9': device index 9 is out of range", kTwoDevices);
   expect_refused(render + " --device 0 --place etf=1", "--place 'etf=1': device '", kTwoDevices);
   expect_refused(render + " --device 0,1 --place etf=0,etf=1", "--place names stage 'etf' twice", kTwoDevices);
-  std::filesystem::create_directories(path("out"));
-  expect_refused("render " + path("photo.png") + " --output-dir " + path("out") + " --place nope=0", "has no stage 'nope'",
-                 kTwoDevices);
 }
 
 TEST_F(Cli, DumpsEveryStageWithLabelsAs16Bit) {
@@ -601,6 +598,40 @@ TEST_F(Cli, RendersABatchIntoAFolderAndReportsTheBadPhotos) {
   write_subject(path("again/photo.png"));
   expect_refused("render " + photo + " " + path("again/photo.png") + " --output-dir " + path("out"), "would both be written to");
   expect_refused("render " + photo + " " + path("photos") + " --output-dir " + path("out") + " --layers 99", "--layers");
+}
+
+// Over two devices a batch renders each photo whole on one of them, two at a time: the same files as on one
+// device, the bad photo reported and the others written.
+TEST_F(Cli, RendersABatchOnTwoDevicesAsOnOne) {
+  fs::create_directories(path("photos"));
+  write_subject(path("photos/subject.png"));
+  for (int i = 0; i < 3; ++i) {
+    cv::Mat other(40 + 8 * i, 56, CV_8UC3);
+    cv::randu(other, 0, 255);
+    cv::imwrite(path("photos/noise" + std::to_string(i) + ".png"), other);
+  }
+  std::ofstream(path("photos/broken.png")) << "not an image";
+  for (const char* style : {"pastel", "colored-pencil"}) {
+    for (const char* devices : {"0", "0,1"}) {
+      const std::string out = path(std::string("out-") + style + "-" + devices);
+      fs::create_directories(out);
+      const auto batch = run("render " + path("photos") + " --style " + style + " --device " + devices + " --output-dir " + out,
+                             kTwoDevices);
+      EXPECT_EQ(batch.status, 1) << batch.err;
+      EXPECT_NE(batch.err.find("4 of 5 photos written"), std::string::npos) << batch.err;
+      EXPECT_NE(batch.err.find("failed: " + path("photos/broken.png") + ": input"), std::string::npos) << batch.err;
+    }
+    for (const char* name : {"subject", "noise0", "noise1", "noise2"}) {
+      const auto on = [&](const char* devices) {
+        return file_bytes(path(std::string("out-") + style + "-" + devices + "/" + name + ".png"));
+      };
+      EXPECT_FALSE(on("0").empty()) << style << " " << name;
+      EXPECT_EQ(on("0"), on("0,1")) << style << " " << name;
+    }
+  }
+  fs::create_directories(path("out"));
+  expect_refused("render " + path("photos") + " --device 0,1 --output-dir " + path("out") + " --place etf=1",
+                 "--place is for one photo, not a batch", kTwoDevices);
 }
 
 TEST_F(Cli, ListsPresetsAndDevices) {

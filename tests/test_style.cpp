@@ -43,6 +43,31 @@ StyleOptions small_options() {
   return options;
 }
 
+// Out-of-range options are refused in the library's own words, the field as StyleOptions spells it (the
+// command line maps these to its flags).
+TEST(PastelStyle, ValidationNamesTheFieldsOfStyleOptions) {
+  Fresh fresh;
+  const std::vector<std::pair<std::string, std::function<void(StyleOptions&)>>> cases{
+      {"layers", [&](StyleOptions& o) { o.layers = fresh.integer(9, 100); }},
+      {"etf.radius", [&](StyleOptions& o) { o.etf.radius = fresh.integer(21, 99); }},
+      {"segment.sigma", [&](StyleOptions& o) { o.segment.sigma = fresh.uniform(10.5f, 50.0f); }},
+      {"filter.intensity_bins", [&](StyleOptions& o) { o.filter.intensity_bins = fresh.integer(17, 64); }},
+      {"pencil.noise.lambda2", [&](StyleOptions& o) { o.pencil.noise.lambda2 = fresh.uniform(1.5f, 9.0f); }},
+      {"pencil.lic.steps", [&](StyleOptions& o) { o.pencil.lic.steps = fresh.integer(201, 999); }},
+      {"colored.lic.steps", [&](StyleOptions& o) { o.colored.lic.steps = -fresh.integer(1, 9); }},
+      {"colored.search.hue_prior", [&](StyleOptions& o) { o.colored.search.hue_prior = fresh.uniform(4.5f, 9.0f); }}};
+  for (const auto& [field, spoil] : cases) {
+    StyleOptions options;
+    spoil(options);
+    try {
+      validate(options, ImageSize{64, 48});
+      ADD_FAILURE() << field << " accepted";
+    } catch (const Error& error) {
+      EXPECT_EQ(std::string(error.what()).rfind(field + " must be", 0), 0u) << error.what();
+    }
+  }
+}
+
 TEST(PastelStyle, SameSeedSameImageOtherSeedOtherImage) {
   Fresh fresh;
   const auto image = synthetic_photo(fresh, {96, 64}, 3, 1);
