@@ -4,12 +4,13 @@
 #include <cmath>
 
 #include "host/error.hpp"
+#include "pipeline/buffer_keys.hpp"
 #include "pipeline/stages/darts_stage.hpp"
 #include "pipeline/stages/directions_stage.hpp"
 #include "pipeline/stages/lines_stage.hpp"
 #include "pipeline/stages/load_stage.hpp"
-#include "pipeline/stages/reduce_stage.hpp"
 #include "pipeline/stages/pencil_stage.hpp"
+#include "pipeline/stages/reduce_stage.hpp"
 #include "pipeline/stages/segment_stage.hpp"
 #include "pipeline/stages/stroke_stage.hpp"
 
@@ -162,7 +163,7 @@ namespace {
 // Kang's flow-based DoG into "lines-along": across the flow on the device, then along it by the LIC kernel.
 void add_flow_lines(Graph& graph, ImageSize size, const LineOptions& lines) {
   graph.emplace<LinesStage>(size, lines);
-  graph.emplace<LicStage>(size, LicOptions{flow_steps(lines.sigma_m), 1.0f, false}, "lines-across", "etf",
+  graph.emplace<LicStage>(size, LicOptions{flow_steps(lines.sigma_m), 1.0f, false}, "lines-across", buffers::kEtf.name,
                           "lines-along");
 }
 }  // namespace
@@ -207,10 +208,10 @@ void build_pastel_graph(Graph& graph, std::shared_ptr<const RawImage> image, con
     graph.emplace<EtfStage>(size, options.etf);
     graph.emplace<PaperStage>(size, options.seed);
   });
-  graph.emplace<DirectionsStage>(size, DirectionRule::Pastel, "etf", options.flat_threshold);
+  graph.emplace<DirectionsStage>(size, DirectionRule::Pastel, buffers::kEtf.name, options.flat_threshold);
   if (options.auto_map) {
     graph.emplace<AutoParamLabelsStage>(size, rows, options.auto_map);
-    graph.keep("param-labels");
+    graph.keep(buffers::kParamLabels.name);
   } else {
     graph.emplace<StrokeParametersStage>(size, rows, options.region_map);
   }
@@ -231,8 +232,8 @@ void build_pastel_graph(Graph& graph, std::shared_ptr<const RawImage> image, con
     detail.streak_steps = std::max(1, static_cast<int>(std::lround(detail.streak_steps * options.stroke_scale)));
     detail.monochrome = options.coordination.monochrome;
     graph.emplace<DetailMaskStage>(size, detail, options.seed, "layered-picture");
-    graph.emplace<LicStage>(size, LicOptions{detail.streak_steps, 1.0f, false}, "detail-seeds", "direction",
-                            "detail-streaks");
+    graph.emplace<LicStage>(size, LicOptions{detail.streak_steps, 1.0f, false}, "detail-seeds",
+                            buffers::kDirection.name, "detail-streaks");
     graph.emplace<DetailCompositeStage>(size, detail, options.composite.grain, "layered-picture",
                                         draw_lines ? "detailed-picture" : "picture");
   }
@@ -263,9 +264,8 @@ void build_pencil_graph(Graph& graph, std::shared_ptr<const RawImage> image, con
     graph.emplace<PaperStage>(size, options.seed);
     if (source != OutlineSource::Regions) add_flow_lines(graph, size, lines);
   });
-  graph.emplace<DirectionsStage>(size, classic ? DirectionRule::Classic : DirectionRule::Pencil, "etf",
-                                 options.pencil.flat_threshold,
-                                 options.seed);
+  graph.emplace<DirectionsStage>(size, classic ? DirectionRule::Classic : DirectionRule::Pencil, buffers::kEtf.name,
+                                 options.pencil.flat_threshold, options.seed);
   PencilNoiseOptions noise = options.pencil.noise;
   noise.rule = classic ? NoiseRule::Classic : NoiseRule::Region;
   graph.emplace<PencilNoiseStage>(size, noise, options.seed);
@@ -301,8 +301,8 @@ void build_colored_pencil_graph(Graph& graph, std::shared_ptr<const RawImage> im
     graph.emplace<PaperStage>(size, options.seed);
   });
   // Bottom strokes: the texture direction, or a random one per region without one; top strokes turned.
-  graph.emplace<DirectionsStage>(size, DirectionRule::Classic, "etf", 0.0f, options.seed);
-  graph.emplace<DirectionsStage>(size, DirectionRule::Classic, "etf", 0.0f, options.seed, "direction-top",
+  graph.emplace<DirectionsStage>(size, DirectionRule::Classic, buffers::kEtf.name, 0.0f, options.seed);
+  graph.emplace<DirectionsStage>(size, DirectionRule::Classic, buffers::kEtf.name, 0.0f, options.seed, "direction-top",
                                  colored.hatch_degrees * static_cast<float>(M_PI) / 180.0f);
   graph.emplace<ColorSearchStage>(size, colored.palette, colored.search);
   graph.emplace<PencilDensitiesStage>(size, colored.search.fit_gamut);
@@ -312,7 +312,7 @@ void build_colored_pencil_graph(Graph& graph, std::shared_ptr<const RawImage> im
   graph.emplace<PencilNoiseStage>(size, noise, options.seed ^ 0x70b0770eu, "tone-top", "noise-top");
   LicOptions lic = colored.lic;
   lic.sharp_boundaries = colored.sharp_boundaries;
-  graph.emplace<LicStage>(size, lic, "noise-bottom", "direction", "lic-bottom");
+  graph.emplace<LicStage>(size, lic, "noise-bottom", buffers::kDirection.name, "lic-bottom");
   graph.emplace<LicStage>(size, lic, "noise-top", "direction-top", "lic-top");
   const bool contours = options.lines.strength > 0.0f;
   graph.emplace<KmCompositeStage>(size, colored.palette, colored.composite, contours ? "layered-picture" : "picture");
@@ -370,7 +370,7 @@ Rendering render(const Placement& placement, Style style, std::shared_ptr<const 
   rendering.report = run.run(graph);
   rendering.picture = read_rgb(run, "picture", image->size);
   if (options.auto_map && (style == Style::Pastel || style == Style::Charcoal)) {
-    rendering.param_labels = run.read<unsigned char>("param-labels", image->size.pixels());
+    rendering.param_labels = run.read<unsigned char>(buffers::kParamLabels.name, image->size.pixels());
   }
   return rendering;
 }

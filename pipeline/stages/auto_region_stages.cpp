@@ -13,29 +13,30 @@ std::vector<BufferSpec> PixelFeaturesStage::specs(const Blackboard&) const {
 void PixelFeaturesStage::run(StageContext& context) {
   auto kernel = context.kernel("auto_regions.cl", "pixel_features");
   const int count = static_cast<int>(size_.pixels());
-  kernel.set_args(context.buffer("rgb"), context.buffer("gradient"), count, kFeatureEdgeThreshold,
-                  context.buffer("pixel-features"));
+  kernel.set_args(context.buffer(buffers::kRgb.name), context.buffer(buffers::kGradient.name), count,
+                  kFeatureEdgeThreshold, context.buffer("pixel-features"));
   context.launch(kernel, (static_cast<std::size_t>(count) + 7) / 8, 0, 16);
 }
 
 std::vector<BufferSpec> AutoParamLabelsStage::specs(const Blackboard&) const {
   const std::size_t regions = map_->rows.size();
-  return {{"strokes", rows_.size() * sizeof(StrokeRow)},
-          image_buffer("param-labels", size_, 1, View::Labels),
+  return {buffers::kStrokes.spec(rows_.size()),
+          buffers::kParamLabels.spec(size_),
           {"coarse-labels", map_->labels.size() * sizeof(cl_uint)},
           {"coarse-colors", regions * sizeof(cl_float4)},
           {"coarse-rows", regions}};
 }
 
 void AutoParamLabelsStage::run(StageContext& context) {
-  upload(context, "strokes", rows_);
+  upload(context, buffers::kStrokes.name, rows_);
   upload(context, "coarse-labels", map_->labels);
   upload(context, "coarse-colors", map_->colors);
   upload(context, "coarse-rows", map_->rows);
   auto kernel = context.kernel("auto_regions.cl", "upsample_regions");
-  kernel.set_args(context.buffer("rgb"), size_.width, size_.height, context.buffer("coarse-labels"), map_->small.width,
-                  map_->small.height, 1.0f / static_cast<float>(map_->factor), context.buffer("coarse-colors"),
-                  context.buffer("coarse-rows"), context.buffer("param-labels"));
+  kernel.set_args(context.buffer(buffers::kRgb.name), size_.width, size_.height, context.buffer("coarse-labels"),
+                  map_->small.width, map_->small.height, 1.0f / static_cast<float>(map_->factor),
+                  context.buffer("coarse-colors"), context.buffer("coarse-rows"),
+                  context.buffer(buffers::kParamLabels.name));
   context.launch(kernel, static_cast<std::size_t>(size_.width), static_cast<std::size_t>(size_.height), 16, 4);
 }
 

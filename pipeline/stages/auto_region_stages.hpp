@@ -1,6 +1,7 @@
 #pragma once
 #include <memory>
 
+#include "pipeline/buffer_keys.hpp"
 #include "pipeline/graph.hpp"
 #include "pipeline/image.hpp"
 #include "pipeline/stroke_table.hpp"
@@ -15,7 +16,7 @@ constexpr float kFeatureEdgeThreshold = 0.2f;
 class PixelFeaturesStage : public Stage {
  public:
   explicit PixelFeaturesStage(ImageSize size)
-      : Stage("pixel-features", {"rgb", "gradient"}, {"pixel-features"}), size_(size) {}
+      : Stage("pixel-features", {buffers::kRgb.name, buffers::kGradient.name}, {"pixel-features"}), size_(size) {}
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
   void run(StageContext& context) override;
 
@@ -37,8 +38,8 @@ struct CoarseRegionMap {
 class AutoParamLabelsStage : public Stage {
  public:
   AutoParamLabelsStage(ImageSize size, std::vector<StrokeRow> rows, std::shared_ptr<const CoarseRegionMap> map)
-      : Stage("auto-param-labels", {"rgb"},
-              {"strokes", "param-labels", "coarse-labels", "coarse-colors", "coarse-rows"}),
+      : Stage("auto-param-labels", {buffers::kRgb.name},
+              {buffers::kStrokes.name, buffers::kParamLabels.name, "coarse-labels", "coarse-colors", "coarse-rows"}),
         size_(size),
         rows_(std::move(rows)),
         map_(std::move(map)) {}

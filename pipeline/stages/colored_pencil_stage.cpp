@@ -59,7 +59,7 @@ void ColorSearchStage::refuse_work_beyond_bound(std::size_t regions, std::size_t
 void ColorSearchStage::run(StageContext& context) {
   const auto regions = context.get(board::kRegionCount);
   const auto& labels = *context.get(board::kLabels);
-  const auto rgb = download<float>(context, "rgb", 4 * size_.pixels());
+  const auto rgb = download<float>(context, buffers::kRgb.name, 4 * size_.pixels());
   const int colours = static_cast<int>(palette_.pencils.size());
   const int transparencies = static_cast<int>(options_.transparencies.size());
 
@@ -211,9 +211,9 @@ std::vector<BufferSpec> PencilDensitiesStage::specs(const Blackboard&) const {
 
 void PencilDensitiesStage::run(StageContext& context) {
   auto kernel = context.kernel("colored_pencil.cl", "pencil_densities", fit_gamut_ ? "-DFIT_GAMUT" : "");
-  kernel.set_args(context.buffer("rgb"), context.buffer("labels"), static_cast<int>(size_.pixels()),
-                  context.buffer("pencil-gamuts"), context.buffer("pencil-pairs"), context.buffer("tone-bottom"),
-                  context.buffer("tone-top"));
+  kernel.set_args(context.buffer(buffers::kRgb.name), context.buffer(buffers::kLabels.name),
+                  static_cast<int>(size_.pixels()), context.buffer("pencil-gamuts"), context.buffer("pencil-pairs"),
+                  context.buffer("tone-bottom"), context.buffer("tone-top"));
   context.launch(kernel, size_.pixels());
 }
 
@@ -249,9 +249,10 @@ void KmCompositeStage::run(StageContext& context) {
   upload(context, "pencil-primaries", primaries);
   upload(context, "pencil-pigments", pigments);
   auto kernel = context.kernel("colored_pencil.cl", "km_composite", options_.density_is_thickness ? "-DKM_THICKNESS" : "");
-  kernel.set_args(context.buffer("lic-bottom"), context.buffer("lic-top"), context.buffer("paper"), context.buffer("labels"),
-                  size_.width, size_.height, context.buffer("pencil-primaries"), context.buffer("pencil-pigments"),
-                  options_.paper_texture, options_.grain, options_.thickness, context.buffer(target_));
+  kernel.set_args(context.buffer("lic-bottom"), context.buffer("lic-top"), context.buffer(buffers::kPaper.name),
+                  context.buffer(buffers::kLabels.name), size_.width, size_.height, context.buffer("pencil-primaries"),
+                  context.buffer("pencil-pigments"), options_.paper_texture, options_.grain, options_.thickness,
+                  context.buffer(target_));
   context.launch(kernel, static_cast<std::size_t>(size_.width), static_cast<std::size_t>(size_.height), 64, 1);
 }
 

@@ -4,6 +4,7 @@
 #include <memory>
 #include <vector>
 
+#include "pipeline/buffer_keys.hpp"
 #include "pipeline/graph.hpp"
 #include "pipeline/image.hpp"
 #include "pipeline/palette.hpp"
@@ -46,9 +47,8 @@ struct ColorSearchOptions {
 class ColorSearchStage : public Stage {
  public:
   ColorSearchStage(ImageSize size, Palette palette, ColorSearchOptions options)
-      : Stage("color-search", {"rgb", "labels"},
-              {"pencil-pair-gamuts", "pencil-samples", "pencil-errors", "pencil-pairs",
-               "pencil-gamuts"}),
+      : Stage("color-search", {buffers::kRgb.name, buffers::kLabels.name},
+              {"pencil-pair-gamuts", "pencil-samples", "pencil-errors", "pencil-pairs", "pencil-gamuts"}),
         size_(size),
         palette_(std::move(palette)),
         options_(std::move(options)) {
@@ -72,7 +72,8 @@ class ColorSearchStage : public Stage {
 class PencilDensitiesStage : public Stage {
  public:
   PencilDensitiesStage(ImageSize size, bool fit_gamut)
-      : Stage("pencil-densities", {"rgb", "labels", "pencil-gamuts", "pencil-pairs"}, {"tone-bottom", "tone-top"}),
+      : Stage("pencil-densities", {buffers::kRgb.name, buffers::kLabels.name, "pencil-gamuts", "pencil-pairs"},
+              {"tone-bottom", "tone-top"}),
         size_(size),
         fit_gamut_(fit_gamut) {}
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
@@ -98,7 +99,7 @@ struct KmCompositeOptions {
 class KmCompositeStage : public Stage {
  public:
   KmCompositeStage(ImageSize size, Palette palette, KmCompositeOptions options, std::string target = "picture")
-      : Stage("km-composite", {"lic-bottom", "lic-top", "paper", "labels", "pencil-pairs"},
+      : Stage("km-composite", {"lic-bottom", "lic-top", buffers::kPaper.name, buffers::kLabels.name, "pencil-pairs"},
               {target, "pencil-primaries", "pencil-pigments"}),
         size_(size),
         palette_(std::move(palette)),

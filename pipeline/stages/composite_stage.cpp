@@ -19,7 +19,7 @@ ImageSize coarse_lattice(ImageSize size) { return paper_lattice(size, 0.7f, 9.0f
 }  // namespace
 
 std::vector<BufferSpec> PaperStage::specs(const Blackboard&) const {
-  return {image_buffer("paper", size_, sizeof(float), View::Gray),
+  return {buffers::kPaper.spec(size_),
           {"paper-fine-lattice", fine_lattice(size_).pixels() * sizeof(float)},
           {"paper-coarse-lattice", coarse_lattice(size_).pixels() * sizeof(float)}};
 }
@@ -35,7 +35,8 @@ void PaperStage::run(StageContext& context) {
   }
   auto kernel = context.kernel("composite.cl", "paper_height", "-DLAYERS=1");
   kernel.set_args(size_.width, size_.height, context.buffer("paper-fine-lattice"), octaves[0].second.width,
-                  context.buffer("paper-coarse-lattice"), octaves[1].second.width, context.buffer("paper"));
+                  context.buffer("paper-coarse-lattice"), octaves[1].second.width,
+                  context.buffer(buffers::kPaper.name));
   context.launch(kernel, static_cast<std::size_t>(size_.width), static_cast<std::size_t>(size_.height), 64, 1);
 }
 
@@ -54,7 +55,7 @@ void CompositeStage::run(StageContext& context) {
   if (options_.charcoal) defines += " -DCHARCOAL";
   auto kernel = context.kernel("composite.cl", "composite_layers", defines);
   const auto& c = options_.paper_color;
-  kernel.set_args(context.buffer(source_), context.buffer("paper"), static_cast<int>(size_.pixels()),
+  kernel.set_args(context.buffer(source_), context.buffer(buffers::kPaper.name), static_cast<int>(size_.pixels()),
                   compute::float4_(c[0], c[1], c[2], 1.0f), options_.paper_texture, options_.grain,
                   context.buffer(target_));
   context.launch(kernel, size_.pixels());

@@ -2,6 +2,7 @@
 #include <array>
 #include <cstdint>
 
+#include "pipeline/buffer_keys.hpp"
 #include "pipeline/graph.hpp"
 #include "pipeline/image.hpp"
 
@@ -11,7 +12,9 @@ namespace pastel {
 class PaperStage : public Stage {
  public:
   PaperStage(ImageSize size, std::uint32_t seed)
-      : Stage("paper", {}, {"paper", "paper-fine-lattice", "paper-coarse-lattice"}), size_(size), seed_(seed) {}
+      : Stage("paper", {}, {buffers::kPaper.name, "paper-fine-lattice", "paper-coarse-lattice"}),
+        size_(size),
+        seed_(seed) {}
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
   void run(StageContext& context) override;
 
@@ -35,7 +38,7 @@ class CompositeStage : public Stage {
  public:
   CompositeStage(ImageSize size, int layers, CompositeOptions options, std::string source = "filtered",
                  std::string target = "picture")
-      : Stage("composite", {source, "paper"}, {target}),
+      : Stage("composite", {source, buffers::kPaper.name}, {target}),
         size_(size),
         layers_(layers),
         options_(options),

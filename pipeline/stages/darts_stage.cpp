@@ -51,7 +51,7 @@ void DartsStage::run(StageContext& context) {
   auto keep_kernel = context.kernel("darts.cl", "keep_darts", grid_.defines());
   keep_kernel.set_args(context.buffer("dart-positions"), context.buffer("dart-ranks"),
                        static_cast<cl_uint>(grid_.layout.per_tile), grid_.tiles_x, size_.width, size_.height,
-                       context.buffer("param-labels"), context.buffer("strokes"), keep);
+                       context.buffer(buffers::kParamLabels.name), context.buffer(buffers::kStrokes.name), keep);
   context.launch(keep_kernel, total);
   // The extra slot after the last candidate receives the total count from the scan.
   const cl_uint zero = 0;

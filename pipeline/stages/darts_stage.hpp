@@ -1,6 +1,7 @@
 #pragma once
 #include <cstdint>
 
+#include "pipeline/buffer_keys.hpp"
 #include "pipeline/graph.hpp"
 #include "pipeline/image.hpp"
 #include "pipeline/stroke_table.hpp"
@@ -13,7 +14,7 @@ namespace pastel {
 class DartsStage : public Stage {
  public:
   DartsStage(ImageSize size, DartGrid grid, std::uint32_t seed)
-      : Stage("darts", {"param-labels", "strokes"},
+      : Stage("darts", {buffers::kParamLabels.name, buffers::kStrokes.name},
               {"dart-positions", "dart-ranks", "dart-cell-first", "dart-keep", "dart-slots", "dart-scan-totals",
                "dart-ids", "cell-ranges"}),
         size_(size),

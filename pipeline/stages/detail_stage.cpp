@@ -28,8 +28,8 @@ ParameterList DetailMaskStage::parameters() const {
 void DetailMaskStage::run(StageContext& context) {
   const int count = static_cast<int>(size_.pixels());
   auto difference = context.kernel("detail.cl", "detail_difference");
-  difference.set_args(context.buffer(source_), context.buffer("rgb"), context.buffer("magnitude"), count,
-                      context.buffer("detail-difference"));
+  difference.set_args(context.buffer(source_), context.buffer(buffers::kRgb.name),
+                      context.buffer(buffers::kMagnitude.name), count, context.buffer("detail-difference"));
   context.launch(difference, static_cast<std::size_t>(count), 0, 64);
   gaussian_blur(context, context.buffer("detail-difference"), context.buffer("detail-scratch"),
                 context.buffer("detail-blurred"), size_, options_.blur_sigma, "float4");
@@ -46,8 +46,8 @@ std::vector<BufferSpec> DetailCompositeStage::specs(const Blackboard&) const {
 void DetailCompositeStage::run(StageContext& context) {
   auto kernel = context.kernel("detail.cl", "detail_composite", options_.monochrome ? "-DMONOCHROME" : "");
   const int count = static_cast<int>(size_.pixels());
-  kernel.set_args(context.buffer(source_), context.buffer("rgb"), context.buffer("detail-mask"),
-                  context.buffer("detail-streaks"), context.buffer("paper"), count, options_.seed_share,
+  kernel.set_args(context.buffer(source_), context.buffer(buffers::kRgb.name), context.buffer("detail-mask"),
+                  context.buffer("detail-streaks"), context.buffer(buffers::kPaper.name), count, options_.seed_share,
                   detail_spread(options_), grain_, context.buffer(target_));
   context.launch(kernel, static_cast<std::size_t>(count), 0, 64);
 }

@@ -2,6 +2,7 @@
 #include <cstdint>
 #include <string>
 
+#include "pipeline/buffer_keys.hpp"
 #include "pipeline/graph.hpp"
 #include "pipeline/image.hpp"
 
@@ -24,7 +25,7 @@ float detail_spread(const DetailOptions& options);
 class DetailMaskStage : public Stage {
  public:
   DetailMaskStage(ImageSize size, DetailOptions options, std::uint32_t seed, std::string source)
-      : Stage("detail-mask", {source, "rgb", "magnitude"},
+      : Stage("detail-mask", {source, buffers::kRgb.name, buffers::kMagnitude.name},
               {"detail-mask", "detail-seeds", "detail-difference", "detail-blurred", "detail-scratch"}),
         size_(size),
         options_(options),
@@ -44,7 +45,8 @@ class DetailMaskStage : public Stage {
 class DetailCompositeStage : public Stage {
  public:
   DetailCompositeStage(ImageSize size, DetailOptions options, float grain, std::string source, std::string target)
-      : Stage("detail-composite", {source, "rgb", "detail-mask", "detail-streaks", "paper"}, {target}),
+      : Stage("detail-composite", {source, buffers::kRgb.name, "detail-mask", "detail-streaks", buffers::kPaper.name},
+              {target}),
         size_(size),
         options_(options),
         grain_(grain),

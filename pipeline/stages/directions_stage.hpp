@@ -1,6 +1,7 @@
 #pragma once
 #include <cstdint>
 
+#include "pipeline/buffer_keys.hpp"
 #include "pipeline/graph.hpp"
 #include "pipeline/image.hpp"
 
@@ -15,9 +16,9 @@ class DirectionsStage : public Stage {
  public:
   // `rotation` turns every direction (the colored pencil's top layer, at a hatching angle to the bottom one).
   DirectionsStage(ImageSize size, DirectionRule rule, std::string field, float flat_threshold, std::uint32_t seed = 1,
-                  std::string output = "direction", float rotation_radians = 0.0f)
-      : Stage(output == "direction" ? "region-directions" : output, {field, "magnitude", "labels", "region-flow"},
-              {output}),
+                  std::string output = buffers::kDirection.name, float rotation_radians = 0.0f)
+      : Stage(output == buffers::kDirection.name ? "region-directions" : output,
+              {field, buffers::kMagnitude.name, buffers::kLabels.name, buffers::kRegionFlow.name}, {output}),
         size_(size),
         rule_(rule),
         field_(std::move(field)),

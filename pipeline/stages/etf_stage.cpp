@@ -29,9 +29,9 @@ double EtfStage::reference_seconds() const {
 
 std::vector<BufferSpec> EtfStage::specs(const Blackboard&) const {
   const auto planes = padded_planes(size_, options_.radius);
-  return {image_buffer("gradient", size_, sizeof(float) * 2, View::Flow),
-          image_buffer("magnitude", size_, sizeof(float), View::Gray),
-          image_buffer("etf", size_, sizeof(float) * 2, View::Flow),
+  return {buffers::kGradient.spec(size_),
+          buffers::kMagnitude.spec(size_),
+          buffers::kEtf.spec(size_),
           image_buffer("etf-blurred", size_, sizeof(float)),
           image_buffer("etf-scratch", size_, sizeof(float)),
           {"etf-row-max", (static_cast<std::size_t>(size_.height) + 1) * sizeof(float)},
@@ -50,13 +50,13 @@ void EtfStage::run(StageContext& context) {
   const auto w = static_cast<std::size_t>(size_.width);
   const auto h = static_cast<std::size_t>(size_.height);
   auto& blurred = context.buffer("etf-blurred");
-  auto& magnitude = context.buffer("magnitude");
+  auto& magnitude = context.buffer(buffers::kMagnitude.name);
   auto& row_max = context.buffer("etf-row-max");
-  gaussian_blur(context, context.buffer("luma"), context.buffer("etf-scratch"), blurred, size_, options_.blur_sigma,
-                "float");
+  gaussian_blur(context, context.buffer(buffers::kLuma.name), context.buffer("etf-scratch"), blurred, size_,
+                options_.blur_sigma, "float");
 
   auto sobel = context.kernel("gradient.cl", "sobel");
-  sobel.set_args(blurred, size_.width, size_.height, context.buffer("gradient"), magnitude);
+  sobel.set_args(blurred, size_.width, size_.height, context.buffer(buffers::kGradient.name), magnitude);
   context.launch(sobel, w, h);
   auto rows = context.kernel("gradient.cl", "row_maximum");
   rows.set_args(magnitude, size_.width, row_max);
@@ -69,10 +69,11 @@ void EtfStage::run(StageContext& context) {
   compute::buffer* current = &context.buffer("etf-tangent");
   compute::buffer* next = &context.buffer("etf-tangent-next");
   auto& decay = context.buffer("etf-decay");
-  auto& etf = context.buffer("etf");
+  auto& etf = context.buffer(buffers::kEtf.name);
   auto initialize = context.kernel("etf.cl", "etf_initialize");
-  initialize.set_args(context.buffer("gradient"), magnitude, row_max, size_.height, size_.width, size_.height,
-                      planes.pad, planes.row_width, planes.rows, options_.eta, *current, *next, decay, etf);
+  initialize.set_args(context.buffer(buffers::kGradient.name), magnitude, row_max, size_.height, size_.width,
+                      size_.height, planes.pad, planes.row_width, planes.rows, options_.eta, *current, *next, decay,
+                      etf);
   context.launch(initialize, static_cast<std::size_t>(planes.row_width), static_cast<std::size_t>(planes.rows));
   auto iterate = context.kernel("etf.cl", "etf_iterate");
   for (int i = 0; i < options_.iterations; ++i) {

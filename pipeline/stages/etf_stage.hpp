@@ -1,4 +1,5 @@
 #pragma once
+#include "pipeline/buffer_keys.hpp"
 #include "pipeline/graph.hpp"
 #include "pipeline/image.hpp"
 
@@ -16,9 +17,9 @@ struct EtfOptions {
 class EtfStage : public Stage {
  public:
   EtfStage(ImageSize size, EtfOptions options)
-      : Stage("etf", {"luma"},
-              {"gradient", "magnitude", "etf", "etf-blurred", "etf-scratch", "etf-row-max", "etf-tangent",
-               "etf-tangent-next", "etf-decay"}),
+      : Stage("etf", {buffers::kLuma.name},
+              {buffers::kGradient.name, buffers::kMagnitude.name, buffers::kEtf.name, "etf-blurred", "etf-scratch",
+               "etf-row-max", "etf-tangent", "etf-tangent-next", "etf-decay"}),
         size_(size),
         options_(options) {}
   std::vector<BufferSpec> specs(const Blackboard& board) const override;

@@ -44,8 +44,8 @@ void LinesStage::run(StageContext& context) {
   const auto across_weights = context.table(weights.data(), weights.size() * sizeof(float));
   const auto width = static_cast<std::size_t>(size_.width), height = static_cast<std::size_t>(size_.height);
   auto across = context.kernel("lines.cl", "dog_across");
-  across.set_args(context.buffer("luma"), context.buffer("etf"), size_.width, size_.height, across_weights, reach,
-                  context.buffer("lines-across"));
+  across.set_args(context.buffer(buffers::kLuma.name), context.buffer(buffers::kEtf.name), size_.width, size_.height,
+                  across_weights, reach, context.buffer("lines-across"));
   context.launch(across, width, height, 16, 4);
 }
 
@@ -56,7 +56,7 @@ std::vector<BufferSpec> LinesCompositeStage::specs(const Blackboard&) const {
 void LinesCompositeStage::run(StageContext& context) {
   auto kernel = context.kernel("lines.cl", "lines_composite", options_.black ? "-DBLACK_LINES" : "");
   const int count = static_cast<int>(size_.pixels());
-  kernel.set_args(context.buffer(source_), context.buffer("lines-along"), context.buffer("paper"), count,
+  kernel.set_args(context.buffer(source_), context.buffer("lines-along"), context.buffer(buffers::kPaper.name), count,
                   options_.sharpness, options_.strength, options_.shade, grain_, context.buffer(target_));
   context.launch(kernel, static_cast<std::size_t>(count), 0, 64);
 }
@@ -70,7 +70,7 @@ OutlineSource parse_outline_source(const std::string& name) {
 
 namespace {
 std::vector<std::string> line_outline_inputs(bool with_regions) {
-  std::vector<std::string> inputs{"lines-along", "paper"};
+  std::vector<std::string> inputs{"lines-along", buffers::kPaper.name};
   if (with_regions) inputs.push_back("region-outlines");
   return inputs;
 }
@@ -90,7 +90,7 @@ std::vector<BufferSpec> LineOutlinesStage::specs(const Blackboard&) const {
 void LineOutlinesStage::run(StageContext& context) {
   auto kernel = context.kernel("lines.cl", "line_outlines", with_regions_ ? "-DWITH_REGIONS" : "");
   const int count = static_cast<int>(size_.pixels());
-  auto& paper = context.buffer("paper");
+  auto& paper = context.buffer(buffers::kPaper.name);
   // Without regions the kernel never reads them: the paper stands in as a valid buffer.
   kernel.set_args(context.buffer("lines-along"), paper, with_regions_ ? context.buffer("region-outlines") : paper,
                   count, options_.sharpness, strength_, context.buffer("outlines"));

@@ -2,6 +2,7 @@
 #include <string>
 #include <vector>
 
+#include "pipeline/buffer_keys.hpp"
 #include "pipeline/graph.hpp"
 #include "pipeline/image.hpp"
 
@@ -28,7 +29,7 @@ int flow_steps(float sigma_m);
 class LinesStage : public Stage {
  public:
   LinesStage(ImageSize size, LineOptions options)
-      : Stage("lines", {"luma", "etf"}, {"lines-across"}), size_(size), options_(options) {}
+      : Stage("lines", {buffers::kLuma.name, buffers::kEtf.name}, {"lines-across"}), size_(size), options_(options) {}
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
   ParameterList parameters() const override;
   void run(StageContext& context) override;
@@ -42,7 +43,7 @@ class LinesStage : public Stage {
 class LinesCompositeStage : public Stage {
  public:
   LinesCompositeStage(ImageSize size, LineOptions options, float grain, std::string source, std::string target)
-      : Stage("lines-composite", {source, "lines-along", "paper"}, {target}),
+      : Stage("lines-composite", {source, "lines-along", buffers::kPaper.name}, {target}),
         size_(size),
         options_(options),
         grain_(grain),

@@ -7,9 +7,7 @@
 namespace pastel {
 
 std::vector<BufferSpec> LoadStage::specs(const Blackboard&) const {
-  return {{"source", image_->samples.size()},
-          image_buffer("rgb", image_->size, sizeof(float) * 4, View::Rgba),
-          image_buffer("luma", image_->size, sizeof(float), View::Gray)};
+  return {{"source", image_->samples.size()}, buffers::kRgb.spec(image_->size), buffers::kLuma.spec(image_->size)};
 }
 
 void LoadStage::run(StageContext& context) {
@@ -20,8 +18,8 @@ void LoadStage::run(StageContext& context) {
                               " -DSAMPLE_SCALE=" + scale;
   auto kernel = context.kernel("load.cl", "decode_image", options);
   kernel.set_args(context.buffer("source"), image_->size.width, image_->size.height,
-                  compute::float4_(paper_color_[0], paper_color_[1], paper_color_[2], 1.0f), context.buffer("rgb"),
-                  context.buffer("luma"));
+                  compute::float4_(paper_color_[0], paper_color_[1], paper_color_[2], 1.0f),
+                  context.buffer(buffers::kRgb.name), context.buffer(buffers::kLuma.name));
   context.launch(kernel, static_cast<std::size_t>(image_->size.width), static_cast<std::size_t>(image_->size.height));
 }
 

@@ -2,6 +2,7 @@
 #include <array>
 #include <memory>
 
+#include "pipeline/buffer_keys.hpp"
 #include "pipeline/graph.hpp"
 #include "pipeline/image.hpp"
 
@@ -11,7 +12,9 @@ namespace pastel {
 class LoadStage : public Stage {
  public:
   LoadStage(std::shared_ptr<const RawImage> image, std::array<float, 3> paper_color)
-      : Stage("load", {}, {"source", "rgb", "luma"}), image_(std::move(image)), paper_color_(paper_color) {}
+      : Stage("load", {}, {"source", buffers::kRgb.name, buffers::kLuma.name}),
+        image_(std::move(image)),
+        paper_color_(paper_color) {}
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
   void run(StageContext& context) override;
 

@@ -26,9 +26,10 @@ void DartShapesStage::run(StageContext& context) {
   const auto count = static_cast<cl_uint>(context.get(board::kDartCount));
   auto kernel = context.kernel("darts.cl", "dart_shapes", grid_.defines());
   kernel.set_args(context.buffer("dart-ids"), count, context.buffer("dart-positions"),
-                  static_cast<cl_uint>(grid_.layout.per_tile),
-                  grid_.tiles_x, size_.width, context.buffer("param-labels"), context.buffer("strokes"),
-                  context.buffer("direction"), seed_, jitter_, context.buffer("dart-shape"), context.buffer("dart-size"));
+                  static_cast<cl_uint>(grid_.layout.per_tile), grid_.tiles_x, size_.width,
+                  context.buffer(buffers::kParamLabels.name), context.buffer(buffers::kStrokes.name),
+                  context.buffer(buffers::kDirection.name), seed_, jitter_, context.buffer("dart-shape"),
+                  context.buffer("dart-size"));
   context.launch(kernel, count);
 }
 
@@ -51,8 +52,8 @@ void ColorCoordinationStage::run(StageContext& context) {
   if (!options_.saturated_on_top) defines += " -DSATURATED_BELOW";
   if (options_.monochrome) defines += " -DMONOCHROME";
   auto kernel = context.kernel("noise.cl", "coordinate_colors", defines);
-  kernel.set_args(context.buffer("dart-ids"), context.buffer("dart-shape"), count, context.buffer("rgb"), size_.width,
-                  seed_, options_.strength, context.buffer("dart-color"));
+  kernel.set_args(context.buffer("dart-ids"), context.buffer("dart-shape"), count, context.buffer(buffers::kRgb.name),
+                  size_.width, seed_, options_.strength, context.buffer("dart-color"));
   context.launch(kernel, count);
 }
 

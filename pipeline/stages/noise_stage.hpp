@@ -1,6 +1,7 @@
 #pragma once
 #include <cstdint>
 
+#include "pipeline/buffer_keys.hpp"
 #include "pipeline/graph.hpp"
 #include "pipeline/image.hpp"
 #include "pipeline/stroke_table.hpp"
@@ -11,7 +12,9 @@ namespace pastel {
 class DartShapesStage : public Stage {
  public:
   DartShapesStage(ImageSize size, DartGrid grid, std::uint32_t seed, float jitter_radians)
-      : Stage("dart-shapes", {"dart-ids", "dart-positions", "param-labels", "strokes", "direction"},
+      : Stage("dart-shapes",
+              {"dart-ids", "dart-positions", buffers::kParamLabels.name, buffers::kStrokes.name,
+               buffers::kDirection.name},
               {"dart-shape", "dart-size"}),
         size_(size),
         grid_(grid),
@@ -40,7 +43,7 @@ struct ColorCoordination {
 class ColorCoordinationStage : public Stage {
  public:
   ColorCoordinationStage(ImageSize size, int layers, ColorCoordination options, std::uint32_t seed)
-      : Stage("color-coordination", {"dart-ids", "dart-shape", "rgb"}, {"dart-color"}),
+      : Stage("color-coordination", {"dart-ids", "dart-shape", buffers::kRgb.name}, {"dart-color"}),
         size_(size),
         layers_(layers),
         options_(options),

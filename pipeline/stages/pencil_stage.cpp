@@ -24,9 +24,10 @@ ParameterList PencilNoiseStage::parameters() const {
 void PencilNoiseStage::run(StageContext& context) {
   auto kernel = context.kernel("pencil.cl", "pencil_noise",
                                options_.rule == NoiseRule::Region ? "-DRULE_REGION" : "-DRULE_CLASSIC");
-  kernel.set_args(context.buffer(tone_), context.buffer("labels"), context.buffer("region-color"),
-                  static_cast<int>(size_.pixels()), seed_, options_.lambda1, options_.lambda2, options_.max1,
-                  options_.max2, options_.min1, options_.min2, context.buffer(output_));
+  kernel.set_args(context.buffer(tone_), context.buffer(buffers::kLabels.name),
+                  context.buffer(buffers::kRegionColor.name), static_cast<int>(size_.pixels()), seed_, options_.lambda1,
+                  options_.lambda2, options_.max1, options_.max2, options_.min1, options_.min2,
+                  context.buffer(output_));
   context.launch(kernel, size_.pixels());
 }
 
@@ -50,8 +51,8 @@ ParameterList LicStage::parameters() const {
 void LicStage::run(StageContext& context) {
   auto kernel = context.kernel("pencil.cl", "line_integral_convolution",
                                options_.sharp_boundaries ? "-DSHARP_BOUNDARIES" : "");
-  kernel.set_args(context.buffer(noise_), context.buffer(field_), context.buffer("labels"), size_.width, size_.height,
-                  options_.steps, options_.step, context.buffer(output_));
+  kernel.set_args(context.buffer(noise_), context.buffer(field_), context.buffer(buffers::kLabels.name), size_.width,
+                  size_.height, options_.steps, options_.step, context.buffer(output_));
   context.launch(kernel, static_cast<std::size_t>(size_.width + 7) / 8, static_cast<std::size_t>(size_.height));
 }
 
@@ -61,7 +62,8 @@ std::vector<BufferSpec> OutlinesStage::specs(const Blackboard&) const {
 
 void OutlinesStage::run(StageContext& context) {
   auto kernel = context.kernel("pencil.cl", "outlines");
-  kernel.set_args(context.buffer("boundaries"), size_.width, size_.height, strength_, context.buffer(output_));
+  kernel.set_args(context.buffer(buffers::kBoundaries.name), size_.width, size_.height, strength_,
+                  context.buffer(output_));
   context.launch(kernel, static_cast<std::size_t>(size_.width), static_cast<std::size_t>(size_.height));
 }
 
@@ -86,7 +88,8 @@ void PencilToneStage::run(StageContext& context) {
   const float small_sigma = std::sqrt(std::max(options_.sigma * options_.sigma - box_variance, 0.0f)) / static_cast<float>(factor);
   auto reduce = context.kernel("gradient.cl", "reduce_box", "-DPIXEL=float");
   auto& scratch = context.buffer("tone-scratch");
-  for (const auto& [source, target] : {std::pair<const char*, const char*>{"lic", "tone-lic-blurred"}, {"luma", "tone-luma-blurred"}}) {
+  for (const auto& [source, target] :
+       {std::pair<const char*, const char*>{"lic", "tone-lic-blurred"}, {buffers::kLuma.name, "tone-luma-blurred"}}) {
     auto& blurred = context.buffer(target);
     reduce.set_args(context.buffer(source), size_.width, size_.height, factor, small.width, small.height, blurred);
     context.launch(reduce, static_cast<std::size_t>(small.width), static_cast<std::size_t>(small.height));

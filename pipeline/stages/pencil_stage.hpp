@@ -2,6 +2,7 @@
 #include <array>
 #include <cstdint>
 
+#include "pipeline/buffer_keys.hpp"
 #include "pipeline/graph.hpp"
 #include "pipeline/image.hpp"
 
@@ -23,9 +24,9 @@ struct PencilNoiseOptions {
 // `tone` names the intensity it follows and `output` the noise, so layered styles run one per layer.
 class PencilNoiseStage : public Stage {
  public:
-  PencilNoiseStage(ImageSize size, PencilNoiseOptions options, std::uint32_t seed, std::string tone = "luma",
-                   std::string output = "pencil-noise")
-      : Stage(output, {tone, "labels", "region-color"}, {output}),
+  PencilNoiseStage(ImageSize size, PencilNoiseOptions options, std::uint32_t seed,
+                   std::string tone = buffers::kLuma.name, std::string output = "pencil-noise")
+      : Stage(output, {tone, buffers::kLabels.name, buffers::kRegionColor.name}, {output}),
         size_(size),
         options_(options),
         seed_(seed),
@@ -53,9 +54,9 @@ struct LicOptions {
 // names for layered styles).
 class LicStage : public Stage {
  public:
-  LicStage(ImageSize size, LicOptions options, std::string noise = "pencil-noise", std::string field = "direction",
-           std::string output = "lic")
-      : Stage(output, {noise, field, "labels"}, {output}),
+  LicStage(ImageSize size, LicOptions options, std::string noise = "pencil-noise",
+           std::string field = buffers::kDirection.name, std::string output = "lic")
+      : Stage(output, {noise, field, buffers::kLabels.name}, {output}),
         size_(size),
         options_(options),
         noise_(std::move(noise)),
@@ -76,7 +77,10 @@ class LicStage : public Stage {
 class OutlinesStage : public Stage {
  public:
   OutlinesStage(ImageSize size, float strength, std::string output = "outlines")
-      : Stage(output, {"boundaries"}, {output}), size_(size), strength_(strength), output_(std::move(output)) {}
+      : Stage(output, {buffers::kBoundaries.name}, {output}),
+        size_(size),
+        strength_(strength),
+        output_(std::move(output)) {}
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
   void run(StageContext& context) override;
 
@@ -96,7 +100,7 @@ struct PencilToneOptions {
 class PencilToneStage : public Stage {
  public:
   PencilToneStage(ImageSize size, PencilToneOptions options, float graphite, float paper)
-      : Stage("pencil-tone", {"lic", "luma"},
+      : Stage("pencil-tone", {"lic", buffers::kLuma.name},
               {"lic-toned", "tone-lic-blurred", "tone-luma-blurred", "tone-scratch"}),
         size_(size),
         options_(options),

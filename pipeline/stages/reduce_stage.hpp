@@ -1,6 +1,7 @@
 #pragma once
 #include <string>
 
+#include "pipeline/buffer_keys.hpp"
 #include "pipeline/graph.hpp"
 #include "pipeline/image.hpp"
 
@@ -10,7 +11,7 @@ namespace pastel {
 // edges) into `output`: the photo for the automatic regions' analysis, or for a reduced segmentation.
 class ReduceStage : public Stage {
  public:
-  ReduceStage(ImageSize size, int factor, const std::string& output, const std::string& input = "rgb")
+  ReduceStage(ImageSize size, int factor, const std::string& output, const std::string& input = buffers::kRgb.name)
       : Stage("reduce-" + output, {input}, {output}), size_(size), factor_(factor), input_(input), output_(output) {}
   static ImageSize reduced(ImageSize size, int factor);
   ImageSize small_size() const { return reduced(size_, factor_); }

@@ -83,7 +83,8 @@ void SegmentSortStage::run(StageContext& context) {
 }
 
 std::vector<BufferSpec> SegmentUnionFindStage::specs(const Blackboard&) const {
-  return {image_buffer(labels_, size_, sizeof(cl_uint), View::Labels)};
+  // The reduced photo's labels ("segment-labels") have the full-size labels' layout.
+  return {image_buffer(labels_, size_, buffers::kLabels.bytes_per_pixel, buffers::kLabels.view)};
 }
 
 void SegmentUnionFindStage::run(StageContext& context) {
@@ -101,12 +102,10 @@ void SegmentUnionFindStage::run(StageContext& context) {
       [&] { *labels = felzenszwalb_from_sorted_edges(keys, ids, size_.width, size_.height, options_, &region_count); });
   upload(context, labels_, *labels);
   context.put(board::kRegionCount, region_count);
-  context.put(labels_ == "labels" ? board::kLabels : board::kReducedLabels, HostLabels(labels));
+  context.put(labels_ == buffers::kLabels.name ? board::kLabels : board::kReducedLabels, HostLabels(labels));
 }
 
-std::vector<BufferSpec> SegmentExpandStage::specs(const Blackboard&) const {
-  return {image_buffer("labels", size_, sizeof(cl_uint), View::Labels)};
-}
+std::vector<BufferSpec> SegmentExpandStage::specs(const Blackboard&) const { return {buffers::kLabels.spec(size_)}; }
 
 void SegmentExpandStage::run(StageContext& context) {
   const auto& small = *context.get(board::kReducedLabels);
@@ -117,27 +116,26 @@ void SegmentExpandStage::run(StageContext& context) {
         (*labels)[static_cast<std::size_t>(y) * size_.width + x] =
             small[static_cast<std::size_t>(y / factor_) * small_.width + x / factor_];
   });
-  upload(context, "labels", *labels);
+  upload(context, buffers::kLabels.name, *labels);
   context.put(board::kLabels, HostLabels(labels));
 }
 
 std::vector<BufferSpec> SegmentRegionsStage::specs(const Blackboard& board) const {
   const auto regions = board.get(board::kRegionCount);
-  return {{"region-color", regions * sizeof(float) * 4},
-          {"region-flow", regions * sizeof(float) * 4},
-          image_buffer("boundaries", size_, 1, View::Mask)};
+  return {buffers::kRegionColor.spec(regions), buffers::kRegionFlow.spec(regions), buffers::kBoundaries.spec(size_)};
 }
 
 void SegmentRegionsStage::run(StageContext& context) {
   auto boundary = context.kernel("segment.cl", "region_boundaries");
-  boundary.set_args(context.buffer("labels"), size_.width, size_.height, context.buffer("boundaries"));
+  boundary.set_args(context.buffer(buffers::kLabels.name), size_.width, size_.height,
+                    context.buffer(buffers::kBoundaries.name));
   context.launch(boundary, static_cast<std::size_t>(size_.width), static_cast<std::size_t>(size_.height));
 
   const auto region_count = context.get(board::kRegionCount);
   const auto& labels = *context.get(board::kLabels);
-  const auto rgb = download<float>(context, "rgb", 4 * size_.pixels());
-  const auto luma = download<float>(context, "luma", size_.pixels());
-  const auto gradient = download<float>(context, "gradient", 2 * size_.pixels());
+  const auto rgb = download<float>(context, buffers::kRgb.name, 4 * size_.pixels());
+  const auto luma = download<float>(context, buffers::kLuma.name, size_.pixels());
+  const auto gradient = download<float>(context, buffers::kGradient.name, 2 * size_.pixels());
   auto table = std::make_shared<RegionTable>();
   std::vector<float> color(4 * static_cast<std::size_t>(region_count));
   std::vector<float> flow(4 * static_cast<std::size_t>(region_count));
@@ -156,8 +154,8 @@ void SegmentRegionsStage::run(StageContext& context) {
       flow[o + 3] = region.coherent ? 1.0f : 0.0f;
     }
   });
-  upload(context, "region-color", color);
-  upload(context, "region-flow", flow);
+  upload(context, buffers::kRegionColor.name, color);
+  upload(context, buffers::kRegionFlow.name, flow);
   context.put(board::kRegions, std::shared_ptr<const RegionTable>(table));
 }
 

@@ -1,10 +1,11 @@
 #pragma once
-#include <string>
 #include <boost/compute/event.hpp>
 #include <cstdint>
 #include <memory>
+#include <string>
 #include <vector>
 
+#include "pipeline/buffer_keys.hpp"
 #include "pipeline/graph.hpp"
 #include "pipeline/image.hpp"
 #include "pipeline/regions.hpp"
@@ -16,7 +17,7 @@ namespace pastel {
 // "rgb" -> "segment-blurred": Gaussian σ of the colour in 0..255 units.
 class SegmentBlurStage : public Stage {
  public:
-  SegmentBlurStage(ImageSize size, SegmentOptions options, const std::string& input = "rgb")
+  SegmentBlurStage(ImageSize size, SegmentOptions options, const std::string& input = buffers::kRgb.name)
       : Stage("segment-blur", {input}, {"segment-blurred", "segment-blur-scratch"}),
         size_(size),
         options_(options),
@@ -74,13 +75,16 @@ class SegmentSortStage : public Stage {
 class SegmentUnionFindStage : public Stage {
  public:
   // `labels`: the buffer and blackboard name of the result ("labels", or "segment-labels" when reduced).
-  SegmentUnionFindStage(ImageSize size, SegmentOptions options, const std::string& labels = "labels")
-      : Stage("segment-union-find", {"sorted-keys", "sorted-ids"}, {labels}), size_(size), options_(options), labels_(labels) {
+  SegmentUnionFindStage(ImageSize size, SegmentOptions options, const std::string& labels = buffers::kLabels.name)
+      : Stage("segment-union-find", {"sorted-keys", "sorted-ids"}, {labels}),
+        size_(size),
+        options_(options),
+        labels_(labels) {
     hold_only("sorted-keys");
     hold_only("sorted-ids");
     reads(board::kSortedEdges);
     writes(board::kRegionCount);
-    writes(labels == "labels" ? board::kLabels : board::kReducedLabels);
+    writes(labels == buffers::kLabels.name ? board::kLabels : board::kReducedLabels);
   }
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
   Affinity affinity() const override { return Affinity::Host; }
@@ -100,7 +104,10 @@ class SegmentUnionFindStage : public Stage {
 class SegmentExpandStage : public Stage {
  public:
   SegmentExpandStage(ImageSize small, ImageSize size, int factor)
-      : Stage("segment-expand", {"segment-labels"}, {"labels"}), small_(small), size_(size), factor_(factor) {
+      : Stage("segment-expand", {"segment-labels"}, {buffers::kLabels.name}),
+        small_(small),
+        size_(size),
+        factor_(factor) {
     hold_only("segment-labels");
     reads(board::kReducedLabels);
     writes(board::kLabels);
@@ -119,7 +126,9 @@ class SegmentExpandStage : public Stage {
 class SegmentRegionsStage : public Stage {
  public:
   SegmentRegionsStage(ImageSize size, SegmentOptions options)
-      : Stage("segment-regions", {"labels", "rgb", "luma", "gradient"}, {"region-color", "region-flow", "boundaries"}),
+      : Stage("segment-regions",
+              {buffers::kLabels.name, buffers::kRgb.name, buffers::kLuma.name, buffers::kGradient.name},
+              {buffers::kRegionColor.name, buffers::kRegionFlow.name, buffers::kBoundaries.name}),
         size_(size),
         options_(options) {
     reads(board::kRegionCount);

@@ -5,16 +5,16 @@
 namespace pastel {
 
 std::vector<BufferSpec> StrokeParametersStage::specs(const Blackboard&) const {
-  return {{"strokes", rows_.size() * sizeof(StrokeRow)}, image_buffer("param-labels", size_, 1, View::Labels)};
+  return {buffers::kStrokes.spec(rows_.size()), buffers::kParamLabels.spec(size_)};
 }
 
 void StrokeParametersStage::run(StageContext& context) {
-  upload(context, "strokes", rows_);
+  upload(context, buffers::kStrokes.name, rows_);
   if (map_) {
-    upload(context, "param-labels", *map_);
+    upload(context, buffers::kParamLabels.name, *map_);
   } else {
     const cl_uchar row_zero = 0;
-    context.fill(context.buffer("param-labels"), &row_zero, 1, 0, size_.pixels());
+    context.fill(context.buffer(buffers::kParamLabels.name), &row_zero, 1, 0, size_.pixels());
   }
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 #include <memory>
 
+#include "pipeline/buffer_keys.hpp"
 #include "pipeline/graph.hpp"
 #include "pipeline/image.hpp"
 #include "pipeline/stroke_table.hpp"
@@ -13,7 +14,7 @@ class StrokeParametersStage : public Stage {
  public:
   StrokeParametersStage(ImageSize size, std::vector<StrokeRow> rows,
                         std::shared_ptr<const std::vector<unsigned char>> map)
-      : Stage("stroke-parameters", {}, {"strokes", "param-labels"}),
+      : Stage("stroke-parameters", {}, {buffers::kStrokes.name, buffers::kParamLabels.name}),
         size_(size),
         rows_(std::move(rows)),
         map_(std::move(map)) {}

@@ -8,6 +8,7 @@
 
 #include "host/error.hpp"
 #include "pipeline/bilateral_levels.hpp"
+#include "pipeline/buffer_keys.hpp"
 #include "pipeline/stages/stage_util.hpp"
 
 namespace pastel {
@@ -101,7 +102,9 @@ FilterMethod parse_filter_method(const std::string& name) {
 
 ThickFilterStage::ThickFilterStage(ImageSize size, int layers, ThickFilterOptions options, std::vector<StrokeRow> rows,
                                    std::string source, std::string target)
-    : Stage("thick-filter", {source, "luma", "direction", "param-labels", "strokes", "labels"},
+    : Stage("thick-filter",
+            {source, buffers::kLuma.name, buffers::kDirection.name, buffers::kParamLabels.name, buffers::kStrokes.name,
+             buffers::kLabels.name},
             {target, "thick-filter-weights", "band-noise", "band-luma", "band-direction", "band-param-labels",
              "oriented-weighted", "oriented-boxed", "oriented-shares", "oriented-angles", "oriented-angle-counts",
              "oriented-coefficients", "oriented-sums"}),
@@ -244,8 +247,9 @@ void ThickFilterStage::run_exact(StageContext& context) {
   std::string defines = "-DLAYERS=" + std::to_string(layers_) + " -DINTENSITY_STEPS=" + std::to_string(kIntensitySteps);
   if (options_.sharp_boundaries) defines += " -DSHARP_BOUNDARIES";
   auto kernel = context.kernel("thick_filter.cl", "thick_filter", defines);
-  kernel.set_args(context.buffer(source_), context.buffer("luma"), context.buffer("direction"),
-                  context.buffer("param-labels"), context.buffer("strokes"), context.buffer("labels"), size_.width,
+  kernel.set_args(context.buffer(source_), context.buffer(buffers::kLuma.name),
+                  context.buffer(buffers::kDirection.name), context.buffer(buffers::kParamLabels.name),
+                  context.buffer(buffers::kStrokes.name), context.buffer(buffers::kLabels.name), size_.width,
                   size_.height, options_.angle_step_degrees * static_cast<float>(M_PI) / 180.0f,
                   options_.angle_sigma_ratio, options_.sample_offset, context.buffer("thick-filter-weights"),
                   context.buffer(target_));
@@ -302,9 +306,9 @@ void ThickFilterStage::run_fast(StageContext& context) {
   const int held_rows = std::min(size_.height, band + 2 * halo);
   const bool in_place = single_band();
   auto& noise = context.buffer(in_place ? source_ : "band-noise");
-  auto& luma = context.buffer(in_place ? "luma" : "band-luma");
-  auto& direction = context.buffer(in_place ? "direction" : "band-direction");
-  auto& param_labels = context.buffer(in_place ? "param-labels" : "band-param-labels");
+  auto& luma = context.buffer(in_place ? buffers::kLuma.name : "band-luma");
+  auto& direction = context.buffer(in_place ? buffers::kDirection.name : "band-direction");
+  auto& param_labels = context.buffer(in_place ? buffers::kParamLabels.name : "band-param-labels");
   for (int first = 0; first < size_.height; first += band) {
     const int last = std::min(size_.height, first + band);
     const int top = std::max(0, first - halo);
@@ -312,9 +316,9 @@ void ThickFilterStage::run_fast(StageContext& context) {
     const int band_pixels = rows * size_.width;
     if (!in_place) {
       copy_rows(source_, "band-noise", sizeof(float) * 4, layers_, top, rows, held_rows);
-      copy_rows("luma", "band-luma", sizeof(float), 1, top, rows, held_rows);
-      copy_rows("direction", "band-direction", sizeof(float) * 2, 1, top, rows, held_rows);
-      copy_rows("param-labels", "band-param-labels", 1, 1, top, rows, held_rows);
+      copy_rows(buffers::kLuma.name, "band-luma", sizeof(float), 1, top, rows, held_rows);
+      copy_rows(buffers::kDirection.name, "band-direction", sizeof(float) * 2, 1, top, rows, held_rows);
+      copy_rows(buffers::kParamLabels.name, "band-param-labels", 1, 1, top, rows, held_rows);
     }
     const float zero = 0.0f;
     context.fill(sums, &zero, sizeof(zero), 0, sums.size());
@@ -325,8 +329,8 @@ void ThickFilterStage::run_fast(StageContext& context) {
     context.launch(weigh, static_cast<std::size_t>(band_pixels), 0, 16);
     for (const auto& group : groups) {
       const auto& passes = group.passes;
-      shares.set_args(direction, param_labels, context.buffer("strokes"), band_pixels, group.along, group.across,
-                      static_cast<int>(passes.size()), context.buffer("oriented-angles"),
+      shares.set_args(direction, param_labels, context.buffer(buffers::kStrokes.name), band_pixels, group.along,
+                      group.across, static_cast<int>(passes.size()), context.buffer("oriented-angles"),
                       context.buffer("oriented-angle-counts"), context.buffer("oriented-shares"));
       // A work-item holds 8 x MAX_ORIENTATIONS floats: PoCL gives each of a group's work-items its own copy on
       // one thread's stack, and the 4096 it picks by itself for some sizes (512x512) overflowed that stack.
