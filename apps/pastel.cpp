@@ -12,6 +12,8 @@
 #include <set>
 #include <thread>
 #include <atomic>
+#include <functional>
+#include <future>
 
 #include <unistd.h>
 
@@ -402,25 +404,41 @@ enum class RenderStep { CheckOptions, Render };
 
 // One photo into args.output, on `runtime`; CheckOptions stops once every option is checked, before the
 // photo or an output is looked at (a batch checks its options once, not once per photo).
-void render_photo(RenderArguments args, const Devices& devices, RenderStep stop_after = RenderStep::Render) {
+// The most pixels a photo may have for `style` on `runtime` and in the host memory available now.
+std::size_t photo_pixel_limit(Style style, const Runtime& runtime) {
+  const auto per_pixel = style_def(style).memory;
+  const std::size_t host_memory = available_memory();
+  return static_cast<std::size_t>(
+      std::min(static_cast<double>(runtime.memory_limit()) / static_cast<double>(per_pixel.device),
+               host_memory > 0 ? static_cast<double>(host_memory) / static_cast<double>(per_pixel.host) : 1e18));
+}
+
+// Decodes a photo of at most so many pixels (load_image; a batch hands over the photo it decoded ahead).
+using PhotoReader = std::function<RawImage(const std::string& path, std::size_t max_pixels)>;
+// What is left once the picture is drawn: encoding it and writing every output (a batch does it while the
+// next photo renders).
+using WriteOutputs = std::function<void()>;
+
+WriteOutputs render_photo(RenderArguments args, const Devices& devices, RenderStep stop_after = RenderStep::Render,
+                          const PhotoReader& read_photo = load_image) {
   Runtime& runtime = devices.main();
   const Style style = parse_style(args.style);
   refuse_options_the_style_ignores(args, style);
-  OutputFiles outputs(input_files(args));
+  auto outputs = std::make_shared<OutputFiles>(input_files(args));
   const std::string save_presets = region_presets_path(args.save_regions);
   if (stop_after == RenderStep::Render) {
     if (args.output.empty()) throw Error("no output path given (-o)");
-    outputs.plan(args.output, "output");
+    outputs->plan(args.output, "output");
     check_image_type(args.output);
-    if (!args.profile.empty()) outputs.plan(args.profile, "--profile");
+    if (!args.profile.empty()) outputs->plan(args.profile, "--profile");
     if (!args.save_regions.empty()) {
       if (lowercase_extension(args.save_regions) != ".png") {
         throw Error("--save-regions '" + args.save_regions + "' must be a .png (a lossless map reads back exactly)");
       }
-      outputs.plan(args.save_regions, "--save-regions");
-      outputs.plan(save_presets, "--save-regions JSON");
+      outputs->plan(args.save_regions, "--save-regions");
+      outputs->plan(save_presets, "--save-regions JSON");
     }
-    if (!args.dump_stages.empty()) outputs.plan_folder(args.dump_stages, "--dump-stages folder");
+    if (!args.dump_stages.empty()) outputs->plan_folder(args.dump_stages, "--dump-stages folder");
   }
   if (args.regions.empty() != args.region_presets.empty()) {
     throw Error("--regions and --region-presets go together");
@@ -478,7 +496,7 @@ void render_photo(RenderArguments args, const Devices& devices, RenderStep stop_
 
   validate_with_flag_names(options);
   check_placed_stages(*devices.placement, style, options);
-  if (stop_after == RenderStep::CheckOptions) return;
+  if (stop_after == RenderStep::CheckOptions) return {};
   // An image too large for this run's memory is refused from its header, before anything is decoded.
   const auto per_pixel = style_def(style).memory;
   const std::size_t host_memory = available_memory();
@@ -494,9 +512,7 @@ void render_photo(RenderArguments args, const Devices& devices, RenderStep stop_
     }
   };
   if (const auto declared = read_image_size(args.input)) check_size(*declared);
-  const double most_pixels = std::min(static_cast<double>(runtime.memory_limit()) / static_cast<double>(per_pixel.device),
-                                      host_memory > 0 ? static_cast<double>(host_memory) / static_cast<double>(per_pixel.host) : 1e18);
-  auto image = std::make_shared<RawImage>(load_image(args.input, static_cast<std::size_t>(most_pixels)));
+  auto image = std::make_shared<RawImage>(read_photo(args.input, photo_pixel_limit(style, runtime)));
   if (args.stroke_scale && !(*args.stroke_scale >= kLeastStrokeScale && *args.stroke_scale <= kMostStrokeScale)) {
     throw Error("--stroke-scale must be in [" + rounded(kLeastStrokeScale, 3) + ", " + rounded(kMostStrokeScale, 3) + "]");
   }
@@ -524,21 +540,25 @@ void render_photo(RenderArguments args, const Devices& devices, RenderStep stop_
     }
   }
   announce_long_render(estimate_render(style, image, options), args);
-  Executor executor(*devices.placement);
-  executor.keep_everything(!args.dump_stages.empty());
-  auto rendering = render(*devices.placement, style, image, options, &executor);
-  auto& stages = rendering.report.stages;
+  auto executor = std::make_shared<Executor>(*devices.placement);
+  executor->keep_everything(!args.dump_stages.empty());
+  auto rendering = std::make_shared<Rendering>(render(*devices.placement, style, image, options, executor.get()));
+  auto& stages = rendering->report.stages;
   stages.insert(stages.begin(), analysis.stages.begin(), analysis.stages.end());
-  rendering.report.wall_ms += analysis.wall_ms;
-  outputs.add(args.output, "output", encode_image(args.output, rendering.picture));
-  if (!args.profile.empty()) outputs.add(args.profile, "--profile", profile_json(devices, rendering.report));
-  if (!args.dump_stages.empty()) dump_stages(executor, args.dump_stages, outputs);
-  if (!args.save_regions.empty()) {
-    auto files = region_map_files(rendering.param_labels, image->size, options.region_strokes);
-    outputs.add(args.save_regions, "--save-regions", std::move(files.map));
-    outputs.add(save_presets, "--save-regions JSON", std::move(files.presets));
-  }
-  outputs.commit();
+  rendering->report.wall_ms += analysis.wall_ms;
+  // Only the stage dumps read the executor's buffers after the render: otherwise its device memory goes now.
+  if (args.dump_stages.empty()) executor.reset();
+  return [args, outputs, rendering, executor, image, strokes = options.region_strokes, save_presets, &devices] {
+    outputs->add(args.output, "output", encode_image(args.output, rendering->picture));
+    if (!args.profile.empty()) outputs->add(args.profile, "--profile", profile_json(devices, rendering->report));
+    if (executor) dump_stages(*executor, args.dump_stages, *outputs);
+    if (!args.save_regions.empty()) {
+      auto files = region_map_files(rendering->param_labels, image->size, strokes);
+      outputs->add(args.save_regions, "--save-regions", std::move(files.map));
+      outputs->add(save_presets, "--save-regions JSON", std::move(files.presets));
+    }
+    outputs->commit();
+  };
 }
 
 // A batch's photos: files as given, folders as the files in them whose extension names an image type the
@@ -634,33 +654,72 @@ int render_batch(const RenderArguments& args, const Devices& devices) {
   const auto outputs = batch_outputs(photos, args.output_dir);
   BatchProgress progress(photos.size());
   // One worker per device, each rendering whole photos on its device and taking the next photo when done:
-  // decoding, host work and kernels of different photos overlap across the devices.
+  // host work and kernels of different photos overlap across the devices. Each worker also decodes its next
+  // photo, and encodes and writes its last picture, on threads of their own while it renders.
+  const Style style = parse_style(args.style);
   std::atomic<std::size_t> next{0};
   std::size_t finished = 0;
   std::vector<std::optional<std::string>> failures(photos.size());
+  const auto report = [&](std::size_t i, std::optional<std::string> failure, std::chrono::steady_clock::time_point start) {
+    const std::lock_guard<std::recursive_mutex> lock(stderr_mutex());
+    ++finished;
+    if (failure) {
+      progress.failed(finished, photos[i], *failure);
+    } else {
+      progress.done(finished, photos[i], std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    }
+    failures[i] = std::move(failure);
+  };
   const auto work = [&](Runtime& runtime) {
     Devices one_device;
     one_device.placement = std::make_unique<Placement>(runtime);
-    for (std::size_t i = next++; i < photos.size(); i = next++) {
-      RenderArguments one = args;
-      one.input = photos[i];
-      one.output = outputs[i];
-      const auto start = std::chrono::steady_clock::now();
+    const auto decode_ahead = [&](std::size_t i) {
+      if (i >= photos.size()) return std::future<RawImage>();
+      return std::async(std::launch::async, load_image, photos[i], photo_pixel_limit(style, runtime));
+    };
+    struct Writing {
+      std::size_t photo;
+      std::chrono::steady_clock::time_point start;
+      std::future<void> done;
+    };
+    std::optional<Writing> writing;
+    const auto finish_writing = [&] {
+      if (!writing) return;
       std::optional<std::string> failure;
       try {
-        render_photo(one, one_device);
+        writing->done.get();
       } catch (const std::exception& reason) {
         failure = reason.what();
       }
-      const std::lock_guard<std::recursive_mutex> lock(stderr_mutex());
-      ++finished;
-      if (failure) {
-        progress.failed(finished, photos[i], *failure);
-      } else {
-        progress.done(finished, photos[i], std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+      report(writing->photo, std::move(failure), writing->start);
+      writing.reset();
+    };
+    std::size_t current = next++;
+    auto decoded = decode_ahead(current);
+    while (current < photos.size()) {
+      const std::size_t upcoming = next++;
+      auto upcoming_decoded = decode_ahead(upcoming);
+      RenderArguments one = args;
+      one.input = photos[current];
+      one.output = outputs[current];
+      const auto start = std::chrono::steady_clock::now();
+      // The photo decoded ahead, unless the memory now available allows fewer pixels than it has.
+      const PhotoReader read_ahead = [&](const std::string& path, std::size_t max_pixels) {
+        RawImage image = decoded.get();
+        return image.size.pixels() <= max_pixels ? image : load_image(path, max_pixels);
+      };
+      try {
+        auto write = render_photo(one, one_device, RenderStep::Render, read_ahead);
+        finish_writing();  // one write at a time: a picture waits in memory for at most one other
+        writing = Writing{current, start, std::async(std::launch::async, std::move(write))};
+      } catch (const std::exception& reason) {
+        finish_writing();
+        report(current, std::string(reason.what()), start);
       }
-      failures[i] = std::move(failure);
+      current = upcoming;
+      decoded = std::move(upcoming_decoded);
     }
+    finish_writing();
   };
   const auto& placed = devices.placement->devices();
   std::vector<std::thread> workers;
@@ -707,7 +766,7 @@ int render_command(RenderArguments& args) {
   apply_placement(args.place, *devices.placement);
   if (!args.output_dir.empty()) return render_batch(args, devices);
   args.input = args.inputs.front();
-  render_photo(args, devices);
+  render_photo(args, devices)();
   return 0;
 }
 
