@@ -415,7 +415,8 @@ def batch_section(cli, photos, repetitions):
     return "\n".join(["## Batches", "",
                       f"16 different 1024x678 pictures, pastel default, median wall time of {repetitions} runs of each, "
                       "alternating: one process keeps its device, its compiled programs and its caches across the "
-                      "photos. Over two devices each renders whole photos, one after another from a shared list, so "
+                      "photos, and decodes the next photo and writes the last picture while one renders. Over two "
+                      "devices each renders whole photos, one after another from a shared list, so "
                       "one photo's decoding, encoding and host work (union-find, region statistics) overlap the "
                       "other's kernels; here both devices share the same 2 cores.", "",
                       table(["run", "ms", "images/s", "throughput ratio"], rows)])
