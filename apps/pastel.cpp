@@ -3,17 +3,17 @@
 #include <chrono>
 #include <cmath>
 #include <algorithm>
+#include <atomic>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <future>
 #include <iostream>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <set>
 #include <thread>
-#include <atomic>
-#include <functional>
-#include <future>
 
 #include <unistd.h>
 
@@ -72,7 +72,7 @@ struct RenderArguments {
   std::string filter = "fast";
   double filter_band_mib = 512.0;
   std::string device;
-  std::string place;  // STAGE=DEVICE,...
+  std::vector<std::string> place;  // STAGE=DEVICE entries
   std::string regions, region_presets;
   std::string profile, dump_stages, save_regions;
   std::optional<double> stroke_scale;
@@ -143,11 +143,8 @@ struct Devices {
 };
 
 // "--place STAGE=DEVICE,...": DEVICE as --device takes it, one of --device's.
-void apply_placement(const std::string& place, Placement& placement) {
-  std::size_t begin = 0;
-  while (begin <= place.size() && !place.empty()) {
-    const std::size_t comma = std::min(place.find(',', begin), place.size());
-    const std::string entry = place.substr(begin, comma - begin);
+void apply_placement(const std::vector<std::string>& entries, Placement& placement) {
+  for (const auto& entry : entries) {
     const std::size_t equals = entry.find('=');
     if (equals == std::string::npos || equals == 0 || equals + 1 == entry.size()) {
       throw Error("--place takes STAGE=DEVICE entries separated by commas, not '" + entry + "'");
@@ -168,7 +165,6 @@ void apply_placement(const std::string& place, Placement& placement) {
     }
     if (placement.overrides().count(stage)) throw Error("--place names stage '" + stage + "' twice");
     placement.place(stage, index);
-    begin = comma + 1;
   }
 }
 
@@ -889,7 +885,8 @@ int main(int argc, char** argv) {
                      "OpenCL device(s): an index, cpu, gpu or a name substring; several separated by commas");
   render->add_option("--place", args.place,
                      "STAGE=DEVICE,...: run these stages there (default: per-pixel stages on the fastest device, "
-                     "host-heavy ones on another CPU device)");
+                     "host-heavy ones on another CPU device)")
+      ->delimiter(',');
   render->add_option("--seg-sigma", o.segment.sigma, "segmentation Gaussian sigma");
   render->add_option("--seg-k", o.segment.k, "segmentation scale k");
   render->add_option("--seg-min-size", o.segment.min_size, "segmentation minimum region size");

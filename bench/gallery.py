@@ -45,10 +45,17 @@ OURS, GMIC = FAMILIES["pastel"]
 COLUMNS = ["ssim2", "edge", "tex", "de", "hue60"]
 
 
-def supported(cli, arguments, photo, folder):
-    probe = os.path.join(folder, "probe.png")
-    return subprocess.run([cli, "render", photo, "-o", probe, "--stroke-scale", "0.3"] + arguments,
-                          capture_output=True).returncode == 0
+def supported(cli, label, arguments, photo, folder):
+    """Whether this build renders `arguments`, tried on a small copy of the photo; says why not."""
+    small = os.path.join(folder, "probe-photo.png")
+    image = cv2.imread(photo, cv2.IMREAD_COLOR)
+    cv2.imwrite(small, cv2.resize(image, (96, max(1, 96 * image.shape[0] // image.shape[1])),
+                                  interpolation=cv2.INTER_AREA))
+    run = subprocess.run([cli, "render", small, "-o", os.path.join(folder, "probe.png")] + arguments,
+                         capture_output=True, text=True)
+    if run.returncode != 0:
+        print(f"left out {label}: {run.stderr.strip()}", file=sys.stderr)
+    return run.returncode == 0
 
 
 def render_all(cli, photo, folder):
@@ -120,7 +127,7 @@ def main():
     os.makedirs(args.out, exist_ok=True)
     global OURS, GMIC
     OURS, GMIC = FAMILIES[args.family]
-    OURS[:] = [entry for entry in OURS if supported(cli, entry[1], args.photos[0], args.out)]
+    OURS[:] = [entry for entry in OURS if supported(cli, entry[0], entry[1], args.photos[0], args.out)]
     per_photo = {}
     for photo in args.photos:
         image, results = render_all(cli, photo, args.out)

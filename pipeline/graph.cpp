@@ -385,25 +385,25 @@ RunReport Executor::run(Graph& graph) {
   return report;
 }
 
-void Executor::read(const std::string& name, std::size_t bytes, void* data) {
+Executor::Copy& Executor::kept_copy(const std::string& name) {
   const auto found = live_.find(name);
   if (found == live_.end()) throw std::logic_error("buffer '" + name + "' was not kept after the run");
-  const Copy& home = found->second.copies.at(found->second.home);
+  return found->second.copies.at(found->second.home);
+}
+
+void Executor::read(const std::string& name, std::size_t bytes, void* data) {
+  const Copy& home = kept_copy(name);
   compute::wait_list waits;
   if (home.ready.get()) waits.insert(home.ready);
   for (const auto& event : home.users) waits.insert(event);
   try {
-    placement_.devices()[found->second.home]->queue().enqueue_read_buffer(home.buffer, 0, bytes, data, waits);
+    placement_.devices()[live_.at(name).home]->queue().enqueue_read_buffer(home.buffer, 0, bytes, data, waits);
   } catch (const compute::opencl_error& error) {
     throw_opencl_error("executor", "clEnqueueReadBuffer(" + name + ")", error.error_code());
   }
 }
 
-compute::buffer& Executor::buffer(const std::string& name) {
-  const auto found = live_.find(name);
-  if (found == live_.end()) throw std::logic_error("buffer '" + name + "' was not kept after the run");
-  return found->second.copies.at(found->second.home).buffer;
-}
+compute::buffer& Executor::buffer(const std::string& name) { return kept_copy(name).buffer; }
 
 const BufferSpec& Executor::spec(const std::string& name) const { return specs_.at(name); }
 

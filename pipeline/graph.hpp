@@ -294,6 +294,8 @@ class Executor {
   using TransferLog = std::vector<TransferCommand>;
   Copy& copy_on(std::size_t device, const std::string& name, TransferLog& log);
   void release(const std::string& name);
+  // A kept buffer's copy on the device that wrote it; throws std::logic_error if it was not kept.
+  Copy& kept_copy(const std::string& name);
 
   Placement placement_;
   bool keep_everything_ = false;

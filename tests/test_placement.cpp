@@ -1,6 +1,8 @@
 // Stages on several devices: the default placement, and the same picture under any placement.
 #include <algorithm>
 #include <cmath>
+#include <map>
+#include <set>
 
 #include "pipeline/auto_regions.hpp"
 #include "pipeline/styles.hpp"
@@ -149,14 +151,23 @@ TEST(Placement, CopiesOnlyWhatAStageReadsOnItsDevice) {
   // The region statistics beside the host read the photo and the gradient made on the fastest device.
   EXPECT_TRUE(copied.count("rgb"));
   EXPECT_TRUE(copied.count("gradient"));
-  // Every command is on the timeline, each within the run.
-  ASSERT_FALSE(report.timeline.empty());
-  std::set<int> lanes;
+  // Every device command of every stage is on the timeline once, on its stage's device lane, and every
+  // stage with host work has it on the host lane.
+  std::map<std::pair<std::string, int>, int> spans;
   for (const auto& span : report.timeline) {
-    lanes.insert(span.lane);
-    EXPECT_LE(span.start_us, span.end_us + 1.0) << span.stage << " " << span.command;
-    EXPECT_LE(span.end_us, report.wall_ms * 1e3 + 1e4) << span.stage << " " << span.command;
+    ++spans[{span.stage, span.lane}];
+    EXPECT_LE(span.start_us, span.end_us) << span.stage << " " << span.command;
   }
+  for (const auto& stage : report.stages) {
+    int commands = 0;
+    for (const auto& [command, count] : stage.command_count) commands += count;
+    EXPECT_EQ((spans[{stage.name, static_cast<int>(stage.device)}]), commands) << stage.name;
+    if (stage.host_ms > 0.0) {
+      EXPECT_GT((spans[{stage.name, TimelineSpan::kHost}]), 0) << stage.name;
+    }
+  }
+  std::set<int> lanes;
+  for (const auto& [key, count] : spans) lanes.insert(key.second);
   EXPECT_TRUE(lanes.count(TimelineSpan::kHost));
   EXPECT_TRUE(lanes.count(0) && lanes.count(1));
 }
