@@ -170,7 +170,9 @@ void apply_placement(const std::vector<std::string>& entries, Placement& placeme
 
 // The library's own ranges (none depends on the photo's size), its messages naming the flags that set the
 // fields.
-void validate_with_flag_names(const StyleOptions& options) {
+// Runs `check` (a validation), rewriting the field its message names to the flag that sets it.
+template <class Check>
+void with_flag_names(Check check) {
   static const std::pair<const char*, const char*> kFlags[] = {
       {"composite.grain", "--grain"}, {"lines.strength", "--lines"}, {"detail.strength", "--detail"},
       {"stroke_scale", "--stroke-scale"}, {"etf.radius", "--etf-radius"}, {"etf.iterations", "--etf-iterations"},
@@ -184,9 +186,12 @@ void validate_with_flag_names(const StyleOptions& options) {
       {"pencil.outline", "--outline"}, {"pencil.tone.strength", "--tone"},
       {"colored.search.transparencies", "--transparency"}, {"colored.search.hue_prior", "--hue-prior"},
       {"colored.hatch_degrees", "--hatch-angle"}, {"colored.lic.steps", "--lic-length"},
-      {"segment.variation_threshold", "--variation-threshold"}};
+      {"segment.variation_threshold", "--variation-threshold"}, {stroke_ranges::kLength.field, "stroke length -l"},
+      {stroke_ranges::kWidth.field, "stroke width -w"}, {stroke_ranges::kAlong.field, "filter length -S"},
+      {stroke_ranges::kAcross.field, "filter width -T"}, {stroke_ranges::kSpread.field, "angular spread --tau"},
+      {stroke_ranges::kDensity.field, "coverage --density"}};
   try {
-    validate(options, ImageSize{1, 1});
+    check();
   } catch (const Error& error) {
     const std::string message = error.what();
     for (const auto& [field, flag] : kFlags) {
@@ -285,7 +290,7 @@ StrokeParams apply_stroke_arguments(const RenderArguments& args, StrokeParams st
   if (args.across) stroke.across = *args.across;
   if (args.spread) stroke.spread_degrees = *args.spread;
   if (args.density) stroke.density = *args.density;
-  validate(stroke);
+  with_flag_names([&] { validate(stroke); });
   return stroke;
 }
 
@@ -490,7 +495,7 @@ WriteOutputs render_photo(RenderArguments args, const Devices& devices, RenderSt
   options.filter.band_bytes = static_cast<std::size_t>(args.filter_band_mib * 1048576.0);
   options.coordination.saturated_on_top = args.saturated_on == "top";
 
-  validate_with_flag_names(options);
+  with_flag_names([&] { validate(options, ImageSize{1, 1}); });
   check_placed_stages(*devices.placement, style, options);
   if (stop_after == RenderStep::CheckOptions) return {};
   // An image too large for this run's memory is refused from its header, before anything is decoded.

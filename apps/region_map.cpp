@@ -44,8 +44,9 @@ std::uint32_t parse_color(const std::string& text) {
 // A number of an entry, checked as parsed: a JSON number (not a boolean), finite, within [low, high], and
 // whole where the field is an integer, so nothing wraps or rounds on the way into the field.
 template <class Field>
-void read_number(const nlohmann::json& entry, const std::string& where, const char* key, double low, double high,
+void read_number(const nlohmann::json& entry, const std::string& where, const char* key, const StrokeRange& bounds,
                  Field& field) {
+  const double low = bounds.low, high = bounds.high;
   if (!entry.contains(key)) return;
   const auto& value = entry.at(key);
   const std::string name = where + " \"" + key + "\"";
@@ -80,13 +81,13 @@ StrokeParams stroke_from_json(const nlohmann::json& entry, const std::string& wh
   }
   if (entry.contains("preset") && !entry.at("preset").is_string()) throw Error(where + " \"preset\" must be a name");
   StrokeParams stroke = entry.contains("preset") ? preset_named(entry.at("preset").get<std::string>(), where) : fallback;
-  // The ranges validate() accepts.
-  read_number(entry, where, "l", 1, 400, stroke.length);
-  read_number(entry, where, "w", 1, 100, stroke.width);
-  read_number(entry, where, "S", 0, 200, stroke.along);
-  read_number(entry, where, "T", 0, 50, stroke.across);
-  read_number(entry, where, "tau", 0, 90, stroke.spread_degrees);
-  read_number(entry, where, "density", 0.01, 8, stroke.density);
+  using namespace stroke_ranges;
+  read_number(entry, where, "l", kLength, stroke.length);
+  read_number(entry, where, "w", kWidth, stroke.width);
+  read_number(entry, where, "S", kAlong, stroke.along);
+  read_number(entry, where, "T", kAcross, stroke.across);
+  read_number(entry, where, "tau", kSpread, stroke.spread_degrees);
+  read_number(entry, where, "density", kDensity, stroke.density);
   return stroke;
 }
 

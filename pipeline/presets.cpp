@@ -60,22 +60,23 @@ const Preset& find_preset(const std::string& name) { return find_named(presets()
 
 namespace {
 // In float, as the fields hold them: 0.01 as a float is just under the double 0.01.
-void check_range(const char* what, double value, double low, double high) {
+void check_range(const StrokeRange& range, double value) {
   const auto v = static_cast<float>(value);
-  if (!(v >= static_cast<float>(low) && v <= static_cast<float>(high))) {
-    throw Error(std::string(what) + " must be in [" + rounded(low, 6) + ", " + rounded(high, 6) + "], got " +
-                rounded(value, 9));
+  if (!(v >= static_cast<float>(range.low) && v <= static_cast<float>(range.high))) {
+    throw Error(std::string(range.field) + " must be in [" + rounded(range.low, 6) + ", " + rounded(range.high, 6) +
+                "], got " + rounded(value, 9));
   }
 }
 }  // namespace
 
 void validate(const StrokeParams& stroke) {
-  check_range("stroke length -l", stroke.length, 1, 400);
-  check_range("stroke width -w", stroke.width, 1, 100);
-  check_range("filter length -S", stroke.along, 0, 200);
-  check_range("filter width -T", stroke.across, 0, 50);
-  check_range("angular spread --tau", stroke.spread_degrees, 0, 90);
-  check_range("coverage --density", stroke.density, 0.01, 8);
+  using namespace stroke_ranges;
+  check_range(kLength, stroke.length);
+  check_range(kWidth, stroke.width);
+  check_range(kAlong, stroke.along);
+  check_range(kAcross, stroke.across);
+  check_range(kSpread, stroke.spread_degrees);
+  check_range(kDensity, stroke.density);
 }
 
 double automatic_stroke_scale(ImageSize size) {
@@ -86,11 +87,13 @@ double automatic_stroke_scale(ImageSize size) {
 StrokeParams scale_stroke(const StrokeParams& stroke, double scale) {
   if (scale == 1.0) return stroke;
   StrokeParams scaled = stroke;
-  scaled.length = static_cast<float>(std::clamp(stroke.length * scale, 1.0, 400.0));
-  scaled.width = static_cast<float>(std::clamp(stroke.width * scale, 1.0, 100.0));
-  scaled.along = static_cast<int>(std::clamp(std::lround(stroke.along * scale), 0L, 200L));
+  using namespace stroke_ranges;
+  scaled.length = static_cast<float>(std::clamp(stroke.length * scale, kLength.low, kLength.high));
+  scaled.width = static_cast<float>(std::clamp(stroke.width * scale, kWidth.low, kWidth.high));
+  scaled.along = static_cast<int>(std::clamp(std::round(stroke.along * scale), kAlong.low, kAlong.high));
   // A thick filter keeps at least its one pixel of width.
-  scaled.across = static_cast<int>(std::clamp(std::lround(stroke.across * scale), stroke.across > 0 ? 1L : 0L, 50L));
+  scaled.across = static_cast<int>(
+      std::clamp(std::round(stroke.across * scale), stroke.across > 0 ? 1.0 : kAcross.low, kAcross.high));
   return scaled;
 }
 

@@ -46,7 +46,22 @@ const std::vector<PencilPreset>& pencil_presets();
 const PencilPreset& find_pencil_preset(const std::string& name);
 // Throws pastel::Error naming the known presets when `name` is not one of them.
 const Preset& find_preset(const std::string& name);
-// Throws pastel::Error for parameters outside the supported ranges.
+// The range of each stroke parameter, under the field name validate()'s messages use (the CLI and the region
+// files name the same ranges by their flags and keys).
+struct StrokeRange {
+  const char* field;
+  double low, high;
+};
+namespace stroke_ranges {
+inline constexpr StrokeRange kLength{"stroke.length", 1, 400};
+inline constexpr StrokeRange kWidth{"stroke.width", 1, 100};
+inline constexpr StrokeRange kAlong{"stroke.along", 0, 200};
+inline constexpr StrokeRange kAcross{"stroke.across", 0, 50};
+inline constexpr StrokeRange kSpread{"stroke.spread_degrees", 0, 90};
+inline constexpr StrokeRange kDensity{"stroke.density", 0.01, 8};
+}  // namespace stroke_ranges
+// Throws pastel::Error naming the field ("stroke.length must be in [1, 400], got 500") for parameters outside
+// those ranges.
 void validate(const StrokeParams& stroke);
 
 // Stroke sizes are given at the reference size, the size of Table 1's pictures (468 to 1024 pixels wide):

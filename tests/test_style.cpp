@@ -55,7 +55,10 @@ TEST(PastelStyle, ValidationNamesTheFieldsOfStyleOptions) {
       {"pencil.noise.lambda2", [&](StyleOptions& o) { o.pencil.noise.lambda2 = fresh.uniform(1.5f, 9.0f); }},
       {"pencil.lic.steps", [&](StyleOptions& o) { o.pencil.lic.steps = fresh.integer(201, 999); }},
       {"colored.lic.steps", [&](StyleOptions& o) { o.colored.lic.steps = -fresh.integer(1, 9); }},
-      {"colored.search.hue_prior", [&](StyleOptions& o) { o.colored.search.hue_prior = fresh.uniform(4.5f, 9.0f); }}};
+      {"colored.search.hue_prior", [&](StyleOptions& o) { o.colored.search.hue_prior = fresh.uniform(4.5f, 9.0f); }},
+      {"stroke.length", [&](StyleOptions& o) { o.region_strokes[0].length = fresh.uniform(401.0f, 900.0f); }},
+      {"stroke.across", [&](StyleOptions& o) { o.region_strokes[0].across = fresh.integer(51, 99); }},
+      {"stroke.density", [&](StyleOptions& o) { o.region_strokes[0].density = fresh.uniform(0.0f, 0.009f); }}};
   for (const auto& [field, spoil] : cases) {
     StyleOptions options;
     spoil(options);
