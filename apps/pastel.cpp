@@ -203,19 +203,18 @@ void with_flag_names(Check check) {
 }
 
 // Every --place stage must be one the style's graph has (built here for a small stand-in photo).
-void check_placed_stages(const Placement& placement, Style style, const StyleOptions& options) {
+void check_placed_stages(const Placement& placement, Style style, const StyleOptions& options, bool automatic) {
   if (placement.overrides().empty()) return;
-  auto stand_in = std::make_shared<RawImage>();
-  stand_in->size = {64, 64};
-  stand_in->channels = 3;
-  stand_in->bytes_per_sample = 1;
-  stand_in->samples.assign(64 * 64 * 3, 128);
   Graph graph;
-  build_graph(graph, style, stand_in, options);
+  build_graph(graph, style, stand_in_photo({64, 64}), options);
   std::set<std::string> names;
   for (const auto& stage : graph.stages()) names.insert(stage->name());
-  // The automatic strokes replace the stroke table by per-region rows, chosen once the photo is read.
-  if (names.count("stroke-parameters")) names.insert("auto-param-labels");
+  // The automatic strokes replace the stroke table by per-region rows, chosen by an analysis of the photo.
+  if (automatic) {
+    names.erase("stroke-parameters");
+    names.insert("auto-param-labels");
+    for (const auto& name : analysis_stage_names()) names.insert(name);
+  }
   for (const auto& [stage, device] : placement.overrides()) {
     if (names.count(stage)) continue;
     std::string known;
@@ -496,7 +495,7 @@ WriteOutputs render_photo(RenderArguments args, const Devices& devices, RenderSt
   options.coordination.saturated_on_top = args.saturated_on == "top";
 
   with_flag_names([&] { validate(options, ImageSize{1, 1}); });
-  check_placed_stages(*devices.placement, style, options);
+  check_placed_stages(*devices.placement, style, options, automatic);
   if (stop_after == RenderStep::CheckOptions) return {};
   // An image too large for this run's memory is refused from its header, before anything is decoded.
   const auto per_pixel = style_def(style).memory;

@@ -152,6 +152,38 @@ std::vector<StrokeParams> stroke_table(const AutoRegions& regions) {
   return table;
 }
 
+namespace {
+// The photo reduced by `factor` on the device ("analysis-rgb"); returns the reduced size.
+ImageSize build_reduction(Graph& graph, std::shared_ptr<const RawImage> image, int factor,
+                          const AutoRegionOptions& options) {
+  const ImageSize size = image->size;
+  graph.emplace<LoadStage>(std::move(image), options.paper_color);
+  return graph.emplace<ReduceStage>(size, factor, "analysis-rgb").small_size();
+}
+
+// The reduced photo's segmentation and per-pixel features ("pixel-features").
+void build_analysis(Graph& graph, std::shared_ptr<const RawImage> small_image, const AutoRegionOptions& options) {
+  const ImageSize small = small_image->size;
+  graph.emplace<LoadStage>(std::move(small_image), options.paper_color);
+  EtfOptions sobel;
+  sobel.iterations = 0;
+  add_segmentation(graph, small, options.segment, [&] { graph.emplace<EtfStage>(small, sobel); });
+  graph.emplace<PixelFeaturesStage>(small);
+}
+}  // namespace
+
+std::vector<std::string> analysis_stage_names() {
+  const auto stand_in = stand_in_photo({64, 64});
+  Graph reduce, analyse;
+  build_reduction(reduce, stand_in, 1, AutoRegionOptions{});
+  build_analysis(analyse, stand_in, AutoRegionOptions{});
+  std::vector<std::string> names;
+  for (const Graph* graph : {&reduce, &analyse}) {
+    for (const auto& stage : graph->stages()) names.push_back(kAnalysisStagePrefix + stage->name());
+  }
+  return names;
+}
+
 AutoRegions analyse_regions(const Placement& placement, std::shared_ptr<const RawImage> image, const AutoRegionOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   AutoRegions result;
@@ -161,10 +193,9 @@ AutoRegions analyse_regions(const Placement& placement, std::shared_ptr<const Ra
 
   // The reduced photo, decoded on the device.
   Graph reduce;
-  reduce.emplace<LoadStage>(image, options.paper_color);
-  const auto& downscale = reduce.emplace<ReduceStage>(size, factor, "analysis-rgb");
-  const ImageSize small = downscale.small_size();
-  Executor reducer(placement);
+  const ImageSize small = build_reduction(reduce, image, factor, options);
+  const Placement analysis_placement = placement.with_stage_prefix(kAnalysisStagePrefix);
+  Executor reducer(analysis_placement);
   RunReport reduce_report;
   const auto small_rgba = run_and_read(reducer, reduce, "analysis-rgb", 4 * small.pixels(), reduce_report);
   auto small_image = std::make_shared<RawImage>();
@@ -179,12 +210,8 @@ AutoRegions analyse_regions(const Placement& placement, std::shared_ptr<const Ra
 
   // Segmentation and per-pixel features of the reduced photo.
   Graph analyse;
-  analyse.emplace<LoadStage>(small_image, options.paper_color);
-  EtfOptions sobel;
-  sobel.iterations = 0;
-  add_segmentation(analyse, small, options.segment, [&] { analyse.emplace<EtfStage>(small, sobel); });
-  analyse.emplace<PixelFeaturesStage>(small);
-  Executor analyser(placement);
+  build_analysis(analyse, small_image, options);
+  Executor analyser(analysis_placement);
   RunReport analyse_report;
   const auto features = run_and_read(analyser, analyse, "pixel-features", 8 * small.pixels(), analyse_report);
   const auto& labels = *analyser.board().get(board::kLabels);
@@ -246,10 +273,7 @@ AutoRegions analyse_regions(const Placement& placement, std::shared_ptr<const Ra
   }
   result.map = map;
   for (const auto* report : {&reduce_report, &analyse_report}) {
-    for (auto stage : report->stages) {
-      stage.name = "auto-" + stage.name;
-      result.stages.push_back(stage);
-    }
+    result.stages.insert(result.stages.end(), report->stages.begin(), report->stages.end());
   }
   result.wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return result;

@@ -59,6 +59,11 @@ std::vector<StrokeParams> stroke_table(const AutoRegions& regions);
 // How strongly the detail pass refines an automatic picture by default (the command line's --detail).
 constexpr float kAutoDetailStrength = 0.5f;
 
+// The analysis's stages are placed and reported under their names after this prefix ("auto-etf").
+inline constexpr const char* kAnalysisStagePrefix = "auto-";
+// Their names so, as `--place` may name them.
+std::vector<std::string> analysis_stage_names();
+
 // Reduces the photo, segments it, merges the regions into coarse ones (Ward, on colour and detail),
 // measures their features (per-pixel work on the device) and chooses each one's strokes.
 AutoRegions analyse_regions(const Placement& placement, std::shared_ptr<const RawImage> image, const AutoRegionOptions& options);

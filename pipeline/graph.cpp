@@ -313,7 +313,7 @@ RunReport Executor::run(Graph& graph) {
       stage.run(context);
       devices[device]->queue().flush();
     } catch (const compute::opencl_error& error) {
-      throw_opencl_error(stage.name(), "an OpenCL call", error.error_code());
+      throw_opencl_error(placement_.stage_name(stage), "an OpenCL call", error.error_code());
     }
     events[i] = context.events();
     labels[i] = context.labels();
@@ -326,7 +326,7 @@ RunReport Executor::run(Graph& graph) {
         if (copies.count(device)) copies.at(device).users.push_back(last);
       }
     }
-    timings[i].name = stage.name();
+    timings[i].name = placement_.stage_name(stage);
     timings[i].device = device;
     timings[i].host_ms = context.host_ms();
 

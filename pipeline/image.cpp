@@ -6,6 +6,15 @@
 
 namespace pastel {
 
+std::shared_ptr<RawImage> stand_in_photo(ImageSize size) {
+  auto photo = std::make_shared<RawImage>();
+  photo->size = size;
+  photo->channels = 3;
+  photo->bytes_per_sample = 1;
+  photo->samples.assign(size.pixels() * 3, 128);
+  return photo;
+}
+
 void validate(const RawImage& image) {
   if (image.size.width <= 0 || image.size.height <= 0) throw Error("the image is empty (zero width or height)");
   if (image.channels != 1 && image.channels != 3 && image.channels != 4) {

@@ -1,6 +1,7 @@
 #pragma once
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 namespace pastel {
@@ -33,6 +34,9 @@ struct FloatImage {
     return data[(static_cast<std::size_t>(y) * size.width + x) * channels + c];
   }
 };
+
+// A mid-grey 8-bit RGB photo of `size`: what a graph is built on to list its stages before the photo is read.
+std::shared_ptr<RawImage> stand_in_photo(ImageSize size);
 
 // Throws pastel::Error when the image cannot be rendered (empty, odd channel count or sample size).
 void validate(const RawImage& image);

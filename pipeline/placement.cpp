@@ -38,9 +38,17 @@ void Placement::place(const std::string& stage, std::size_t device) {
 }
 
 std::size_t Placement::device_for(const Stage& stage) const {
-  const auto found = overrides_.find(stage.name());
+  const auto found = overrides_.find(stage_name(stage));
   if (found != overrides_.end()) return found->second;
   return stage.affinity() == Affinity::Host ? beside_host_ : fastest_;
 }
+
+Placement Placement::with_stage_prefix(const std::string& prefix) const {
+  Placement prefixed = *this;
+  prefixed.stage_prefix_ = prefix;
+  return prefixed;
+}
+
+std::string Placement::stage_name(const Stage& stage) const { return stage_prefix_ + stage.name(); }
 
 }  // namespace pastel

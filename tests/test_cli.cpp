@@ -108,22 +108,32 @@ const char* const kTwoDevices = "POCL_DEVICES='pthread pthread'";
 TEST_F(Cli, RendersOnTwoDevicesTheSamePictureAsOnOneAndTracesBoth) {
   for (const char* style : {"pastel", "pencil", "colored-pencil"}) {
     const std::string photo = path("photo.png"), style_option = std::string(" --style ") + style;
+    // Pastel's automatic strokes analyse the photo first; their stages are placed under their own names.
+    const bool analysed = std::string(style) == "pastel";
     ASSERT_EQ(run("render " + photo + " -o " + path("one.png") + " --device 0" + style_option, kTwoDevices).status, 0);
-    const auto two = run("render " + photo + " -o " + path("two.png") + " --device 0,1 --place etf=1 --profile " +
-                             path("p.json") + style_option,
-                         kTwoDevices);
+    const auto two =
+        run("render " + photo + " -o " + path("two.png") + " --device 0,1 --place etf=1" +
+                (analysed ? ",auto-etf=0,auto-segment-regions=1" : "") + " --profile " + path("p.json") + style_option,
+            kTwoDevices);
     ASSERT_EQ(two.status, 0) << two.err;
     EXPECT_EQ(file_bytes(path("one.png")), file_bytes(path("two.png"))) << style;
     std::ifstream profile(path("p.json"));
     const auto json = nlohmann::json::parse(profile);
     ASSERT_EQ(json.at("devices").size(), 2u);
     std::set<int> stage_devices;
+    int analysed_stages = 0;
     for (const auto& stage : json.at("stages")) {
       stage_devices.insert(stage.at("device_index").get<int>());
-      if (stage.at("name") == "etf") {
-        EXPECT_EQ(stage.at("device_index"), 1);
+      const auto name = stage.at("name").get<std::string>();
+      if (name == "etf" || name == "auto-segment-regions") {
+        EXPECT_EQ(stage.at("device_index"), 1) << name;
       }
+      if (name == "auto-etf") {
+        EXPECT_EQ(stage.at("device_index"), 0);
+      }
+      analysed_stages += name.rfind("auto-", 0) == 0 ? 1 : 0;
     }
+    EXPECT_EQ(analysed_stages > 0, analysed) << style;
     EXPECT_EQ(stage_devices.size(), 2u) << style;
     EXPECT_FALSE(json.at("transfers").empty());
     // Chrome trace events: complete spans on the host's lane and on each device's, lanes named.
@@ -148,6 +158,9 @@ TEST_F(Cli, RefusesBadDeviceListsAndPlacements) {
   expect_refused(render + " --device 0,7", "--device '0,7': device index 7 is out of range", kTwoDevices);
   expect_refused(render + " --device 0,1 --place nope=1", "--place: style pastel has no stage 'nope' (its stages:", kTwoDevices);
   expect_refused(render + " --style pencil --place thick-filter=0", "style pencil has no stage 'thick-filter'", kTwoDevices);
+  // The automatic strokes' analysis runs only where they are chosen.
+  expect_refused(render + " --style pencil --place auto-etf=0", "style pencil has no stage 'auto-etf'", kTwoDevices);
+  expect_refused(render + " --preset building --place auto-etf=0", "style pastel has no stage 'auto-etf'", kTwoDevices);
   expect_refused(render + " --place etf", "--place takes STAGE=DEVICE entries", kTwoDevices);
   expect_refused(render + " --place =0", "--place takes STAGE=DEVICE entries", kTwoDevices);
   expect_refused(render + " --place etf=9", "--place 'etf=9': device index 9 is out of range", kTwoDevices);
