@@ -759,6 +759,7 @@ int render_command(RenderArguments& args) {
   } catch (const Error& error) {
     throw Error("--device '" + args.device + "': " + error.what());
   }
+  share_host_memory(placed);
   for (auto& runtime : devices.runtimes) {
     if (args.memory_limit_mib > 0.0) runtime->set_memory_limit(static_cast<std::size_t>(args.memory_limit_mib * 1048576.0));
   }

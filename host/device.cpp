@@ -111,6 +111,12 @@ std::string describe_device(const compute::device& device) {
          std::to_string(device.global_memory_size() >> 20) + " MiB)";
 }
 
+namespace {
+bool uses_host_memory(const compute::device& device) { return (device.type() & CL_DEVICE_TYPE_CPU) != 0; }
+// What the CPU devices of a run may take of the memory available: the rest is the host's own copies.
+std::size_t host_memory_share(std::size_t available) { return available / 4 * 3; }
+}  // namespace
+
 Runtime::Runtime(const compute::device& device, QueueOrder order)
     : device_(device),
       context_(device),
@@ -120,7 +126,17 @@ Runtime::Runtime(const compute::device& device, QueueOrder order)
       programs_(context_),
       memory_limit_(device.global_memory_size()) {
   const std::size_t available = available_memory();
-  if ((device.type() & CL_DEVICE_TYPE_CPU) && available > 0) memory_limit_ = std::min(memory_limit_, available / 4 * 3);
+  if (uses_host_memory(device) && available > 0) memory_limit_ = std::min(memory_limit_, host_memory_share(available));
+}
+
+void share_host_memory(const std::vector<Runtime*>& runtimes) {
+  const std::size_t available = available_memory();
+  const auto sharing = static_cast<std::size_t>(std::count_if(
+      runtimes.begin(), runtimes.end(), [](const Runtime* runtime) { return uses_host_memory(runtime->device()); }));
+  if (sharing < 2 || available == 0) return;
+  for (Runtime* runtime : runtimes) {
+    if (uses_host_memory(runtime->device())) runtime->set_memory_limit(host_memory_share(available) / sharing);
+  }
 }
 
 }  // namespace pastel

@@ -44,7 +44,8 @@ class Runtime {
   ProgramCache& programs() { return programs_; }
   // Device memory the executor may allocate: the device's own size, and on a CPU device (whose "global
   // memory" PoCL reports as all of RAM, shared with the host's own copies) at most three quarters of the
-  // memory available now; lower when set (to try how a smaller device copes with an image).
+  // memory available now (shared among the CPU devices of a run: share_host_memory); lower when set (to try
+  // how a smaller device copes with an image).
   std::size_t memory_limit() const { return memory_limit_; }
   void set_memory_limit(std::size_t bytes) { memory_limit_ = std::min<std::size_t>(bytes, memory_limit_); }
 
@@ -55,5 +56,10 @@ class Runtime {
   ProgramCache programs_;
   std::size_t memory_limit_;
 };
+
+// CPU devices take their memory from the same RAM: with several in one run, each one's limit becomes its
+// share (three quarters of the memory available now, divided among them), so that together they stay within
+// what one would take alone.
+void share_host_memory(const std::vector<Runtime*>& runtimes);
 
 }  // namespace pastel

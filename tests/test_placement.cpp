@@ -4,6 +4,7 @@
 #include <map>
 #include <set>
 
+#include "host/memory_budget.hpp"
 #include "pipeline/auto_regions.hpp"
 #include "pipeline/styles.hpp"
 #include "tests/support.hpp"
@@ -170,6 +171,23 @@ TEST(Placement, CopiesOnlyWhatAStageReadsOnItsDevice) {
   for (const auto& [key, count] : spans) lanes.insert(key.second);
   EXPECT_TRUE(lanes.count(TimelineSpan::kHost));
   EXPECT_TRUE(lanes.count(0) && lanes.count(1));
+}
+
+TEST(Placement, CpuDevicesOfOneRunShareTheHostsMemory) {
+  const auto device = runtime().device();
+  Runtime alone(device), first(device), second(device);
+  share_host_memory({&alone});
+  share_host_memory({&first, &second});
+  const bool cpu = (device.type() & CL_DEVICE_TYPE_CPU) != 0;
+  if (!cpu) {
+    EXPECT_EQ(first.memory_limit(), alone.memory_limit()) << "a GPU has memory of its own";
+    return;
+  }
+  // Each takes half of what one alone would (the memory available moves a little between the readings).
+  const auto half = static_cast<double>(alone.memory_limit()) / 2.0;
+  EXPECT_NEAR(static_cast<double>(first.memory_limit()), half, 0.05 * half);
+  EXPECT_EQ(first.memory_limit(), second.memory_limit());
+  EXPECT_LE(first.memory_limit() + second.memory_limit(), available_memory() / 4 * 3 + (alone.memory_limit() / 20));
 }
 
 }  // namespace
