@@ -6,6 +6,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "host/error.hpp"
+#include "pipeline/buffer_keys.hpp"
 
 namespace pastel {
 
@@ -100,7 +101,7 @@ void dump_stages(Executor& executor, const std::string& folder, OutputFiles& out
             density.at<uchar>(static_cast<int>(i / w), static_cast<int>(i % w)) =
                 static_cast<uchar>(std::lround(255.0f * std::min(1.0f, std::max(0.0f, d))));
             // Premultiplied noise is shown unpremultiplied, so both dumps read as colours.
-            const float scale = spec.name == "noise" ? (d > 0.0f ? 1.0f / d : 0.0f) : 1.0f;
+            const float scale = spec.name == buffers::kNoise.name ? (d > 0.0f ? 1.0f / d : 0.0f) : 1.0f;
             for (int c = 0; c < 3; ++c) color[4 * i + c] = std::min(1.0f, plane[4 * i + c] * scale);
             color[4 * i + 3] = 1.0f;
           }

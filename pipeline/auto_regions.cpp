@@ -158,7 +158,7 @@ ImageSize build_reduction(Graph& graph, std::shared_ptr<const RawImage> image, i
                           const AutoRegionOptions& options) {
   const ImageSize size = image->size;
   graph.emplace<LoadStage>(std::move(image), options.paper_color);
-  return graph.emplace<ReduceStage>(size, factor, "analysis-rgb").small_size();
+  return graph.emplace<ReduceStage>(size, factor, buffers::kAnalysisRgb).small_size();
 }
 
 // The reduced photo's segmentation and per-pixel features ("pixel-features").
@@ -197,7 +197,7 @@ AutoRegions analyse_regions(const Placement& placement, std::shared_ptr<const Ra
   const Placement analysis_placement = placement.with_stage_prefix(kAnalysisStagePrefix);
   Executor reducer(analysis_placement);
   RunReport reduce_report;
-  const auto small_rgba = run_and_read(reducer, reduce, "analysis-rgb", 4 * small.pixels(), reduce_report);
+  const auto small_rgba = run_and_read(reducer, reduce, buffers::kAnalysisRgb, 4 * small.pixels(), reduce_report);
   auto small_image = std::make_shared<RawImage>();
   small_image->size = small;
   small_image->channels = 3;
@@ -213,7 +213,7 @@ AutoRegions analyse_regions(const Placement& placement, std::shared_ptr<const Ra
   build_analysis(analyse, small_image, options);
   Executor analyser(analysis_placement);
   RunReport analyse_report;
-  const auto features = run_and_read(analyser, analyse, "pixel-features", 8 * small.pixels(), analyse_report);
+  const auto features = run_and_read(analyser, analyse, buffers::kPixelFeatures, 8 * small.pixels(), analyse_report);
   const auto& labels = *analyser.board().get(board::kLabels);
   const auto& table = *analyser.board().get(board::kRegions);
 

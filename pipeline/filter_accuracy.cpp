@@ -27,7 +27,7 @@ FilterRun run_with(Runtime& runtime, const std::shared_ptr<const RawImage>& imag
   }
   const std::size_t pixels = image->size.pixels();
   const auto layers = static_cast<std::size_t>(options.layers);
-  const auto planes = executor.read<float>("filtered", pixels * layers * 4);
+  const auto planes = executor.read<float>(buffers::kFiltered, pixels * layers * 4);
   // Planar layers of (C, D) to interleaved (D·C, D), so an empty pixel's undefined C counts for nothing.
   run.premultiplied.resize(planes.size());
   for (std::size_t l = 0; l < layers; ++l) {

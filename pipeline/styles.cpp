@@ -163,8 +163,8 @@ namespace {
 // Kang's flow-based DoG into "lines-along": across the flow on the device, then along it by the LIC kernel.
 void add_flow_lines(Graph& graph, ImageSize size, const LineOptions& lines) {
   graph.emplace<LinesStage>(size, lines);
-  graph.emplace<LicStage>(size, LicOptions{flow_steps(lines.sigma_m), 1.0f, false}, "lines-across", buffers::kEtf.name,
-                          "lines-along");
+  graph.emplace<LicStage>(size, LicOptions{flow_steps(lines.sigma_m), 1.0f, false}, buffers::kLinesAcross,
+                          buffers::kEtf, buffers::kLinesAlong);
 }
 }  // namespace
 
@@ -185,12 +185,12 @@ void add_segmentation(Graph& graph, ImageSize size, const SegmentOptions& option
     const float area = static_cast<float>(factor * factor);
     reduced.k = options.k / area;
     reduced.min_size = std::max(1, static_cast<int>(std::lround(static_cast<float>(options.min_size) / area)));
-    graph.emplace<ReduceStage>(size, factor, "segment-rgb");
-    graph.emplace<SegmentBlurStage>(small, reduced, "segment-rgb");
+    graph.emplace<ReduceStage>(size, factor, buffers::kSegmentRgb);
+    graph.emplace<SegmentBlurStage>(small, reduced, buffers::kSegmentRgb);
     graph.emplace<SegmentEdgesStage>(small, reduced);
     graph.emplace<SegmentSortStage>(small);
     alongside();
-    graph.emplace<SegmentUnionFindStage>(small, reduced, "segment-labels");
+    graph.emplace<SegmentUnionFindStage>(small, reduced, buffers::kSegmentLabels);
     graph.emplace<SegmentExpandStage>(small, size, factor);
   }
   graph.emplace<SegmentRegionsStage>(size, options);
@@ -208,10 +208,10 @@ void build_pastel_graph(Graph& graph, std::shared_ptr<const RawImage> image, con
     graph.emplace<EtfStage>(size, options.etf);
     graph.emplace<PaperStage>(size, options.seed);
   });
-  graph.emplace<DirectionsStage>(size, DirectionRule::Pastel, buffers::kEtf.name, options.flat_threshold);
+  graph.emplace<DirectionsStage>(size, DirectionRule::Pastel, buffers::kEtf, options.flat_threshold);
   if (options.auto_map) {
     graph.emplace<AutoParamLabelsStage>(size, rows, options.auto_map);
-    graph.keep(buffers::kParamLabels.name);
+    graph.keep(buffers::kParamLabels);
   } else {
     graph.emplace<StrokeParametersStage>(size, rows, options.region_map);
   }
@@ -224,18 +224,18 @@ void build_pastel_graph(Graph& graph, std::shared_ptr<const RawImage> image, con
   // The passes over the layered picture, each reading the last one's result; the final one is "picture".
   const bool refine = options.detail.strength > 0.0f;
   const bool draw_lines = options.lines.strength > 0.0f;
-  graph.emplace<CompositeStage>(size, options.layers, options.composite, "filtered",
-                                refine || draw_lines ? "layered-picture" : "picture");
+  graph.emplace<CompositeStage>(size, options.layers, options.composite, buffers::kFiltered,
+                                refine || draw_lines ? buffers::kLayeredPicture : buffers::kPicture);
   if (refine) {
     DetailOptions detail = options.detail;
     detail.blur_sigma = static_cast<float>(detail.blur_sigma * options.stroke_scale);
     detail.streak_steps = std::max(1, static_cast<int>(std::lround(detail.streak_steps * options.stroke_scale)));
     detail.monochrome = options.coordination.monochrome;
-    graph.emplace<DetailMaskStage>(size, detail, options.seed, "layered-picture");
-    graph.emplace<LicStage>(size, LicOptions{detail.streak_steps, 1.0f, false}, "detail-seeds",
-                            buffers::kDirection.name, "detail-streaks");
-    graph.emplace<DetailCompositeStage>(size, detail, options.composite.grain, "layered-picture",
-                                        draw_lines ? "detailed-picture" : "picture");
+    graph.emplace<DetailMaskStage>(size, detail, options.seed, buffers::kLayeredPicture);
+    graph.emplace<LicStage>(size, LicOptions{detail.streak_steps, 1.0f, false}, buffers::kDetailSeeds,
+                            buffers::kDirection, buffers::kDetailStreaks);
+    graph.emplace<DetailCompositeStage>(size, detail, options.composite.grain, buffers::kLayeredPicture,
+                                        draw_lines ? buffers::kDetailedPicture : buffers::kPicture);
   }
   if (draw_lines) {
     LineOptions lines = options.lines;
@@ -244,9 +244,10 @@ void build_pastel_graph(Graph& graph, std::shared_ptr<const RawImage> image, con
     lines.black = options.coordination.monochrome;
     add_flow_lines(graph, size, lines);
     graph.emplace<LinesCompositeStage>(size, lines, options.composite.grain,
-                                       refine ? "detailed-picture" : "layered-picture", "picture");
+                                       refine ? buffers::kDetailedPicture : buffers::kLayeredPicture,
+                                       buffers::kPicture);
   }
-  graph.keep("picture");
+  graph.keep(buffers::kPicture);
 }
 
 void build_pencil_graph(Graph& graph, std::shared_ptr<const RawImage> image, const StyleOptions& options,
@@ -264,7 +265,7 @@ void build_pencil_graph(Graph& graph, std::shared_ptr<const RawImage> image, con
     graph.emplace<PaperStage>(size, options.seed);
     if (source != OutlineSource::Regions) add_flow_lines(graph, size, lines);
   });
-  graph.emplace<DirectionsStage>(size, classic ? DirectionRule::Classic : DirectionRule::Pencil, buffers::kEtf.name,
+  graph.emplace<DirectionsStage>(size, classic ? DirectionRule::Classic : DirectionRule::Pencil, buffers::kEtf,
                                  options.pencil.flat_threshold, options.seed);
   PencilNoiseOptions noise = options.pencil.noise;
   noise.rule = classic ? NoiseRule::Classic : NoiseRule::Region;
@@ -273,7 +274,8 @@ void build_pencil_graph(Graph& graph, std::shared_ptr<const RawImage> image, con
   if (source == OutlineSource::Regions) {
     graph.emplace<OutlinesStage>(size, options.pencil.outline);
   } else {
-    if (source == OutlineSource::Both) graph.emplace<OutlinesStage>(size, options.pencil.outline, "region-outlines");
+    if (source == OutlineSource::Both)
+      graph.emplace<OutlinesStage>(size, options.pencil.outline, buffers::kRegionOutlines);
     graph.emplace<LineOutlinesStage>(size, lines, options.pencil.outline, source == OutlineSource::Both);
   }
   const bool follow_tone = options.pencil.tone.strength > 0.0f;
@@ -282,12 +284,12 @@ void build_pencil_graph(Graph& graph, std::shared_ptr<const RawImage> image, con
     graph.emplace<PencilToneStage>(size, options.pencil.tone, luma(options.pencil.graphite),
                                    luma(options.composite.paper_color));
   }
-  graph.emplace<PencilLayerStage>(size, options.pencil.graphite, follow_tone ? "lic-toned" : "lic");
+  graph.emplace<PencilLayerStage>(size, options.pencil.graphite, follow_tone ? buffers::kLicToned : buffers::kLic);
   CompositeOptions composite = options.composite;
   // Graphite darkens the paper in proportion to its density: the tone follows the LIC result linearly.
   composite.mode = Compositing::Alpha;
-  graph.emplace<CompositeStage>(size, 1, composite, "pencil-layer");
-  graph.keep("picture");
+  graph.emplace<CompositeStage>(size, 1, composite, buffers::kPencilLayer);
+  graph.keep(buffers::kPicture);
 }
 
 void build_colored_pencil_graph(Graph& graph, std::shared_ptr<const RawImage> image, const StyleOptions& options) {
@@ -301,30 +303,32 @@ void build_colored_pencil_graph(Graph& graph, std::shared_ptr<const RawImage> im
     graph.emplace<PaperStage>(size, options.seed);
   });
   // Bottom strokes: the texture direction, or a random one per region without one; top strokes turned.
-  graph.emplace<DirectionsStage>(size, DirectionRule::Classic, buffers::kEtf.name, 0.0f, options.seed);
-  graph.emplace<DirectionsStage>(size, DirectionRule::Classic, buffers::kEtf.name, 0.0f, options.seed, "direction-top",
-                                 colored.hatch_degrees * static_cast<float>(M_PI) / 180.0f);
+  graph.emplace<DirectionsStage>(size, DirectionRule::Classic, buffers::kEtf, 0.0f, options.seed);
+  graph.emplace<DirectionsStage>(size, DirectionRule::Classic, buffers::kEtf, 0.0f, options.seed,
+                                 buffers::kDirectionTop, colored.hatch_degrees * static_cast<float>(M_PI) / 180.0f);
   graph.emplace<ColorSearchStage>(size, colored.palette, colored.search);
   graph.emplace<PencilDensitiesStage>(size, colored.search.fit_gamut);
   PencilNoiseOptions noise;
   noise.rule = NoiseRule::Classic;
-  graph.emplace<PencilNoiseStage>(size, noise, options.seed ^ 0x0b0770e5u, "tone-bottom", "noise-bottom");
-  graph.emplace<PencilNoiseStage>(size, noise, options.seed ^ 0x70b0770eu, "tone-top", "noise-top");
+  graph.emplace<PencilNoiseStage>(size, noise, options.seed ^ 0x0b0770e5u, buffers::kToneBottom, buffers::kNoiseBottom);
+  graph.emplace<PencilNoiseStage>(size, noise, options.seed ^ 0x70b0770eu, buffers::kToneTop, buffers::kNoiseTop);
   LicOptions lic = colored.lic;
   lic.sharp_boundaries = colored.sharp_boundaries;
-  graph.emplace<LicStage>(size, lic, "noise-bottom", buffers::kDirection.name, "lic-bottom");
-  graph.emplace<LicStage>(size, lic, "noise-top", "direction-top", "lic-top");
+  graph.emplace<LicStage>(size, lic, buffers::kNoiseBottom, buffers::kDirection, buffers::kLicBottom);
+  graph.emplace<LicStage>(size, lic, buffers::kNoiseTop, buffers::kDirectionTop, buffers::kLicTop);
   const bool contours = options.lines.strength > 0.0f;
-  graph.emplace<KmCompositeStage>(size, colored.palette, colored.composite, contours ? "layered-picture" : "picture");
+  graph.emplace<KmCompositeStage>(size, colored.palette, colored.composite,
+                                  contours ? buffers::kLayeredPicture : buffers::kPicture);
   if (contours) {
     // Dark-pencil contours: the pencil styles' lines, near black, over the coloured layers.
     LineOptions lines = pencil_lines();
     lines.strength = options.lines.strength;
     lines.black = true;
     add_flow_lines(graph, size, lines);
-    graph.emplace<LinesCompositeStage>(size, lines, options.composite.grain, "layered-picture", "picture");
+    graph.emplace<LinesCompositeStage>(size, lines, options.composite.grain, buffers::kLayeredPicture,
+                                       buffers::kPicture);
   }
-  graph.keep("picture");
+  graph.keep(buffers::kPicture);
 }
 
 StyleOptions charcoal_options(StyleOptions options) {
@@ -368,9 +372,9 @@ Rendering render(const Placement& placement, Style style, std::shared_ptr<const 
   Executor& run = executor ? *executor : local;
   Rendering rendering;
   rendering.report = run.run(graph);
-  rendering.picture = read_rgb(run, "picture", image->size);
+  rendering.picture = read_rgb(run, buffers::kPicture, image->size);
   if (options.auto_map && (style == Style::Pastel || style == Style::Charcoal)) {
-    rendering.param_labels = run.read<unsigned char>(buffers::kParamLabels.name, image->size.pixels());
+    rendering.param_labels = run.read<unsigned char>(buffers::kParamLabels, image->size.pixels());
   }
   return rendering;
 }

@@ -28,7 +28,7 @@ TEST(AutoRegionKernels, DownscaleAveragesEachBox) {
   const auto rgba = random_rgba(fresh, size.pixels());
   Graph graph;
   graph.emplace<HostBuffers>().add("rgb", rgba);
-  const auto& stage = graph.emplace<ReduceStage>(size, factor, "analysis-rgb");
+  const auto& stage = graph.emplace<ReduceStage>(size, factor, buffers::kAnalysisRgb);
   const ImageSize small = stage.small_size();
   ASSERT_EQ(small.width, 10);
   ASSERT_EQ(small.height, 6);

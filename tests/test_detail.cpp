@@ -29,13 +29,13 @@ TEST(DetailPass, KernelsFollowTheirDefinitions) {
     options.monochrome = monochrome;
     Graph graph;
     graph.emplace<HostBuffers>()
-        .add("coarse-picture", coarse)
+        .add(buffers::kLayeredPicture, coarse)
         .add("rgb", photo)
         .add("magnitude", magnitude)
         .add("detail-streaks", streaks)
         .add("paper", paper);
-    graph.emplace<DetailMaskStage>(size, options, fresh.seed(), "coarse-picture");
-    graph.emplace<DetailCompositeStage>(size, options, 0.2f, "coarse-picture", "picture");
+    graph.emplace<DetailMaskStage>(size, options, fresh.seed(), buffers::kLayeredPicture);
+    graph.emplace<DetailCompositeStage>(size, options, 0.2f, buffers::kLayeredPicture, buffers::kPicture);
     auto executor = run_all(graph);
     const auto mask = read<float>(executor, "detail-mask");
     const auto seeds = read<float>(executor, "detail-seeds");

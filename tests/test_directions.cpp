@@ -31,8 +31,12 @@ TEST(Directions, FollowTheRegionRuleForBothStyles) {
   const float flat = 0.3f;
   for (const auto rule : {DirectionRule::Pastel, DirectionRule::Pencil}) {
     Graph graph;
-    graph.emplace<HostBuffers>().add("field", field).add("magnitude", magnitude).add("labels", labels).add("region-flow", flow);
-    graph.emplace<DirectionsStage>(size, rule, "field", flat);
+    graph.emplace<HostBuffers>()
+        .add(buffers::kEtf, field)
+        .add("magnitude", magnitude)
+        .add("labels", labels)
+        .add("region-flow", flow);
+    graph.emplace<DirectionsStage>(size, rule, buffers::kEtf, flat);
     auto executor = run_all(graph);
     const auto direction = read<float>(executor, "direction");
     for (std::size_t i = 0; i < size.pixels(); ++i) {

@@ -1,5 +1,8 @@
 // The stage graph: ordering, validation, buffer reuse by lifetime, per-stage timing.
 #include "host/error.hpp"
+#include "pipeline/buffer_keys.hpp"
+#include "pipeline/stages/directions_stage.hpp"
+#include "pipeline/stages/pencil_stage.hpp"
 #include "tests/support.hpp"
 
 namespace pastel::test {
@@ -22,6 +25,18 @@ class AddOne : public Stage {
   std::string in_, out_;
   std::size_t n_;
 };
+
+// A stage that takes buffers of the graph's choosing takes keys, and refuses one of another layout.
+TEST(Graph, StagesRefuseBufferKeysOfAnotherLayout) {
+  const ImageSize size{8, 8};
+  EXPECT_NO_THROW(LicStage(size, LicOptions{}, buffers::kNoiseTop, buffers::kDirectionTop, buffers::kLicTop));
+  EXPECT_THROW(LicStage(size, LicOptions{}, buffers::kRgb), std::logic_error);
+  EXPECT_THROW(LicStage(size, LicOptions{}, buffers::kPencilNoise, buffers::kLuma), std::logic_error);
+  EXPECT_THROW(DirectionsStage(size, DirectionRule::Classic, buffers::kEtf, 0.0f, 1, buffers::kLabels),
+               std::logic_error);
+  EXPECT_EQ(buffers::kLabels.spec(size).bytes, size.pixels() * 4);
+  EXPECT_EQ(buffers::kNoise.spec(size, 3).bytes, size.pixels() * 16 * 3);
+}
 
 TEST(Graph, RunsStagesInDependencyOrderWhateverTheInsertionOrder) {
   Graph graph;

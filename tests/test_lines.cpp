@@ -79,10 +79,10 @@ TEST(Lines, CompositeLaysTheSoftThresholdedLines) {
     options.strength = fresh.uniform(0.3f, 1.0f);
     options.black = black;
     Graph graph;
-    graph.emplace<HostBuffers>().add("before", picture).add("lines-along", along).add("paper", paper);
-    graph.emplace<LinesCompositeStage>(size, options, 0.2f, "before", "after");
+    graph.emplace<HostBuffers>().add(buffers::kLayeredPicture, picture).add("lines-along", along).add("paper", paper);
+    graph.emplace<LinesCompositeStage>(size, options, 0.2f, buffers::kLayeredPicture, buffers::kPicture);
     auto executor = run_all(graph);
-    const auto got = read<float>(executor, "after");
+    const auto got = read<float>(executor, buffers::kPicture);
     for (std::size_t i = 0; i < n; ++i) {
       const double darkness = along[i] < 0 ? -std::tanh(options.sharpness * along[i]) : 0.0;
       const double alpha = std::clamp(options.strength * darkness * (1 + 0.2 * (2 * paper[i] - 1)), 0.0, 1.0);
@@ -140,8 +140,8 @@ TEST(Lines, FindADarkLineAlongItsLengthAndNothingOnFlatGround) {
       .add("etf", etf)
       .add("labels", std::vector<std::uint32_t>(size.pixels()));
   graph.emplace<LinesStage>(size, options);
-  graph.emplace<LicStage>(size, LicOptions{flow_steps(options.sigma_m), 1.0f, false}, "lines-across", "etf",
-                          "lines-along");
+  graph.emplace<LicStage>(size, LicOptions{flow_steps(options.sigma_m), 1.0f, false}, buffers::kLinesAcross,
+                          buffers::kEtf, buffers::kLinesAlong);
   auto executor = run_all(graph);
   const auto along = read<float>(executor, "lines-along");
   for (int y = 12; y < 36; ++y)

@@ -6,37 +6,37 @@
 
 namespace pastel {
 
+namespace scratch = buffers::scratch;
+
 std::vector<BufferSpec> PixelFeaturesStage::specs(const Blackboard&) const {
-  return {image_buffer("pixel-features", size_, sizeof(float) * 8)};
+  return {buffers::kPixelFeatures.spec(size_)};
 }
 
 void PixelFeaturesStage::run(StageContext& context) {
   auto kernel = context.kernel("auto_regions.cl", "pixel_features");
   const int count = static_cast<int>(size_.pixels());
-  kernel.set_args(context.buffer(buffers::kRgb.name), context.buffer(buffers::kGradient.name), count,
-                  kFeatureEdgeThreshold, context.buffer("pixel-features"));
+  kernel.set_args(context.buffer(buffers::kRgb), context.buffer(buffers::kGradient), count, kFeatureEdgeThreshold,
+                  context.buffer(buffers::kPixelFeatures));
   context.launch(kernel, (static_cast<std::size_t>(count) + 7) / 8, 0, 16);
 }
 
 std::vector<BufferSpec> AutoParamLabelsStage::specs(const Blackboard&) const {
   const std::size_t regions = map_->rows.size();
-  return {buffers::kStrokes.spec(rows_.size()),
-          buffers::kParamLabels.spec(size_),
-          {"coarse-labels", map_->labels.size() * sizeof(cl_uint)},
-          {"coarse-colors", regions * sizeof(cl_float4)},
-          {"coarse-rows", regions}};
+  return {buffers::kStrokes.spec(rows_.size()), buffers::kParamLabels.spec(size_),
+          scratch::kCoarseLabels.spec(map_->labels.size()), scratch::kCoarseColors.spec(regions),
+          scratch::kCoarseRows.spec(regions)};
 }
 
 void AutoParamLabelsStage::run(StageContext& context) {
-  upload(context, buffers::kStrokes.name, rows_);
-  upload(context, "coarse-labels", map_->labels);
-  upload(context, "coarse-colors", map_->colors);
-  upload(context, "coarse-rows", map_->rows);
+  upload(context, buffers::kStrokes, rows_);
+  upload(context, scratch::kCoarseLabels, map_->labels);
+  upload(context, scratch::kCoarseColors, map_->colors);
+  upload(context, scratch::kCoarseRows, map_->rows);
   auto kernel = context.kernel("auto_regions.cl", "upsample_regions");
-  kernel.set_args(context.buffer(buffers::kRgb.name), size_.width, size_.height, context.buffer("coarse-labels"),
+  kernel.set_args(context.buffer(buffers::kRgb), size_.width, size_.height, context.buffer(scratch::kCoarseLabels),
                   map_->small.width, map_->small.height, 1.0f / static_cast<float>(map_->factor),
-                  context.buffer("coarse-colors"), context.buffer("coarse-rows"),
-                  context.buffer(buffers::kParamLabels.name));
+                  context.buffer(scratch::kCoarseColors), context.buffer(scratch::kCoarseRows),
+                  context.buffer(buffers::kParamLabels));
   context.launch(kernel, static_cast<std::size_t>(size_.width), static_cast<std::size_t>(size_.height), 16, 4);
 }
 

@@ -16,7 +16,7 @@ constexpr float kFeatureEdgeThreshold = 0.2f;
 class PixelFeaturesStage : public Stage {
  public:
   explicit PixelFeaturesStage(ImageSize size)
-      : Stage("pixel-features", {buffers::kRgb.name, buffers::kGradient.name}, {"pixel-features"}), size_(size) {}
+      : Stage("pixel-features", {buffers::kRgb, buffers::kGradient}, {buffers::kPixelFeatures}), size_(size) {}
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
   void run(StageContext& context) override;
 
@@ -38,8 +38,9 @@ struct CoarseRegionMap {
 class AutoParamLabelsStage : public Stage {
  public:
   AutoParamLabelsStage(ImageSize size, std::vector<StrokeRow> rows, std::shared_ptr<const CoarseRegionMap> map)
-      : Stage("auto-param-labels", {buffers::kRgb.name},
-              {buffers::kStrokes.name, buffers::kParamLabels.name, "coarse-labels", "coarse-colors", "coarse-rows"}),
+      : Stage("auto-param-labels", {buffers::kRgb},
+              {buffers::kStrokes, buffers::kParamLabels, buffers::scratch::kCoarseLabels,
+               buffers::scratch::kCoarseColors, buffers::scratch::kCoarseRows}),
         size_(size),
         rows_(std::move(rows)),
         map_(std::move(map)) {}

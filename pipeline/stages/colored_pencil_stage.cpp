@@ -12,6 +12,8 @@
 
 namespace pastel {
 
+namespace scratch = buffers::scratch;
+
 namespace {
 km::pastel_vec3 vec(const std::array<float, 3>& c) { return km::pastel_vec3_make(c[0], c[1], c[2]); }
 
@@ -32,11 +34,12 @@ std::vector<BufferSpec> ColorSearchStage::specs(const Blackboard& board) const {
   const std::size_t colours = palette_.pencils.size();
   const std::size_t per_region = colours * colours * options_.transparencies.size();
   const std::size_t candidates = std::min(regions, chunk_regions(options_.candidates_per_launch, per_region)) * per_region;
-  return {{"pencil-pair-gamuts", colours * colours * options_.transparencies.size() * 5 * sizeof(float) * 4},
-          {"pencil-samples", regions * static_cast<std::size_t>(std::max(1, std::min(options_.colors_per_region, options_.samples_per_region))) * sizeof(float) * 8},
-          {"pencil-errors", candidates * sizeof(float)},
-          {"pencil-pairs", regions * sizeof(float) * 4},
-          {"pencil-gamuts", regions * 5 * sizeof(float) * 4}};
+  return {scratch::kPencilPairGamuts.spec(colours * colours * options_.transparencies.size()),
+          scratch::kPencilSamples.spec(
+              regions *
+              static_cast<std::size_t>(std::max(1, std::min(options_.colors_per_region, options_.samples_per_region)))),
+          scratch::kPencilErrors.spec(candidates), buffers::kPencilPairs.spec(regions),
+          buffers::kPencilGamuts.spec(regions)};
 }
 
 ParameterList ColorSearchStage::parameters() const {
@@ -59,7 +62,7 @@ void ColorSearchStage::refuse_work_beyond_bound(std::size_t regions, std::size_t
 void ColorSearchStage::run(StageContext& context) {
   const auto regions = context.get(board::kRegionCount);
   const auto& labels = *context.get(board::kLabels);
-  const auto rgb = download<float>(context, buffers::kRgb.name, 4 * size_.pixels());
+  const auto rgb = download<float>(context, buffers::kRgb, 4 * size_.pixels());
   const int colours = static_cast<int>(palette_.pencils.size());
   const int transparencies = static_cast<int>(options_.transparencies.size());
 
@@ -106,8 +109,8 @@ void ColorSearchStage::run(StageContext& context) {
           for (const auto& part : {g.g0, g.g1, g.g2, g.g12, g.separation}) gamuts.insert(gamuts.end(), {part.x, part.y, part.z, 0.0f});
         }
   });
-  upload(context, "pencil-pair-gamuts", gamuts);
-  upload(context, "pencil-samples", samples);
+  upload(context, scratch::kPencilPairGamuts, gamuts);
+  upload(context, scratch::kPencilSamples, samples);
 
   // Each segmentation region takes the pencils of the user row most of its pixels are in.
   std::vector<std::vector<int>> allowed(regions);
@@ -134,11 +137,11 @@ void ColorSearchStage::run(StageContext& context) {
   std::vector<float> hue_cost(static_cast<std::size_t>(colours));
   for (std::size_t begin = 0; begin < regions; begin += chunk) {
     const std::size_t count = std::min<std::size_t>(chunk, regions - begin);
-    kernel.set_args(context.buffer("pencil-samples"), static_cast<int>(begin), static_cast<int>(count),
-                    context.buffer("pencil-pair-gamuts"), colours, transparencies, options_.variance_weight,
-                    context.buffer("pencil-errors"));
+    kernel.set_args(context.buffer(scratch::kPencilSamples), static_cast<int>(begin), static_cast<int>(count),
+                    context.buffer(scratch::kPencilPairGamuts), colours, transparencies, options_.variance_weight,
+                    context.buffer(scratch::kPencilErrors));
     context.launch(kernel, count * per_region);
-    const auto errors = download<float>(context, "pencil-errors", count * per_region);
+    const auto errors = download<float>(context, scratch::kPencilErrors, count * per_region);
     context.host_work([&] {
       for (std::size_t r = begin; r < begin + count; ++r) {
         const auto& mine = allowed[r];
@@ -200,28 +203,26 @@ void ColorSearchStage::run(StageContext& context) {
       }
     }
   });
-  upload(context, "pencil-pairs", pair_table);
-  upload(context, "pencil-gamuts", gamut_table);
+  upload(context, buffers::kPencilPairs, pair_table);
+  upload(context, buffers::kPencilGamuts, gamut_table);
   context.put(board::kPencilPairs, std::shared_ptr<const std::vector<PencilPair>>(pairs));
 }
 
 std::vector<BufferSpec> PencilDensitiesStage::specs(const Blackboard&) const {
-  return {image_buffer("tone-bottom", size_, sizeof(float), View::Gray), image_buffer("tone-top", size_, sizeof(float), View::Gray)};
+  return {buffers::kToneBottom.spec(size_), buffers::kToneTop.spec(size_)};
 }
 
 void PencilDensitiesStage::run(StageContext& context) {
   auto kernel = context.kernel("colored_pencil.cl", "pencil_densities", fit_gamut_ ? "-DFIT_GAMUT" : "");
-  kernel.set_args(context.buffer(buffers::kRgb.name), context.buffer(buffers::kLabels.name),
-                  static_cast<int>(size_.pixels()), context.buffer("pencil-gamuts"), context.buffer("pencil-pairs"),
-                  context.buffer("tone-bottom"), context.buffer("tone-top"));
+  kernel.set_args(context.buffer(buffers::kRgb), context.buffer(buffers::kLabels), static_cast<int>(size_.pixels()),
+                  context.buffer(buffers::kPencilGamuts), context.buffer(buffers::kPencilPairs),
+                  context.buffer(buffers::kToneBottom), context.buffer(buffers::kToneTop));
   context.launch(kernel, size_.pixels());
 }
 
 std::vector<BufferSpec> KmCompositeStage::specs(const Blackboard& board) const {
   const std::size_t regions = board.get(board::kRegionCount);
-  return {image_buffer(target_, size_, sizeof(float) * 4, View::Rgba),
-          {"pencil-primaries", regions * 4 * sizeof(float) * 4},
-          {"pencil-pigments", regions * 4 * sizeof(float) * 4}};
+  return {target_.spec(size_), scratch::kPencilPrimaries.spec(regions), scratch::kPencilPigments.spec(regions)};
 }
 
 void KmCompositeStage::run(StageContext& context) {
@@ -246,13 +247,13 @@ void KmCompositeStage::run(StageContext& context) {
       push(pigments, top.s);
     }
   });
-  upload(context, "pencil-primaries", primaries);
-  upload(context, "pencil-pigments", pigments);
+  upload(context, scratch::kPencilPrimaries, primaries);
+  upload(context, scratch::kPencilPigments, pigments);
   auto kernel = context.kernel("colored_pencil.cl", "km_composite", options_.density_is_thickness ? "-DKM_THICKNESS" : "");
-  kernel.set_args(context.buffer("lic-bottom"), context.buffer("lic-top"), context.buffer(buffers::kPaper.name),
-                  context.buffer(buffers::kLabels.name), size_.width, size_.height, context.buffer("pencil-primaries"),
-                  context.buffer("pencil-pigments"), options_.paper_texture, options_.grain, options_.thickness,
-                  context.buffer(target_));
+  kernel.set_args(context.buffer(buffers::kLicBottom), context.buffer(buffers::kLicTop),
+                  context.buffer(buffers::kPaper), context.buffer(buffers::kLabels), size_.width, size_.height,
+                  context.buffer(scratch::kPencilPrimaries), context.buffer(scratch::kPencilPigments),
+                  options_.paper_texture, options_.grain, options_.thickness, context.buffer(target_));
   context.launch(kernel, static_cast<std::size_t>(size_.width), static_cast<std::size_t>(size_.height), 64, 1);
 }
 

@@ -47,8 +47,9 @@ struct ColorSearchOptions {
 class ColorSearchStage : public Stage {
  public:
   ColorSearchStage(ImageSize size, Palette palette, ColorSearchOptions options)
-      : Stage("color-search", {buffers::kRgb.name, buffers::kLabels.name},
-              {"pencil-pair-gamuts", "pencil-samples", "pencil-errors", "pencil-pairs", "pencil-gamuts"}),
+      : Stage("color-search", {buffers::kRgb, buffers::kLabels},
+              {buffers::scratch::kPencilPairGamuts, buffers::scratch::kPencilSamples, buffers::scratch::kPencilErrors,
+               buffers::kPencilPairs, buffers::kPencilGamuts}),
         size_(size),
         palette_(std::move(palette)),
         options_(std::move(options)) {
@@ -72,8 +73,8 @@ class ColorSearchStage : public Stage {
 class PencilDensitiesStage : public Stage {
  public:
   PencilDensitiesStage(ImageSize size, bool fit_gamut)
-      : Stage("pencil-densities", {buffers::kRgb.name, buffers::kLabels.name, "pencil-gamuts", "pencil-pairs"},
-              {"tone-bottom", "tone-top"}),
+      : Stage("pencil-densities", {buffers::kRgb, buffers::kLabels, buffers::kPencilGamuts, buffers::kPencilPairs},
+              {buffers::kToneBottom, buffers::kToneTop}),
         size_(size),
         fit_gamut_(fit_gamut) {}
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
@@ -98,13 +99,15 @@ struct KmCompositeOptions {
 // pencils: KM primaries ("pencil-primaries") or pigments ("pencil-pigments") computed on the host.
 class KmCompositeStage : public Stage {
  public:
-  KmCompositeStage(ImageSize size, Palette palette, KmCompositeOptions options, std::string target = "picture")
-      : Stage("km-composite", {"lic-bottom", "lic-top", buffers::kPaper.name, buffers::kLabels.name, "pencil-pairs"},
-              {target, "pencil-primaries", "pencil-pigments"}),
+  KmCompositeStage(ImageSize size, Palette palette, KmCompositeOptions options,
+                   const ImageBufferKey& target = buffers::kPicture)
+      : Stage("km-composite",
+              {buffers::kLicBottom, buffers::kLicTop, buffers::kPaper, buffers::kLabels, buffers::kPencilPairs},
+              {target, buffers::scratch::kPencilPrimaries, buffers::scratch::kPencilPigments}),
         size_(size),
         palette_(std::move(palette)),
         options_(options),
-        target_(std::move(target)) {
+        target_(with_layout_of(target, buffers::kPicture)) {
     reads(board::kRegionCount);
     reads(board::kPencilPairs);
   }
@@ -115,7 +118,7 @@ class KmCompositeStage : public Stage {
   ImageSize size_;
   Palette palette_;
   KmCompositeOptions options_;
-  std::string target_;
+  ImageBufferKey target_;
 };
 
 }  // namespace pastel

@@ -7,6 +7,8 @@
 
 namespace pastel {
 
+namespace scratch = buffers::scratch;
+
 namespace {
 // The lattice points an octave's pixels interpolate between: x stretched by `stretch`, `scale` pixels apart,
 // one spare row and column for floating-point rounding.
@@ -19,30 +21,27 @@ ImageSize coarse_lattice(ImageSize size) { return paper_lattice(size, 0.7f, 9.0f
 }  // namespace
 
 std::vector<BufferSpec> PaperStage::specs(const Blackboard&) const {
-  return {buffers::kPaper.spec(size_),
-          {"paper-fine-lattice", fine_lattice(size_).pixels() * sizeof(float)},
-          {"paper-coarse-lattice", coarse_lattice(size_).pixels() * sizeof(float)}};
+  return {buffers::kPaper.spec(size_), scratch::kPaperFineLattice.spec(fine_lattice(size_).pixels()),
+          scratch::kPaperCoarseLattice.spec(coarse_lattice(size_).pixels())};
 }
 
 void PaperStage::run(StageContext& context) {
   auto lattice = context.kernel("composite.cl", "paper_lattice", "-DLAYERS=1");
-  const std::pair<const char*, ImageSize> octaves[2] = {{"paper-fine-lattice", fine_lattice(size_)},
-                                                         {"paper-coarse-lattice", coarse_lattice(size_)}};
+  const std::pair<TableBufferKey, ImageSize> octaves[2] = {{scratch::kPaperFineLattice, fine_lattice(size_)},
+                                                           {scratch::kPaperCoarseLattice, coarse_lattice(size_)}};
   for (cl_uint octave = 1; octave <= 2; ++octave) {
     const auto& [name, points] = octaves[octave - 1];
     lattice.set_args(seed_, octave, points.width, points.height, context.buffer(name));
     context.launch(lattice, static_cast<std::size_t>(points.width), static_cast<std::size_t>(points.height), 64, 1);
   }
   auto kernel = context.kernel("composite.cl", "paper_height", "-DLAYERS=1");
-  kernel.set_args(size_.width, size_.height, context.buffer("paper-fine-lattice"), octaves[0].second.width,
-                  context.buffer("paper-coarse-lattice"), octaves[1].second.width,
-                  context.buffer(buffers::kPaper.name));
+  kernel.set_args(size_.width, size_.height, context.buffer(scratch::kPaperFineLattice), octaves[0].second.width,
+                  context.buffer(scratch::kPaperCoarseLattice), octaves[1].second.width,
+                  context.buffer(buffers::kPaper));
   context.launch(kernel, static_cast<std::size_t>(size_.width), static_cast<std::size_t>(size_.height), 64, 1);
 }
 
-std::vector<BufferSpec> CompositeStage::specs(const Blackboard&) const {
-  return {image_buffer(target_, size_, sizeof(float) * 4, View::Rgba)};
-}
+std::vector<BufferSpec> CompositeStage::specs(const Blackboard&) const { return {target_.spec(size_)}; }
 
 ParameterList CompositeStage::parameters() const {
   return {{"mode", options_.charcoal ? "charcoal" : options_.mode == Compositing::Media ? "media" : "alpha"},
@@ -55,7 +54,7 @@ void CompositeStage::run(StageContext& context) {
   if (options_.charcoal) defines += " -DCHARCOAL";
   auto kernel = context.kernel("composite.cl", "composite_layers", defines);
   const auto& c = options_.paper_color;
-  kernel.set_args(context.buffer(source_), context.buffer(buffers::kPaper.name), static_cast<int>(size_.pixels()),
+  kernel.set_args(context.buffer(source_), context.buffer(buffers::kPaper), static_cast<int>(size_.pixels()),
                   compute::float4_(c[0], c[1], c[2], 1.0f), options_.paper_texture, options_.grain,
                   context.buffer(target_));
   context.launch(kernel, size_.pixels());

@@ -12,7 +12,8 @@ namespace pastel {
 class PaperStage : public Stage {
  public:
   PaperStage(ImageSize size, std::uint32_t seed)
-      : Stage("paper", {}, {buffers::kPaper.name, "paper-fine-lattice", "paper-coarse-lattice"}),
+      : Stage("paper", {},
+              {buffers::kPaper, buffers::scratch::kPaperFineLattice, buffers::scratch::kPaperCoarseLattice}),
         size_(size),
         seed_(seed) {}
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
@@ -36,14 +37,15 @@ struct CompositeOptions {
 // The layered rendering over the paper ("picture").
 class CompositeStage : public Stage {
  public:
-  CompositeStage(ImageSize size, int layers, CompositeOptions options, std::string source = "filtered",
-                 std::string target = "picture")
-      : Stage("composite", {source, buffers::kPaper.name}, {target}),
+  // `source`: `layers` planes of the filtered layers' layout.
+  CompositeStage(ImageSize size, int layers, CompositeOptions options,
+                 const ImageBufferKey& source = buffers::kFiltered, const ImageBufferKey& target = buffers::kPicture)
+      : Stage("composite", {source, buffers::kPaper}, {target}),
         size_(size),
         layers_(layers),
         options_(options),
-        source_(std::move(source)),
-        target_(std::move(target)) {}
+        source_(with_layout_of(source, buffers::kFiltered)),
+        target_(with_layout_of(target, buffers::kPicture)) {}
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
   ParameterList parameters() const override;
   void run(StageContext& context) override;
@@ -52,8 +54,8 @@ class CompositeStage : public Stage {
   ImageSize size_;
   int layers_;
   CompositeOptions options_;
-  std::string source_;
-  std::string target_;
+  ImageBufferKey source_;
+  ImageBufferKey target_;
 };
 
 }  // namespace pastel

@@ -14,9 +14,10 @@ namespace pastel {
 class DartsStage : public Stage {
  public:
   DartsStage(ImageSize size, DartGrid grid, std::uint32_t seed)
-      : Stage("darts", {buffers::kParamLabels.name, buffers::kStrokes.name},
-              {"dart-positions", "dart-ranks", "dart-cell-first", "dart-keep", "dart-slots", "dart-scan-totals",
-               "dart-ids", "cell-ranges"}),
+      : Stage("darts", {buffers::kParamLabels, buffers::kStrokes},
+              {buffers::scratch::kDartPositions, buffers::scratch::kDartRanks, buffers::scratch::kDartCellFirst,
+               buffers::scratch::kDartKeep, buffers::scratch::kDartSlots, buffers::scratch::kDartScanTotals,
+               buffers::kDartIds, buffers::kCellRanges}),
         size_(size),
         grid_(grid),
         seed_(seed) {

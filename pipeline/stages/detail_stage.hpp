@@ -24,13 +24,15 @@ float detail_spread(const DetailOptions& options);
 
 class DetailMaskStage : public Stage {
  public:
-  DetailMaskStage(ImageSize size, DetailOptions options, std::uint32_t seed, std::string source)
-      : Stage("detail-mask", {source, buffers::kRgb.name, buffers::kMagnitude.name},
-              {"detail-mask", "detail-seeds", "detail-difference", "detail-blurred", "detail-scratch"}),
+  // `source`: a picture so far (RGBA).
+  DetailMaskStage(ImageSize size, DetailOptions options, std::uint32_t seed, const ImageBufferKey& source)
+      : Stage("detail-mask", {source, buffers::kRgb, buffers::kMagnitude},
+              {buffers::kDetailMask, buffers::kDetailSeeds, buffers::scratch::kDetailDifference,
+               buffers::scratch::kDetailBlurred, buffers::scratch::kDetailScratch}),
         size_(size),
         options_(options),
         seed_(seed),
-        source_(std::move(source)) {}
+        source_(with_layout_of(source, buffers::kPicture)) {}
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
   ParameterList parameters() const override;
   void run(StageContext& context) override;
@@ -39,19 +41,20 @@ class DetailMaskStage : public Stage {
   ImageSize size_;
   DetailOptions options_;
   std::uint32_t seed_;
-  std::string source_;
+  ImageBufferKey source_;
 };
 
 class DetailCompositeStage : public Stage {
  public:
-  DetailCompositeStage(ImageSize size, DetailOptions options, float grain, std::string source, std::string target)
-      : Stage("detail-composite", {source, buffers::kRgb.name, "detail-mask", "detail-streaks", buffers::kPaper.name},
-              {target}),
+  DetailCompositeStage(ImageSize size, DetailOptions options, float grain, const ImageBufferKey& source,
+                       const ImageBufferKey& target)
+      : Stage("detail-composite",
+              {source, buffers::kRgb, buffers::kDetailMask, buffers::kDetailStreaks, buffers::kPaper}, {target}),
         size_(size),
         options_(options),
         grain_(grain),
-        source_(std::move(source)),
-        target_(std::move(target)) {}
+        source_(with_layout_of(source, buffers::kPicture)),
+        target_(with_layout_of(target, buffers::kPicture)) {}
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
   void run(StageContext& context) override;
 
@@ -59,7 +62,7 @@ class DetailCompositeStage : public Stage {
   ImageSize size_;
   DetailOptions options_;
   float grain_;
-  std::string source_, target_;
+  ImageBufferKey source_, target_;
 };
 
 }  // namespace pastel

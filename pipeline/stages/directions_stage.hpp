@@ -15,16 +15,18 @@ enum class DirectionRule { Pastel, Pencil, Classic };
 class DirectionsStage : public Stage {
  public:
   // `rotation` turns every direction (the colored pencil's top layer, at a hatching angle to the bottom one).
-  DirectionsStage(ImageSize size, DirectionRule rule, std::string field, float flat_threshold, std::uint32_t seed = 1,
-                  std::string output = buffers::kDirection.name, float rotation_radians = 0.0f)
-      : Stage(output == buffers::kDirection.name ? "region-directions" : output,
-              {field, buffers::kMagnitude.name, buffers::kLabels.name, buffers::kRegionFlow.name}, {output}),
+  // `field`: a tangent field of the ETF's layout; `output` one of the direction's.
+  DirectionsStage(ImageSize size, DirectionRule rule, const ImageBufferKey& field, float flat_threshold,
+                  std::uint32_t seed = 1, const ImageBufferKey& output = buffers::kDirection,
+                  float rotation_radians = 0.0f)
+      : Stage(output == buffers::kDirection ? std::string("region-directions") : std::string(output),
+              {field, buffers::kMagnitude, buffers::kLabels, buffers::kRegionFlow}, {output}),
         size_(size),
         rule_(rule),
-        field_(std::move(field)),
+        field_(with_layout_of(field, buffers::kEtf)),
         flat_threshold_(flat_threshold),
         seed_(seed),
-        output_(std::move(output)),
+        output_(with_layout_of(output, buffers::kDirection)),
         rotation_(rotation_radians) {}
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
   void run(StageContext& context) override;
@@ -32,10 +34,10 @@ class DirectionsStage : public Stage {
  private:
   ImageSize size_;
   DirectionRule rule_;
-  std::string field_;
+  ImageBufferKey field_;
   float flat_threshold_;
   std::uint32_t seed_;
-  std::string output_;
+  ImageBufferKey output_;
   float rotation_;
 };
 

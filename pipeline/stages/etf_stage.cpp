@@ -6,6 +6,8 @@
 
 namespace pastel {
 
+namespace scratch = buffers::scratch;
+
 namespace {
 // The padded planes of etf.cl: `pad` on every side (a tap reaches radius - 1), rows rounded up to float8.
 struct PaddedPlanes {
@@ -32,12 +34,12 @@ std::vector<BufferSpec> EtfStage::specs(const Blackboard&) const {
   return {buffers::kGradient.spec(size_),
           buffers::kMagnitude.spec(size_),
           buffers::kEtf.spec(size_),
-          image_buffer("etf-blurred", size_, sizeof(float)),
-          image_buffer("etf-scratch", size_, sizeof(float)),
-          {"etf-row-max", (static_cast<std::size_t>(size_.height) + 1) * sizeof(float)},
-          {"etf-tangent", 2 * planes.plane() * sizeof(float)},
-          {"etf-tangent-next", 2 * planes.plane() * sizeof(float)},
-          {"etf-decay", planes.plane() * sizeof(float)}};
+          scratch::kEtfBlurred.spec(size_),
+          scratch::kEtfScratch.spec(size_),
+          scratch::kEtfRowMax.spec(static_cast<std::size_t>(size_.height) + 1),
+          scratch::kEtfTangent.spec(planes.plane()),
+          scratch::kEtfTangentNext.spec(planes.plane()),
+          scratch::kEtfDecay.spec(planes.plane())};
 }
 
 ParameterList EtfStage::parameters() const {
@@ -49,14 +51,14 @@ ParameterList EtfStage::parameters() const {
 void EtfStage::run(StageContext& context) {
   const auto w = static_cast<std::size_t>(size_.width);
   const auto h = static_cast<std::size_t>(size_.height);
-  auto& blurred = context.buffer("etf-blurred");
-  auto& magnitude = context.buffer(buffers::kMagnitude.name);
-  auto& row_max = context.buffer("etf-row-max");
-  gaussian_blur(context, context.buffer(buffers::kLuma.name), context.buffer("etf-scratch"), blurred, size_,
+  auto& blurred = context.buffer(scratch::kEtfBlurred);
+  auto& magnitude = context.buffer(buffers::kMagnitude);
+  auto& row_max = context.buffer(scratch::kEtfRowMax);
+  gaussian_blur(context, context.buffer(buffers::kLuma), context.buffer(scratch::kEtfScratch), blurred, size_,
                 options_.blur_sigma, "float");
 
   auto sobel = context.kernel("gradient.cl", "sobel");
-  sobel.set_args(blurred, size_.width, size_.height, context.buffer(buffers::kGradient.name), magnitude);
+  sobel.set_args(blurred, size_.width, size_.height, context.buffer(buffers::kGradient), magnitude);
   context.launch(sobel, w, h);
   auto rows = context.kernel("gradient.cl", "row_maximum");
   rows.set_args(magnitude, size_.width, row_max);
@@ -66,14 +68,13 @@ void EtfStage::run(StageContext& context) {
   context.launch(overall, 1);
 
   const auto planes = padded_planes(size_, options_.radius);
-  compute::buffer* current = &context.buffer("etf-tangent");
-  compute::buffer* next = &context.buffer("etf-tangent-next");
-  auto& decay = context.buffer("etf-decay");
-  auto& etf = context.buffer(buffers::kEtf.name);
+  compute::buffer* current = &context.buffer(scratch::kEtfTangent);
+  compute::buffer* next = &context.buffer(scratch::kEtfTangentNext);
+  auto& decay = context.buffer(scratch::kEtfDecay);
+  auto& etf = context.buffer(buffers::kEtf);
   auto initialize = context.kernel("etf.cl", "etf_initialize");
-  initialize.set_args(context.buffer(buffers::kGradient.name), magnitude, row_max, size_.height, size_.width,
-                      size_.height, planes.pad, planes.row_width, planes.rows, options_.eta, *current, *next, decay,
-                      etf);
+  initialize.set_args(context.buffer(buffers::kGradient), magnitude, row_max, size_.height, size_.width, size_.height,
+                      planes.pad, planes.row_width, planes.rows, options_.eta, *current, *next, decay, etf);
   context.launch(initialize, static_cast<std::size_t>(planes.row_width), static_cast<std::size_t>(planes.rows));
   auto iterate = context.kernel("etf.cl", "etf_iterate");
   for (int i = 0; i < options_.iterations; ++i) {

@@ -17,9 +17,10 @@ struct EtfOptions {
 class EtfStage : public Stage {
  public:
   EtfStage(ImageSize size, EtfOptions options)
-      : Stage("etf", {buffers::kLuma.name},
-              {buffers::kGradient.name, buffers::kMagnitude.name, buffers::kEtf.name, "etf-blurred", "etf-scratch",
-               "etf-row-max", "etf-tangent", "etf-tangent-next", "etf-decay"}),
+      : Stage("etf", {buffers::kLuma},
+              {buffers::kGradient, buffers::kMagnitude, buffers::kEtf, buffers::scratch::kEtfBlurred,
+               buffers::scratch::kEtfScratch, buffers::scratch::kEtfRowMax, buffers::scratch::kEtfTangent,
+               buffers::scratch::kEtfTangentNext, buffers::scratch::kEtfDecay}),
         size_(size),
         options_(options) {}
   std::vector<BufferSpec> specs(const Blackboard& board) const override;

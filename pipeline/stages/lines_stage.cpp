@@ -28,9 +28,7 @@ std::vector<float> dog_weights(float sigma_c, float rho, int* reach) {
 
 int flow_steps(float sigma_m) { return std::max(1, static_cast<int>(std::lround(sigma_m * std::sqrt(3.0)))); }
 
-std::vector<BufferSpec> LinesStage::specs(const Blackboard&) const {
-  return {image_buffer("lines-across", size_, sizeof(float), View::Gray)};
-}
+std::vector<BufferSpec> LinesStage::specs(const Blackboard&) const { return {buffers::kLinesAcross.spec(size_)}; }
 
 ParameterList LinesStage::parameters() const {
   return {{"sigma_c", std::to_string(options_.sigma_c)},
@@ -44,19 +42,17 @@ void LinesStage::run(StageContext& context) {
   const auto across_weights = context.table(weights.data(), weights.size() * sizeof(float));
   const auto width = static_cast<std::size_t>(size_.width), height = static_cast<std::size_t>(size_.height);
   auto across = context.kernel("lines.cl", "dog_across");
-  across.set_args(context.buffer(buffers::kLuma.name), context.buffer(buffers::kEtf.name), size_.width, size_.height,
-                  across_weights, reach, context.buffer("lines-across"));
+  across.set_args(context.buffer(buffers::kLuma), context.buffer(buffers::kEtf), size_.width, size_.height,
+                  across_weights, reach, context.buffer(buffers::kLinesAcross));
   context.launch(across, width, height, 16, 4);
 }
 
-std::vector<BufferSpec> LinesCompositeStage::specs(const Blackboard&) const {
-  return {image_buffer(target_, size_, sizeof(float) * 4, View::Rgba)};
-}
+std::vector<BufferSpec> LinesCompositeStage::specs(const Blackboard&) const { return {target_.spec(size_)}; }
 
 void LinesCompositeStage::run(StageContext& context) {
   auto kernel = context.kernel("lines.cl", "lines_composite", options_.black ? "-DBLACK_LINES" : "");
   const int count = static_cast<int>(size_.pixels());
-  kernel.set_args(context.buffer(source_), context.buffer("lines-along"), context.buffer(buffers::kPaper.name), count,
+  kernel.set_args(context.buffer(source_), context.buffer(buffers::kLinesAlong), context.buffer(buffers::kPaper), count,
                   options_.sharpness, options_.strength, options_.shade, grain_, context.buffer(target_));
   context.launch(kernel, static_cast<std::size_t>(count), 0, 64);
 }
@@ -70,30 +66,29 @@ OutlineSource parse_outline_source(const std::string& name) {
 
 namespace {
 std::vector<std::string> line_outline_inputs(bool with_regions) {
-  std::vector<std::string> inputs{"lines-along", buffers::kPaper.name};
-  if (with_regions) inputs.push_back("region-outlines");
+  std::vector<std::string> inputs{buffers::kLinesAlong, buffers::kPaper};
+  if (with_regions) inputs.push_back(buffers::kRegionOutlines);
   return inputs;
 }
 }  // namespace
 
 LineOutlinesStage::LineOutlinesStage(ImageSize size, LineOptions options, float strength, bool with_regions)
-    : Stage("line-outlines", line_outline_inputs(with_regions), {"outlines"}),
+    : Stage("line-outlines", line_outline_inputs(with_regions), {buffers::kOutlines}),
       size_(size),
       options_(options),
       strength_(strength),
       with_regions_(with_regions) {}
 
-std::vector<BufferSpec> LineOutlinesStage::specs(const Blackboard&) const {
-  return {image_buffer("outlines", size_, sizeof(float), View::Gray)};
-}
+std::vector<BufferSpec> LineOutlinesStage::specs(const Blackboard&) const { return {buffers::kOutlines.spec(size_)}; }
 
 void LineOutlinesStage::run(StageContext& context) {
   auto kernel = context.kernel("lines.cl", "line_outlines", with_regions_ ? "-DWITH_REGIONS" : "");
   const int count = static_cast<int>(size_.pixels());
-  auto& paper = context.buffer(buffers::kPaper.name);
+  auto& paper = context.buffer(buffers::kPaper);
   // Without regions the kernel never reads them: the paper stands in as a valid buffer.
-  kernel.set_args(context.buffer("lines-along"), paper, with_regions_ ? context.buffer("region-outlines") : paper,
-                  count, options_.sharpness, strength_, context.buffer("outlines"));
+  kernel.set_args(context.buffer(buffers::kLinesAlong), paper,
+                  with_regions_ ? context.buffer(buffers::kRegionOutlines) : paper, count, options_.sharpness,
+                  strength_, context.buffer(buffers::kOutlines));
   context.launch(kernel, static_cast<std::size_t>(count), 0, 64);
 }
 

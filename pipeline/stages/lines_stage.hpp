@@ -29,7 +29,7 @@ int flow_steps(float sigma_m);
 class LinesStage : public Stage {
  public:
   LinesStage(ImageSize size, LineOptions options)
-      : Stage("lines", {buffers::kLuma.name, buffers::kEtf.name}, {"lines-across"}), size_(size), options_(options) {}
+      : Stage("lines", {buffers::kLuma, buffers::kEtf}, {buffers::kLinesAcross}), size_(size), options_(options) {}
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
   ParameterList parameters() const override;
   void run(StageContext& context) override;
@@ -42,13 +42,15 @@ class LinesStage : public Stage {
 // `target`: `source` with the lines laid over it.
 class LinesCompositeStage : public Stage {
  public:
-  LinesCompositeStage(ImageSize size, LineOptions options, float grain, std::string source, std::string target)
-      : Stage("lines-composite", {source, "lines-along", buffers::kPaper.name}, {target}),
+  // `source` and `target`: pictures (RGBA).
+  LinesCompositeStage(ImageSize size, LineOptions options, float grain, const ImageBufferKey& source,
+                      const ImageBufferKey& target)
+      : Stage("lines-composite", {source, buffers::kLinesAlong, buffers::kPaper}, {target}),
         size_(size),
         options_(options),
         grain_(grain),
-        source_(std::move(source)),
-        target_(std::move(target)) {}
+        source_(with_layout_of(source, buffers::kPicture)),
+        target_(with_layout_of(target, buffers::kPicture)) {}
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
   void run(StageContext& context) override;
 
@@ -56,7 +58,7 @@ class LinesCompositeStage : public Stage {
   ImageSize size_;
   LineOptions options_;
   float grain_;
-  std::string source_, target_;
+  ImageBufferKey source_, target_;
 };
 
 // Which outlines the pencil styles draw: Kang's lines (default), the paper's region boundaries, or both.

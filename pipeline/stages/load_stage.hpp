@@ -12,7 +12,7 @@ namespace pastel {
 class LoadStage : public Stage {
  public:
   LoadStage(std::shared_ptr<const RawImage> image, std::array<float, 3> paper_color)
-      : Stage("load", {}, {"source", buffers::kRgb.name, buffers::kLuma.name}),
+      : Stage("load", {}, {buffers::scratch::kSource, buffers::kRgb, buffers::kLuma}),
         image_(std::move(image)),
         paper_color_(paper_color) {}
   std::vector<BufferSpec> specs(const Blackboard& board) const override;

@@ -4,6 +4,8 @@
 
 namespace pastel {
 
+namespace scratch = buffers::scratch;
+
 namespace {
 std::size_t dart_count(const Blackboard& board) { return board.get(board::kDartCount); }
 
@@ -19,22 +21,22 @@ double BoldNoiseStage::reference_seconds() const {
 }
 
 std::vector<BufferSpec> DartShapesStage::specs(const Blackboard& board) const {
-  return {{"dart-shape", dart_count(board) * sizeof(float) * 4}, {"dart-size", dart_count(board) * sizeof(float) * 4}};
+  return {buffers::kDartShape.spec(dart_count(board)), buffers::kDartSize.spec(dart_count(board))};
 }
 
 void DartShapesStage::run(StageContext& context) {
   const auto count = static_cast<cl_uint>(context.get(board::kDartCount));
   auto kernel = context.kernel("darts.cl", "dart_shapes", grid_.defines());
-  kernel.set_args(context.buffer("dart-ids"), count, context.buffer("dart-positions"),
+  kernel.set_args(context.buffer(buffers::kDartIds), count, context.buffer(scratch::kDartPositions),
                   static_cast<cl_uint>(grid_.layout.per_tile), grid_.tiles_x, size_.width,
-                  context.buffer(buffers::kParamLabels.name), context.buffer(buffers::kStrokes.name),
-                  context.buffer(buffers::kDirection.name), seed_, jitter_, context.buffer("dart-shape"),
-                  context.buffer("dart-size"));
+                  context.buffer(buffers::kParamLabels), context.buffer(buffers::kStrokes),
+                  context.buffer(buffers::kDirection), seed_, jitter_, context.buffer(buffers::kDartShape),
+                  context.buffer(buffers::kDartSize));
   context.launch(kernel, count);
 }
 
 std::vector<BufferSpec> ColorCoordinationStage::specs(const Blackboard& board) const {
-  return {{"dart-color", dart_count(board) * sizeof(float) * 4}};
+  return {buffers::kDartColor.spec(dart_count(board))};
 }
 
 ParameterList ColorCoordinationStage::parameters() const {
@@ -52,20 +54,22 @@ void ColorCoordinationStage::run(StageContext& context) {
   if (!options_.saturated_on_top) defines += " -DSATURATED_BELOW";
   if (options_.monochrome) defines += " -DMONOCHROME";
   auto kernel = context.kernel("noise.cl", "coordinate_colors", defines);
-  kernel.set_args(context.buffer("dart-ids"), context.buffer("dart-shape"), count, context.buffer(buffers::kRgb.name),
-                  size_.width, seed_, options_.strength, context.buffer("dart-color"));
+  kernel.set_args(context.buffer(buffers::kDartIds), context.buffer(buffers::kDartShape), count,
+                  context.buffer(buffers::kRgb), size_.width, seed_, options_.strength,
+                  context.buffer(buffers::kDartColor));
   context.launch(kernel, count);
 }
 
 std::vector<BufferSpec> BoldNoiseStage::specs(const Blackboard&) const {
-  return {image_buffer("noise", size_, sizeof(float) * 4, View::Layers, layers_)};
+  return {buffers::kNoise.spec(size_, layers_)};
 }
 
 void BoldNoiseStage::run(StageContext& context) {
   auto kernel = context.kernel("noise.cl", "deposit_bold_noise", "-DLAYERS=" + std::to_string(layers_));
-  kernel.set_args(context.buffer("dart-shape"), context.buffer("dart-size"), context.buffer("dart-color"),
-                  context.buffer("cell-ranges"), grid_.layout.cell, grid_.layout.neighbour_cells(), grid_.layout.reach,
-                  grid_.cells_x, grid_.cells_y, size_.width, size_.height, context.buffer("noise"));
+  kernel.set_args(context.buffer(buffers::kDartShape), context.buffer(buffers::kDartSize),
+                  context.buffer(buffers::kDartColor), context.buffer(buffers::kCellRanges), grid_.layout.cell,
+                  grid_.layout.neighbour_cells(), grid_.layout.reach, grid_.cells_x, grid_.cells_y, size_.width,
+                  size_.height, context.buffer(buffers::kNoise));
   context.launch(kernel, static_cast<std::size_t>(size_.width + 7) / 8, static_cast<std::size_t>(size_.height));
 }
 

@@ -13,9 +13,9 @@ class DartShapesStage : public Stage {
  public:
   DartShapesStage(ImageSize size, DartGrid grid, std::uint32_t seed, float jitter_radians)
       : Stage("dart-shapes",
-              {"dart-ids", "dart-positions", buffers::kParamLabels.name, buffers::kStrokes.name,
-               buffers::kDirection.name},
-              {"dart-shape", "dart-size"}),
+              {buffers::kDartIds, buffers::scratch::kDartPositions, buffers::kParamLabels, buffers::kStrokes,
+               buffers::kDirection},
+              {buffers::kDartShape, buffers::kDartSize}),
         size_(size),
         grid_(grid),
         seed_(seed),
@@ -43,7 +43,7 @@ struct ColorCoordination {
 class ColorCoordinationStage : public Stage {
  public:
   ColorCoordinationStage(ImageSize size, int layers, ColorCoordination options, std::uint32_t seed)
-      : Stage("color-coordination", {"dart-ids", "dart-shape", buffers::kRgb.name}, {"dart-color"}),
+      : Stage("color-coordination", {buffers::kDartIds, buffers::kDartShape, buffers::kRgb}, {buffers::kDartColor}),
         size_(size),
         layers_(layers),
         options_(options),
@@ -65,7 +65,8 @@ class ColorCoordinationStage : public Stage {
 class BoldNoiseStage : public Stage {
  public:
   BoldNoiseStage(ImageSize size, int layers, DartGrid grid)
-      : Stage("bold-noise", {"dart-shape", "dart-size", "dart-color", "cell-ranges"}, {"noise"}),
+      : Stage("bold-noise", {buffers::kDartShape, buffers::kDartSize, buffers::kDartColor, buffers::kCellRanges},
+              {buffers::kNoise}),
         size_(size),
         layers_(layers),
         grid_(grid) {}

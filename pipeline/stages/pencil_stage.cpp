@@ -11,9 +11,9 @@
 
 namespace pastel {
 
-std::vector<BufferSpec> PencilNoiseStage::specs(const Blackboard&) const {
-  return {image_buffer(output_, size_, sizeof(float), View::Gray)};
-}
+namespace scratch = buffers::scratch;
+
+std::vector<BufferSpec> PencilNoiseStage::specs(const Blackboard&) const { return {output_.spec(size_)}; }
 
 ParameterList PencilNoiseStage::parameters() const {
   return {{"rule", options_.rule == NoiseRule::Region ? "region" : "classic"},
@@ -24,10 +24,9 @@ ParameterList PencilNoiseStage::parameters() const {
 void PencilNoiseStage::run(StageContext& context) {
   auto kernel = context.kernel("pencil.cl", "pencil_noise",
                                options_.rule == NoiseRule::Region ? "-DRULE_REGION" : "-DRULE_CLASSIC");
-  kernel.set_args(context.buffer(tone_), context.buffer(buffers::kLabels.name),
-                  context.buffer(buffers::kRegionColor.name), static_cast<int>(size_.pixels()), seed_, options_.lambda1,
-                  options_.lambda2, options_.max1, options_.max2, options_.min1, options_.min2,
-                  context.buffer(output_));
+  kernel.set_args(context.buffer(tone_), context.buffer(buffers::kLabels), context.buffer(buffers::kRegionColor),
+                  static_cast<int>(size_.pixels()), seed_, options_.lambda1, options_.lambda2, options_.max1,
+                  options_.max2, options_.min1, options_.min2, context.buffer(output_));
   context.launch(kernel, size_.pixels());
 }
 
@@ -40,9 +39,7 @@ double LicStage::reference_seconds() const {
   return kSecondsPerLicSample * (2.0 * options_.steps + 1) * static_cast<double>(size_.pixels());
 }
 
-std::vector<BufferSpec> LicStage::specs(const Blackboard&) const {
-  return {image_buffer(output_, size_, sizeof(float), View::Gray)};
-}
+std::vector<BufferSpec> LicStage::specs(const Blackboard&) const { return {output_.spec(size_)}; }
 
 ParameterList LicStage::parameters() const {
   return {{"steps", std::to_string(options_.steps)}, {"step", std::to_string(options_.step)}};
@@ -51,19 +48,16 @@ ParameterList LicStage::parameters() const {
 void LicStage::run(StageContext& context) {
   auto kernel = context.kernel("pencil.cl", "line_integral_convolution",
                                options_.sharp_boundaries ? "-DSHARP_BOUNDARIES" : "");
-  kernel.set_args(context.buffer(noise_), context.buffer(field_), context.buffer(buffers::kLabels.name), size_.width,
+  kernel.set_args(context.buffer(noise_), context.buffer(field_), context.buffer(buffers::kLabels), size_.width,
                   size_.height, options_.steps, options_.step, context.buffer(output_));
   context.launch(kernel, static_cast<std::size_t>(size_.width + 7) / 8, static_cast<std::size_t>(size_.height));
 }
 
-std::vector<BufferSpec> OutlinesStage::specs(const Blackboard&) const {
-  return {image_buffer(output_, size_, sizeof(float), View::Gray)};
-}
+std::vector<BufferSpec> OutlinesStage::specs(const Blackboard&) const { return {output_.spec(size_)}; }
 
 void OutlinesStage::run(StageContext& context) {
   auto kernel = context.kernel("pencil.cl", "outlines");
-  kernel.set_args(context.buffer(buffers::kBoundaries.name), size_.width, size_.height, strength_,
-                  context.buffer(output_));
+  kernel.set_args(context.buffer(buffers::kBoundaries), size_.width, size_.height, strength_, context.buffer(output_));
   context.launch(kernel, static_cast<std::size_t>(size_.width), static_cast<std::size_t>(size_.height));
 }
 
@@ -75,9 +69,8 @@ int tone_reduction(float sigma) { return std::max(1, static_cast<int>(sigma / 2.
 
 std::vector<BufferSpec> PencilToneStage::specs(const Blackboard&) const {
   const auto small = ReduceStage::reduced(size_, tone_reduction(options_.sigma));
-  return {image_buffer("lic-toned", size_, sizeof(float), View::Gray),
-          image_buffer("tone-lic-blurred", small, sizeof(float)), image_buffer("tone-luma-blurred", small, sizeof(float)),
-          image_buffer("tone-scratch", small, sizeof(float))};
+  return {buffers::kLicToned.spec(size_), scratch::kToneLicBlurred.spec(small), scratch::kToneLumaBlurred.spec(small),
+          scratch::kToneScratch.spec(small)};
 }
 
 void PencilToneStage::run(StageContext& context) {
@@ -87,28 +80,29 @@ void PencilToneStage::run(StageContext& context) {
   const float box_variance = static_cast<float>(factor * factor - 1) / 12.0f;
   const float small_sigma = std::sqrt(std::max(options_.sigma * options_.sigma - box_variance, 0.0f)) / static_cast<float>(factor);
   auto reduce = context.kernel("gradient.cl", "reduce_box", "-DPIXEL=float");
-  auto& scratch = context.buffer("tone-scratch");
+  auto& between = context.buffer(scratch::kToneScratch);
   for (const auto& [source, target] :
-       {std::pair<const char*, const char*>{"lic", "tone-lic-blurred"}, {buffers::kLuma.name, "tone-luma-blurred"}}) {
+       {std::pair<ImageBufferKey, ImageBufferKey>{buffers::kLic, scratch::kToneLicBlurred},
+        {buffers::kLuma, scratch::kToneLumaBlurred}}) {
     auto& blurred = context.buffer(target);
     reduce.set_args(context.buffer(source), size_.width, size_.height, factor, small.width, small.height, blurred);
     context.launch(reduce, static_cast<std::size_t>(small.width), static_cast<std::size_t>(small.height));
-    gaussian_blur(context, blurred, scratch, blurred, small, small_sigma, "float");
+    gaussian_blur(context, blurred, between, blurred, small, small_sigma, "float");
   }
   auto kernel = context.kernel("pencil.cl", "follow_tone");
-  kernel.set_args(context.buffer("lic"), context.buffer("tone-lic-blurred"), context.buffer("tone-luma-blurred"), size_.width,
-                  size_.height, factor, small.width, small.height, graphite_, paper_, options_.strength, context.buffer("lic-toned"));
+  kernel.set_args(context.buffer(buffers::kLic), context.buffer(scratch::kToneLicBlurred),
+                  context.buffer(scratch::kToneLumaBlurred), size_.width, size_.height, factor, small.width,
+                  small.height, graphite_, paper_, options_.strength, context.buffer(buffers::kLicToned));
   context.launch(kernel, static_cast<std::size_t>(size_.width), static_cast<std::size_t>(size_.height));
 }
 
-std::vector<BufferSpec> PencilLayerStage::specs(const Blackboard&) const {
-  return {image_buffer("pencil-layer", size_, sizeof(float) * 4, View::Layers, 1)};
-}
+std::vector<BufferSpec> PencilLayerStage::specs(const Blackboard&) const { return {buffers::kPencilLayer.spec(size_)}; }
 
 void PencilLayerStage::run(StageContext& context) {
   auto kernel = context.kernel("pencil.cl", "pencil_layer");
-  kernel.set_args(context.buffer(tone_), context.buffer("outlines"), static_cast<int>(size_.pixels()),
-                  compute::float4_(graphite_[0], graphite_[1], graphite_[2], 1.0f), context.buffer("pencil-layer"));
+  kernel.set_args(context.buffer(tone_), context.buffer(buffers::kOutlines), static_cast<int>(size_.pixels()),
+                  compute::float4_(graphite_[0], graphite_[1], graphite_[2], 1.0f),
+                  context.buffer(buffers::kPencilLayer));
   context.launch(kernel, size_.pixels());
 }
 

@@ -25,13 +25,13 @@ struct PencilNoiseOptions {
 class PencilNoiseStage : public Stage {
  public:
   PencilNoiseStage(ImageSize size, PencilNoiseOptions options, std::uint32_t seed,
-                   std::string tone = buffers::kLuma.name, std::string output = "pencil-noise")
-      : Stage(output, {tone, buffers::kLabels.name, buffers::kRegionColor.name}, {output}),
+                   const ImageBufferKey& tone = buffers::kLuma, const ImageBufferKey& output = buffers::kPencilNoise)
+      : Stage(output, {tone, buffers::kLabels, buffers::kRegionColor}, {output}),
         size_(size),
         options_(options),
         seed_(seed),
-        tone_(std::move(tone)),
-        output_(std::move(output)) {}
+        tone_(with_layout_of(tone, buffers::kLuma)),
+        output_(with_layout_of(output, buffers::kPencilNoise)) {}
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
   ParameterList parameters() const override;
   void run(StageContext& context) override;
@@ -40,8 +40,8 @@ class PencilNoiseStage : public Stage {
   ImageSize size_;
   PencilNoiseOptions options_;
   std::uint32_t seed_;
-  std::string tone_;
-  std::string output_;
+  ImageBufferKey tone_;
+  ImageBufferKey output_;
 };
 
 struct LicOptions {
@@ -54,14 +54,15 @@ struct LicOptions {
 // names for layered styles).
 class LicStage : public Stage {
  public:
-  LicStage(ImageSize size, LicOptions options, std::string noise = "pencil-noise",
-           std::string field = buffers::kDirection.name, std::string output = "lic")
-      : Stage(output, {noise, field, buffers::kLabels.name}, {output}),
+  // `noise` and `output`: of the pencil noise's layout; `field`: of the direction's (the ETF's is the same).
+  LicStage(ImageSize size, LicOptions options, const ImageBufferKey& noise = buffers::kPencilNoise,
+           const ImageBufferKey& field = buffers::kDirection, const ImageBufferKey& output = buffers::kLic)
+      : Stage(output, {noise, field, buffers::kLabels}, {output}),
         size_(size),
         options_(options),
-        noise_(std::move(noise)),
-        field_(std::move(field)),
-        output_(std::move(output)) {}
+        noise_(with_layout_of(noise, buffers::kPencilNoise)),
+        field_(with_layout_of(field, buffers::kDirection)),
+        output_(with_layout_of(output, buffers::kPencilNoise)) {}
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
   ParameterList parameters() const override;
   void run(StageContext& context) override;
@@ -70,24 +71,24 @@ class LicStage : public Stage {
  private:
   ImageSize size_;
   LicOptions options_;
-  std::string noise_, field_, output_;
+  ImageBufferKey noise_, field_, output_;
 };
 
 // "outlines" (or `output`): the segmentation boundaries as pencil lines of `strength` (0: none).
 class OutlinesStage : public Stage {
  public:
-  OutlinesStage(ImageSize size, float strength, std::string output = "outlines")
-      : Stage(output, {buffers::kBoundaries.name}, {output}),
+  OutlinesStage(ImageSize size, float strength, const ImageBufferKey& output = buffers::kOutlines)
+      : Stage(output, {buffers::kBoundaries}, {output}),
         size_(size),
         strength_(strength),
-        output_(std::move(output)) {}
+        output_(with_layout_of(output, buffers::kOutlines)) {}
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
   void run(StageContext& context) override;
 
  private:
   ImageSize size_;
   float strength_;
-  std::string output_;
+  ImageBufferKey output_;
 };
 
 // "lic-toned": the LIC result brought to the photo's tone at the scale of `sigma` (kernels/pencil.cl:
@@ -100,8 +101,9 @@ struct PencilToneOptions {
 class PencilToneStage : public Stage {
  public:
   PencilToneStage(ImageSize size, PencilToneOptions options, float graphite, float paper)
-      : Stage("pencil-tone", {"lic", buffers::kLuma.name},
-              {"lic-toned", "tone-lic-blurred", "tone-luma-blurred", "tone-scratch"}),
+      : Stage("pencil-tone", {buffers::kLic, buffers::kLuma},
+              {buffers::kLicToned, buffers::scratch::kToneLicBlurred, buffers::scratch::kToneLumaBlurred,
+               buffers::scratch::kToneScratch}),
         size_(size),
         options_(options),
         graphite_(graphite),
@@ -119,18 +121,18 @@ class PencilToneStage : public Stage {
 // LIC result `tone` ("lic", or "lic-toned").
 class PencilLayerStage : public Stage {
  public:
-  PencilLayerStage(ImageSize size, std::array<float, 3> graphite, std::string tone = "lic")
-      : Stage("pencil-layer", {tone, "outlines"}, {"pencil-layer"}),
+  PencilLayerStage(ImageSize size, std::array<float, 3> graphite, const ImageBufferKey& tone = buffers::kLic)
+      : Stage("pencil-layer", {tone, buffers::kOutlines}, {buffers::kPencilLayer}),
         size_(size),
         graphite_(graphite),
-        tone_(std::move(tone)) {}
+        tone_(with_layout_of(tone, buffers::kLic)) {}
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
   void run(StageContext& context) override;
 
  private:
   ImageSize size_;
   std::array<float, 3> graphite_;
-  std::string tone_;
+  ImageBufferKey tone_;
 };
 
 }  // namespace pastel

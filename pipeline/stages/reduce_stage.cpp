@@ -8,9 +8,7 @@ ImageSize ReduceStage::reduced(ImageSize size, int factor) {
   return {(size.width + factor - 1) / factor, (size.height + factor - 1) / factor};
 }
 
-std::vector<BufferSpec> ReduceStage::specs(const Blackboard&) const {
-  return {image_buffer(output_, small_size(), sizeof(float) * 4, View::Rgba)};
-}
+std::vector<BufferSpec> ReduceStage::specs(const Blackboard&) const { return {output_.spec(small_size())}; }
 
 void ReduceStage::run(StageContext& context) {
   const ImageSize small = small_size();

@@ -11,8 +11,13 @@ namespace pastel {
 // edges) into `output`: the photo for the automatic regions' analysis, or for a reduced segmentation.
 class ReduceStage : public Stage {
  public:
-  ReduceStage(ImageSize size, int factor, const std::string& output, const std::string& input = buffers::kRgb.name)
-      : Stage("reduce-" + output, {input}, {output}), size_(size), factor_(factor), input_(input), output_(output) {}
+  // `output` and `input` of the photo's layout (RGBA).
+  ReduceStage(ImageSize size, int factor, const ImageBufferKey& output, const ImageBufferKey& input = buffers::kRgb)
+      : Stage("reduce-" + std::string(output), {input}, {output}),
+        size_(size),
+        factor_(factor),
+        input_(with_layout_of(input, buffers::kRgb)),
+        output_(with_layout_of(output, buffers::kRgb)) {}
   static ImageSize reduced(ImageSize size, int factor);
   ImageSize small_size() const { return reduced(size_, factor_); }
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
@@ -22,7 +27,7 @@ class ReduceStage : public Stage {
  private:
   ImageSize size_;
   int factor_;
-  std::string input_, output_;
+  ImageBufferKey input_, output_;
 };
 
 }  // namespace pastel

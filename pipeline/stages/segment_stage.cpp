@@ -7,6 +7,8 @@
 
 namespace pastel {
 
+namespace scratch = buffers::scratch;
+
 namespace {
 // Chunks of the radix sort: enough to keep every core of a CPU or the compute units of a GPU busy,
 // few enough that the digit-major histogram (256 x chunks) stays small.
@@ -16,50 +18,46 @@ std::size_t edge_count(ImageSize size) { return 4 * size.pixels(); }
 }  // namespace
 
 std::vector<BufferSpec> SegmentBlurStage::specs(const Blackboard&) const {
-  return {image_buffer("segment-blurred", size_, sizeof(float) * 4, View::Rgba),
-          image_buffer("segment-blur-scratch", size_, sizeof(float) * 4)};
+  return {buffers::kSegmentBlurred.spec(size_), scratch::kSegmentBlurScratch.spec(size_)};
 }
 
 void SegmentBlurStage::run(StageContext& context) {
   // The blur runs on the 0..1 colour; the edge kernel scales differences to 0..255 units.
-  gaussian_blur(context, context.buffer(input_), context.buffer("segment-blur-scratch"),
-                context.buffer("segment-blurred"), size_, options_.sigma, "float4");
+  gaussian_blur(context, context.buffer(input_), context.buffer(scratch::kSegmentBlurScratch),
+                context.buffer(buffers::kSegmentBlurred), size_, options_.sigma, "float4");
 }
 
 std::vector<BufferSpec> SegmentEdgesStage::specs(const Blackboard&) const {
-  return {{"edge-keys", edge_count(size_) * sizeof(cl_uint)}, {"edge-ids", edge_count(size_) * sizeof(cl_uint)}};
+  return {buffers::kEdgeKeys.spec(edge_count(size_)), buffers::kEdgeIds.spec(edge_count(size_))};
 }
 
 void SegmentEdgesStage::run(StageContext& context) {
   auto kernel = context.kernel("segment.cl", "edge_keys");
-  kernel.set_args(context.buffer("segment-blurred"), size_.width, size_.height, 255.0f * options_.key_scale,
-                  context.buffer("edge-keys"), context.buffer("edge-ids"));
+  kernel.set_args(context.buffer(buffers::kSegmentBlurred), size_.width, size_.height, 255.0f * options_.key_scale,
+                  context.buffer(buffers::kEdgeKeys), context.buffer(buffers::kEdgeIds));
   context.launch(kernel, static_cast<std::size_t>(size_.width), static_cast<std::size_t>(size_.height));
 }
 
 std::vector<BufferSpec> SegmentSortStage::specs(const Blackboard&) const {
-  const std::size_t bytes = edge_count(size_) * sizeof(cl_uint);
-  return {{"sorted-keys", bytes},
-          {"sorted-ids", bytes},
-          {"sort-scratch-keys", bytes},
-          {"sort-scratch-ids", bytes},
-          {"sort-histogram", 256 * kSortChunks * sizeof(cl_uint)}};
+  const std::size_t edges = edge_count(size_);
+  return {buffers::kSortedKeys.spec(edges), buffers::kSortedIds.spec(edges), scratch::kSortScratchKeys.spec(edges),
+          scratch::kSortScratchIds.spec(edges), scratch::kSortHistogram.spec(256 * kSortChunks)};
 }
 
 void SegmentSortStage::run(StageContext& context) {
   const auto count = static_cast<cl_uint>(edge_count(size_));
   const auto chunk = static_cast<cl_uint>((count + kSortChunks - 1) / kSortChunks);
-  auto& histogram = context.buffer("sort-histogram");
+  auto& histogram = context.buffer(scratch::kSortHistogram);
   auto histogram_kernel = context.kernel("segment.cl", "radix_histogram");
   auto scan_kernel = context.kernel("scan.cl", "exclusive_scan_serial");
   auto scatter_kernel = context.kernel("segment.cl", "radix_scatter");
   // Three passes: edges -> sorted -> scratch -> sorted.
-  compute::buffer* keys_in = &context.buffer("edge-keys");
-  compute::buffer* ids_in = &context.buffer("edge-ids");
-  compute::buffer* keys_out = &context.buffer("sorted-keys");
-  compute::buffer* ids_out = &context.buffer("sorted-ids");
-  compute::buffer* keys_spare = &context.buffer("sort-scratch-keys");
-  compute::buffer* ids_spare = &context.buffer("sort-scratch-ids");
+  compute::buffer* keys_in = &context.buffer(buffers::kEdgeKeys);
+  compute::buffer* ids_in = &context.buffer(buffers::kEdgeIds);
+  compute::buffer* keys_out = &context.buffer(buffers::kSortedKeys);
+  compute::buffer* ids_out = &context.buffer(buffers::kSortedIds);
+  compute::buffer* keys_spare = &context.buffer(scratch::kSortScratchKeys);
+  compute::buffer* ids_spare = &context.buffer(scratch::kSortScratchIds);
   for (cl_uint shift : {0u, 8u, 16u}) {
     histogram_kernel.set_args(*keys_in, count, chunk, shift, histogram);
     context.launch(histogram_kernel, kSortChunks);
@@ -82,10 +80,7 @@ void SegmentSortStage::run(StageContext& context) {
   context.put(board::kSortedEdges, sorted);
 }
 
-std::vector<BufferSpec> SegmentUnionFindStage::specs(const Blackboard&) const {
-  // The reduced photo's labels ("segment-labels") have the full-size labels' layout.
-  return {image_buffer(labels_, size_, buffers::kLabels.bytes_per_pixel, buffers::kLabels.view)};
-}
+std::vector<BufferSpec> SegmentUnionFindStage::specs(const Blackboard&) const { return {labels_.spec(size_)}; }
 
 void SegmentUnionFindStage::run(StageContext& context) {
   const auto sorted = context.get(board::kSortedEdges);
@@ -102,7 +97,7 @@ void SegmentUnionFindStage::run(StageContext& context) {
       [&] { *labels = felzenszwalb_from_sorted_edges(keys, ids, size_.width, size_.height, options_, &region_count); });
   upload(context, labels_, *labels);
   context.put(board::kRegionCount, region_count);
-  context.put(labels_ == buffers::kLabels.name ? board::kLabels : board::kReducedLabels, HostLabels(labels));
+  context.put(labels_ == buffers::kLabels ? board::kLabels : board::kReducedLabels, HostLabels(labels));
 }
 
 std::vector<BufferSpec> SegmentExpandStage::specs(const Blackboard&) const { return {buffers::kLabels.spec(size_)}; }
@@ -116,7 +111,7 @@ void SegmentExpandStage::run(StageContext& context) {
         (*labels)[static_cast<std::size_t>(y) * size_.width + x] =
             small[static_cast<std::size_t>(y / factor_) * small_.width + x / factor_];
   });
-  upload(context, buffers::kLabels.name, *labels);
+  upload(context, buffers::kLabels, *labels);
   context.put(board::kLabels, HostLabels(labels));
 }
 
@@ -127,15 +122,14 @@ std::vector<BufferSpec> SegmentRegionsStage::specs(const Blackboard& board) cons
 
 void SegmentRegionsStage::run(StageContext& context) {
   auto boundary = context.kernel("segment.cl", "region_boundaries");
-  boundary.set_args(context.buffer(buffers::kLabels.name), size_.width, size_.height,
-                    context.buffer(buffers::kBoundaries.name));
+  boundary.set_args(context.buffer(buffers::kLabels), size_.width, size_.height, context.buffer(buffers::kBoundaries));
   context.launch(boundary, static_cast<std::size_t>(size_.width), static_cast<std::size_t>(size_.height));
 
   const auto region_count = context.get(board::kRegionCount);
   const auto& labels = *context.get(board::kLabels);
-  const auto rgb = download<float>(context, buffers::kRgb.name, 4 * size_.pixels());
-  const auto luma = download<float>(context, buffers::kLuma.name, size_.pixels());
-  const auto gradient = download<float>(context, buffers::kGradient.name, 2 * size_.pixels());
+  const auto rgb = download<float>(context, buffers::kRgb, 4 * size_.pixels());
+  const auto luma = download<float>(context, buffers::kLuma, size_.pixels());
+  const auto gradient = download<float>(context, buffers::kGradient, 2 * size_.pixels());
   auto table = std::make_shared<RegionTable>();
   std::vector<float> color(4 * static_cast<std::size_t>(region_count));
   std::vector<float> flow(4 * static_cast<std::size_t>(region_count));
@@ -154,8 +148,8 @@ void SegmentRegionsStage::run(StageContext& context) {
       flow[o + 3] = region.coherent ? 1.0f : 0.0f;
     }
   });
-  upload(context, buffers::kRegionColor.name, color);
-  upload(context, buffers::kRegionFlow.name, flow);
+  upload(context, buffers::kRegionColor, color);
+  upload(context, buffers::kRegionFlow, flow);
   context.put(board::kRegions, std::shared_ptr<const RegionTable>(table));
 }
 

@@ -17,11 +17,11 @@ namespace pastel {
 // "rgb" -> "segment-blurred": Gaussian σ of the colour in 0..255 units.
 class SegmentBlurStage : public Stage {
  public:
-  SegmentBlurStage(ImageSize size, SegmentOptions options, const std::string& input = buffers::kRgb.name)
-      : Stage("segment-blur", {input}, {"segment-blurred", "segment-blur-scratch"}),
+  SegmentBlurStage(ImageSize size, SegmentOptions options, const ImageBufferKey& input = buffers::kRgb)
+      : Stage("segment-blur", {input}, {buffers::kSegmentBlurred, buffers::scratch::kSegmentBlurScratch}),
         size_(size),
         options_(options),
-        input_(input) {}
+        input_(with_layout_of(input, buffers::kRgb)) {}
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
   ParameterList parameters() const override { return {{"sigma", std::to_string(options_.sigma)}}; }
   void run(StageContext& context) override;
@@ -29,14 +29,16 @@ class SegmentBlurStage : public Stage {
  private:
   ImageSize size_;
   SegmentOptions options_;
-  std::string input_;
+  ImageBufferKey input_;
 };
 
 // "segment-blurred" -> "edge-keys", "edge-ids": 4 edges per pixel, quantized weights.
 class SegmentEdgesStage : public Stage {
  public:
   SegmentEdgesStage(ImageSize size, SegmentOptions options)
-      : Stage("segment-edges", {"segment-blurred"}, {"edge-keys", "edge-ids"}), size_(size), options_(options) {}
+      : Stage("segment-edges", {buffers::kSegmentBlurred}, {buffers::kEdgeKeys, buffers::kEdgeIds}),
+        size_(size),
+        options_(options) {}
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
   void run(StageContext& context) override;
 
@@ -57,8 +59,9 @@ struct SortedEdges {
 class SegmentSortStage : public Stage {
  public:
   explicit SegmentSortStage(ImageSize size)
-      : Stage("segment-sort", {"edge-keys", "edge-ids"},
-              {"sorted-keys", "sorted-ids", "sort-scratch-keys", "sort-scratch-ids", "sort-histogram"}),
+      : Stage("segment-sort", {buffers::kEdgeKeys, buffers::kEdgeIds},
+              {buffers::kSortedKeys, buffers::kSortedIds, buffers::scratch::kSortScratchKeys,
+               buffers::scratch::kSortScratchIds, buffers::scratch::kSortHistogram}),
         size_(size) {
     writes(board::kSortedEdges);
   }
@@ -75,16 +78,16 @@ class SegmentSortStage : public Stage {
 class SegmentUnionFindStage : public Stage {
  public:
   // `labels`: the buffer and blackboard name of the result ("labels", or "segment-labels" when reduced).
-  SegmentUnionFindStage(ImageSize size, SegmentOptions options, const std::string& labels = buffers::kLabels.name)
-      : Stage("segment-union-find", {"sorted-keys", "sorted-ids"}, {labels}),
+  SegmentUnionFindStage(ImageSize size, SegmentOptions options, const ImageBufferKey& labels = buffers::kLabels)
+      : Stage("segment-union-find", {buffers::kSortedKeys, buffers::kSortedIds}, {labels}),
         size_(size),
         options_(options),
-        labels_(labels) {
-    hold_only("sorted-keys");
-    hold_only("sorted-ids");
+        labels_(with_layout_of(labels, buffers::kLabels)) {
+    hold_only(buffers::kSortedKeys);
+    hold_only(buffers::kSortedIds);
     reads(board::kSortedEdges);
     writes(board::kRegionCount);
-    writes(labels == buffers::kLabels.name ? board::kLabels : board::kReducedLabels);
+    writes(labels == buffers::kLabels ? board::kLabels : board::kReducedLabels);
   }
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
   Affinity affinity() const override { return Affinity::Host; }
@@ -96,7 +99,7 @@ class SegmentUnionFindStage : public Stage {
  private:
   ImageSize size_;
   SegmentOptions options_;
-  std::string labels_;
+  ImageBufferKey labels_;
 };
 
 // The labels of a reduced segmentation ("segment-labels", blackboard and buffer) carried to full size by
@@ -104,11 +107,11 @@ class SegmentUnionFindStage : public Stage {
 class SegmentExpandStage : public Stage {
  public:
   SegmentExpandStage(ImageSize small, ImageSize size, int factor)
-      : Stage("segment-expand", {"segment-labels"}, {buffers::kLabels.name}),
+      : Stage("segment-expand", {buffers::kSegmentLabels}, {buffers::kLabels}),
         small_(small),
         size_(size),
         factor_(factor) {
-    hold_only("segment-labels");
+    hold_only(buffers::kSegmentLabels);
     reads(board::kReducedLabels);
     writes(board::kLabels);
   }
@@ -126,9 +129,8 @@ class SegmentExpandStage : public Stage {
 class SegmentRegionsStage : public Stage {
  public:
   SegmentRegionsStage(ImageSize size, SegmentOptions options)
-      : Stage("segment-regions",
-              {buffers::kLabels.name, buffers::kRgb.name, buffers::kLuma.name, buffers::kGradient.name},
-              {buffers::kRegionColor.name, buffers::kRegionFlow.name, buffers::kBoundaries.name}),
+      : Stage("segment-regions", {buffers::kLabels, buffers::kRgb, buffers::kLuma, buffers::kGradient},
+              {buffers::kRegionColor, buffers::kRegionFlow, buffers::kBoundaries}),
         size_(size),
         options_(options) {
     reads(board::kRegionCount);

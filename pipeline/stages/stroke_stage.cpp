@@ -9,12 +9,12 @@ std::vector<BufferSpec> StrokeParametersStage::specs(const Blackboard&) const {
 }
 
 void StrokeParametersStage::run(StageContext& context) {
-  upload(context, buffers::kStrokes.name, rows_);
+  upload(context, buffers::kStrokes, rows_);
   if (map_) {
-    upload(context, buffers::kParamLabels.name, *map_);
+    upload(context, buffers::kParamLabels, *map_);
   } else {
     const cl_uchar row_zero = 0;
-    context.fill(context.buffer(buffers::kParamLabels.name), &row_zero, 1, 0, size_.pixels());
+    context.fill(context.buffer(buffers::kParamLabels), &row_zero, 1, 0, size_.pixels());
   }
 }
 

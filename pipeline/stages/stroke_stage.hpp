@@ -14,7 +14,7 @@ class StrokeParametersStage : public Stage {
  public:
   StrokeParametersStage(ImageSize size, std::vector<StrokeRow> rows,
                         std::shared_ptr<const std::vector<unsigned char>> map)
-      : Stage("stroke-parameters", {}, {buffers::kStrokes.name, buffers::kParamLabels.name}),
+      : Stage("stroke-parameters", {}, {buffers::kStrokes, buffers::kParamLabels}),
         size_(size),
         rows_(std::move(rows)),
         map_(std::move(map)) {}

@@ -13,6 +13,8 @@
 
 namespace pastel {
 
+namespace scratch = buffers::scratch;
+
 namespace {
 constexpr int kIntensitySteps = 1024;
 constexpr int kCoefficientSteps = 256;
@@ -101,19 +103,19 @@ FilterMethod parse_filter_method(const std::string& name) {
 }
 
 ThickFilterStage::ThickFilterStage(ImageSize size, int layers, ThickFilterOptions options, std::vector<StrokeRow> rows,
-                                   std::string source, std::string target)
+                                   const ImageBufferKey& source, const ImageBufferKey& target)
     : Stage("thick-filter",
-            {source, buffers::kLuma.name, buffers::kDirection.name, buffers::kParamLabels.name, buffers::kStrokes.name,
-             buffers::kLabels.name},
-            {target, "thick-filter-weights", "band-noise", "band-luma", "band-direction", "band-param-labels",
-             "oriented-weighted", "oriented-boxed", "oriented-shares", "oriented-angles", "oriented-angle-counts",
-             "oriented-coefficients", "oriented-sums"}),
+            {source, buffers::kLuma, buffers::kDirection, buffers::kParamLabels, buffers::kStrokes, buffers::kLabels},
+            {target, scratch::kThickFilterWeights, scratch::kBandNoise, scratch::kBandLuma, scratch::kBandDirection,
+             scratch::kBandParamLabels, scratch::kOrientedWeighted, scratch::kOrientedBoxed, scratch::kOrientedShares,
+             scratch::kOrientedAngles, scratch::kOrientedAngleCounts, scratch::kOrientedCoefficients,
+             scratch::kOrientedSums}),
       size_(size),
       layers_(layers),
       options_(options),
       rows_(std::move(rows)),
-      source_(std::move(source)),
-      target_(std::move(target)) {
+      source_(with_layout_of(source, buffers::kNoise)),
+      target_(with_layout_of(target, buffers::kFiltered)) {
   if (exact()) {
     refuse_exact_work_beyond_bound();
   } else {
@@ -198,19 +200,19 @@ std::vector<BufferSpec> ThickFilterStage::specs(const Blackboard&) const {
   const ImageSize band =
       exact() ? ImageSize{1, 1} : ImageSize{size_.width, std::min(size_.height, band_rows() + 2 * halo_rows())};
   const ImageSize copies = exact() || single_band() ? ImageSize{1, 1} : band;
-  return {image_buffer(target_, size_, sizeof(float) * 4, View::Layers, layers_),
-          {"thick-filter-weights", (kIntensitySteps + 1) * sizeof(float)},
-          image_buffer("band-noise", copies, sizeof(float) * 4, View::None, layers_),
-          image_buffer("band-luma", copies, sizeof(float)),
-          image_buffer("band-direction", copies, sizeof(float) * 2),
-          image_buffer("band-param-labels", copies, 1),
-          image_buffer("oriented-weighted", band, sizeof(cl_half) * level_vectors() * 8),
-          image_buffer("oriented-boxed", band, sizeof(cl_half) * level_vectors() * 8),
-          image_buffer("oriented-shares", band, sizeof(cl_half) * static_cast<std::size_t>(largest_orientations())),
-          {"oriented-angles", sizeof(cl_float2) * kMaxAngles * rows_.size()},
-          {"oriented-angle-counts", sizeof(cl_int) * rows_.size()},
-          {"oriented-coefficients", sizeof(float) * (kCoefficientSteps + 1) * static_cast<std::size_t>(levels())},
-          image_buffer("oriented-sums", band, sizeof(float) * plane())};
+  return {target_.spec(size_, layers_),
+          scratch::kThickFilterWeights.spec(kIntensitySteps + 1),
+          scratch::kBandNoise.spec(copies, layers_),
+          scratch::kBandLuma.spec(copies),
+          scratch::kBandDirection.spec(copies),
+          scratch::kBandParamLabels.spec(copies),
+          scratch::kOrientedWeighted.spec(band.pixels() * level_vectors() * 8),
+          scratch::kOrientedBoxed.spec(band.pixels() * level_vectors() * 8),
+          scratch::kOrientedShares.spec(band.pixels() * static_cast<std::size_t>(largest_orientations())),
+          scratch::kOrientedAngles.spec(kMaxAngles * rows_.size()),
+          scratch::kOrientedAngleCounts.spec(rows_.size()),
+          scratch::kOrientedCoefficients.spec((kCoefficientSteps + 1) * static_cast<std::size_t>(levels())),
+          scratch::kOrientedSums.spec(band.pixels() * plane())};
 }
 
 ParameterList ThickFilterStage::parameters() const {
@@ -243,16 +245,15 @@ void ThickFilterStage::run_exact(StageContext& context) {
     const double delta = static_cast<double>(k) / kIntensitySteps;
     weights[static_cast<std::size_t>(k)] = static_cast<float>(std::exp(-delta * delta / (2.0 * sigma * sigma)));
   }
-  upload(context, "thick-filter-weights", weights);
+  upload(context, scratch::kThickFilterWeights, weights);
   std::string defines = "-DLAYERS=" + std::to_string(layers_) + " -DINTENSITY_STEPS=" + std::to_string(kIntensitySteps);
   if (options_.sharp_boundaries) defines += " -DSHARP_BOUNDARIES";
   auto kernel = context.kernel("thick_filter.cl", "thick_filter", defines);
-  kernel.set_args(context.buffer(source_), context.buffer(buffers::kLuma.name),
-                  context.buffer(buffers::kDirection.name), context.buffer(buffers::kParamLabels.name),
-                  context.buffer(buffers::kStrokes.name), context.buffer(buffers::kLabels.name), size_.width,
-                  size_.height, options_.angle_step_degrees * static_cast<float>(M_PI) / 180.0f,
-                  options_.angle_sigma_ratio, options_.sample_offset, context.buffer("thick-filter-weights"),
-                  context.buffer(target_));
+  kernel.set_args(context.buffer(source_), context.buffer(buffers::kLuma), context.buffer(buffers::kDirection),
+                  context.buffer(buffers::kParamLabels), context.buffer(buffers::kStrokes),
+                  context.buffer(buffers::kLabels), size_.width, size_.height,
+                  options_.angle_step_degrees * static_cast<float>(M_PI) / 180.0f, options_.angle_sigma_ratio,
+                  options_.sample_offset, context.buffer(scratch::kThickFilterWeights), context.buffer(target_));
   context.launch(kernel, static_cast<std::size_t>(size_.width), static_cast<std::size_t>(size_.height));
 }
 
@@ -261,7 +262,7 @@ void ThickFilterStage::run_fast(StageContext& context) {
       "-DLAYERS=" + std::to_string(layers_) + " -DBINS=" + std::to_string(levels()) +
       " -DMAX_ORIENTATIONS=" + std::to_string(kMaxFilterOrientations) + " -DMAX_ANGLES=" + std::to_string(kMaxAngles) +
       " -DCOEFFICIENT_STEPS=" + std::to_string(kCoefficientSteps) + " -DCOLUMN_STRIP=" + std::to_string(kColumnStrip);
-  upload(context, "oriented-coefficients",
+  upload(context, scratch::kOrientedCoefficients,
          fit_bilateral_levels(options_.intensity_sigma, levels(), kCoefficientSteps).coefficients);
   std::vector<cl_float2> angles(kMaxAngles * rows_.size(), cl_float2{{0.0f, 0.0f}});
   std::vector<cl_int> angle_counts(rows_.size(), 1);
@@ -279,16 +280,16 @@ void ThickFilterStage::run_fast(StageContext& context) {
       angles[r * kMaxAngles + static_cast<std::size_t>(a)] = cl_float2{{theta, weight}};
     }
   }
-  upload(context, "oriented-angles", angles);
-  upload(context, "oriented-angle-counts", angle_counts);
+  upload(context, scratch::kOrientedAngles, angles);
+  upload(context, scratch::kOrientedAngleCounts, angle_counts);
   auto weigh = context.kernel("oriented_box.cl", "weighted_samples", defines);
   auto row_box = context.kernel("oriented_box.cl", "row_box", defines);
   auto column_box = context.kernel("oriented_box.cl", "column_box", defines);
   auto shares = context.kernel("oriented_box.cl", "direction_shares", defines);
   auto accumulate = context.kernel("oriented_box.cl", "oriented_accumulate", defines);
   auto normalize = context.kernel("oriented_box.cl", "oriented_normalize", defines);
-  auto& boxed = context.buffer("oriented-boxed");
-  auto& sums = context.buffer("oriented-sums");
+  auto& boxed = context.buffer(scratch::kOrientedBoxed);
+  auto& sums = context.buffer(scratch::kOrientedSums);
   const float inverse_two_sigma_squared = 1.0f / (2.0f * options_.intensity_sigma * options_.intensity_sigma);
   const auto groups = direction_groups(rows_, options_.orientations);
 
@@ -305,33 +306,33 @@ void ThickFilterStage::run_fast(StageContext& context) {
   const int band = band_rows(), halo = halo_rows();
   const int held_rows = std::min(size_.height, band + 2 * halo);
   const bool in_place = single_band();
-  auto& noise = context.buffer(in_place ? source_ : "band-noise");
-  auto& luma = context.buffer(in_place ? buffers::kLuma.name : "band-luma");
-  auto& direction = context.buffer(in_place ? buffers::kDirection.name : "band-direction");
-  auto& param_labels = context.buffer(in_place ? buffers::kParamLabels.name : "band-param-labels");
+  auto& noise = context.buffer(in_place ? source_ : scratch::kBandNoise);
+  auto& luma = context.buffer(in_place ? buffers::kLuma : scratch::kBandLuma);
+  auto& direction = context.buffer(in_place ? buffers::kDirection : scratch::kBandDirection);
+  auto& param_labels = context.buffer(in_place ? buffers::kParamLabels : scratch::kBandParamLabels);
   for (int first = 0; first < size_.height; first += band) {
     const int last = std::min(size_.height, first + band);
     const int top = std::max(0, first - halo);
     const int rows = std::min(size_.height, last + halo) - top;
     const int band_pixels = rows * size_.width;
     if (!in_place) {
-      copy_rows(source_, "band-noise", sizeof(float) * 4, layers_, top, rows, held_rows);
-      copy_rows(buffers::kLuma.name, "band-luma", sizeof(float), 1, top, rows, held_rows);
-      copy_rows(buffers::kDirection.name, "band-direction", sizeof(float) * 2, 1, top, rows, held_rows);
-      copy_rows(buffers::kParamLabels.name, "band-param-labels", 1, 1, top, rows, held_rows);
+      copy_rows(source_, scratch::kBandNoise, sizeof(float) * 4, layers_, top, rows, held_rows);
+      copy_rows(buffers::kLuma, scratch::kBandLuma, sizeof(float), 1, top, rows, held_rows);
+      copy_rows(buffers::kDirection, scratch::kBandDirection, sizeof(float) * 2, 1, top, rows, held_rows);
+      copy_rows(buffers::kParamLabels, scratch::kBandParamLabels, 1, 1, top, rows, held_rows);
     }
     const float zero = 0.0f;
     context.fill(sums, &zero, sizeof(zero), 0, sums.size());
     weigh.set_args(noise, luma, band_pixels, held_rows * size_.width, inverse_two_sigma_squared,
-                   context.buffer("oriented-weighted"));
+                   context.buffer(scratch::kOrientedWeighted));
     // Work-items hold CHANNELS floats each: a fixed group keeps PoCL from putting thousands of them on one
     // thread's stack (8 layers at 16 levels overflowed it), as for the shares below.
     context.launch(weigh, static_cast<std::size_t>(band_pixels), 0, 16);
     for (const auto& group : groups) {
       const auto& passes = group.passes;
-      shares.set_args(direction, param_labels, context.buffer(buffers::kStrokes.name), band_pixels, group.along,
-                      group.across, static_cast<int>(passes.size()), context.buffer("oriented-angles"),
-                      context.buffer("oriented-angle-counts"), context.buffer("oriented-shares"));
+      shares.set_args(direction, param_labels, context.buffer(buffers::kStrokes), band_pixels, group.along,
+                      group.across, static_cast<int>(passes.size()), context.buffer(scratch::kOrientedAngles),
+                      context.buffer(scratch::kOrientedAngleCounts), context.buffer(scratch::kOrientedShares));
       // A work-item holds 8 x MAX_ORIENTATIONS floats: PoCL gives each of a group's work-items its own copy on
       // one thread's stack, and the 4096 it picks by itself for some sizes (512x512) overflowed that stack.
       context.launch(shares, static_cast<std::size_t>(band_pixels + 7) / 8, 0, 16);
@@ -340,7 +341,7 @@ void ThickFilterStage::run_fast(StageContext& context) {
         if (p == 0 || pass.x_major != passes[p - 1].x_major || pass.cross_radius != passes[p - 1].cross_radius) {
           // Lines closer to horizontal have vertical short sides.
           auto& box = pass.x_major ? column_box : row_box;
-          box.set_args(context.buffer("oriented-weighted"), size_.width, rows, pass.cross_radius, boxed);
+          box.set_args(context.buffer(scratch::kOrientedWeighted), size_.width, rows, pass.cross_radius, boxed);
           context.launch(box, pass.x_major ? (width + kColumnStrip - 1) / kColumnStrip : static_cast<std::size_t>(rows),
                          0, 8);
         }
@@ -352,9 +353,9 @@ void ThickFilterStage::run_fast(StageContext& context) {
                                 std::round(static_cast<double>(origin + majors - 1) * pass.slope)};
         const int low = static_cast<int>(std::min(ends[0], ends[1])),
                   high = static_cast<int>(std::max(ends[0], ends[1]));
-        accumulate.set_args(boxed, luma, context.buffer("oriented-shares"), size_.width, rows, pass.x_major ? 1 : 0,
-                            pass.slope, origin, -high - 1, pass.half_length, pass.k, pass.count_scale,
-                            context.buffer("oriented-coefficients"), sums);
+        accumulate.set_args(boxed, luma, context.buffer(scratch::kOrientedShares), size_.width, rows,
+                            pass.x_major ? 1 : 0, pass.slope, origin, -high - 1, pass.half_length, pass.k,
+                            pass.count_scale, context.buffer(scratch::kOrientedCoefficients), sums);
         context.launch(accumulate, static_cast<std::size_t>(minors + high - low + 2), 0, 4);
       }
     }

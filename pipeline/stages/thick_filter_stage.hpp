@@ -1,6 +1,7 @@
 #pragma once
 #include <vector>
 
+#include "pipeline/buffer_keys.hpp"
 #include "pipeline/graph.hpp"
 #include "pipeline/image.hpp"
 #include "pipeline/stroke_table.hpp"
@@ -42,7 +43,7 @@ struct ThickFilterOptions {
 class ThickFilterStage : public Stage {
  public:
   ThickFilterStage(ImageSize size, int layers, ThickFilterOptions options, std::vector<StrokeRow> rows,
-                   std::string source = "noise", std::string target = "filtered");
+                   const ImageBufferKey& source = buffers::kNoise, const ImageBufferKey& target = buffers::kFiltered);
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
   ParameterList parameters() const override;
   void run(StageContext& context) override;
@@ -73,8 +74,8 @@ class ThickFilterStage : public Stage {
   int layers_;
   ThickFilterOptions options_;
   std::vector<StrokeRow> rows_;
-  std::string source_;
-  std::string target_;
+  ImageBufferKey source_;
+  ImageBufferKey target_;
 };
 
 }  // namespace pastel
