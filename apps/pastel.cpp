@@ -393,7 +393,9 @@ void announce_long_render(const RenderEstimate& estimate, const RenderArguments&
       {"darts", "--density"},
       {"bold-noise", "--density, --layers"},
       {"lic", "--lic-length"}};
-  const auto options = raised_by.find(estimate.heaviest);
+  // A stage per layer ("thick-filter-1") is raised by what raises the filter of all of them.
+  auto options = raised_by.find(estimate.heaviest);
+  if (options == raised_by.end()) options = raised_by.find(estimate.heaviest.substr(0, estimate.heaviest.rfind('-')));
   const std::lock_guard<std::recursive_mutex> lock(stderr_mutex());
   std::cerr << "pastel: note: " << one_line(args.input) << ": this render takes about " << rounded(estimate.seconds, 2)
             << " s on a 2-core CPU (less on a GPU), most of it in " << estimate.heaviest
@@ -450,6 +452,8 @@ WriteOutputs render_photo(RenderArguments args, const Devices& devices, RenderSt
     throw Error("--saturated-on must be top or bottom, got '" + args.saturated_on + "'");
   }
   auto& options = args.options;
+  // Over several devices each layer's thick filter is a stage of its own, so --place can part them.
+  options.filter_layers_apart = devices.placement->devices().size() > 1;
   const bool pencil = style == Style::Pencil || style == Style::PencilClassic;
   if (pencil) apply_pencil_arguments(args, style, options);
   refuse_settings_that_draw_nothing(options, style);

@@ -22,8 +22,9 @@
 #define PREFETCH_STEPS 16
 
 /* Every pixel's CHANNELS values, zero-padded to VECTORS float8, once: the cross boxes of all directions
- * read them. The level weights G(b h - I) follow a geometric recurrence: two exps instead of BINS. */
-__kernel void weighted_samples(__global const float4* noise, __global const float* luma, int pixels,
+ * read them. The level weights G(b h - I) follow a geometric recurrence: two exps instead of BINS. The
+ * LAYERS layers are those from noise[first] on, `layer_stride` apart. */
+__kernel void weighted_samples(__global const float4* noise, int first, __global const float* luma, int pixels,
                                int layer_stride, float inverse_two_sigma_squared, __global half* weighted) {
   const int i = get_global_id(0);
   if (i >= pixels) return;
@@ -34,7 +35,7 @@ __kernel void weighted_samples(__global const float4* noise, __global const floa
   float ratio = exp((2.0f * intensity * h - h * h) * inverse_two_sigma_squared);
   const float ratio_step = exp(-2.0f * h * h * inverse_two_sigma_squared);
   for (int b = 0; b < BINS; ++b) {
-    for (int l = 0; l < LAYERS; ++l) vstore4(w * noise[l * layer_stride + i], 0, values + b * PLANE + 4 * l);
+    for (int l = 0; l < LAYERS; ++l) vstore4(w * noise[first + l * layer_stride + i], 0, values + b * PLANE + 4 * l);
     values[b * PLANE + 4 * LAYERS] = w;
     w *= ratio;
     ratio *= ratio_step;

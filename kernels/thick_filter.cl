@@ -15,7 +15,7 @@ __kernel void thick_filter(__global const float4* noise, __global const float* l
                            __global const uchar* param_labels, __global const float8* strokes,
                            __global const uint* labels, int width, int height, float angle_step,
                            float angle_sigma_ratio, float sample_offset, __constant float* intensity_weight,
-                           __global float4* filtered) {
+                           int first_layer, __global float4* filtered) {
   const int x = get_global_id(0);
   const int y = get_global_id(1);
   if (x >= width || y >= height) return;
@@ -56,7 +56,7 @@ __kernel void thick_filter(__global const float4* noise, __global const float* l
         const int k = min((int)u, INTENSITY_STEPS - 1);
         const float w = angle_weight * mix(intensity_weight[k], intensity_weight[k + 1], u - (float)k);
         total += w;
-        for (int l = 0; l < LAYERS; ++l) acc[l] += w * noise[l * pixels + j];
+        for (int l = 0; l < LAYERS; ++l) acc[l] += w * noise[(first_layer + l) * pixels + j];
       }
     }
   }

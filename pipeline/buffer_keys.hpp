@@ -91,6 +91,12 @@ inline constexpr TableBufferKey kDartColor{"dart-color", 4 * sizeof(float)};
 // The pastel layers, premultiplied (d c, d) per plane: the bold noise, then thick-filtered.
 inline constexpr ImageBufferKey kNoise{"noise", 4 * sizeof(float), View::Layers};
 inline constexpr ImageBufferKey kFiltered{"filtered", 4 * sizeof(float), View::Layers};
+// One layer each, where each layer is filtered by a stage of its own (StyleOptions::filter_layers_apart).
+inline constexpr ImageBufferKey kFilteredLayers[] = {
+    {"filtered-0", 4 * sizeof(float), View::Layers}, {"filtered-1", 4 * sizeof(float), View::Layers},
+    {"filtered-2", 4 * sizeof(float), View::Layers}, {"filtered-3", 4 * sizeof(float), View::Layers},
+    {"filtered-4", 4 * sizeof(float), View::Layers}, {"filtered-5", 4 * sizeof(float), View::Layers},
+    {"filtered-6", 4 * sizeof(float), View::Layers}, {"filtered-7", 4 * sizeof(float), View::Layers}};
 // The picture after each pass over it (RGBA); "picture" is the last.
 inline constexpr ImageBufferKey kLayeredPicture{"layered-picture", 4 * sizeof(float), View::Rgba};
 inline constexpr ImageBufferKey kDetailedPicture{"detailed-picture", 4 * sizeof(float), View::Rgba};

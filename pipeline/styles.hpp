@@ -81,6 +81,10 @@ struct StyleOptions {
   ColorCoordination coordination;
   float jitter_degrees = 6.0f;
   ThickFilterOptions filter;
+  // A thick-filter stage per layer ("thick-filter-0", …), so that a placement can filter the layers on
+  // different devices at once. The same picture; on one device a little slower (each stage finds the
+  // directions' shares again), so a run over one device keeps them together.
+  bool filter_layers_apart = false;
   CompositeOptions composite;
   DetailOptions detail;  // the detail pass over pastel and charcoal (strength 0: none)
   LineOptions lines;     // contour accents over pastel and charcoal (strength 0: none)

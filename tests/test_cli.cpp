@@ -111,10 +111,10 @@ TEST_F(Cli, RendersOnTwoDevicesTheSamePictureAsOnOneAndTracesBoth) {
     // Pastel's automatic strokes analyse the photo first; their stages are placed under their own names.
     const bool analysed = std::string(style) == "pastel";
     ASSERT_EQ(run("render " + photo + " -o " + path("one.png") + " --device 0" + style_option, kTwoDevices).status, 0);
-    const auto two =
-        run("render " + photo + " -o " + path("two.png") + " --device 0,1 --place etf=1" +
-                (analysed ? ",auto-etf=0,auto-segment-regions=1" : "") + " --profile " + path("p.json") + style_option,
-            kTwoDevices);
+    const auto two = run("render " + photo + " -o " + path("two.png") + " --device 0,1 --place etf=1" +
+                             (analysed ? ",auto-etf=0,auto-segment-regions=1,thick-filter-1=0" : "") + " --profile " +
+                             path("p.json") + style_option,
+                         kTwoDevices);
     ASSERT_EQ(two.status, 0) << two.err;
     EXPECT_EQ(file_bytes(path("one.png")), file_bytes(path("two.png"))) << style;
     std::ifstream profile(path("p.json"));
@@ -128,9 +128,11 @@ TEST_F(Cli, RendersOnTwoDevicesTheSamePictureAsOnOneAndTracesBoth) {
       if (name == "etf" || name == "auto-segment-regions") {
         EXPECT_EQ(stage.at("device_index"), 1) << name;
       }
-      if (name == "auto-etf") {
-        EXPECT_EQ(stage.at("device_index"), 0);
+      if (name == "auto-etf" || name == "thick-filter-1") {
+        EXPECT_EQ(stage.at("device_index"), 0) << name;
       }
+      // Over two devices each layer's filter is a stage of its own.
+      EXPECT_NE(name, "thick-filter");
       analysed_stages += name.rfind("auto-", 0) == 0 ? 1 : 0;
     }
     EXPECT_EQ(analysed_stages > 0, analysed) << style;

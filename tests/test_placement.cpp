@@ -55,6 +55,7 @@ struct Placed {
   FloatImage picture;
   std::size_t transfers = 0;
   std::set<std::size_t> devices_used;
+  std::map<std::string, std::size_t> stage_devices;
 };
 
 Placed render_placed(const Placement& placement, Style style, std::shared_ptr<const RawImage> image, StyleOptions options) {
@@ -64,7 +65,10 @@ Placed render_placed(const Placement& placement, Style style, std::shared_ptr<co
   Placed placed;
   placed.picture = std::move(rendering.picture);
   for (const auto& timing : rendering.report.transfers) placed.transfers += timing.command_count.size();
-  for (const auto& stage : rendering.report.stages) placed.devices_used.insert(stage.device);
+  for (const auto& stage : rendering.report.stages) {
+    placed.devices_used.insert(stage.device);
+    placed.stage_devices[stage.name] = stage.device;
+  }
   return placed;
 }
 
@@ -131,6 +135,36 @@ TEST(Placement, EveryStyleDrawsTheSamePictureUnderEveryPlacement) {
       EXPECT_EQ(placed.picture.data, alone.picture.data);
     }
     EXPECT_EQ(all_on_second.picture.data, alone.picture.data);
+  }
+}
+
+// Each layer filtered by a stage of its own, alternate layers on the two devices at once: the picture of the
+// layers filtered together on one device, with the fast filter (over one band, and over several) and the
+// exact one.
+TEST(Placement, LayersFilteredApartOnTwoDevicesDrawTheSamePicture) {
+  Fresh fresh;
+  const auto image = shapes_photo(fresh, {72, 52});
+  Runtime& first = runtime();
+  Runtime& second = second_runtime();
+  for (int variant = 0; variant < 3; ++variant) {
+    SCOPED_TRACE(variant);
+    StyleOptions options;
+    options.seed = fresh.seed();
+    options.layers = fresh.integer(2, 4);
+    if (variant == 1) options.filter.band_bytes = std::size_t{64} << 10;
+    if (variant == 2) options.filter.method = FilterMethod::Exact;
+    const auto together = render_placed(first, Style::Pastel, image, options);
+    options.filter_layers_apart = true;
+    Placement apart({&first, &second});
+    for (int layer = 0; layer < options.layers; ++layer)
+      apart.place("thick-filter-" + std::to_string(layer), layer % 2);
+    const auto placed = render_placed(apart, Style::Pastel, image, options);
+    for (int layer = 0; layer < options.layers; ++layer) {
+      EXPECT_EQ(placed.stage_devices.at("thick-filter-" + std::to_string(layer)), static_cast<std::size_t>(layer % 2));
+    }
+    EXPECT_EQ(placed.stage_devices.count("thick-filter"), 0u);
+    ASSERT_EQ(placed.picture.data.size(), together.picture.data.size());
+    EXPECT_EQ(placed.picture.data, together.picture.data);
   }
 }
 

@@ -91,6 +91,25 @@ std::vector<DirectionGroup> direction_groups(const std::vector<StrokeRow>& rows,
 }
 }  // namespace
 
+namespace {
+// A stage per layer keeps scratch of its own: the layer's number after each scratch buffer's name.
+std::string scratch_suffix(const ImageBufferKey& target, int first_layer) {
+  return target == buffers::kFiltered ? std::string() : "-" + std::to_string(first_layer);
+}
+
+std::vector<std::string> scratch_names(const ImageBufferKey& target, const std::string& suffix) {
+  std::vector<std::string> names{target};
+  for (const std::string name :
+       {scratch::kThickFilterWeights.name, scratch::kBandNoise.name, scratch::kBandLuma.name,
+        scratch::kBandDirection.name, scratch::kBandParamLabels.name, scratch::kOrientedWeighted.name,
+        scratch::kOrientedBoxed.name, scratch::kOrientedShares.name, scratch::kOrientedAngles.name,
+        scratch::kOrientedAngleCounts.name, scratch::kOrientedCoefficients.name, scratch::kOrientedSums.name}) {
+    names.push_back(name + suffix);
+  }
+  return names;
+}
+}  // namespace
+
 int default_orientations(int along, int across) {
   const double ratio = (2.0 * along + 1) / (2.0 * across + 1);
   return std::clamp(static_cast<int>(std::lround(kOrientationsPerAspect * ratio)), 12, 24);
@@ -103,19 +122,18 @@ FilterMethod parse_filter_method(const std::string& name) {
 }
 
 ThickFilterStage::ThickFilterStage(ImageSize size, int layers, ThickFilterOptions options, std::vector<StrokeRow> rows,
-                                   const ImageBufferKey& source, const ImageBufferKey& target)
-    : Stage("thick-filter",
+                                   const ImageBufferKey& source, const ImageBufferKey& target, int first_layer)
+    : Stage(target == buffers::kFiltered ? std::string("thick-filter") : "thick-filter-" + std::to_string(first_layer),
             {source, buffers::kLuma, buffers::kDirection, buffers::kParamLabels, buffers::kStrokes, buffers::kLabels},
-            {target, scratch::kThickFilterWeights, scratch::kBandNoise, scratch::kBandLuma, scratch::kBandDirection,
-             scratch::kBandParamLabels, scratch::kOrientedWeighted, scratch::kOrientedBoxed, scratch::kOrientedShares,
-             scratch::kOrientedAngles, scratch::kOrientedAngleCounts, scratch::kOrientedCoefficients,
-             scratch::kOrientedSums}),
+            scratch_names(target, scratch_suffix(target, first_layer))),
       size_(size),
       layers_(layers),
+      first_layer_(first_layer),
       options_(options),
       rows_(std::move(rows)),
       source_(with_layout_of(source, buffers::kNoise)),
-      target_(with_layout_of(target, buffers::kFiltered)) {
+      target_(with_layout_of(target, buffers::kFiltered)),
+      scratch_suffix_(scratch_suffix(target, first_layer)) {
   if (exact()) {
     refuse_exact_work_beyond_bound();
   } else {
@@ -200,19 +218,22 @@ std::vector<BufferSpec> ThickFilterStage::specs(const Blackboard&) const {
   const ImageSize band =
       exact() ? ImageSize{1, 1} : ImageSize{size_.width, std::min(size_.height, band_rows() + 2 * halo_rows())};
   const ImageSize copies = exact() || single_band() ? ImageSize{1, 1} : band;
-  return {target_.spec(size_, layers_),
-          scratch::kThickFilterWeights.spec(kIntensitySteps + 1),
-          scratch::kBandNoise.spec(copies, layers_),
-          scratch::kBandLuma.spec(copies),
-          scratch::kBandDirection.spec(copies),
-          scratch::kBandParamLabels.spec(copies),
-          scratch::kOrientedWeighted.spec(band.pixels() * level_vectors() * 8),
-          scratch::kOrientedBoxed.spec(band.pixels() * level_vectors() * 8),
-          scratch::kOrientedShares.spec(band.pixels() * static_cast<std::size_t>(largest_orientations())),
-          scratch::kOrientedAngles.spec(kMaxAngles * rows_.size()),
-          scratch::kOrientedAngleCounts.spec(rows_.size()),
-          scratch::kOrientedCoefficients.spec((kCoefficientSteps + 1) * static_cast<std::size_t>(levels())),
-          scratch::kOrientedSums.spec(band.pixels() * plane())};
+  std::vector<BufferSpec> specs{
+      target_.spec(size_, layers_),
+      scratch::kThickFilterWeights.spec(kIntensitySteps + 1),
+      scratch::kBandNoise.spec(copies, layers_),
+      scratch::kBandLuma.spec(copies),
+      scratch::kBandDirection.spec(copies),
+      scratch::kBandParamLabels.spec(copies),
+      scratch::kOrientedWeighted.spec(band.pixels() * level_vectors() * 8),
+      scratch::kOrientedBoxed.spec(band.pixels() * level_vectors() * 8),
+      scratch::kOrientedShares.spec(band.pixels() * static_cast<std::size_t>(largest_orientations())),
+      scratch::kOrientedAngles.spec(kMaxAngles * rows_.size()),
+      scratch::kOrientedAngleCounts.spec(rows_.size()),
+      scratch::kOrientedCoefficients.spec((kCoefficientSteps + 1) * static_cast<std::size_t>(levels())),
+      scratch::kOrientedSums.spec(band.pixels() * plane())};
+  for (std::size_t k = 1; k < specs.size(); ++k) specs[k].name += scratch_suffix_;
+  return specs;
 }
 
 ParameterList ThickFilterStage::parameters() const {
@@ -245,7 +266,7 @@ void ThickFilterStage::run_exact(StageContext& context) {
     const double delta = static_cast<double>(k) / kIntensitySteps;
     weights[static_cast<std::size_t>(k)] = static_cast<float>(std::exp(-delta * delta / (2.0 * sigma * sigma)));
   }
-  upload(context, scratch::kThickFilterWeights, weights);
+  upload(context, own(scratch::kThickFilterWeights), weights);
   std::string defines = "-DLAYERS=" + std::to_string(layers_) + " -DINTENSITY_STEPS=" + std::to_string(kIntensitySteps);
   if (options_.sharp_boundaries) defines += " -DSHARP_BOUNDARIES";
   auto kernel = context.kernel("thick_filter.cl", "thick_filter", defines);
@@ -253,7 +274,8 @@ void ThickFilterStage::run_exact(StageContext& context) {
                   context.buffer(buffers::kParamLabels), context.buffer(buffers::kStrokes),
                   context.buffer(buffers::kLabels), size_.width, size_.height,
                   options_.angle_step_degrees * static_cast<float>(M_PI) / 180.0f, options_.angle_sigma_ratio,
-                  options_.sample_offset, context.buffer(scratch::kThickFilterWeights), context.buffer(target_));
+                  options_.sample_offset, context.buffer(own(scratch::kThickFilterWeights)), first_layer_,
+                  context.buffer(target_));
   context.launch(kernel, static_cast<std::size_t>(size_.width), static_cast<std::size_t>(size_.height));
 }
 
@@ -262,7 +284,7 @@ void ThickFilterStage::run_fast(StageContext& context) {
       "-DLAYERS=" + std::to_string(layers_) + " -DBINS=" + std::to_string(levels()) +
       " -DMAX_ORIENTATIONS=" + std::to_string(kMaxFilterOrientations) + " -DMAX_ANGLES=" + std::to_string(kMaxAngles) +
       " -DCOEFFICIENT_STEPS=" + std::to_string(kCoefficientSteps) + " -DCOLUMN_STRIP=" + std::to_string(kColumnStrip);
-  upload(context, scratch::kOrientedCoefficients,
+  upload(context, own(scratch::kOrientedCoefficients),
          fit_bilateral_levels(options_.intensity_sigma, levels(), kCoefficientSteps).coefficients);
   std::vector<cl_float2> angles(kMaxAngles * rows_.size(), cl_float2{{0.0f, 0.0f}});
   std::vector<cl_int> angle_counts(rows_.size(), 1);
@@ -280,25 +302,25 @@ void ThickFilterStage::run_fast(StageContext& context) {
       angles[r * kMaxAngles + static_cast<std::size_t>(a)] = cl_float2{{theta, weight}};
     }
   }
-  upload(context, scratch::kOrientedAngles, angles);
-  upload(context, scratch::kOrientedAngleCounts, angle_counts);
+  upload(context, own(scratch::kOrientedAngles), angles);
+  upload(context, own(scratch::kOrientedAngleCounts), angle_counts);
   auto weigh = context.kernel("oriented_box.cl", "weighted_samples", defines);
   auto row_box = context.kernel("oriented_box.cl", "row_box", defines);
   auto column_box = context.kernel("oriented_box.cl", "column_box", defines);
   auto shares = context.kernel("oriented_box.cl", "direction_shares", defines);
   auto accumulate = context.kernel("oriented_box.cl", "oriented_accumulate", defines);
   auto normalize = context.kernel("oriented_box.cl", "oriented_normalize", defines);
-  auto& boxed = context.buffer(scratch::kOrientedBoxed);
-  auto& sums = context.buffer(scratch::kOrientedSums);
+  auto& boxed = context.buffer(own(scratch::kOrientedBoxed));
+  auto& sums = context.buffer(own(scratch::kOrientedSums));
   const float inverse_two_sigma_squared = 1.0f / (2.0f * options_.intensity_sigma * options_.intensity_sigma);
   const auto groups = direction_groups(rows_, options_.orientations);
 
   const std::size_t width = static_cast<std::size_t>(size_.width);
-  const auto copy_rows = [&](const std::string& from, const std::string& to, std::size_t bytes_per_pixel, int planes,
-                             int top, int rows, int band_rows_held) {
+  const auto copy_rows = [&](const std::string& from, const std::string& to, std::size_t bytes_per_pixel,
+                             int first_plane, int planes, int top, int rows, int band_rows_held) {
     for (int plane = 0; plane < planes; ++plane) {
       const std::size_t source_offset =
-          (static_cast<std::size_t>(plane) * size_.pixels() + top * width) * bytes_per_pixel;
+          (static_cast<std::size_t>(first_plane + plane) * size_.pixels() + top * width) * bytes_per_pixel;
       const std::size_t target_offset = static_cast<std::size_t>(plane) * band_rows_held * width * bytes_per_pixel;
       context.copy(context.buffer(from), context.buffer(to), source_offset, target_offset, rows * width * bytes_per_pixel);
     }
@@ -306,33 +328,36 @@ void ThickFilterStage::run_fast(StageContext& context) {
   const int band = band_rows(), halo = halo_rows();
   const int held_rows = std::min(size_.height, band + 2 * halo);
   const bool in_place = single_band();
-  auto& noise = context.buffer(in_place ? source_ : scratch::kBandNoise);
-  auto& luma = context.buffer(in_place ? buffers::kLuma : scratch::kBandLuma);
-  auto& direction = context.buffer(in_place ? buffers::kDirection : scratch::kBandDirection);
-  auto& param_labels = context.buffer(in_place ? buffers::kParamLabels : scratch::kBandParamLabels);
+  auto& noise = context.buffer(in_place ? source_ : own(scratch::kBandNoise));
+  auto& luma = context.buffer(in_place ? buffers::kLuma : own(scratch::kBandLuma));
+  auto& direction = context.buffer(in_place ? buffers::kDirection : own(scratch::kBandDirection));
+  auto& param_labels = context.buffer(in_place ? buffers::kParamLabels : own(scratch::kBandParamLabels));
   for (int first = 0; first < size_.height; first += band) {
     const int last = std::min(size_.height, first + band);
     const int top = std::max(0, first - halo);
     const int rows = std::min(size_.height, last + halo) - top;
     const int band_pixels = rows * size_.width;
     if (!in_place) {
-      copy_rows(source_, scratch::kBandNoise, sizeof(float) * 4, layers_, top, rows, held_rows);
-      copy_rows(buffers::kLuma, scratch::kBandLuma, sizeof(float), 1, top, rows, held_rows);
-      copy_rows(buffers::kDirection, scratch::kBandDirection, sizeof(float) * 2, 1, top, rows, held_rows);
-      copy_rows(buffers::kParamLabels, scratch::kBandParamLabels, 1, 1, top, rows, held_rows);
+      copy_rows(source_, own(scratch::kBandNoise), sizeof(float) * 4, first_layer_, layers_, top, rows, held_rows);
+      copy_rows(buffers::kLuma, own(scratch::kBandLuma), sizeof(float), 0, 1, top, rows, held_rows);
+      copy_rows(buffers::kDirection, own(scratch::kBandDirection), sizeof(float) * 2, 0, 1, top, rows, held_rows);
+      copy_rows(buffers::kParamLabels, own(scratch::kBandParamLabels), 1, 0, 1, top, rows, held_rows);
     }
     const float zero = 0.0f;
     context.fill(sums, &zero, sizeof(zero), 0, sums.size());
-    weigh.set_args(noise, luma, band_pixels, held_rows * size_.width, inverse_two_sigma_squared,
-                   context.buffer(scratch::kOrientedWeighted));
+    // In place, the layers are those of the whole noise from the first one on; a band's copy starts there.
+    const int layer_stride = held_rows * size_.width;
+    weigh.set_args(noise, in_place ? first_layer_ * layer_stride : 0, luma, band_pixels, layer_stride,
+                   inverse_two_sigma_squared, context.buffer(own(scratch::kOrientedWeighted)));
     // Work-items hold CHANNELS floats each: a fixed group keeps PoCL from putting thousands of them on one
     // thread's stack (8 layers at 16 levels overflowed it), as for the shares below.
     context.launch(weigh, static_cast<std::size_t>(band_pixels), 0, 16);
     for (const auto& group : groups) {
       const auto& passes = group.passes;
       shares.set_args(direction, param_labels, context.buffer(buffers::kStrokes), band_pixels, group.along,
-                      group.across, static_cast<int>(passes.size()), context.buffer(scratch::kOrientedAngles),
-                      context.buffer(scratch::kOrientedAngleCounts), context.buffer(scratch::kOrientedShares));
+                      group.across, static_cast<int>(passes.size()), context.buffer(own(scratch::kOrientedAngles)),
+                      context.buffer(own(scratch::kOrientedAngleCounts)),
+                      context.buffer(own(scratch::kOrientedShares)));
       // A work-item holds 8 x MAX_ORIENTATIONS floats: PoCL gives each of a group's work-items its own copy on
       // one thread's stack, and the 4096 it picks by itself for some sizes (512x512) overflowed that stack.
       context.launch(shares, static_cast<std::size_t>(band_pixels + 7) / 8, 0, 16);
@@ -341,7 +366,7 @@ void ThickFilterStage::run_fast(StageContext& context) {
         if (p == 0 || pass.x_major != passes[p - 1].x_major || pass.cross_radius != passes[p - 1].cross_radius) {
           // Lines closer to horizontal have vertical short sides.
           auto& box = pass.x_major ? column_box : row_box;
-          box.set_args(context.buffer(scratch::kOrientedWeighted), size_.width, rows, pass.cross_radius, boxed);
+          box.set_args(context.buffer(own(scratch::kOrientedWeighted)), size_.width, rows, pass.cross_radius, boxed);
           context.launch(box, pass.x_major ? (width + kColumnStrip - 1) / kColumnStrip : static_cast<std::size_t>(rows),
                          0, 8);
         }
@@ -353,9 +378,9 @@ void ThickFilterStage::run_fast(StageContext& context) {
                                 std::round(static_cast<double>(origin + majors - 1) * pass.slope)};
         const int low = static_cast<int>(std::min(ends[0], ends[1])),
                   high = static_cast<int>(std::max(ends[0], ends[1]));
-        accumulate.set_args(boxed, luma, context.buffer(scratch::kOrientedShares), size_.width, rows,
+        accumulate.set_args(boxed, luma, context.buffer(own(scratch::kOrientedShares)), size_.width, rows,
                             pass.x_major ? 1 : 0, pass.slope, origin, -high - 1, pass.half_length, pass.k,
-                            pass.count_scale, context.buffer(scratch::kOrientedCoefficients), sums);
+                            pass.count_scale, context.buffer(own(scratch::kOrientedCoefficients)), sums);
         context.launch(accumulate, static_cast<std::size_t>(minors + high - low + 2), 0, 4);
       }
     }
@@ -363,6 +388,30 @@ void ThickFilterStage::run_fast(StageContext& context) {
     normalize.set_args(sums, (first - top) * size_.width, interior, first * size_.width,
                        static_cast<int>(size_.pixels()), context.buffer(target_));
     context.launch(normalize, static_cast<std::size_t>(interior));
+  }
+}
+
+namespace {
+std::vector<std::string> filtered_layers(int layers) {
+  if (layers < 1 || layers > static_cast<int>(std::size(buffers::kFilteredLayers))) {
+    throw std::logic_error("gather-layers: no key for so many layers");
+  }
+  return {std::begin(buffers::kFilteredLayers), std::begin(buffers::kFilteredLayers) + layers};
+}
+}  // namespace
+
+GatherLayersStage::GatherLayersStage(ImageSize size, int layers)
+    : Stage("gather-layers", filtered_layers(layers), {buffers::kFiltered}), size_(size), layers_(layers) {}
+
+std::vector<BufferSpec> GatherLayersStage::specs(const Blackboard&) const {
+  return {buffers::kFiltered.spec(size_, layers_)};
+}
+
+void GatherLayersStage::run(StageContext& context) {
+  const std::size_t layer_bytes = buffers::kFiltered.spec(size_).bytes;
+  for (int l = 0; l < layers_; ++l) {
+    context.copy(context.buffer(buffers::kFilteredLayers[l]), context.buffer(buffers::kFiltered), 0,
+                 static_cast<std::size_t>(l) * layer_bytes, layer_bytes);
   }
 }
 

@@ -38,12 +38,15 @@ struct ThickFilterOptions {
   int intensity_bins = 0;  // fast method: levels of the bilateral weight (0: from σ2)
 };
 
-// The thick convolution filter (eq. 4) of every layer's premultiplied noise ("filtered": (C, D)). `rows` is
-// the stroke table the "strokes" buffer holds: the fast method runs once per distinct (S, T) in it.
+// The thick convolution filter (eq. 4) of `layers` layers of premultiplied noise, from `first_layer` of
+// `source` on ("filtered": (C, D)). `rows` is the stroke table the "strokes" buffer holds: the fast method runs
+// once per distinct (S, T) in it. Each layer's result depends on that layer alone, so a stage per layer
+// (into kFilteredLayers, gathered by GatherLayersStage) draws the same picture, on as many devices.
 class ThickFilterStage : public Stage {
  public:
   ThickFilterStage(ImageSize size, int layers, ThickFilterOptions options, std::vector<StrokeRow> rows,
-                   const ImageBufferKey& source = buffers::kNoise, const ImageBufferKey& target = buffers::kFiltered);
+                   const ImageBufferKey& source = buffers::kNoise, const ImageBufferKey& target = buffers::kFiltered,
+                   int first_layer = 0);
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
   ParameterList parameters() const override;
   void run(StageContext& context) override;
@@ -72,10 +75,25 @@ class ThickFilterStage : public Stage {
 
   ImageSize size_;
   int layers_;
+  int first_layer_;
   ThickFilterOptions options_;
   std::vector<StrokeRow> rows_;
   ImageBufferKey source_;
   ImageBufferKey target_;
+  std::string scratch_suffix_;
+  std::string own(const std::string& scratch_name) const { return scratch_name + scratch_suffix_; }
+};
+
+// The layers filtered one stage each, gathered into one layered buffer for the composite.
+class GatherLayersStage : public Stage {
+ public:
+  GatherLayersStage(ImageSize size, int layers);
+  std::vector<BufferSpec> specs(const Blackboard& board) const override;
+  void run(StageContext& context) override;
+
+ private:
+  ImageSize size_;
+  int layers_;
 };
 
 }  // namespace pastel
