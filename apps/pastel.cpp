@@ -1,9 +1,12 @@
 // The `pastel` command-line tool: parse, load, run a style, save. Everything else lives in the library.
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
-#include <chrono>
-#include <cmath>
 #include <algorithm>
 #include <atomic>
+#include <cctype>
+#include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -14,8 +17,6 @@
 #include <optional>
 #include <set>
 #include <thread>
-
-#include <unistd.h>
 
 #include "apps/image_header.hpp"
 #include "apps/image_io.hpp"
@@ -29,10 +30,10 @@
 #include "host/pocl_cache.hpp"
 #include "host/quiet_stderr.hpp"
 #include "pipeline/auto_regions.hpp"
-#include "pipeline/styles.hpp"
 #include "pipeline/palette.hpp"
 #include "pipeline/presets.hpp"
 #include "pipeline/stages/stage_util.hpp"
+#include "pipeline/styles.hpp"
 
 std::string one_line(const std::string& message);
 
@@ -452,8 +453,14 @@ WriteOutputs render_photo(RenderArguments args, const Devices& devices, RenderSt
     throw Error("--saturated-on must be top or bottom, got '" + args.saturated_on + "'");
   }
   auto& options = args.options;
-  // Over several devices each layer's thick filter is a stage of its own, so --place can part them.
-  options.filter_layers_apart = devices.placement->devices().size() > 1;
+  // Where --place names a layer's filter (thick-filter-1), each layer's is a stage of its own; otherwise the
+  // layers stay one stage, which finds the directions' shares once for all of them.
+  const auto& placed = devices.placement->overrides();
+  options.filter_layers_apart = std::any_of(placed.begin(), placed.end(), [](const auto& entry) {
+    const std::string prefix = "thick-filter-";
+    return entry.first.size() > prefix.size() && entry.first.compare(0, prefix.size(), prefix) == 0 &&
+           std::isdigit(static_cast<unsigned char>(entry.first[prefix.size()]));
+  });
   const bool pencil = style == Style::Pencil || style == Style::PencilClassic;
   if (pencil) apply_pencil_arguments(args, style, options);
   refuse_settings_that_draw_nothing(options, style);

@@ -428,26 +428,31 @@ def devices_section(cli, photos, repetitions):
     import cv2  # python3-opencv, installed by ./bootstrap bench
     log("timing renders on one and two devices ...")
     source = cv2.imread(photos[0] if photos else os.path.join(ROOT, "examples", "coffee.png"))
-    setups = [("one device: PoCL pthread", "pthread basic", "pthread"),
-              ("pthread + basic (default placement)", "pthread basic", "pthread,basic"),
-              ("two pthread devices (default placement)", "pthread pthread", "0,1")]
+    # (label, POCL_DEVICES, --device, further arguments, the styles it applies to)
+    every = ["pastel", "pencil", "colored-pencil"]
+    setups = [("one device: PoCL pthread", "pthread basic", "pthread", [], every),
+              ("pthread + basic (default placement)", "pthread basic", "pthread,basic", [], every),
+              ("two pthread devices (default placement)", "pthread pthread", "0,1", [], every),
+              ("two pthread devices, second layer's filter on the second (--place thick-filter-1=1)",
+               "pthread pthread", "0,1", ["--place", "thick-filter-1=1"], ["pastel"])]
     rows = []
     with tempfile.TemporaryDirectory() as folder:
         photo = os.path.join(folder, "photo.png")
         cv2.imwrite(photo, cv2.resize(source, (1024, 678), interpolation=cv2.INTER_AREA))
-        for style in ["pastel", "pencil", "colored-pencil"]:
-            times = {label: [] for label, _, _ in setups}
+        for style in every:
+            applying = [setup for setup in setups if style in setup[4]]
+            times = {label: [] for label, *_ in applying}
             for repetition in range(repetitions + 1):  # the first round warms the caches
-                for label, pocl, devices in setups:
+                for label, pocl, devices, extra, _ in applying:
                     profile = os.path.join(folder, "profile.json")
                     subprocess.run([cli, "render", photo, "-o", os.path.join(folder, "out.png"), "--style", style,
-                                    "--device", devices, "--profile", profile], check=True, capture_output=True,
-                                   env=dict(os.environ, POCL_DEVICES=pocl))
+                                    "--device", devices, "--profile", profile] + extra, check=True,
+                                   capture_output=True, env=dict(os.environ, POCL_DEVICES=pocl))
                     with open(profile) as file:
                         if repetition:
                             times[label].append(json.load(file)["total_ms"])
             alone = statistics.median(times[setups[0][0]])
-            for label, _, _ in setups:
+            for label, *_ in applying:
                 t = statistics.median(times[label])
                 rows.append([style, label, f"{t:.0f}", f"{alone / t:.2f}"])
     return "\n".join(["## Devices", "",
@@ -455,6 +460,7 @@ def devices_section(cli, photos, repetitions):
                       "(`--profile` total_ms, decoding and encoding excluded). With two devices the per-pixel stages "
                       "run on the fastest and the host-heavy ones (union-find, region statistics) "
                       "on the other, so that one works beside the host while the first runs ETF, paper and the lines; "
+                      "each layer's thick filter is a stage of its own, which `--place` can put on the other device; "
                       "buffers cross through host memory. On this 2-core machine both PoCL devices share the same two "
                       "cores, so the target is no slowdown, not a speed-up.", "",
                       table(["style", "devices", "ms", "speed vs one device"], rows)])

@@ -83,7 +83,7 @@ struct StyleOptions {
   ThickFilterOptions filter;
   // A thick-filter stage per layer ("thick-filter-0", …), so that a placement can filter the layers on
   // different devices at once. The same picture; on one device a little slower (each stage finds the
-  // directions' shares again), so a run over one device keeps them together.
+  // directions' shares again), so the CLI parts them only where --place names a layer's filter.
   bool filter_layers_apart = false;
   CompositeOptions composite;
   DetailOptions detail;  // the detail pass over pastel and charcoal (strength 0: none)
