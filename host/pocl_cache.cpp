@@ -53,7 +53,24 @@ constexpr const char* kOwnedMarker = "pastel-owned";
 // A manifest lists a line per file PoCL keeps (a few hundred at most); anything longer is damage.
 constexpr std::uintmax_t kMaxManifestBytes = 4u << 20;
 
-bool skipped(const std::string& name) { return name == kManifest || name == kOwnedMarker || name == "last_accessed"; }
+// PoCL leaves a temporary file (empty, `tempfile_XXXXXX`) in the folder's top on every start and never reads
+// one back: like `last_accessed`, which it touches on every use, those are no part of the record.
+bool is_pocl_temporary(const std::string& name) { return name.rfind("tempfile_", 0) == 0; }
+
+bool skipped(const std::string& name) {
+  return name == kManifest || name == kOwnedMarker || name == "last_accessed" || is_pocl_temporary(name);
+}
+
+// Files PoCL writes into its cache (the program's bitcode, a shared object per kernel and work-group size,
+// build logs), and ours beside them.
+bool pocl_file_name(const std::string& name) {
+  const auto ends_with = [&](const char* suffix) {
+    const std::size_t n = std::strlen(suffix);
+    return name.size() >= n && name.compare(name.size() - n, n, suffix) == 0;
+  };
+  return skipped(name) || name.rfind("pastel-", 0) == 0 || ends_with(".bc") || ends_with(".so") ||
+         name == "build.log" || ends_with(".partial");
+}
 
 // Every file PoCL keeps, by path relative to the folder: (length, checksum). PoCL touches `last_accessed`
 // on every use, so those are not part of the record.
@@ -115,17 +132,48 @@ std::optional<Manifest> read_manifest(const fs::path& folder) {
   return files;
 }
 
-// Marked, or (written before the marker was) holding the tool's manifest.
+// Marked, or (written before the marker was) holding the tool's manifest, or a folder (not a link) that
+// holds nothing but what PoCL and the tool write: one the tool made whose marker went with a removal cut
+// short (killed between emptying and marking it), which would otherwise send every run to a cold folder of
+// its own for good.
 bool owned(const fs::path& folder) {
   std::error_code error;
-  return fs::is_regular_file(fs::symlink_status(folder / kOwnedMarker, error)) ||
-         fs::is_regular_file(fs::symlink_status(folder / kManifest, error));
+  if (fs::is_regular_file(fs::symlink_status(folder / kOwnedMarker, error)) ||
+      fs::is_regular_file(fs::symlink_status(folder / kManifest, error))) {
+    return true;
+  }
+  if (!fs::is_directory(fs::symlink_status(folder, error))) return false;
+  for (auto it = fs::recursive_directory_iterator(folder, error); !error && it != fs::recursive_directory_iterator();
+       it.increment(error)) {
+    const auto status = it->symlink_status(error);
+    if (fs::is_directory(status)) continue;
+    if (!fs::is_regular_file(status) || !pocl_file_name(it->path().filename().string())) return false;
+  }
+  return !error;
 }
 
 void mark_owned(const fs::path& folder) {
   std::error_code error;
   fs::create_directories(folder, error);
   std::ofstream(folder / kOwnedMarker) << "a PoCL kernel cache the pastel tool manages; it may remove this folder\n";
+}
+
+// Alone under the lock, no other run is using a folder of its own: those left behind by runs that were killed
+// (the tool's, marked so), and PoCL's temporary files in the shared folder, go.
+void remove_abandoned(const fs::path& cache_folder, const fs::path& shared) {
+  std::error_code error;
+  for (const auto& entry : fs::directory_iterator(cache_folder, error)) {
+    const auto name = entry.path().filename().string();
+    if (name.rfind("pocl-run-", 0) == 0 && fs::is_directory(entry.symlink_status(error)) &&
+        fs::is_regular_file(fs::symlink_status(entry.path() / kOwnedMarker, error))) {
+      fs::remove_all(entry.path(), error);
+    }
+  }
+  for (const auto& entry : fs::directory_iterator(shared, error)) {
+    if (is_pocl_temporary(entry.path().filename().string()) && fs::is_regular_file(entry.symlink_status(error))) {
+      fs::remove(entry.path(), error);
+    }
+  }
 }
 
 // A new folder for this run alone, under `parent`, that nothing else can have named.
@@ -156,12 +204,16 @@ PoclCacheGuard::PoclCacheGuard(const std::string& cache_folder) {
     lock_ = ::open((shared.string() + ".lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
     const bool exists = fs::exists(fs::symlink_status(shared, error));
     if (lock_ < 0 || (exists && !owned(shared))) {
-      use_private(cache_folder);  // no lock to share under, or a folder that is not ours
+      // No lock to share under, or a folder that is not ours. Under the lock, a run that finds itself alone
+      // knows this folder is in use.
+      if (lock_ >= 0) ::flock(lock_, LOCK_SH);
+      use_private(cache_folder);
     } else if (::flock(lock_, LOCK_EX | LOCK_NB) == 0) {
       if (exists) {
         const auto recorded = read_manifest(shared);
         if (!recorded || !holds(shared, *recorded, true)) fs::remove_all(shared, error);
       }
+      remove_abandoned(cache_folder, shared);
       mark_owned(shared);
       folder_ = shared.string();
       ::flock(lock_, LOCK_SH);

@@ -1,18 +1,19 @@
 // The command-line tool as a user meets it: good renders, listings, and every kind of bad input giving a
 // one-line error, a non-zero exit and no output file.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <set>
 #include <sstream>
-#include <sys/stat.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 namespace {
 
@@ -481,6 +482,45 @@ TEST_F(Cli, LeavesFoldersItDidNotMakeAndNeverBlocksOnItsCache) {
   const auto again = run(render + path("c.png"), environment);
   EXPECT_EQ(again.status, 0) << again.err;
   EXPECT_EQ(file_bytes(path("c.png")), file_bytes(path("b.png")));
+}
+
+// PoCL's cache stays warm across runs: the empty temporary file PoCL leaves on every start is not damage (it
+// had the next run empty the folder), a folder that lost the tool's marker but holds only PoCL's files is
+// still the tool's (it had sent every run to a cold folder of its own), and folders of runs that were killed
+// go once a run finds itself alone. Warm means PoCL's shared objects are the same files, not rebuilt.
+TEST_F(Cli, KeepsPoclsCacheWarmAcrossRuns) {
+  const std::string cache = path("cache");
+  const std::string environment = "-u POCL_CACHE_DIR PASTEL_CACHE_DIR=" + cache;
+  const std::string render = "render " + path("photo.png") + " --style pencil -o ";
+  ASSERT_EQ(run(render + path("a.png"), environment).status, 0);
+  const auto shared_objects = [&] {
+    std::map<std::string, fs::file_time_type> found;
+    for (const auto& entry : fs::recursive_directory_iterator(cache + "/pocl")) {
+      if (entry.path().extension() == ".so") found[entry.path().string()] = entry.last_write_time();
+    }
+    return found;
+  };
+  const auto first = shared_objects();
+  ASSERT_FALSE(first.empty());
+  std::ofstream(cache + "/pocl/tempfile_AbC123");
+  ASSERT_EQ(run(render + path("b.png"), environment).status, 0);
+  EXPECT_EQ(shared_objects(), first) << "a leftover temporary file emptied the cache";
+
+  // The marker and the manifest gone (a removal cut short), an abandoned run's folder beside.
+  fs::remove(cache + "/pocl/pastel-owned");
+  fs::remove(cache + "/pocl/pastel-manifest");
+  fs::create_directories(cache + "/pocl-run-Zz9Yy8/AA");
+  std::ofstream(cache + "/pocl-run-Zz9Yy8/pastel-owned") << "x";
+  ASSERT_EQ(run(render + path("c.png"), environment).status, 0);
+  EXPECT_TRUE(fs::exists(cache + "/pocl/pastel-owned"));
+  EXPECT_FALSE(fs::exists(cache + "/pocl-run-Zz9Yy8"));
+  const auto rebuilt = shared_objects();
+  ASSERT_EQ(run(render + path("d.png"), environment).status, 0);
+  EXPECT_EQ(shared_objects(), rebuilt) << "the run after the recovery is warm";
+  for (const auto& entry : fs::directory_iterator(cache)) {
+    EXPECT_EQ(entry.path().filename().string().rfind("pocl-run-", 0), std::string::npos) << entry.path();
+  }
+  EXPECT_EQ(file_bytes(path("d.png")), file_bytes(path("a.png")));
 }
 
 // A commit that fails while moving its outputs into place gives back every file it had replaced.
