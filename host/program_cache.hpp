@@ -22,6 +22,8 @@ class ProgramCache {
 
   boost::compute::program& program(const std::string& file, const std::string& options = "");
   boost::compute::kernel kernel(const std::string& file, const std::string& name, const std::string& options = "");
+  // The programs built so far (from source or from a binary on disk): a render of a new image size builds none.
+  std::size_t builds() const { return programs_.size(); }
 
  private:
   boost::compute::context context_;

@@ -8,8 +8,9 @@
 
 __kernel void keep_darts(__global const float2* tile_positions, __global const uint* tile_ranks, uint per_tile,
                          int tiles_x, int width, int height, __global const uchar* param_labels,
-                         __global const float8* strokes, __global uint* keep) {
+                         __global const float8* strokes, uint candidates, __global uint* keep) {
   const uint id = get_global_id(0);
+  if (id >= candidates) return;
   const uint tile = id / per_tile;
   const uint j = id - tile * per_tile;
   const float2 origin = (float2)((float)((int)tile % tiles_x), (float)((int)tile / tiles_x)) * (float)TILE;
@@ -25,9 +26,10 @@ __kernel void keep_darts(__global const float2* tile_positions, __global const u
 }
 
 /* After an exclusive scan of keep[] (with one extra slot holding the total): the ids in order. */
-__kernel void compact_darts(__global const uint* keep, __global const uint* slots, __global uint* dart_ids) {
+__kernel void compact_darts(__global const uint* keep, __global const uint* slots, uint candidates,
+                            __global uint* dart_ids) {
   const uint id = get_global_id(0);
-  if (keep[id]) dart_ids[slots[id]] = id;
+  if (id < candidates && keep[id]) dart_ids[slots[id]] = id;
 }
 
 /* The range of kept darts in each image cell: contiguous, because candidates are in (tile, cell, rank) order. */

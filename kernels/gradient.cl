@@ -63,8 +63,9 @@ __kernel void sobel(__global const float* luma, int width, int height, __global 
 }
 
 /* The maximum in two deterministic steps: per row, then over the rows (one work-item), stored after them. */
-__kernel void row_maximum(__global const float* values, int width, __global float* row_max) {
+__kernel void row_maximum(__global const float* values, int width, int height, __global float* row_max) {
   const int y = get_global_id(0);
+  if (y >= height) return;
   float m = 0.0f;
   for (int x = 0; x < width; ++x) m = fmax(m, values[y * width + x]);
   row_max[y] = m;

@@ -23,8 +23,9 @@ __kernel void multiply_add_chains(int rounds, float a, float b, __global float* 
 
 /* Copies `source` slowly: each item first spins through `spin` dependent steps (the executor's tests need a
    reader that is still running when later commands are enqueued). */
-__kernel void slow_copy(__global const float* source, __global float* target, int spin) {
+__kernel void slow_copy(__global const float* source, __global float* target, int count, int spin) {
   const int i = get_global_id(0);
+  if (i >= count) return;
   float chain = 0.0f;
   for (int k = 0; k < spin; ++k) chain = chain * 0.999f + 1e-7f;
   target[i] = source[i] + (chain > 1e30f ? 1.0f : 0.0f);

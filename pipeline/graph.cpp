@@ -56,14 +56,37 @@ void StageContext::record(const compute::event& event, const std::string& label)
   labels_.push_back(label);
 }
 
+namespace {
+// Work-group sizes for launches that name none, fixed so that a kernel compiles once whatever the image size.
+// A CPU device runs a group as one task, vectorized along x: large 1-D groups and whole runs of a row keep
+// the per-group cost small (PoCL picked groups of 250 to 4000 by itself). A GPU takes the usual 256.
+struct LocalSizes {
+  std::size_t one_d;
+  std::size_t two_d[2];
+};
+constexpr LocalSizes kCpuLocalSizes{1024, {256, 1}};
+constexpr LocalSizes kGpuLocalSizes{256, {32, 8}};
+}  // namespace
+
 void StageContext::launch(const compute::kernel& kernel, std::size_t global_x, std::size_t global_y, std::size_t local_x,
                           std::size_t local_y) {
   if (global_x == 0) return;
-  const auto round_up = [](std::size_t n, std::size_t m) { return m == 0 ? n : (n + m - 1) / m * m; };
-  const std::size_t local[2] = {local_x, local_y == 0 ? 1 : local_y};
-  const std::size_t global[2] = {round_up(global_x, local_x), round_up(global_y == 0 ? 1 : global_y, local[1])};
   const cl_uint dims = global_y == 0 ? 1 : 2;
-  const std::size_t* local_size = local_x == 0 ? nullptr : local;
+  if (local_x == 0) {
+    const bool cpu = (runtime_.device().type() & CL_DEVICE_TYPE_CPU) != 0;
+    const auto& defaults = cpu ? kCpuLocalSizes : kGpuLocalSizes;
+    local_x = dims == 1 ? defaults.one_d : defaults.two_d[0];
+    local_y = dims == 1 ? 1 : defaults.two_d[1];
+    // A kernel that needs many registers may allow smaller groups on a GPU.
+    std::size_t most = 0;
+    clGetKernelWorkGroupInfo(kernel.get(), runtime_.device().id(), CL_KERNEL_WORK_GROUP_SIZE, sizeof(most), &most,
+                             nullptr);
+    while (most > 0 && local_x * local_y > most) (local_y > 1 ? local_y : local_x) /= 2;
+  }
+  const auto round_up = [](std::size_t n, std::size_t m) { return (n + m - 1) / m * m; };
+  const std::size_t local[2] = {local_x, local_y == 0 ? 1 : local_y};
+  const std::size_t global[2] = {round_up(global_x, local[0]), round_up(global_y == 0 ? 1 : global_y, local[1])};
+  const std::size_t* local_size = local;
   const auto waits = next_waits();
   cl_event raw = nullptr;
   const cl_int status = clEnqueueNDRangeKernel(runtime_.queue().get(), kernel.get(), dims, nullptr, global, local_size,

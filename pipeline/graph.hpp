@@ -140,8 +140,10 @@ class StageContext {
   const std::string& stage() const { return stage_; }
 
   compute::kernel kernel(const std::string& file, const std::string& name, const std::string& options = "");
-  // Enqueues a 1-D or 2-D range; its device time is recorded. A local size of 0 lets the driver choose;
-  // otherwise the global size is rounded up to a multiple of it (kernels check their bounds).
+  // Enqueues a 1-D or 2-D range; its device time is recorded. The global size is rounded up to a multiple of
+  // the local one (kernels check their bounds); a local size of 0 takes the device's fixed default (graph.cpp:
+  // kCpuLocalSizes, kGpuLocalSizes), never the driver's choice: PoCL compiles a kernel once per local size,
+  // and a size it picked from the global one compiled every kernel again for each new image size.
   void launch(const compute::kernel& kernel, std::size_t global_x, std::size_t global_y = 0, std::size_t local_x = 0,
               std::size_t local_y = 0);
   // Transfers, timed as "transfers". write and read return when the host memory may be reused or read.

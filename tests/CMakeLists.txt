@@ -44,3 +44,9 @@ gtest_discover_tests(pastel_tests DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 900 S
 add_test(NAME Placement.OnTwoPthreadDevices COMMAND pastel_tests --gtest_filter=Placement.*)
 set_tests_properties(Placement.OnTwoPthreadDevices PROPERTIES
   ENVIRONMENT "POCL_DEVICES=pthread pthread;PASTEL_TEST_DEVICE=0" TIMEOUT 900 SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
+
+# A new image size compiles nothing, PoCL's cache folder watched: one of its own for this test.
+add_test(NAME PastelStyle.ANewImageSizeCompilesNothingInPoclsCache COMMAND pastel_tests
+         --gtest_filter=PastelStyle.ANewImageSizeCompilesNothing)
+set_tests_properties(PastelStyle.ANewImageSizeCompilesNothingInPoclsCache PROPERTIES
+  ENVIRONMENT "POCL_CACHE_DIR=${CMAKE_BINARY_DIR}/pocl-cache-of-the-size-test" TIMEOUT 900)

@@ -77,7 +77,7 @@ class SlowCopy : public Stage {
   std::vector<BufferSpec> specs(const Blackboard&) const override { return {{out_, n_ * sizeof(float)}}; }
   void run(StageContext& context) override {
     auto kernel = context.kernel("limits.cl", "slow_copy");
-    kernel.set_args(context.buffer(in_), context.buffer(out_), spin_);
+    kernel.set_args(context.buffer(in_), context.buffer(out_), static_cast<int>(n_), spin_);
     context.launch(kernel, n_);
   }
 

@@ -1,8 +1,12 @@
 // The whole pastel style: determinism, every input format, tiny images, per-region presets.
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <functional>
+#include <iterator>
+#include <set>
 
 #include "host/error.hpp"
 #include "pipeline/styles.hpp"
@@ -67,6 +71,50 @@ TEST(PastelStyle, ValidationNamesTheFieldsOfStyleOptions) {
       ADD_FAILURE() << field << " accepted";
     } catch (const Error& error) {
       EXPECT_EQ(std::string(error.what()).rfind(field + " must be", 0), 0u) << error.what();
+    }
+  }
+}
+
+// The files in PoCL's kernel cache (POCL_CACHE_DIR, where the suite gives this test one of its own): PoCL
+// compiles a kernel for each work-group size it is launched with, into a folder of its own there.
+std::set<std::string> pocl_cache_entries() {
+  std::set<std::string> entries;
+  const char* folder = std::getenv("POCL_CACHE_DIR");
+  std::error_code error;
+  if (!folder) return entries;
+  for (auto it = std::filesystem::recursive_directory_iterator(folder, error);
+       !error && it != std::filesystem::recursive_directory_iterator(); it.increment(error)) {
+    const auto name = it->path().filename().string();
+    if (name != "last_accessed" && name.rfind("tempfile_", 0) != 0) entries.insert(it->path().string());
+  }
+  return entries;
+}
+
+// A photo of a size the process has not drawn compiles nothing: every style at three sizes, after the first
+// of them neither the program cache nor the driver (PoCL's cache folder, where the suite names one) builds
+// anything more.
+TEST(PastelStyle, ANewImageSizeCompilesNothing) {
+  Fresh fresh;
+  const ImageSize sizes[3] = {{fresh.integer(60, 70), fresh.integer(44, 50)},
+                              {fresh.integer(71, 90), fresh.integer(51, 64)},
+                              {fresh.integer(91, 110), fresh.integer(65, 80)}};
+  const bool watching_pocl = std::getenv("POCL_CACHE_DIR") != nullptr;
+  for (const auto& def : style_registry()) {
+    SCOPED_TRACE(def.name);
+    StyleOptions options = small_options();
+    options.seed = fresh.seed();
+    render(runtime(), def.style, synthetic_photo(fresh, sizes[0], 3, 1), options);
+    const std::size_t builds = runtime().programs().builds();
+    const auto compiled = pocl_cache_entries();
+    EXPECT_EQ(!compiled.empty(), watching_pocl);
+    for (int k = 1; k < 3; ++k) {
+      render(runtime(), def.style, synthetic_photo(fresh, sizes[k], 3, 1), options);
+      EXPECT_EQ(runtime().programs().builds(), builds) << sizes[k].width << "x" << sizes[k].height;
+      const auto now = pocl_cache_entries();
+      std::vector<std::string> added;
+      std::set_difference(now.begin(), now.end(), compiled.begin(), compiled.end(), std::back_inserter(added));
+      EXPECT_TRUE(added.empty()) << sizes[k].width << "x" << sizes[k].height << ": PoCL compiled "
+                                 << (added.empty() ? "" : added.front());
     }
   }
 }

@@ -53,7 +53,8 @@ void DartsStage::run(StageContext& context) {
   auto keep_kernel = context.kernel("darts.cl", "keep_darts", grid_.defines());
   keep_kernel.set_args(context.buffer(scratch::kDartPositions), context.buffer(scratch::kDartRanks),
                        static_cast<cl_uint>(grid_.layout.per_tile), grid_.tiles_x, size_.width, size_.height,
-                       context.buffer(buffers::kParamLabels), context.buffer(buffers::kStrokes), keep);
+                       context.buffer(buffers::kParamLabels), context.buffer(buffers::kStrokes),
+                       static_cast<cl_uint>(total), keep);
   context.launch(keep_kernel, total);
   // The extra slot after the last candidate receives the total count from the scan.
   const cl_uint zero = 0;
@@ -64,7 +65,7 @@ void DartsStage::run(StageContext& context) {
   context.put(board::kDartCount, static_cast<std::uint32_t>(count));
 
   auto compact = context.kernel("darts.cl", "compact_darts", grid_.defines());
-  compact.set_args(keep, slots, context.buffer(buffers::kDartIds));
+  compact.set_args(keep, slots, static_cast<cl_uint>(total), context.buffer(buffers::kDartIds));
   context.launch(compact, total);
   auto ranges = context.kernel("darts.cl", "cell_ranges", grid_.defines());
   ranges.set_args(slots, context.buffer(scratch::kDartCellFirst), static_cast<cl_uint>(grid_.layout.per_tile),

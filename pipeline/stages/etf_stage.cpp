@@ -61,11 +61,11 @@ void EtfStage::run(StageContext& context) {
   sobel.set_args(blurred, size_.width, size_.height, context.buffer(buffers::kGradient), magnitude);
   context.launch(sobel, w, h);
   auto rows = context.kernel("gradient.cl", "row_maximum");
-  rows.set_args(magnitude, size_.width, row_max);
+  rows.set_args(magnitude, size_.width, size_.height, row_max);
   context.launch(rows, h);
   auto overall = context.kernel("gradient.cl", "maximum_of");
   overall.set_args(row_max, size_.height);
-  context.launch(overall, 1);
+  context.launch(overall, 1, 0, 1);
 
   const auto planes = padded_planes(size_, options_.radius);
   compute::buffer* current = &context.buffer(scratch::kEtfTangent);

@@ -13,6 +13,7 @@ namespace {
 // Chunks of the radix sort: enough to keep every core of a CPU or the compute units of a GPU busy,
 // few enough that the digit-major histogram (256 x chunks) stays small.
 constexpr std::size_t kSortChunks = 256;
+constexpr std::size_t kSortChunksPerGroup = 64;
 
 std::size_t edge_count(ImageSize size) { return 4 * size.pixels(); }
 }  // namespace
@@ -60,11 +61,12 @@ void SegmentSortStage::run(StageContext& context) {
   compute::buffer* ids_spare = &context.buffer(scratch::kSortScratchIds);
   for (cl_uint shift : {0u, 8u, 16u}) {
     histogram_kernel.set_args(*keys_in, count, chunk, shift, histogram);
-    context.launch(histogram_kernel, kSortChunks);
+    // The kernels take the global size for the chunk count: groups that divide it leave it as it is.
+    context.launch(histogram_kernel, kSortChunks, 0, kSortChunksPerGroup);
     scan_kernel.set_args(histogram, static_cast<cl_uint>(256 * kSortChunks));
-    context.launch(scan_kernel, 1);
+    context.launch(scan_kernel, 1, 0, 1);
     scatter_kernel.set_args(*keys_in, *ids_in, count, chunk, shift, histogram, *keys_out, *ids_out);
-    context.launch(scatter_kernel, kSortChunks);
+    context.launch(scatter_kernel, kSortChunks, 0, kSortChunksPerGroup);
     keys_in = keys_out;
     ids_in = ids_out;
     std::swap(keys_out, keys_spare);

@@ -36,7 +36,7 @@ void exclusive_scan(StageContext& context, compute::buffer& values, compute::buf
   context.launch(scan_blocks, blocks);
   auto scan_totals = context.kernel("scan.cl", "exclusive_scan_serial");
   scan_totals.set_args(totals, static_cast<cl_uint>(blocks));
-  context.launch(scan_totals, 1);
+  context.launch(scan_totals, 1, 0, 1);
   auto add_offsets = context.kernel("scan.cl", "add_block_offsets");
   add_offsets.set_args(sums, n, block, totals);
   context.launch(add_offsets, count);
