@@ -753,6 +753,71 @@ int render_batch(const RenderArguments& args, const Devices& devices) {
   return failed.empty() ? 0 : 1;
 }
 
+// A photo with something to draw (a gradient, a disc, stripes), written where the warm-up renders it from.
+void write_stand_in_photo(const std::string& path, ImageSize size) {
+  FloatImage photo(size, 3);
+  for (int y = 0; y < size.height; ++y) {
+    for (int x = 0; x < size.width; ++x) {
+      const double u = static_cast<double>(x) / size.width, v = static_cast<double>(y) / size.height;
+      const bool disc = std::hypot(u - 0.35, v - 0.5) < 0.22;
+      const bool stripe = u > 0.6 && static_cast<int>(v * 12) % 2 == 0;
+      const double rgb[3] = {disc ? 0.8 : 0.3 + 0.5 * u, stripe ? 0.2 : 0.4 + 0.4 * v, disc ? 0.2 : 0.6};
+      for (int c = 0; c < 3; ++c) photo.at(x, y, c) = static_cast<float>(rgb[c]);
+    }
+  }
+  const auto bytes = encode_image(path, photo);
+  std::ofstream(path, std::ios::binary)
+      .write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+}
+
+// Compiles what every style's default render runs, on each device given, so that a first render costs no
+// more than the next: a small and a large stand-in photo (PoCL compiles a kernel apart for ranges under
+// 65536 work-items, and a large photo's darts and bands pass that). The programs, PoCL's kernels and the
+// dart sequence land in the caches later runs load them from.
+int warm_up_command(const std::string& device_spec) {
+  std::vector<compute::device> chosen;
+  try {
+    chosen = choose_devices(device_spec);
+  } catch (const Error& error) {
+    throw Error("--device '" + device_spec + "': " + error.what());
+  }
+  std::error_code error;
+  const auto folder = std::filesystem::temp_directory_path(error) / ("pastel-warm-up-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(folder, error);
+  struct RemoveFolder {
+    std::filesystem::path path;
+    ~RemoveFolder() {
+      std::error_code ignored;
+      std::filesystem::remove_all(path, ignored);
+    }
+  } remove_folder{folder};
+  const ImageSize sizes[2] = {{96, 72}, {1024, 768}};
+  std::vector<std::string> photos;
+  for (const auto& size : sizes) {
+    photos.push_back((folder / ("stand-in-" + std::to_string(size.width) + ".png")).string());
+    write_stand_in_photo(photos.back(), size);
+  }
+  for (const auto& device : chosen) {
+    Devices one;
+    one.runtimes.push_back(std::make_unique<Runtime>(device));
+    one.placement = std::make_unique<Placement>(*one.runtimes.back());
+    for (const auto& def : style_registry()) {
+      const auto start = std::chrono::steady_clock::now();
+      for (const auto& photo : photos) {
+        RenderArguments args;
+        args.style = def.name;
+        args.input = photo;
+        args.output = (folder / "picture.png").string();
+        render_photo(args, one);  // the picture is not written
+      }
+      const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      std::cerr << "pastel: warm-up: " << def.name << " on " << one_line(device.name()) << " in " << rounded(seconds, 3)
+                << " s\n";
+    }
+  }
+  return 0;
+}
+
 int render_command(RenderArguments& args) {
   if (args.inputs.size() > 1 && args.output_dir.empty()) {
     throw Error("several photos need --output-dir DIR (each becomes DIR/NAME.png); one photo takes -o");
@@ -868,6 +933,12 @@ int main(int argc, char** argv) {
   auto* preset_list = app.add_subcommand("presets", "list the stroke presets (the pastel paper's Table 1)");
   auto* palette_list = app.add_subcommand("palettes", "list the built-in pencil sets (colored-pencil)");
   auto* render = app.add_subcommand("render", "render an image");
+  auto* warm_up = app.add_subcommand(
+      "warm-up", "compile every style's kernels for a device now, so that the first render is as fast as the next");
+  std::string warm_up_device;
+  warm_up->add_option("--device", warm_up_device,
+                      "OpenCL device(s) to compile for: an index, cpu, gpu or a name substring; several separated "
+                      "by commas (default: the one render would take)");
 
   RenderArguments args;
   auto& o = args.options;
@@ -971,7 +1042,9 @@ int main(int argc, char** argv) {
     if (*preset_list) return list_presets_command();
     if (*palette_list) return list_palettes_command();
     const PoclCacheGuard pocl_cache(BinaryCache().folder());
-    const int status = *devices ? list_devices_command() : render_command(args);
+    const int status = *devices   ? list_devices_command()
+                       : *warm_up ? warm_up_command(warm_up_device)
+                                  : render_command(args);
     if (status == 0) pocl_cache.record();
     return status;
   } catch (const std::exception& error) {

@@ -1,7 +1,7 @@
 /* Choosing darts from a tiled progressive Poisson-disk set by rank, against a density map.
  *
  * The set covers one TILE x TILE tile with `per_tile` candidates, stored in (cell, rank) order for a grid
- * of CELL x CELL cells; the image is covered by tiles_x x tiles_y copies. Candidate id = tile * per_tile + j.
+ * of cells (cells_per_tile_side to a side); the image is covered by tiles_x x tiles_y copies. Candidate id = tile * per_tile + j.
  * A candidate is kept when its rank is under its region's darts-per-pixel times the tile area, so every
  * kept subset is a prefix of the progressive sequence and stays well spread.
  * strokes[region] = (l, w, S, T, tau, density, darts_per_pixel, reach). */
@@ -34,11 +34,10 @@ __kernel void compact_darts(__global const uint* keep, __global const uint* slot
 
 /* The range of kept darts in each image cell: contiguous, because candidates are in (tile, cell, rank) order. */
 __kernel void cell_ranges(__global const uint* slots, __global const uint* tile_cell_first, uint per_tile,
-                          int tiles_x, int cells_x, int cells_y, __global uint2* ranges) {
+                          int tiles_x, int cells_x, int cells_y, int cells_per_tile_side, __global uint2* ranges) {
   const int cx = get_global_id(0);
   const int cy = get_global_id(1);
   if (cx >= cells_x || cy >= cells_y) return;
-  const int cells_per_tile_side = TILE / CELL;
   const int tile = (cy / cells_per_tile_side) * tiles_x + cx / cells_per_tile_side;
   const int local_cell = (cy % cells_per_tile_side) * cells_per_tile_side + cx % cells_per_tile_side;
   const uint base = (uint)tile * per_tile;

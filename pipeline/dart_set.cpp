@@ -6,9 +6,11 @@
 #include <map>
 #include <mutex>
 #include <numeric>
+#include <stdexcept>
 #include <tuple>
 
 #include "pipeline/rng.hpp"
+#include "pipeline/stroke_table.hpp"
 
 namespace pastel {
 
@@ -220,8 +222,20 @@ const DartSet& dart_set(int count, int tile, int cell, std::uint32_t seed) {
   const auto key = std::make_tuple(count, tile, cell, seed);
   if (auto found = cache.find(key); found != cache.end()) return found->second;
 
+  // Every count takes a prefix of one sequence per (tile, seed), as long as any stroke asks for: built once
+  // and kept on disk, where a sequence per count was built in each process that met a new count (the
+  // automatic strokes choose one per photo: 0.35 s of a 0.7 s render).
   static const BinaryCache disk;
-  const auto sequence = cached_poisson_sequence(count, tile, seed, disk);
+  static std::map<std::pair<int, std::uint32_t>, std::vector<Point>> longest_sequences;
+  const int longest =
+      static_cast<int>(std::ceil(kMaxDartsPerPixel * static_cast<float>(tile) * static_cast<float>(tile)));
+  if (count < 1 || count > longest) throw std::logic_error("dart_set: more darts than the longest sequence holds");
+  auto full = longest_sequences.find({tile, seed});
+  if (full == longest_sequences.end()) {
+    full =
+        longest_sequences.emplace(std::make_pair(tile, seed), cached_poisson_sequence(longest, tile, seed, disk)).first;
+  }
+  const std::vector<Point> sequence(full->second.begin(), full->second.begin() + count);
   const int side = tile / cell;
   const auto cell_of = [&](const Point& p) {
     const int cx = std::min(side - 1, static_cast<int>(p[0]) / cell);

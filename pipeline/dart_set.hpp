@@ -27,7 +27,9 @@ struct DartSet {
   std::vector<std::uint32_t> cell_first;
 };
 
-// Cached per (count, tile, cell, seed): a render asks once, a batch shares it.
+// The first `count` points of one sequence per (tile, seed), of the most darts a tile can hold
+// (kMaxDartsPerPixel): every count reads the same sequence from disk. Cached per (count, tile, cell, seed):
+// a render asks once, a batch shares it.
 const DartSet& dart_set(int count, int tile, int cell, std::uint32_t seed);
 
 }  // namespace pastel

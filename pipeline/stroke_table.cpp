@@ -45,8 +45,6 @@ DartGrid dart_grid(int width, int height, DartLayout layout) {
   return grid;
 }
 
-std::string DartGrid::defines() const {
-  return "-DTILE=" + std::to_string(layout.tile) + " -DCELL=" + std::to_string(layout.cell);
-}
+std::string DartGrid::defines() const { return "-DTILE=" + std::to_string(layout.tile); }
 
 }  // namespace pastel

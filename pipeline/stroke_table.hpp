@@ -37,7 +37,8 @@ struct DartGrid {
   std::size_t candidates() const {
     return static_cast<std::size_t>(tiles_x) * static_cast<std::size_t>(tiles_y) * static_cast<std::size_t>(layout.per_tile);
   }
-  // The -D defines of the kernels that read the layout.
+  // The -D defines of the kernels that read the layout: the tile only, which is fixed (the cell size follows
+  // the strokes, which the automatic strokes choose per photo: as an argument it compiles nothing new).
   std::string defines() const;
 };
 

@@ -523,6 +523,34 @@ TEST_F(Cli, KeepsPoclsCacheWarmAcrossRuns) {
   EXPECT_EQ(file_bytes(path("d.png")), file_bytes(path("a.png")));
 }
 
+// `pastel warm-up` leaves every style compiled: a render after it, of a photo and size it never saw, builds
+// no program and makes PoCL compile nothing. A device it cannot find is one line and exit 1.
+TEST_F(Cli, WarmUpCompilesWhatARenderRuns) {
+  const std::string cache = path("cache");
+  const std::string environment = "-u POCL_CACHE_DIR PASTEL_CACHE_DIR=" + cache;
+  const auto warm = run("warm-up", environment);
+  ASSERT_EQ(warm.status, 0) << warm.err;
+  EXPECT_NE(warm.err.find("warm-up: colored-pencil on"), std::string::npos) << warm.err;
+  const auto files = [&] {
+    std::set<std::string> found;
+    for (const auto& entry : fs::recursive_directory_iterator(cache)) {
+      const auto name = entry.path().filename().string();
+      if (entry.is_regular_file() && name != "last_accessed" && name.rfind("tempfile_", 0) != 0 &&
+          name.rfind("pastel-", 0) != 0) {
+        found.insert(entry.path().string());
+      }
+    }
+    return found;
+  };
+  const auto compiled = files();
+  for (const char* style : {"pastel", "pencil", "colored-pencil"}) {
+    const auto result = run("render " + path("photo.png") + " -o " + path("w.png") + " --style " + style, environment);
+    ASSERT_EQ(result.status, 0) << result.err;
+    EXPECT_EQ(files(), compiled) << style << ": the render compiled what the warm-up had not";
+  }
+  expect_refused("warm-up --device 7", "--device '7': device index 7 is out of range");
+}
+
 // A commit that fails while moving its outputs into place gives back every file it had replaced.
 TEST_F(Cli, AFailedCommitRestoresWhatItReplaced) {
   std::ofstream(path("out.png")) << "the old picture";

@@ -50,6 +50,23 @@ TEST(Darts, TheSameSeedGivesTheSameSequenceAndAnotherSeedAnother) {
   EXPECT_NE(a, c);
 }
 
+// Every count takes the first points of one sequence per (tile, seed): a new count builds nothing.
+TEST(Darts, EveryCountIsAPrefixOfOneSequence) {
+  Fresh fresh;
+  const std::uint32_t seed = fresh.seed();
+  const int counts[2] = {fresh.integer(100, 2000), fresh.integer(2001, 9000)};
+  const auto positions_by_rank = [](const DartSet& set) {
+    std::vector<Point> points(set.positions.size());
+    for (std::size_t i = 0; i < set.positions.size(); ++i) points[set.ranks[i]] = set.positions[i];
+    return points;
+  };
+  const auto shorter = positions_by_rank(dart_set(counts[0], 256, 16, seed));
+  const auto longer = positions_by_rank(dart_set(counts[1], 256, 32, seed));
+  ASSERT_EQ(shorter.size(), static_cast<std::size_t>(counts[0]));
+  EXPECT_TRUE(std::equal(shorter.begin(), shorter.end(), longer.begin()));
+  EXPECT_THROW(dart_set(256 * 256 + 1, 256, 16, seed), std::logic_error);
+}
+
 TEST(Darts, LayoutIsSortedByCellThenRank) {
   Fresh fresh;
   const auto& set = dart_set(900, 256, 32, fresh.seed());

@@ -92,12 +92,13 @@ std::set<std::string> pocl_cache_entries() {
 
 // A photo of a size the process has not drawn compiles nothing: every style at three sizes, after the first
 // of them neither the program cache nor the driver (PoCL's cache folder, where the suite names one) builds
-// anything more.
+// anything more. The sizes are over 65536 pixels: PoCL compiles a kernel apart for ranges under that
+// ("smallgrid" in its cache), so a photo under 256x256 takes its own first compilation.
 TEST(PastelStyle, ANewImageSizeCompilesNothing) {
   Fresh fresh;
-  const ImageSize sizes[3] = {{fresh.integer(60, 70), fresh.integer(44, 50)},
-                              {fresh.integer(71, 90), fresh.integer(51, 64)},
-                              {fresh.integer(91, 110), fresh.integer(65, 80)}};
+  const ImageSize sizes[3] = {{fresh.integer(290, 320), fresh.integer(230, 250)},
+                              {fresh.integer(321, 360), fresh.integer(251, 270)},
+                              {fresh.integer(361, 400), fresh.integer(271, 300)}};
   const bool watching_pocl = std::getenv("POCL_CACHE_DIR") != nullptr;
   for (const auto& def : style_registry()) {
     SCOPED_TRACE(def.name);

@@ -69,7 +69,8 @@ void DartsStage::run(StageContext& context) {
   context.launch(compact, total);
   auto ranges = context.kernel("darts.cl", "cell_ranges", grid_.defines());
   ranges.set_args(slots, context.buffer(scratch::kDartCellFirst), static_cast<cl_uint>(grid_.layout.per_tile),
-                  grid_.tiles_x, grid_.cells_x, grid_.cells_y, context.buffer(buffers::kCellRanges));
+                  grid_.tiles_x, grid_.cells_x, grid_.cells_y, grid_.layout.tile / grid_.layout.cell,
+                  context.buffer(buffers::kCellRanges));
   context.launch(ranges, static_cast<std::size_t>(grid_.cells_x), static_cast<std::size_t>(grid_.cells_y));
 }
 

@@ -15,13 +15,9 @@ std::vector<BufferSpec> LoadStage::specs(const Blackboard&) const {
 
 void LoadStage::run(StageContext& context) {
   upload(context, scratch::kSource, image_->samples);
-  const char* sample = image_->bytes_per_sample == 1 ? "uchar" : image_->bytes_per_sample == 2 ? "ushort" : "float";
-  const char* scale = image_->bytes_per_sample == 1 ? "(1.0f/255.0f)" : image_->bytes_per_sample == 2 ? "(1.0f/65535.0f)" : "1.0f";
-  const std::string options = std::string("-DSAMPLE=") + sample + " -DCHANNELS=" + std::to_string(image_->channels) +
-                              " -DSAMPLE_SCALE=" + scale;
-  auto kernel = context.kernel("load.cl", "decode_image", options);
-  kernel.set_args(context.buffer(scratch::kSource), image_->size.width, image_->size.height,
-                  compute::float4_(paper_color_[0], paper_color_[1], paper_color_[2], 1.0f),
+  auto kernel = context.kernel("load.cl", "decode_image");
+  kernel.set_args(context.buffer(scratch::kSource), image_->channels, image_->bytes_per_sample, image_->size.width,
+                  image_->size.height, compute::float4_(paper_color_[0], paper_color_[1], paper_color_[2], 1.0f),
                   context.buffer(buffers::kRgb), context.buffer(buffers::kLuma));
   context.launch(kernel, static_cast<std::size_t>(image_->size.width), static_cast<std::size_t>(image_->size.height));
 }
