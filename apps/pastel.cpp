@@ -771,9 +771,9 @@ void write_stand_in_photo(const std::string& path, ImageSize size) {
 }
 
 // Compiles what every style's default render runs, on each device given, so that a first render costs no
-// more than the next: a small and a large stand-in photo (PoCL compiles a kernel apart for ranges under
-// 65536 work-items, and a large photo's darts and bands pass that). The programs, PoCL's kernels and the
-// dart sequence land in the caches later runs load them from.
+// more than the next: a small and a large stand-in photo (any size runs the same kernels; the two take the
+// small and the large strokes). The programs, PoCL's kernels and the dart sequence land in the caches later
+// runs load them from.
 int warm_up_command(const std::string& device_spec) {
   std::vector<compute::device> chosen;
   try {

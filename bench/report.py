@@ -12,6 +12,7 @@ usage: bench/report.py [--build build] [--repetitions 5] [--out bench/README.md]
        bench/report.py --only defaults  (the whole styles and default renders, into the existing report)
        bench/report.py --only batch [PHOTO...]  (a 16-photo batch against 16 processes, into the existing report)
        bench/report.py --only devices [PHOTO]  (one render on one device and on two, into the existing report)
+       bench/report.py --only cold      (cold, first-size, warm and after-warm-up renders per style, likewise)
 Extra photos are added to the accuracy table (at 320 pixels wide) and to the gallery's fidelity table (contact
 sheets in out/gallery/; Debian's python3-opencv and python3-skimage). G'MIC (Debian's `gmic`) is timed and
 shown when installed."""
@@ -307,29 +308,48 @@ def scaling_section(r):
 
 
 def cold_start_section(cli):
+    """Per style, the render's own time (`--profile` total_ms): with empty caches, at a size never drawn (caches
+    warm from another), warm (median of 3), and with empty caches after `pastel warm-up`."""
+    import cv2  # python3-opencv, installed by ./bootstrap bench
+    log("timing cold, first-size and warm renders ...")
     sample = os.path.join(ROOT, "examples", "coffee.png")
     rows = []
     with tempfile.TemporaryDirectory() as folder:
-        env = dict(os.environ)
-        env["POCL_CACHE_DIR"] = os.path.join(folder, "pocl")
-        env["PASTEL_CACHE_DIR"] = os.path.join(folder, "pastel")
-        out = os.path.join(folder, "out.png")
+        other_size = os.path.join(folder, "other-size.png")
+        cv2.imwrite(other_size, cv2.resize(cv2.imread(sample), (731, 487), interpolation=cv2.INTER_AREA))
+        out, profile = os.path.join(folder, "out.png"), os.path.join(folder, "profile.json")
 
-        def timed(label, environment):
-            start = time.monotonic()
-            subprocess.run([cli, "render", sample, "-o", out], check=True, env=environment, capture_output=True)
-            rows.append([label, f"{(time.monotonic() - start) * 1000:.0f}"])
+        def render_ms(photo, style, cache):
+            env = dict(os.environ, PASTEL_CACHE_DIR=cache)
+            env.pop("POCL_CACHE_DIR", None)
+            subprocess.run([cli, "render", photo, "-o", out, "--style", style, "--profile", profile], check=True,
+                           env=env, capture_output=True)
+            with open(profile) as file:
+                return json.load(file)["total_ms"]
 
-        timed("cold: fresh install (no PoCL cache, no pastel binaries)", env)
-        timed("warm: both caches", env)
-        timed("warm: both caches (again)", env)
-        off = dict(env, PASTEL_CACHE_DIR="off")
-        timed("PoCL cache only (pastel binaries off)", off)
-        subprocess.run(["rm", "-rf", env["POCL_CACHE_DIR"]], check=True)
-        timed("pastel binaries only (PoCL cache emptied)", env)
+        warmed = os.path.join(folder, "warmed-up")
+        env = dict(os.environ, PASTEL_CACHE_DIR=warmed)
+        env.pop("POCL_CACHE_DIR", None)
+        start = time.monotonic()
+        subprocess.run([cli, "warm-up"], check=True, env=env, capture_output=True)
+        warm_up_s = time.monotonic() - start
+        for style in STYLES:
+            cache = os.path.join(folder, style + "-cache")
+            cold = render_ms(sample, style, cache)
+            first_size = render_ms(other_size, style, cache)
+            warm = statistics.median(render_ms(other_size, style, cache) for _ in range(3))
+            after = render_ms(sample, style, warmed)
+            sample_warm = statistics.median(render_ms(sample, style, warmed) for _ in range(3))
+            rows.append([style, f"{cold:.0f}", f"{first_size:.0f}", f"{warm:.0f}", f"{first_size / warm:.2f}",
+                         f"{after:.0f}", f"{sample_warm:.0f}", f"{after / sample_warm:.2f}", f"{warm_up_s:.1f}"])
     return "\n".join(["## Cold and warm start", "",
-                      "`pastel render examples/coffee.png` (600x400, pastel), whole process wall time in ms, with "
-                      "empty cache folders for the first run.", "", table(["start", "ms"], rows)])
+                      "The render's own time (`--profile` total_ms, ms) per style, fresh processes: *cold* is "
+                      "`examples/coffee.png` (600x400) with empty caches; *first size* is then the same photo at "
+                      "731x487, a size never drawn; *warm* that one again (median of 3); *after warm-up* is the "
+                      "sample, its first render after `pastel warm-up` into empty caches (one warm-up for every "
+                      "style; its wall time is the last column), against the sample warm.", "",
+                      table(["style", "cold", "first size", "warm", "first size / warm", "after warm-up",
+                             "sample warm", "after warm-up / warm", "warm-up s"], rows)])
 
 
 # G'MIC's own pencil and painting filters, with the parameters its documentation shows.
@@ -494,7 +514,7 @@ def main():
     parser.add_argument("--repetitions", type=int, default=5)
     parser.add_argument("--out", default=os.path.join(ROOT, "bench", "README.md"))
     parser.add_argument("--filter", default="", help="only benchmarks matching this regex")
-    parser.add_argument("--only", choices=["gmic", "fidelity", "defaults", "batch", "devices"],
+    parser.add_argument("--only", choices=["gmic", "fidelity", "defaults", "batch", "devices", "cold"],
                         help="re-measure one section into the existing report")
     parser.add_argument("photos", nargs="*")
     args = parser.parse_args()
@@ -508,6 +528,12 @@ def main():
     if args.only == "batch":
         with open(args.out) as file:
             text = replace_section(file.read(), "## Batches", batch_section(cli, args.photos, 3), "## Cold and warm start")
+        write_atomically(args.out, text)
+        return
+    if args.only == "cold":
+        with open(args.out) as file:
+            text = replace_section(file.read(), "## Cold and warm start", cold_start_section(cli),
+                                   "## Fast thick filter accuracy")
         write_atomically(args.out, text)
         return
     if args.only == "devices":

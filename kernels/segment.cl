@@ -33,10 +33,10 @@ __kernel void edge_keys(__global const float4* blurred, int width, int height, f
 /* One 8-bit digit pass of an LSD radix sort. Work-item g owns the contiguous chunk g of the input; the
  * histogram is digit-major (hist[digit * groups + g]) so its exclusive scan gives every chunk's start per
  * digit, and walking each chunk in order keeps the sort stable. */
-__kernel void radix_histogram(__global const uint* keys, uint count, uint chunk, uint shift,
+__kernel void radix_histogram(__global const uint* keys, uint count, uint chunk, uint groups, uint shift,
                               __global uint* histogram) {
   const uint g = get_global_id(0);
-  const uint groups = get_global_size(0);
+  if (g >= groups) return;
   uint local_counts[256];
   for (int b = 0; b < 256; ++b) local_counts[b] = 0;
   const uint begin = g * chunk;
@@ -46,10 +46,10 @@ __kernel void radix_histogram(__global const uint* keys, uint count, uint chunk,
 }
 
 __kernel void radix_scatter(__global const uint* keys_in, __global const uint* ids_in, uint count, uint chunk,
-                            uint shift, __global const uint* offsets, __global uint* keys_out,
+                            uint groups, uint shift, __global const uint* offsets, __global uint* keys_out,
                             __global uint* ids_out) {
   const uint g = get_global_id(0);
-  const uint groups = get_global_size(0);
+  if (g >= groups) return;
   uint next[256];
   for (int b = 0; b < 256; ++b) next[b] = offsets[b * groups + g];
   const uint begin = g * chunk;

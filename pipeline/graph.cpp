@@ -66,6 +66,8 @@ struct LocalSizes {
 };
 constexpr LocalSizes kCpuLocalSizes{1024, {256, 1}};
 constexpr LocalSizes kGpuLocalSizes{256, {32, 8}};
+constexpr std::size_t kLargeRange = 65536;
+constexpr std::size_t kLeastPaddedGroup = 16;
 }  // namespace
 
 void StageContext::launch(const compute::kernel& kernel, std::size_t global_x, std::size_t global_y, std::size_t local_x,
@@ -85,7 +87,15 @@ void StageContext::launch(const compute::kernel& kernel, std::size_t global_x, s
   }
   const auto round_up = [](std::size_t n, std::size_t m) { return (n + m - 1) / m * m; };
   const std::size_t local[2] = {local_x, local_y == 0 ? 1 : local_y};
-  const std::size_t global[2] = {round_up(global_x, local[0]), round_up(global_y == 0 ? 1 : global_y, local[1])};
+  std::size_t global[2] = {round_up(global_x, local[0]), round_up(global_y == 0 ? 1 : global_y, local[1])};
+  // PoCL compiles a kernel apart for ranges under 65536 work-items: a 1-D range of more than one item (darts,
+  // regions, pixels, whose counts follow the photo) runs as a large one, its extra items returning at their
+  // bounds check, so that no photo compiles the other kind. Not with groups under 16 items: those are the
+  // thick filter's lines, rows and columns, thousands at most, where the padding would cost thousands of
+  // empty groups a pass (the filter took twice as long). A serial kernel runs as its one item.
+  if (dims == 1 && global_x > 1 && local[0] >= kLeastPaddedGroup) {
+    global[0] = std::max(global[0], round_up(kLargeRange, local[0]));
+  }
   const std::size_t* local_size = local;
   const auto waits = next_waits();
   cl_event raw = nullptr;

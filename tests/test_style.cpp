@@ -92,12 +92,12 @@ std::set<std::string> pocl_cache_entries() {
 
 // A photo of a size the process has not drawn compiles nothing: every style at three sizes, after the first
 // of them neither the program cache nor the driver (PoCL's cache folder, where the suite names one) builds
-// anything more. The sizes are over 65536 pixels: PoCL compiles a kernel apart for ranges under that
-// ("smallgrid" in its cache), so a photo under 256x256 takes its own first compilation.
+// anything more. One size is under 65536 pixels, where PoCL would compile a kernel apart ("smallgrid" in its
+// cache) had its ranges not been padded past that.
 TEST(PastelStyle, ANewImageSizeCompilesNothing) {
   Fresh fresh;
   const ImageSize sizes[3] = {{fresh.integer(290, 320), fresh.integer(230, 250)},
-                              {fresh.integer(321, 360), fresh.integer(251, 270)},
+                              {fresh.integer(60, 90), fresh.integer(44, 64)},
                               {fresh.integer(361, 400), fresh.integer(271, 300)}};
   const bool watching_pocl = std::getenv("POCL_CACHE_DIR") != nullptr;
   for (const auto& def : style_registry()) {

@@ -60,12 +60,12 @@ void SegmentSortStage::run(StageContext& context) {
   compute::buffer* keys_spare = &context.buffer(scratch::kSortScratchKeys);
   compute::buffer* ids_spare = &context.buffer(scratch::kSortScratchIds);
   for (cl_uint shift : {0u, 8u, 16u}) {
-    histogram_kernel.set_args(*keys_in, count, chunk, shift, histogram);
-    // The kernels take the global size for the chunk count: groups that divide it leave it as it is.
+    histogram_kernel.set_args(*keys_in, count, chunk, static_cast<cl_uint>(kSortChunks), shift, histogram);
     context.launch(histogram_kernel, kSortChunks, 0, kSortChunksPerGroup);
     scan_kernel.set_args(histogram, static_cast<cl_uint>(256 * kSortChunks));
     context.launch(scan_kernel, 1, 0, 1);
-    scatter_kernel.set_args(*keys_in, *ids_in, count, chunk, shift, histogram, *keys_out, *ids_out);
+    scatter_kernel.set_args(*keys_in, *ids_in, count, chunk, static_cast<cl_uint>(kSortChunks), shift, histogram,
+                            *keys_out, *ids_out);
     context.launch(scatter_kernel, kSortChunks, 0, kSortChunksPerGroup);
     keys_in = keys_out;
     ids_in = ids_out;
