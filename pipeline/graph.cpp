@@ -96,10 +96,9 @@ void StageContext::launch(const compute::kernel& kernel, std::size_t global_x, s
   if (dims == 1 && global_x > 1 && local[0] >= kLeastPaddedGroup) {
     global[0] = std::max(global[0], round_up(kLargeRange, local[0]));
   }
-  const std::size_t* local_size = local;
   const auto waits = next_waits();
   cl_event raw = nullptr;
-  const cl_int status = clEnqueueNDRangeKernel(runtime_.queue().get(), kernel.get(), dims, nullptr, global, local_size,
+  const cl_int status = clEnqueueNDRangeKernel(runtime_.queue().get(), kernel.get(), dims, nullptr, global, local,
                                                static_cast<cl_uint>(waits.size()), waits.get_event_ptr(), &raw);
   if (status != CL_SUCCESS) throw_opencl_error(stage_, "clEnqueueNDRangeKernel(" + kernel.name() + ")", status);
   record(compute::event(raw, false), kernel.name());
