@@ -39,7 +39,7 @@ pastel_embed_kernels(pastel_kernels
   kernels/kubelka_munk.h
   kernels/prefetch.h
   kernels/load.cl
-  kernels/gradient.cl
+  kernels/blur.cl
   kernels/etf.cl
   kernels/scan.cl
   kernels/segment.cl
@@ -49,8 +49,10 @@ pastel_embed_kernels(pastel_kernels
   kernels/thick_filter.cl
   kernels/oriented_box.cl
   kernels/limits.cl
+  kernels/paper.cl
   kernels/composite.cl
   kernels/pencil.cl
+  kernels/lic.cl
   kernels/colored_pencil.cl
   kernels/auto_regions.cl
   kernels/detail.cl

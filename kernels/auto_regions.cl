@@ -1,5 +1,5 @@
 /* The automatic region map (--preset auto): the per-pixel features its regions are judged by (on the photo
- * reduced by gradient.cl's reduce_box), and the coarse regions carried back to full resolution along the
+ * reduced by blur.cl's reduce_box), and the coarse regions carried back to full resolution along the
  * photo's edges. */
 
 inline float8 srgb_to_linear(float8 c) {

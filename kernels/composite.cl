@@ -1,81 +1,46 @@
-/* Paper and layered rendering (pastel paper §5). */
-
-/* Value noise on a lattice of `scale` pixels, smoothstep-interpolated, from the seeded hash. */
-inline float lattice_value(uint seed, uint octave, int ix, int iy) {
-  return pastel_uniform(seed, PASTEL_STREAM_PAPER, pastel_mix(octave * 0x632be5abu ^ (uint)ix) ^ ((uint)iy * 0x85ebca6bu));
-}
-
-/* One octave's lattice values: lattice[v * lattice_width + u] is the value at lattice point (u, v). The pixels
- * of the paper read them from this table, a few hashes per lattice point instead of four per pixel. */
-__kernel void paper_lattice(uint seed, uint octave, int lattice_width, int lattice_height, __global float* lattice) {
-  const int u = get_global_id(0);
-  const int v = get_global_id(1);
-  if (u >= lattice_width || v >= lattice_height) return;
-  lattice[v * lattice_width + u] = lattice_value(seed, octave, u, v);
-}
-
-/* Value noise on a lattice of `scale` pixels, smoothstep-interpolated between the table's values. */
-inline float value_noise(__global const float* lattice, int lattice_width, float x, float y, float scale) {
-  const float gx = x / scale;
-  const float gy = y / scale;
-  const int ix = (int)floor(gx);
-  const int iy = (int)floor(gy);
-  float fx = gx - (float)ix;
-  float fy = gy - (float)iy;
-  fx = fx * fx * (3.0f - 2.0f * fx);
-  fy = fy * fy * (3.0f - 2.0f * fy);
-  __global const float* row = lattice + iy * lattice_width + ix;
-  return mix(mix(row[0], row[1], fx), mix(row[lattice_width], row[lattice_width + 1], fx), fy);
-}
-
-/* A height field in [0,1] with mean 1/2: fine tooth (about 2 px) over a coarser grain (about 9 px),
- * stretched a little along x as laid paper is; `fine` and `coarse` are the octaves' lattices (paper_lattice:
- * octave 1 at scale 2 over x * 0.8, octave 2 at scale 9 over x * 0.7). */
-__kernel void paper_height(int width, int height, __global const float* fine, int fine_width,
-                           __global const float* coarse, int coarse_width, __global float* paper) {
-  const int x = get_global_id(0);
-  const int y = get_global_id(1);
-  if (x >= width || y >= height) return;
-  const float f = value_noise(fine, fine_width, (float)x * 0.8f, (float)y, 2.0f);
-  const float c = value_noise(coarse, coarse_width, (float)x * 0.7f, (float)y, 9.0f);
-  paper[y * width + x] = 0.6f * f + 0.4f * c;
-}
+/* Layered rendering over the paper (pastel paper §5). */
 
 /* L_0 = paper colour times its texture; then, bottom to top,
  *   media: L_i = D_i C_i + (1 - D_i)^2 L_{i-1}      alpha: L_i = D_i C_i + (1 - D_i) L_{i-1}
- * Pigment catches on the paper's peaks: D is scaled by 1 + grain (2h - 1).
- * -D CHARCOAL (one layer): charcoal is opaque and near black, so tone comes from coverage. The layer's tone
+ * Pigment catches on the paper's peaks: D is scaled by 1 + grain (2h - 1). `mode` is one of the COMPOSITE_*
+ * below; a branch the same for every work-item, where a program per mode cost a compilation each.
+ * COMPOSITE_CHARCOAL (one layer): charcoal is opaque and near black, so tone comes from coverage. The layer's tone
  * asks for the coverage that gives it over bare paper, and the paper's height decides where it lands: on
  * every peak above 1 - coverage (heights stretched to about uniform), softened over `grain`, so the lights
  * show the paper's tooth and the darks fill it. */
-__kernel void composite_layers(__global const float4* filtered, __global const float* paper, int count,
-                               float4 paper_color, float paper_texture, float grain, __global float4* out) {
-  const int i = get_global_id(0);
-  if (i >= count) return;
-  const float h = paper[i];
-  float3 result = paper_color.xyz * (1.0f - paper_texture * (1.0f - h));
-#ifdef CHARCOAL
+#define COMPOSITE_MEDIA 0
+#define COMPOSITE_ALPHA 1
+#define COMPOSITE_CHARCOAL 2
+
+inline float3 charcoal_over(float3 bare_paper, float4 layer, float grain, float h) {
   const float3 luma_weights = (float3)(0.299f, 0.587f, 0.114f);
   const float3 black = (float3)(0.06f, 0.06f, 0.07f);
-  const float4 layer = filtered[i];
-  const float bare = dot(result, luma_weights);
+  const float bare = dot(bare_paper, luma_weights);
   const float density = clamp(layer.w, 0.0f, 1.0f);
   const float tone = density * dot(layer.xyz, luma_weights) + (1.0f - density) * bare;
   const float need = clamp((bare - tone) / (bare - dot(black, luma_weights)), 0.0f, 1.0f);
   /* Artists leave the lights to the paper: coverage grows slower than the tone asks at first. */
   const float pressed = need * sqrt(need);
   const float covered = clamp(pressed + grain * 8.0f * pressed * (1.0f - pressed) * (h - 0.5f), 0.0f, 1.0f);
-  result = mix(result, black, covered);
-#else
-  for (int l = 0; l < LAYERS; ++l) {
-    const float4 layer = filtered[l * count + i];
-    const float d = clamp(layer.w * (1.0f + grain * (2.0f * h - 1.0f)), 0.0f, 1.0f);
-#ifdef ALPHA_BLEND
-    result = d * layer.xyz + (1.0f - d) * result;
-#else
-    result = d * layer.xyz + (1.0f - d) * (1.0f - d) * result;
-#endif
+  return mix(bare_paper, black, covered);
+}
+
+__kernel void composite_layers(__global const float4* filtered, __global const float* paper, int count,
+                               float4 paper_color, float paper_texture, float grain, int mode,
+                               __global float4* out) {
+  const int i = get_global_id(0);
+  if (i >= count) return;
+  const float h = paper[i];
+  float3 result = paper_color.xyz * (1.0f - paper_texture * (1.0f - h));
+  if (mode == COMPOSITE_CHARCOAL) {
+    result = charcoal_over(result, filtered[i], grain, h);
+  } else {
+    for (int l = 0; l < LAYERS; ++l) {
+      const float4 layer = filtered[l * count + i];
+      const float d = clamp(layer.w * (1.0f + grain * (2.0f * h - 1.0f)), 0.0f, 1.0f);
+      const float keep = mode == COMPOSITE_ALPHA ? 1.0f - d : (1.0f - d) * (1.0f - d);
+      result = d * layer.xyz + keep * result;
+    }
   }
-#endif
   out[i] = (float4)(clamp(result, 0.0f, 1.0f), 1.0f);
 }

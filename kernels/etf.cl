@@ -1,9 +1,40 @@
-/* Edge tangent flow (Kang, Lee & Chui 2007).
+/* Edge tangent flow (Kang, Lee & Chui 2007), from the Sobel gradient and its maximum.
  *
  * The iteration works on padded planes (x, y of the tangent and e, below): `pad` zero tangents on every side
  * and each row rounded up to whole float8, so a work-item takes 8 neighbouring pixels of a row and every tap
  * is one unaligned vector load with no bounds test. A zero tangent adds nothing to the sum, exactly as a tap
  * outside the image that is skipped. */
+
+/* Sobel with replicated borders: the gradient (gx, gy) and its magnitude. */
+__kernel void sobel(__global const float* luma, int width, int height, __global float2* gradient,
+                    __global float* magnitude) {
+  const int x = get_global_id(0);
+  const int y = get_global_id(1);
+  if (x >= width || y >= height) return;
+  const int xm = max(x - 1, 0), xp = min(x + 1, width - 1);
+  const int ym = max(y - 1, 0), yp = min(y + 1, height - 1);
+#define L(xx, yy) luma[(yy) * width + (xx)]
+  const float gx = (L(xp, ym) + 2.0f * L(xp, y) + L(xp, yp)) - (L(xm, ym) + 2.0f * L(xm, y) + L(xm, yp));
+  const float gy = (L(xm, yp) + 2.0f * L(x, yp) + L(xp, yp)) - (L(xm, ym) + 2.0f * L(x, ym) + L(xp, ym));
+#undef L
+  gradient[y * width + x] = (float2)(gx, gy);
+  magnitude[y * width + x] = sqrt(gx * gx + gy * gy);
+}
+
+/* The maximum in two deterministic steps: per row, then over the rows (one work-item), stored after them. */
+__kernel void row_maximum(__global const float* values, int width, int height, __global float* row_max) {
+  const int y = get_global_id(0);
+  if (y >= height) return;
+  float m = 0.0f;
+  for (int x = 0; x < width; ++x) m = fmax(m, values[y * width + x]);
+  row_max[y] = m;
+}
+
+__kernel void maximum_of(__global float* values, int count) {
+  float m = 0.0f;
+  for (int i = 0; i < count; ++i) m = fmax(m, values[i]);
+  values[count] = m;
+}
 
 /* The padded planes from the gradient: t0, the gradient turned 90 degrees and normalized (also written to
  * `etf`, the result when there are no iterations); ĝ, the magnitude over its maximum (written back to

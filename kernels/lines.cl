@@ -1,6 +1,6 @@
 /* Coherent lines: the flow-based difference of Gaussians of Kang, Lee & Chui (Coherent line drawing, NPAR
  * 2007) along the edge tangent flow `etf` (unit tangents, float2 per pixel). Step 1 is dog_across; step 2,
- * the smoothing along the flow curve, is the line integral convolution of pencil.cl over that response (a
+ * the smoothing along the flow curve, is the line integral convolution of lic.cl over that response (a
  * box along the curve of the variance of Kang's Gaussian G_σm); step 3, the soft threshold, is in
  * lines_composite. */
 
@@ -38,19 +38,15 @@ inline float line_darkness(float response, float sharpness) {
 }
 
 /* The lines laid over a picture: where they are dark, the picture takes the line's colour (its own times
- * `shade`; -D BLACK_LINES: near black), by `strength` times the darkness, more on the paper's peaks, so a line
+ * `shade`; with `black`, near black), by `strength` times the darkness, more on the paper's peaks, so a line
  * breaks a little where the paper dips, as a stick's does. */
 __kernel void lines_composite(__global const float4* picture, __global const float* response,
                               __global const float* paper, int count, float sharpness, float strength, float shade,
-                              float grain, __global float4* out) {
+                              float grain, int black, __global float4* out) {
   const int i = get_global_id(0);
   if (i >= count) return;
   const float3 color = picture[i].xyz;
-#ifdef BLACK_LINES
-  const float3 ink = (float3)(0.06f, 0.06f, 0.07f);
-#else
-  const float3 ink = color * shade;
-#endif
+  const float3 ink = black ? (float3)(0.06f, 0.06f, 0.07f) : color * shade;
   const float darkness = line_darkness(response[i], sharpness);
   const float alpha = clamp(strength * darkness * (1.0f + grain * (2.0f * paper[i] - 1.0f)), 0.0f, 1.0f);
   out[i] = (float4)(mix(color, ink, alpha), 1.0f);
@@ -58,15 +54,13 @@ __kernel void lines_composite(__global const float4* picture, __global const flo
 
 /* Pencil outlines drawn from the lines: darkness times `strength`, times the pressure of a hand that presses
  * harder and lighter along a stroke (the paper's height: full above 0.6, none below 0.2), so a line thins
- * and breaks a little as graphite does. -D WITH_REGIONS keeps the larger of that and the region outlines. */
+ * and breaks a little as graphite does. `with_regions` keeps the larger of that and the region outlines. */
 __kernel void line_outlines(__global const float* response, __global const float* paper,
-                            __global const float* region_outlines, int count, float sharpness, float strength,
-                            __global float* outline) {
+                            __global const float* region_outlines, int with_regions, int count, float sharpness,
+                            float strength, __global float* outline) {
   const int i = get_global_id(0);
   if (i >= count) return;
   float value = strength * line_darkness(response[i], sharpness) * smoothstep(0.2f, 0.6f, paper[i]);
-#ifdef WITH_REGIONS
-  value = fmax(value, region_outlines[i]);
-#endif
+  if (with_regions) value = fmax(value, region_outlines[i]);
   outline[i] = value;
 }

@@ -3,36 +3,32 @@
  * Darts are binned in cells of `cell` pixels, at least the largest reach (darts.cl). */
 
 /* Stochastic colour coordination (eqs. 2-3): with probability `strength`, one γ per dart turns every channel
- * c_k with γ <= c_k into 1 (lighter; E = 2c - c²), or with -D DARKER every channel with γ >= c_k into 0
+ * c_k with γ <= c_k into 1 (lighter; E = 2c - c²), or with `darker` every channel with γ >= c_k into 0
  * (E = c²). The dart then goes to a layer by the saturation of its final colour: LAYERS equal bands of
- * saturation, the most saturated band on top unless -D SATURATED_BELOW. colour[k] = (r, g, b, layer).
- * -D MONOCHROME samples the luminance instead of the colour (charcoal). */
+ * saturation, the most saturated band on top unless `saturated_below`. colour[k] = (r, g, b, layer).
+ * `monochrome` samples the luminance instead of the colour (charcoal). The three choices are arguments, not
+ * defines: they cost nothing per dart, and a program per combination cost a compilation each. */
 __kernel void coordinate_colors(__global const uint* dart_ids, __global const float4* shape, uint count,
                                 __global const float4* rgb, int width, uint seed, float strength,
-                                __global float4* color) {
+                                int monochrome, int darker, int saturated_below, __global float4* color) {
   const uint k = get_global_id(0);
   if (k >= count) return;
   const uint id = dart_ids[k];
   const float2 p = shape[k].xy;
   float3 c = rgb[(int)p.y * width + (int)p.x].xyz;
-#ifdef MONOCHROME
-  c = (float3)(0.299f * c.x + 0.587f * c.y + 0.114f * c.z);
-#endif
+  if (monochrome) c = (float3)(0.299f * c.x + 0.587f * c.y + 0.114f * c.z);
   if (pastel_uniform(seed, PASTEL_STREAM_DART_COORDINATE, id) < strength) {
     const float gamma = pastel_uniform(seed, PASTEL_STREAM_DART_GAMMA, id);
-#ifdef DARKER
-    c = select(c, (float3)(0.0f), (int3)(gamma >= c.x, gamma >= c.y, gamma >= c.z) * -1);
-#else
-    c = select(c, (float3)(1.0f), (int3)(gamma <= c.x, gamma <= c.y, gamma <= c.z) * -1);
-#endif
+    if (darker)
+      c = select(c, (float3)(0.0f), (int3)(gamma >= c.x, gamma >= c.y, gamma >= c.z) * -1);
+    else
+      c = select(c, (float3)(1.0f), (int3)(gamma <= c.x, gamma <= c.y, gamma <= c.z) * -1);
   }
   const float hi = fmax(c.x, fmax(c.y, c.z));
   const float lo = fmin(c.x, fmin(c.y, c.z));
   const float saturation = hi > 0.0f ? (hi - lo) / hi : 0.0f;
   int layer = min((int)(saturation * (float)LAYERS), LAYERS - 1);
-#ifdef SATURATED_BELOW
-  layer = LAYERS - 1 - layer;
-#endif
+  if (saturated_below) layer = LAYERS - 1 - layer;
   color[k] = (float4)(c, (float)layer);
 }
 

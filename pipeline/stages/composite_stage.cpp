@@ -26,7 +26,7 @@ std::vector<BufferSpec> PaperStage::specs(const Blackboard&) const {
 }
 
 void PaperStage::run(StageContext& context) {
-  auto lattice = context.kernel("composite.cl", "paper_lattice", "-DLAYERS=1");
+  auto lattice = context.kernel("paper.cl", "paper_lattice");
   const std::pair<TableBufferKey, ImageSize> octaves[2] = {{scratch::kPaperFineLattice, fine_lattice(size_)},
                                                            {scratch::kPaperCoarseLattice, coarse_lattice(size_)}};
   for (cl_uint octave = 1; octave <= 2; ++octave) {
@@ -34,7 +34,7 @@ void PaperStage::run(StageContext& context) {
     lattice.set_args(seed_, octave, points.width, points.height, context.buffer(name));
     context.launch(lattice, static_cast<std::size_t>(points.width), static_cast<std::size_t>(points.height), 64, 1);
   }
-  auto kernel = context.kernel("composite.cl", "paper_height", "-DLAYERS=1");
+  auto kernel = context.kernel("paper.cl", "paper_height");
   kernel.set_args(size_.width, size_.height, context.buffer(scratch::kPaperFineLattice), octaves[0].second.width,
                   context.buffer(scratch::kPaperCoarseLattice), octaves[1].second.width,
                   context.buffer(buffers::kPaper));
@@ -49,13 +49,12 @@ ParameterList CompositeStage::parameters() const {
 }
 
 void CompositeStage::run(StageContext& context) {
-  std::string defines = "-DLAYERS=" + std::to_string(layers_);
-  if (options_.mode == Compositing::Alpha) defines += " -DALPHA_BLEND";
-  if (options_.charcoal) defines += " -DCHARCOAL";
-  auto kernel = context.kernel("composite.cl", "composite_layers", defines);
+  // As composite.cl numbers them.
+  const int mode = options_.charcoal ? 2 : options_.mode == Compositing::Alpha ? 1 : 0;
+  auto kernel = context.kernel("composite.cl", "composite_layers", "-DLAYERS=" + std::to_string(layers_));
   const auto& c = options_.paper_color;
   kernel.set_args(context.buffer(source_), context.buffer(buffers::kPaper), static_cast<int>(size_.pixels()),
-                  compute::float4_(c[0], c[1], c[2], 1.0f), options_.paper_texture, options_.grain,
+                  compute::float4_(c[0], c[1], c[2], 1.0f), options_.paper_texture, options_.grain, mode,
                   context.buffer(target_));
   context.launch(kernel, size_.pixels());
 }

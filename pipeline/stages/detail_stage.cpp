@@ -41,11 +41,11 @@ void DetailMaskStage::run(StageContext& context) {
 std::vector<BufferSpec> DetailCompositeStage::specs(const Blackboard&) const { return {target_.spec(size_)}; }
 
 void DetailCompositeStage::run(StageContext& context) {
-  auto kernel = context.kernel("detail.cl", "detail_composite", options_.monochrome ? "-DMONOCHROME" : "");
+  auto kernel = context.kernel("detail.cl", "detail_composite");
   const int count = static_cast<int>(size_.pixels());
   kernel.set_args(context.buffer(source_), context.buffer(buffers::kRgb), context.buffer(buffers::kDetailMask),
                   context.buffer(buffers::kDetailStreaks), context.buffer(buffers::kPaper), count, options_.seed_share,
-                  detail_spread(options_), grain_, context.buffer(target_));
+                  detail_spread(options_), grain_, static_cast<int>(options_.monochrome), context.buffer(target_));
   context.launch(kernel, static_cast<std::size_t>(count), 0, 64);
 }
 

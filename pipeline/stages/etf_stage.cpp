@@ -57,13 +57,13 @@ void EtfStage::run(StageContext& context) {
   gaussian_blur(context, context.buffer(buffers::kLuma), context.buffer(scratch::kEtfScratch), blurred, size_,
                 options_.blur_sigma, "float");
 
-  auto sobel = context.kernel("gradient.cl", "sobel");
+  auto sobel = context.kernel("etf.cl", "sobel");
   sobel.set_args(blurred, size_.width, size_.height, context.buffer(buffers::kGradient), magnitude);
   context.launch(sobel, w, h);
-  auto rows = context.kernel("gradient.cl", "row_maximum");
+  auto rows = context.kernel("etf.cl", "row_maximum");
   rows.set_args(magnitude, size_.width, size_.height, row_max);
   context.launch(rows, h);
-  auto overall = context.kernel("gradient.cl", "maximum_of");
+  auto overall = context.kernel("etf.cl", "maximum_of");
   overall.set_args(row_max, size_.height);
   context.launch(overall, 1, 0, 1);
 

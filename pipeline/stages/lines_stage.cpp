@@ -50,10 +50,11 @@ void LinesStage::run(StageContext& context) {
 std::vector<BufferSpec> LinesCompositeStage::specs(const Blackboard&) const { return {target_.spec(size_)}; }
 
 void LinesCompositeStage::run(StageContext& context) {
-  auto kernel = context.kernel("lines.cl", "lines_composite", options_.black ? "-DBLACK_LINES" : "");
+  auto kernel = context.kernel("lines.cl", "lines_composite");
   const int count = static_cast<int>(size_.pixels());
   kernel.set_args(context.buffer(source_), context.buffer(buffers::kLinesAlong), context.buffer(buffers::kPaper), count,
-                  options_.sharpness, options_.strength, options_.shade, grain_, context.buffer(target_));
+                  options_.sharpness, options_.strength, options_.shade, grain_, static_cast<int>(options_.black),
+                  context.buffer(target_));
   context.launch(kernel, static_cast<std::size_t>(count), 0, 64);
 }
 
@@ -82,13 +83,13 @@ LineOutlinesStage::LineOutlinesStage(ImageSize size, LineOptions options, float 
 std::vector<BufferSpec> LineOutlinesStage::specs(const Blackboard&) const { return {buffers::kOutlines.spec(size_)}; }
 
 void LineOutlinesStage::run(StageContext& context) {
-  auto kernel = context.kernel("lines.cl", "line_outlines", with_regions_ ? "-DWITH_REGIONS" : "");
+  auto kernel = context.kernel("lines.cl", "line_outlines");
   const int count = static_cast<int>(size_.pixels());
   auto& paper = context.buffer(buffers::kPaper);
   // Without regions the kernel never reads them: the paper stands in as a valid buffer.
   kernel.set_args(context.buffer(buffers::kLinesAlong), paper,
-                  with_regions_ ? context.buffer(buffers::kRegionOutlines) : paper, count, options_.sharpness,
-                  strength_, context.buffer(buffers::kOutlines));
+                  with_regions_ ? context.buffer(buffers::kRegionOutlines) : paper, static_cast<int>(with_regions_),
+                  count, options_.sharpness, strength_, context.buffer(buffers::kOutlines));
   context.launch(kernel, static_cast<std::size_t>(count), 0, 64);
 }
 

@@ -49,14 +49,11 @@ ParameterList ColorCoordinationStage::parameters() const {
 
 void ColorCoordinationStage::run(StageContext& context) {
   const auto count = static_cast<cl_uint>(context.get(board::kDartCount));
-  std::string defines = "-DLAYERS=" + std::to_string(layers_);
-  if (options_.darker) defines += " -DDARKER";
-  if (!options_.saturated_on_top) defines += " -DSATURATED_BELOW";
-  if (options_.monochrome) defines += " -DMONOCHROME";
-  auto kernel = context.kernel("noise.cl", "coordinate_colors", defines);
+  auto kernel = context.kernel("noise.cl", "coordinate_colors", "-DLAYERS=" + std::to_string(layers_));
   kernel.set_args(context.buffer(buffers::kDartIds), context.buffer(buffers::kDartShape), count,
                   context.buffer(buffers::kRgb), size_.width, seed_, options_.strength,
-                  context.buffer(buffers::kDartColor));
+                  static_cast<int>(options_.monochrome), static_cast<int>(options_.darker),
+                  static_cast<int>(!options_.saturated_on_top), context.buffer(buffers::kDartColor));
   context.launch(kernel, count);
 }
 

@@ -22,11 +22,11 @@ ParameterList PencilNoiseStage::parameters() const {
 }
 
 void PencilNoiseStage::run(StageContext& context) {
-  auto kernel = context.kernel("pencil.cl", "pencil_noise",
-                               options_.rule == NoiseRule::Region ? "-DRULE_REGION" : "-DRULE_CLASSIC");
+  auto kernel = context.kernel("pencil.cl", "pencil_noise");
   kernel.set_args(context.buffer(tone_), context.buffer(buffers::kLabels), context.buffer(buffers::kRegionColor),
                   static_cast<int>(size_.pixels()), seed_, options_.lambda1, options_.lambda2, options_.max1,
-                  options_.max2, options_.min1, options_.min2, context.buffer(output_));
+                  options_.max2, options_.min1, options_.min2, static_cast<int>(options_.rule == NoiseRule::Classic),
+                  context.buffer(output_));
   context.launch(kernel, size_.pixels());
 }
 
@@ -46,8 +46,8 @@ ParameterList LicStage::parameters() const {
 }
 
 void LicStage::run(StageContext& context) {
-  auto kernel = context.kernel("pencil.cl", "line_integral_convolution",
-                               options_.sharp_boundaries ? "-DSHARP_BOUNDARIES" : "");
+  auto kernel =
+      context.kernel("lic.cl", "line_integral_convolution", options_.sharp_boundaries ? "-DSHARP_BOUNDARIES" : "");
   kernel.set_args(context.buffer(noise_), context.buffer(field_), context.buffer(buffers::kLabels), size_.width,
                   size_.height, options_.steps, options_.step, context.buffer(output_));
   context.launch(kernel, static_cast<std::size_t>(size_.width + 7) / 8, static_cast<std::size_t>(size_.height));
@@ -79,7 +79,7 @@ void PencilToneStage::run(StageContext& context) {
   // The box of the reduction has variance (factor^2 - 1) / 12 in full-size pixels; the small blur adds the rest.
   const float box_variance = static_cast<float>(factor * factor - 1) / 12.0f;
   const float small_sigma = std::sqrt(std::max(options_.sigma * options_.sigma - box_variance, 0.0f)) / static_cast<float>(factor);
-  auto reduce = context.kernel("gradient.cl", "reduce_box", "-DPIXEL=float");
+  auto reduce = context.kernel("blur.cl", "reduce_box", "-DPIXEL=float");
   auto& between = context.buffer(scratch::kToneScratch);
   for (const auto& [source, target] :
        {std::pair<ImageBufferKey, ImageBufferKey>{buffers::kLic, scratch::kToneLicBlurred},

@@ -12,7 +12,7 @@ std::vector<BufferSpec> ReduceStage::specs(const Blackboard&) const { return {ou
 
 void ReduceStage::run(StageContext& context) {
   const ImageSize small = small_size();
-  auto kernel = context.kernel("gradient.cl", "reduce_box", "-DPIXEL=float4");
+  auto kernel = context.kernel("blur.cl", "reduce_box", "-DPIXEL=float4");
   kernel.set_args(context.buffer(input_), size_.width, size_.height, factor_, small.width, small.height,
                   context.buffer(output_));
   context.launch(kernel, static_cast<std::size_t>(small.width), static_cast<std::size_t>(small.height), 16, 4);

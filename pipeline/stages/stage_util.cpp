@@ -48,7 +48,7 @@ void gaussian_blur(StageContext& context, compute::buffer& source, compute::buff
   const auto weight_buffer = context.table(weights.data(), weights.size() * sizeof(float));
   const int radius = gaussian_radius(sigma);
   const std::string options = "-DPIXEL=" + pixel_type;
-  auto pass = context.kernel("gradient.cl", "blur_pass", options);
+  auto pass = context.kernel("blur.cl", "blur_pass", options);
   pass.set_args(source, scratch, size.width, size.height, weight_buffer, radius, 0);
   context.launch(pass, static_cast<std::size_t>(size.width), static_cast<std::size_t>(size.height), 64, 1);
   // Arguments are captured at enqueue, so the same kernel object serves the second pass.

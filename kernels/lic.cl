@@ -1,0 +1,130 @@
+/* Line integral convolution over a direction field, 8 pixels of a row per work-item. */
+
+/* The four pixels around each of 8 points (centres at integer coordinates, clamped at the border) and the
+ * points' weights. */
+typedef struct {
+  int8 i00, i10, i01, i11;
+  float8 fx, fy;
+} bilinear_cells;
+
+inline bilinear_cells cells_at(int width, int height, float8 px, float8 py) {
+  const float8 qx = clamp(px, 0.0f, (float)(width - 1));
+  const float8 qy = clamp(py, 0.0f, (float)(height - 1));
+  const int8 x0 = min(convert_int8(qx), max(width - 2, 0));
+  const int8 y0 = min(convert_int8(qy), max(height - 2, 0));
+  const int8 x1 = min(x0 + 1, width - 1);
+  const int8 y1 = min(y0 + 1, height - 1);
+  bilinear_cells c;
+  c.i00 = y0 * width + x0;
+  c.i10 = y0 * width + x1;
+  c.i01 = y1 * width + x0;
+  c.i11 = y1 * width + x1;
+  c.fx = qx - convert_float8(x0);
+  c.fy = qy - convert_float8(y0);
+  return c;
+}
+
+/* One value per lane from lane-chosen places: the only part of a strip's step that is not a vector
+ * instruction. */
+inline float8 gather(__global const float* values, int8 index) {
+  return (float8)(values[index.s0], values[index.s1], values[index.s2], values[index.s3], values[index.s4],
+                  values[index.s5], values[index.s6], values[index.s7]);
+}
+
+inline int8 gather_labels(__global const uint* labels, int8 index) {
+  return (int8)(labels[index.s0], labels[index.s1], labels[index.s2], labels[index.s3], labels[index.s4],
+                labels[index.s5], labels[index.s6], labels[index.s7]);
+}
+
+inline float8 sample_scalar(__global const float* image, bilinear_cells c) {
+  return mix(mix(gather(image, c.i00), gather(image, c.i10), c.fx),
+             mix(gather(image, c.i01), gather(image, c.i11), c.fx), c.fy);
+}
+
+/* The corner's direction (x at 2 i and y at 2 i + 1 of the interleaved field) with its sign turned to agree
+ * with `previous`: a direction and its negation are the same stroke, and averaging them raw would cancel. */
+inline void aligned_corner(__global const float* field, int8 index, float8 previous_x, float8 previous_y,
+                           float8* x, float8* y) {
+  const float8 cx = gather(field, 2 * index), cy = gather(field, 2 * index + 1);
+  const int8 flip = cx * previous_x + cy * previous_y < 0.0f;
+  *x = select(cx, -cx, flip);
+  *y = select(cy, -cy, flip);
+}
+
+/* The unit direction field at the cells' points, bilinear over sign-aligned corners; zero where it vanishes. */
+inline void sample_direction(__global const float* field, bilinear_cells c, float8* vx, float8* vy) {
+  float8 ax, ay, bx, by, dx, dy, ex, ey;
+  aligned_corner(field, c.i00, *vx, *vy, &ax, &ay);
+  aligned_corner(field, c.i10, *vx, *vy, &bx, &by);
+  aligned_corner(field, c.i01, *vx, *vy, &dx, &dy);
+  aligned_corner(field, c.i11, *vx, *vy, &ex, &ey);
+  const float8 x = mix(mix(ax, bx, c.fx), mix(dx, ex, c.fx), c.fy);
+  const float8 y = mix(mix(ay, by, c.fx), mix(dy, ey, c.fx), c.fy);
+  const float8 len = sqrt(x * x + y * y);
+  const int8 vanishes = len <= 1e-6f;
+  *vx = select(x / len, (float8)(0.0f), vanishes);
+  *vy = select(y / len, (float8)(0.0f), vanishes);
+}
+
+/* Line integral convolution (Cabral & Leedom): the box average of the noise over the streamline through
+ * the pixel, traced `steps` steps of `step` pixels each way. The streamline stops at the image border, where
+ * the field vanishes, and (-D SHARP_BOUNDARIES) where it would leave its region; noise is sampled
+ * bilinearly, with sharp boundaries from the region's own corners only. A work-item traces the
+ * streamlines of 8 pixels of a row in lockstep as float8 lanes, each lane stopping on its own, so the
+ * tracing is vector arithmetic (PoCL runs a work-item's loop as scalar code). */
+__kernel void line_integral_convolution(__global const float* noise, __global const float* field,
+                                        __global const uint* labels, int width, int height, int steps, float step,
+                                        __global float* lic) {
+  const int x = 8 * (int)get_global_id(0);
+  const int y = get_global_id(1);
+  if (x >= width || y >= height) return;
+  /* Lanes past the row's end repeat its last pixel and are not written. */
+  const int8 column = min(x + (int8)(0, 1, 2, 3, 4, 5, 6, 7), width - 1);
+  const int8 own = y * width + column;
+  const float8 start_x = convert_float8(column);
+  const float8 start_y = (float8)((float)y);
+  float8 sum = gather(noise, own);
+  float8 count = (float8)(1.0f);
+#ifdef SHARP_BOUNDARIES
+  const int8 own_label = gather_labels(labels, own);
+#endif
+  for (int direction = -1; direction <= 1; direction += 2) {
+    float8 px = start_x, py = start_y;
+    float8 vx = (float)direction * gather(field, 2 * own);
+    float8 vy = (float)direction * gather(field, 2 * own + 1);
+    int8 active = (int8)(-1);
+    for (int k = 0; k < steps; ++k) {
+      active &= vx * vx + vy * vy >= 0.25f;
+      px += step * vx;
+      py += step * vy;
+      active &= px >= -0.5f && py >= -0.5f && px <= (float)width - 0.5f && py <= (float)height - 0.5f;
+      if (!any(active)) break;
+      const bilinear_cells cells = cells_at(width, height, px, py);
+#ifdef SHARP_BOUNDARIES
+      /* The region's indicator, bilinear over the cell's corners: the streamline stops where it falls under
+       * one half, on the marching-squares contour of the label map (diagonal across a step) rather than its
+       * pixel staircase. The noise is the bilinear sample over the corners inside the region only, so
+       * nothing from across the boundary mixes in. */
+      const float8 w00 = select((float8)(0.0f), (1.0f - cells.fx) * (1.0f - cells.fy), gather_labels(labels, cells.i00) == own_label);
+      const float8 w10 = select((float8)(0.0f), cells.fx * (1.0f - cells.fy), gather_labels(labels, cells.i10) == own_label);
+      const float8 w01 = select((float8)(0.0f), (1.0f - cells.fx) * cells.fy, gather_labels(labels, cells.i01) == own_label);
+      const float8 w11 = select((float8)(0.0f), cells.fx * cells.fy, gather_labels(labels, cells.i11) == own_label);
+      const float8 inside = w00 + w10 + w01 + w11;
+      active &= inside >= 0.5f;
+      const float8 value = (w00 * gather(noise, cells.i00) + w10 * gather(noise, cells.i10) + w01 * gather(noise, cells.i01) +
+                            w11 * gather(noise, cells.i11)) / fmax(inside, 1e-6f);
+#else
+      const float8 value = sample_scalar(noise, cells);
+#endif
+      sum += select((float8)(0.0f), value, active);
+      count += select((float8)(0.0f), (float8)(1.0f), active);
+      float8 nx = vx, ny = vy;
+      sample_direction(field, cells, &nx, &ny);
+      vx = select(vx, nx, active);
+      vy = select(vy, ny, active);
+    }
+  }
+  float out[8];
+  vstore8(sum / count, 0, out);
+  for (int lane = 0; lane < min(8, width - x); ++lane) lic[y * width + x + lane] = out[lane];
+}
