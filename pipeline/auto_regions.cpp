@@ -6,6 +6,7 @@
 #include <cstring>
 
 #include "host/error.hpp"
+#include "pipeline/dart_set.hpp"
 #include "pipeline/region_merge.hpp"
 #include "pipeline/stages/etf_stage.hpp"
 #include "pipeline/stages/load_stage.hpp"
@@ -280,6 +281,7 @@ AutoRegions analyse_regions(const Placement& placement, std::shared_ptr<const Ra
 }
 
 AutoRegions use_automatic_strokes(const Placement& placement, std::shared_ptr<const RawImage> image, StyleOptions& options) {
+  start_dart_sequence(kDartTile, options.seed);
   AutoRegionOptions auto_options;
   auto_options.paper_color = options.composite.paper_color;
   auto analysis = analyse_regions(placement, std::move(image), auto_options);

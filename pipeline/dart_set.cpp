@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <future>
 #include <map>
 #include <mutex>
 #include <numeric>
@@ -215,6 +216,32 @@ std::vector<Point> cached_poisson_sequence(int count, int tile, std::uint32_t se
   return sequence;
 }
 
+namespace {
+int longest_count(int tile) {
+  return static_cast<int>(std::ceil(kMaxDartsPerPixel * static_cast<float>(tile) * static_cast<float>(tile)));
+}
+
+// Every count takes a prefix of one sequence per (tile, seed), as long as any stroke asks for: built once
+// and kept on disk, where a sequence per count was built in each process that met a new count (the
+// automatic strokes choose one per photo: 0.35 s of a 0.7 s render).
+std::shared_future<std::vector<Point>> longest_sequence(int tile, std::uint32_t seed) {
+  static std::mutex mutex;
+  static std::map<std::pair<int, std::uint32_t>, std::shared_future<std::vector<Point>>> sequences;
+  std::lock_guard<std::mutex> lock(mutex);
+  auto found = sequences.find({tile, seed});
+  if (found == sequences.end()) {
+    auto building = std::async(std::launch::async, [tile, seed] {
+      static const BinaryCache disk;
+      return cached_poisson_sequence(longest_count(tile), tile, seed, disk);
+    });
+    found = sequences.emplace(std::make_pair(tile, seed), building.share()).first;
+  }
+  return found->second;
+}
+}  // namespace
+
+void start_dart_sequence(int tile, std::uint32_t seed) { longest_sequence(tile, seed); }
+
 const DartSet& dart_set(int count, int tile, int cell, std::uint32_t seed) {
   static std::mutex mutex;
   static std::map<std::tuple<int, int, int, std::uint32_t>, DartSet> cache;
@@ -222,20 +249,10 @@ const DartSet& dart_set(int count, int tile, int cell, std::uint32_t seed) {
   const auto key = std::make_tuple(count, tile, cell, seed);
   if (auto found = cache.find(key); found != cache.end()) return found->second;
 
-  // Every count takes a prefix of one sequence per (tile, seed), as long as any stroke asks for: built once
-  // and kept on disk, where a sequence per count was built in each process that met a new count (the
-  // automatic strokes choose one per photo: 0.35 s of a 0.7 s render).
-  static const BinaryCache disk;
-  static std::map<std::pair<int, std::uint32_t>, std::vector<Point>> longest_sequences;
-  const int longest =
-      static_cast<int>(std::ceil(kMaxDartsPerPixel * static_cast<float>(tile) * static_cast<float>(tile)));
-  if (count < 1 || count > longest) throw std::logic_error("dart_set: more darts than the longest sequence holds");
-  auto full = longest_sequences.find({tile, seed});
-  if (full == longest_sequences.end()) {
-    full =
-        longest_sequences.emplace(std::make_pair(tile, seed), cached_poisson_sequence(longest, tile, seed, disk)).first;
-  }
-  const std::vector<Point> sequence(full->second.begin(), full->second.begin() + count);
+  if (count < 1 || count > longest_count(tile))
+    throw std::logic_error("dart_set: more darts than the longest sequence holds");
+  const std::vector<Point>& full = longest_sequence(tile, seed).get();
+  const std::vector<Point> sequence(full.begin(), full.begin() + count);
   const int side = tile / cell;
   const auto cell_of = [&](const Point& p) {
     const int cx = std::min(side - 1, static_cast<int>(p[0]) / cell);

@@ -32,4 +32,9 @@ struct DartSet {
 // a render asks once, a batch shares it.
 const DartSet& dart_set(int count, int tile, int cell, std::uint32_t seed);
 
+// Starts reading or building that sequence on a thread of its own, unless the process has it or is at it;
+// dart_set waits for it. Renders call it first: where the cache is cold, the second of host work then
+// overlaps the kernels' compilation, which PoCL does on one core.
+void start_dart_sequence(int tile, std::uint32_t seed);
+
 }  // namespace pastel

@@ -5,6 +5,7 @@
 
 #include "host/error.hpp"
 #include "pipeline/buffer_keys.hpp"
+#include "pipeline/dart_set.hpp"
 #include "pipeline/stages/darts_stage.hpp"
 #include "pipeline/stages/directions_stage.hpp"
 #include "pipeline/stages/lines_stage.hpp"
@@ -374,6 +375,7 @@ Rendering render(const Placement& placement, Style style, std::shared_ptr<const 
                  Executor* executor) {
   validate(*image);
   validate(options, image->size);
+  if (style == Style::Pastel || style == Style::Charcoal) start_dart_sequence(kDartTile, options.seed);
   Graph graph;
   build_graph(graph, style, image, options);
   Executor local(placement);
