@@ -3,60 +3,69 @@
  *
  * palette[c] = sRGB of pencil c. A candidate is (region, first, second, transparency); its gamut has the
  * paper (white, as the paper assumes) and the two pencils as primaries and their KM overlap (unit thickness
- * each) as the fourth. Pixels map onto the gamut as they are (their XYZ projected along Y x S), or with -D FIT_GAMUT
- * after the sRGB cube's luminance and separation ranges are moved linearly into the gamut's. */
-
-inline pastel_ranges source_ranges(pastel_duotone g) {
-#ifdef FIT_GAMUT
-  return pastel_display_ranges(g);
-#else
-  return pastel_gamut_ranges(g);
-#endif
-}
+ * each) as the fourth. Pixels map onto the gamut as they are (their XYZ projected along Y x S), or, where the
+ * host fits the gamut, after the sRGB cube's luminance and separation ranges are moved linearly into the
+ * gamut's: the mapping's source and target ranges come with the gamut. */
 
 inline pastel_vec3 xyz_of(float4 srgb) { return pastel_srgb_to_xyz(pastel_vec3_make(srgb.x, srgb.y, srgb.z)); }
 inline pastel_vec3 rgb_of(float4 c) { return pastel_vec3_make(c.x, c.y, c.z); }
 
-inline pastel_duotone region_gamut(__global const float4* gamuts, uint region) {
-  __global const float4* g = gamuts + 5 * region;
-  pastel_duotone d;
-  d.g0 = rgb_of(g[0]);
-  d.g1 = rgb_of(g[1]);
-  d.g2 = rgb_of(g[2]);
-  d.g12 = rgb_of(g[3]);
-  d.separation = rgb_of(g[4]);
-  return d;
+/* A gamut as the host lays it out, 11 float4: the primaries g0, g1, g2, g12 (XYZ) and the separation axis;
+ * the mapping's source and target ranges (y_lo, y_hi, s_lo, s_hi); the primaries in CIELAB. What depends
+ * on the gamut alone is computed once on the host, not per candidate or per pixel. */
+typedef struct {
+  pastel_duotone g;
+  pastel_ranges source, target;
+  pastel_duotone_lab lab;
+} gamut_record;
+
+inline pastel_ranges ranges_of(float4 r) {
+  pastel_ranges ranges;
+  ranges.y_lo = r.x;
+  ranges.y_hi = r.y;
+  ranges.s_lo = r.z;
+  ranges.s_hi = r.w;
+  return ranges;
 }
 
-/* For the regions first_region .. first_region + regions - 1 (one chunk of the search),
- * errors[(((region - first_region) * colours + first) * colours + second) * transparencies + t] = the weighted
- * mean over the region's colours (samples[COLORS * region + k] = X, Y, Z, weight, L, a, b, 0) of the error of
- * the low-passed drawing (pastel_lowpass_error). first == second is no pair and scores infinity. Built with
- * -D COLORS=n only: the other kernels of this file do not need it. */
+inline gamut_record gamut_at(__global const float4* table, uint index) {
+  __global const float4* g = table + 11 * index;
+  gamut_record record;
+  record.g.g0 = rgb_of(g[0]);
+  record.g.g1 = rgb_of(g[1]);
+  record.g.g2 = rgb_of(g[2]);
+  record.g.g12 = rgb_of(g[3]);
+  record.g.separation = rgb_of(g[4]);
+  record.source = ranges_of(g[5]);
+  record.target = ranges_of(g[6]);
+  record.lab.l0 = rgb_of(g[7]);
+  record.lab.l1 = rgb_of(g[8]);
+  record.lab.l2 = rgb_of(g[9]);
+  record.lab.l12 = rgb_of(g[10]);
+  return record;
+}
+
+/* errors[i] = for candidate i, candidates[i] = region * per_region + gamut with gamut = (first * colours + second)
+ * * transparencies + t (the search's list: the pairs its hue costs leave in the running), the weighted mean
+ * over the region's colours (samples[COLORS * region + k] = X, Y, Z, weight, L, a, b, 0) of the error of the
+ * low-passed drawing (pastel_lowpass_error). Built with -D COLORS=n only: the other kernels of this file do
+ * not need it. */
 #ifdef COLORS
-__kernel void pair_errors(__global const float8* samples, int first_region, int regions, __global const float4* pair_gamuts,
-                          int colours, int transparency_count, float variance_weight, __global float* errors) {
+__kernel void pair_errors(__global const float8* samples, __global const uint* candidates, int count, int per_region,
+                          __global const float4* pair_gamuts, float variance_weight, __global float* errors) {
   const int id = get_global_id(0);
-  if (id >= regions * colours * colours * transparency_count) return;
-  const int t = id % transparency_count;
-  const int second = (id / transparency_count) % colours;
-  const int first = (id / (transparency_count * colours)) % colours;
-  const int region = first_region + id / (transparency_count * colours * colours);
-  if (first == second) {
-    errors[id] = INFINITY;
-    return;
-  }
+  if (id >= count) return;
+  const uint candidate = candidates[id];
+  const uint region = candidate / (uint)per_region;
   /* Gamuts depend only on (first, second, transparency): the host computes each once. */
-  const pastel_duotone g = region_gamut(pair_gamuts, (uint)((first * colours + second) * transparency_count + t));
-  const pastel_duotone_lab lab = pastel_gamut_lab(g);
-  const pastel_ranges target = pastel_gamut_ranges(g);
-  const pastel_ranges source = source_ranges(g);
+  const gamut_record gamut = gamut_at(pair_gamuts, candidate % (uint)per_region);
   float error = 0.0f, weight = 0.0f;
   for (int k = 0; k < COLORS; ++k) {
     const float8 sample = samples[COLORS * region + k];
     float a1, a2;
-    pastel_map_to_gamut(g, source, target, pastel_vec3_make(sample.s0, sample.s1, sample.s2), &a1, &a2);
-    error += sample.s3 * pastel_lowpass_error(g, lab, a1, a2, pastel_vec3_make(sample.s4, sample.s5, sample.s6), variance_weight);
+    pastel_map_to_gamut(gamut.g, gamut.source, gamut.target, pastel_vec3_make(sample.s0, sample.s1, sample.s2), &a1, &a2);
+    error += sample.s3 * pastel_lowpass_error(gamut.g, gamut.lab, a1, a2, pastel_vec3_make(sample.s4, sample.s5, sample.s6),
+                                              variance_weight);
     weight += sample.s3;
   }
   errors[id] = weight > 0.0f ? error / weight : 0.0f;
@@ -72,9 +81,9 @@ __kernel void pencil_densities(__global const float4* rgb, __global const uint* 
   const int i = get_global_id(0);
   if (i >= count) return;
   const uint region = labels[i];
-  const pastel_duotone g = region_gamut(gamuts, region);
+  const gamut_record gamut = gamut_at(gamuts, region);
   float a1, a2;
-  pastel_map_to_gamut(g, source_ranges(g), pastel_gamut_ranges(g), xyz_of(rgb[i]), &a1, &a2);
+  pastel_map_to_gamut(gamut.g, gamut.source, gamut.target, xyz_of(rgb[i]), &a1, &a2);
   const bool swapped = pairs[region].w != 0.0f;
   tone_bottom[i] = 1.0f - (swapped ? a2 : a1);
   tone_top[i] = 1.0f - (swapped ? a1 : a2);

@@ -116,10 +116,10 @@ inline constexpr ImageBufferKey kLicToned{"lic-toned", sizeof(float), View::Gray
 inline constexpr ImageBufferKey kOutlines{"outlines", sizeof(float), View::Gray};
 inline constexpr ImageBufferKey kRegionOutlines{"region-outlines", sizeof(float), View::Gray};
 inline constexpr ImageBufferKey kPencilLayer{"pencil-layer", 4 * sizeof(float), View::Layers};
-// Colored pencil: per region its pair (bottom, top, transparency, swapped) and the pair's gamut (5 float4),
-// the two layers' tone, noise and LIC.
+// Colored pencil: per region its pair (bottom, top, transparency, swapped) and the pair's gamut (a gamut
+// record: 11 float4, colored_pencil.cl's gamut_at), the two layers' tone, noise and LIC.
 inline constexpr TableBufferKey kPencilPairs{"pencil-pairs", 4 * sizeof(float)};
-inline constexpr TableBufferKey kPencilGamuts{"pencil-gamuts", 5 * 4 * sizeof(float)};
+inline constexpr TableBufferKey kPencilGamuts{"pencil-gamuts", 11 * 4 * sizeof(float)};
 inline constexpr ImageBufferKey kToneBottom{"tone-bottom", sizeof(float), View::Gray};
 inline constexpr ImageBufferKey kToneTop{"tone-top", sizeof(float), View::Gray};
 inline constexpr ImageBufferKey kNoiseBottom{"noise-bottom", sizeof(float), View::Gray};
@@ -176,10 +176,11 @@ inline constexpr TableBufferKey kOrientedAngles{"oriented-angles", 2 * sizeof(fl
 inline constexpr TableBufferKey kOrientedAngleCounts{"oriented-angle-counts", sizeof(std::int32_t)};
 inline constexpr TableBufferKey kOrientedCoefficients{"oriented-coefficients", sizeof(float)};
 inline constexpr TableBufferKey kOrientedSums{"oriented-sums", sizeof(float)};
-// color-search: every pair's gamut (5 float4 per pair and transparency), each region's summarized colours
-// (2 float4 each), each candidate's error.
-inline constexpr TableBufferKey kPencilPairGamuts{"pencil-pair-gamuts", 5 * 4 * sizeof(float)};
+// color-search: every pair's gamut (a gamut record per pair and transparency), each region's summarized
+// colours (2 float4 each), the candidates it scores and their errors.
+inline constexpr TableBufferKey kPencilPairGamuts{"pencil-pair-gamuts", 11 * 4 * sizeof(float)};
 inline constexpr TableBufferKey kPencilSamples{"pencil-samples", 2 * 4 * sizeof(float)};
+inline constexpr TableBufferKey kPencilCandidates{"pencil-candidates", sizeof(cl_uint)};
 inline constexpr TableBufferKey kPencilErrors{"pencil-errors", sizeof(float)};
 // km-composite: per region its pencils' KM primaries or pigments (4 float4).
 inline constexpr TableBufferKey kPencilPrimaries{"pencil-primaries", 4 * 4 * sizeof(float)};

@@ -316,7 +316,7 @@ void build_colored_pencil_graph(Graph& graph, std::shared_ptr<const RawImage> im
   graph.emplace<DirectionsStage>(size, DirectionRule::Classic, buffers::kEtf, 0.0f, options.seed,
                                  buffers::kDirectionTop, colored.hatch_degrees * static_cast<float>(M_PI) / 180.0f);
   graph.emplace<ColorSearchStage>(size, colored.palette, colored.search);
-  graph.emplace<PencilDensitiesStage>(size, colored.search.fit_gamut);
+  graph.emplace<PencilDensitiesStage>(size);
   PencilNoiseOptions noise;
   noise.rule = NoiseRule::Classic;
   graph.emplace<PencilNoiseStage>(size, noise, options.seed ^ 0x0b0770e5u, buffers::kToneBottom, buffers::kNoiseBottom);

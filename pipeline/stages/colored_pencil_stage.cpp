@@ -24,8 +24,31 @@ constexpr double kMaxSearchWork = 6e8;
 constexpr double kMeasuredSearchWorkPerSecond = 1.75e7;
 constexpr double kHostWorkPerCandidate = 2.0;
 
-std::size_t chunk_regions(std::size_t candidates_per_launch, std::size_t per_region) {
-  return std::max<std::size_t>(1, candidates_per_launch / per_region);
+// A gamut as the kernels read it (colored_pencil.cl: gamut_at): the primaries and separation axis, the
+// mapping's source and target ranges, the primaries in CIELAB; a float4 each.
+void append_gamut_record(std::vector<float>& table, const km::pastel_duotone& g, bool fit_gamut) {
+  const auto target = km::pastel_gamut_ranges(g);
+  const auto source = fit_gamut ? km::pastel_display_ranges(g) : target;
+  const auto lab = km::pastel_gamut_lab(g);
+  for (const auto& v : {g.g0, g.g1, g.g2, g.g12, g.separation}) table.insert(table.end(), {v.x, v.y, v.z, 0.0f});
+  for (const auto& r : {source, target}) table.insert(table.end(), {r.y_lo, r.y_hi, r.s_lo, r.s_hi});
+  for (const auto& v : {lab.l0, lab.l1, lab.l2, lab.l12}) table.insert(table.end(), {v.x, v.y, v.z, 0.0f});
+}
+
+// A candidate's error as pair_errors computes it: the weighted mean over the region's colours.
+float region_error(const std::vector<WeightedColor>& colors, const km::pastel_duotone& g, bool fit_gamut,
+                   float variance_weight) {
+  const auto lab = km::pastel_gamut_lab(g);
+  const auto target = km::pastel_gamut_ranges(g);
+  const auto source = fit_gamut ? km::pastel_display_ranges(g) : target;
+  float error = 0.0f, weight = 0.0f;
+  for (const auto& c : colors) {
+    float a1, a2;
+    km::pastel_map_to_gamut(g, source, target, c.xyz, &a1, &a2);
+    error += c.weight * km::pastel_lowpass_error(g, lab, a1, a2, c.lab, variance_weight);
+    weight += c.weight;
+  }
+  return weight > 0.0f ? error / weight : 0.0f;
 }
 }  // namespace
 
@@ -33,12 +56,15 @@ std::vector<BufferSpec> ColorSearchStage::specs(const Blackboard& board) const {
   const std::size_t regions = board.get(board::kRegionCount);
   const std::size_t colours = palette_.pencils.size();
   const std::size_t per_region = colours * colours * options_.transparencies.size();
-  const std::size_t candidates = std::min(regions, chunk_regions(options_.candidates_per_launch, per_region)) * per_region;
+  const std::size_t candidates =
+      std::max<std::size_t>(1, std::min(regions * per_region, options_.candidates_per_launch));
   return {scratch::kPencilPairGamuts.spec(colours * colours * options_.transparencies.size()),
           scratch::kPencilSamples.spec(
               regions *
               static_cast<std::size_t>(std::max(1, std::min(options_.colors_per_region, options_.samples_per_region)))),
-          scratch::kPencilErrors.spec(candidates), buffers::kPencilPairs.spec(regions),
+          scratch::kPencilCandidates.spec(candidates),
+          scratch::kPencilErrors.spec(candidates),
+          buffers::kPencilPairs.spec(regions),
           buffers::kPencilGamuts.spec(regions)};
 }
 
@@ -98,7 +124,8 @@ void ColorSearchStage::run(StageContext& context) {
         samples.insert(samples.end(), {c.xyz.x, c.xyz.y, c.xyz.z, k < summary.size() ? c.weight : 0.0f, c.lab.x, c.lab.y, c.lab.z, 0.0f});
       }
   });
-  // Every candidate gamut, (first, second, transparency)-major: five float4 (g0, g1, g2, g12, separation).
+  // Every candidate gamut, (first, second, transparency)-major.
+  std::vector<km::pastel_duotone> pair_gamuts;
   std::vector<float> gamuts;
   context.host_work([&] {
     for (int first = 0; first < colours; ++first)
@@ -106,7 +133,8 @@ void ColorSearchStage::run(StageContext& context) {
         for (int t = 0; t < transparencies; ++t) {
           const auto g = km::pastel_pair_gamut(vec(palette_.pencils[first].srgb), vec(palette_.pencils[second].srgb),
                                                options_.transparencies[static_cast<std::size_t>(t)]);
-          for (const auto& part : {g.g0, g.g1, g.g2, g.g12, g.separation}) gamuts.insert(gamuts.end(), {part.x, part.y, part.z, 0.0f});
+          pair_gamuts.push_back(g);
+          append_gamut_record(gamuts, g, options_.fit_gamut);
         }
   });
   upload(context, scratch::kPencilPairGamuts, gamuts);
@@ -125,55 +153,100 @@ void ColorSearchStage::run(StageContext& context) {
     });
   }
   std::vector<km::pastel_vec3> pencil_lab(static_cast<std::size_t>(colours));
-  for (int c = 0; c < colours; ++c) pencil_lab[c] = km::pastel_xyz_to_lab(km::pastel_srgb_to_xyz(vec(palette_.pencils[c].srgb)));
-  // Scored in chunks of regions; each region's winner, with the hue prior, chosen as its chunk comes back.
+  for (int c = 0; c < colours; ++c)
+    pencil_lab[c] = km::pastel_xyz_to_lab(km::pastel_srgb_to_xyz(vec(palette_.pencils[c].srgb)));
   const std::size_t per_region = static_cast<std::size_t>(colours) * colours * transparencies;
   refuse_work_beyond_bound(regions, per_region, width);
-  const std::size_t chunk = chunk_regions(options_.candidates_per_launch, per_region);
-  const std::string defines = std::string(options_.fit_gamut ? "-DFIT_GAMUT " : "") + "-DCOLORS=" + std::to_string(width);
-  auto kernel = context.kernel("colored_pencil.cl", "pair_errors", defines);
-  std::vector<std::array<int, 3>> winner(regions);
-  std::vector<float> winner_score(regions);
-  std::vector<float> hue_cost(static_cast<std::size_t>(colours));
-  for (std::size_t begin = 0; begin < regions; begin += chunk) {
-    const std::size_t count = std::min<std::size_t>(chunk, regions - begin);
-    kernel.set_args(context.buffer(scratch::kPencilSamples), static_cast<int>(begin), static_cast<int>(count),
-                    context.buffer(scratch::kPencilPairGamuts), colours, transparencies, options_.variance_weight,
-                    context.buffer(scratch::kPencilErrors));
-    context.launch(kernel, count * per_region);
-    const auto errors = download<float>(context, scratch::kPencilErrors, count * per_region);
+
+  // A score is the pair's error plus the hue prior of its two pencils. Each region's candidates are cut to
+  // the pairs whose hue prior alone stays under a score some pair is known to reach (the best of the ordered
+  // pairs of its three pencils nearest in CIELAB, scored here as the device scores them, with a margin for
+  // the two's rounding): no pair cut could have won, so the winner is the exhaustive search's, and the
+  // device scores about a quarter of the pairs.
+  std::vector<float> hue_cost(regions * static_cast<std::size_t>(colours));
+  std::vector<cl_uint> candidates;
+  context.host_work([&] {
+    std::vector<int> nearest;
+    for (std::uint32_t r = 0; r < regions; ++r) {
+      const auto& mine = allowed[r];
+      const auto permitted = [&](int c) {
+        return mine.empty() || std::find(mine.begin(), mine.end(), c) != mine.end();
+      };
+      float* costs = &hue_cost[r * static_cast<std::size_t>(colours)];
+      for (int c = 0; c < colours; ++c)
+        costs[c] = 0.5f * options_.hue_prior * km::pastel_hue_mismatch(region_lab[r], pencil_lab[c]);
+      nearest.clear();
+      for (int c = 0; c < colours; ++c)
+        if (permitted(c)) nearest.push_back(c);
+      const auto distance = [&](int c) {
+        const auto d = km::pastel_sub(pencil_lab[c], region_lab[r]);
+        return km::pastel_dot(d, d);
+      };
+      const auto kept = std::min<std::size_t>(nearest.size(), 3);
+      std::partial_sort(
+          nearest.begin(), nearest.begin() + static_cast<std::ptrdiff_t>(kept), nearest.end(),
+          [&](int a, int b) { return distance(a) < distance(b) || (distance(a) == distance(b) && a < b); });
+      float known = std::numeric_limits<float>::infinity();
+      for (std::size_t i = 0; i < kept; ++i)
+        for (std::size_t j = 0; j < kept; ++j)
+          for (int t = 0; t < transparencies && i != j; ++t) {
+            const int first = nearest[i], second = nearest[j];
+            const auto& g = pair_gamuts[(static_cast<std::size_t>(first) * colours + second) * transparencies + t];
+            known = std::min(known, region_error(summaries[r], g, options_.fit_gamut, options_.variance_weight) +
+                                        costs[first] + costs[second]);
+          }
+      const float bound = known * 1.01f + 0.01f;
+      for (int first = 0; first < colours; ++first)
+        for (int second = 0; second < colours; ++second) {
+          if (first == second || !permitted(first) || !permitted(second) || costs[first] + costs[second] > bound)
+            continue;
+          for (int t = 0; t < transparencies; ++t)
+            candidates.push_back(static_cast<cl_uint>(
+                r * per_region + (static_cast<std::size_t>(first) * colours + second) * transparencies + t));
+        }
+    }
+  });
+
+  // Scored in chunks of candidates; each region's winner, the first minimum in (first, second, transparency)
+  // order, updated as its chunks come back.
+  const std::size_t chunk = std::max<std::size_t>(1, options_.candidates_per_launch);
+  auto kernel = context.kernel("colored_pencil.cl", "pair_errors", "-DCOLORS=" + std::to_string(width));
+  std::vector<std::array<int, 3>> winner(regions, std::array<int, 3>{0, 1, 0});
+  std::vector<float> winner_score(regions, std::numeric_limits<float>::infinity());
+  for (std::size_t begin = 0; begin < candidates.size(); begin += chunk) {
+    const std::size_t count = std::min(chunk, candidates.size() - begin);
+    context.write(context.buffer(scratch::kPencilCandidates), 0, count * sizeof(cl_uint), candidates.data() + begin);
+    kernel.set_args(context.buffer(scratch::kPencilSamples), context.buffer(scratch::kPencilCandidates),
+                    static_cast<int>(count), static_cast<int>(per_region), context.buffer(scratch::kPencilPairGamuts),
+                    options_.variance_weight, context.buffer(scratch::kPencilErrors));
+    context.launch(kernel, count);
+    const auto errors = download<float>(context, scratch::kPencilErrors, count);
     context.host_work([&] {
-      for (std::size_t r = begin; r < begin + count; ++r) {
-        const auto& mine = allowed[r];
-        const auto permitted = [&](int c) { return mine.empty() || std::find(mine.begin(), mine.end(), c) != mine.end(); };
-        for (int c = 0; c < colours; ++c) hue_cost[c] = 0.5f * options_.hue_prior * km::pastel_hue_mismatch(region_lab[r], pencil_lab[c]);
-        float best = std::numeric_limits<float>::infinity();
-        std::array<int, 3> choice{0, 1, 0};
-        // The first minimum in (first, second, transparency) order: ties go to the lowest indices.
-        for (int first = 0; first < colours; ++first)
-          for (int second = 0; second < colours; ++second)
-            for (int t = 0; t < transparencies; ++t) {
-              if (first == second || !permitted(first) || !permitted(second)) continue;
-              const float e = errors[(((r - begin) * colours + first) * colours + second) * transparencies + t] +
-                              hue_cost[first] + hue_cost[second];
-              if (e < best) best = e, choice = {first, second, t};
-            }
-        winner[r] = choice;
-        winner_score[r] = best;
+      for (std::size_t i = 0; i < count; ++i) {
+        const std::size_t id = candidates[begin + i];
+        const std::size_t r = id / per_region, gamut = id % per_region;
+        const int first = static_cast<int>(gamut / (static_cast<std::size_t>(colours) * transparencies));
+        const int second = static_cast<int>(gamut / transparencies % colours);
+        const int t = static_cast<int>(gamut % transparencies);
+        const float* costs = &hue_cost[r * static_cast<std::size_t>(colours)];
+        const float e = errors[i] + costs[first] + costs[second];
+        if (e < winner_score[r]) winner_score[r] = e, winner[r] = {first, second, t};
       }
     });
   }
 
   auto pairs = std::make_shared<std::vector<PencilPair>>(regions);
   std::vector<float> pair_table(4 * static_cast<std::size_t>(regions));
-  std::vector<float> gamut_table(20 * static_cast<std::size_t>(regions));
+  std::vector<float> gamut_table;
+  gamut_table.reserve(buffers::kPencilGamuts.bytes_per_entry / sizeof(float) * regions);
   context.host_work([&] {
     for (std::uint32_t r = 0; r < regions; ++r) {
       const auto [best_first, best_second, best_t] = winner[r];
       const float best = winner_score[r];
       // The winner's total densities order the layers: the denser pencil goes below.
       const float transparency = options_.transparencies[static_cast<std::size_t>(best_t)];
-      const auto g = km::pastel_pair_gamut(vec(palette_.pencils[best_first].srgb), vec(palette_.pencils[best_second].srgb), transparency);
+      const auto& g =
+          pair_gamuts[(static_cast<std::size_t>(best_first) * colours + best_second) * transparencies + best_t];
       const auto target = km::pastel_gamut_ranges(g);
       const auto source = options_.fit_gamut ? km::pastel_display_ranges(g) : target;
       double total1 = 0, total2 = 0;
@@ -194,13 +267,7 @@ void ColorSearchStage::run(StageContext& context) {
       pair_table[o + 1] = static_cast<float>(pair.top);
       pair_table[o + 2] = transparency;
       pair_table[o + 3] = pair.swapped ? 1.0f : 0.0f;
-      const km::pastel_vec3 parts[5] = {g.g0, g.g1, g.g2, g.g12, g.separation};
-      for (int q = 0; q < 5; ++q) {
-        const std::size_t at = 20 * static_cast<std::size_t>(r) + 4 * static_cast<std::size_t>(q);
-        gamut_table[at] = parts[q].x;
-        gamut_table[at + 1] = parts[q].y;
-        gamut_table[at + 2] = parts[q].z;
-      }
+      append_gamut_record(gamut_table, g, options_.fit_gamut);
     }
   });
   upload(context, buffers::kPencilPairs, pair_table);
@@ -213,7 +280,7 @@ std::vector<BufferSpec> PencilDensitiesStage::specs(const Blackboard&) const {
 }
 
 void PencilDensitiesStage::run(StageContext& context) {
-  auto kernel = context.kernel("colored_pencil.cl", "pencil_densities", fit_gamut_ ? "-DFIT_GAMUT" : "");
+  auto kernel = context.kernel("colored_pencil.cl", "pencil_densities");
   kernel.set_args(context.buffer(buffers::kRgb), context.buffer(buffers::kLabels), static_cast<int>(size_.pixels()),
                   context.buffer(buffers::kPencilGamuts), context.buffer(buffers::kPencilPairs),
                   context.buffer(buffers::kToneBottom), context.buffer(buffers::kToneTop));

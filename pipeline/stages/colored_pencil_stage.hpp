@@ -31,8 +31,8 @@ struct ColorSearchOptions {
   // it. 0: colour error only.
   float hue_prior = 1.0f;
   // The search scores at most this many candidates per launch (16 MiB of errors on the device and the host),
-  // region by region, whatever the palette and the number of regions: a 64-pencil set over 100 000 tiny
-  // regions would otherwise need 3 GiB at once.
+  // in order, whatever the palette and the number of regions: a 64-pencil set over 100 000 tiny regions
+  // would otherwise need 3 GiB at once.
   std::size_t candidates_per_launch = std::size_t{1} << 22;
   // With a user region map (per pixel, a row): per row, the pencils (palette indices) its segmentation
   // regions may use; empty: all. Two pencils fix the pair; the search still picks order and transparency.
@@ -40,16 +40,17 @@ struct ColorSearchOptions {
   std::vector<std::vector<int>> allowed_by_row;
 };
 
-// The best pair of pencils for every region: an exhaustive search on the device over every ordered pair and
-// transparency of the mean error over the region's summarized colours ("pencil-errors"), the winner per region
-// with the hue prior on the host ("pencil-pairs": bottom, top, transparency, swapped; "pencil-gamuts": its
-// gamut; "pencil_pairs" on the blackboard).
+// The best pair of pencils for every region: the mean error over the region's summarized colours of every
+// ordered pair and transparency that could win ("pencil-candidates", scored into "pencil-errors"; the others
+// are ruled out by their hue prior alone), the winner per region with the hue prior on the host ("pencil-pairs":
+// bottom, top, transparency, swapped; "pencil-gamuts": its gamut; "pencil_pairs" on the blackboard).
 class ColorSearchStage : public Stage {
  public:
   ColorSearchStage(ImageSize size, Palette palette, ColorSearchOptions options)
-      : Stage("color-search", {buffers::kRgb, buffers::kLabels},
-              {buffers::scratch::kPencilPairGamuts, buffers::scratch::kPencilSamples, buffers::scratch::kPencilErrors,
-               buffers::kPencilPairs, buffers::kPencilGamuts}),
+      : Stage(
+            "color-search", {buffers::kRgb, buffers::kLabels},
+            {buffers::scratch::kPencilPairGamuts, buffers::scratch::kPencilSamples, buffers::scratch::kPencilCandidates,
+             buffers::scratch::kPencilErrors, buffers::kPencilPairs, buffers::kPencilGamuts}),
         size_(size),
         palette_(std::move(palette)),
         options_(std::move(options)) {
@@ -72,17 +73,15 @@ class ColorSearchStage : public Stage {
 // Each pixel's two densities on its region's gamut, as tones (1 - density) for the noise stages.
 class PencilDensitiesStage : public Stage {
  public:
-  PencilDensitiesStage(ImageSize size, bool fit_gamut)
+  explicit PencilDensitiesStage(ImageSize size)
       : Stage("pencil-densities", {buffers::kRgb, buffers::kLabels, buffers::kPencilGamuts, buffers::kPencilPairs},
               {buffers::kToneBottom, buffers::kToneTop}),
-        size_(size),
-        fit_gamut_(fit_gamut) {}
+        size_(size) {}
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
   void run(StageContext& context) override;
 
  private:
   ImageSize size_;
-  bool fit_gamut_;
 };
 
 struct KmCompositeOptions {
