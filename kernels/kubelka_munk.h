@@ -23,12 +23,14 @@ PASTEL_FN pastel_vec3 pastel_sub(pastel_vec3 a, pastel_vec3 b) { return pastel_v
 PASTEL_FN pastel_vec3 pastel_scale(pastel_vec3 a, float s) { return pastel_vec3_make(a.x * s, a.y * s, a.z * s); }
 PASTEL_FN float pastel_dot(pastel_vec3 a, pastel_vec3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
 
+/* The transfer curves' powers as exp2 of a scaled log2: PoCL's pow took most of the per-pixel colored-pencil
+ * kernels' time (three per pixel each way), and the two differ by a few ulps, far under a step of 8 bits. */
 PASTEL_FN float pastel_srgb_to_linear(float c) {
-  return c <= 0.04045f ? c / 12.92f : pow((c + 0.055f) / 1.055f, 2.4f);
+  return c <= 0.04045f ? c / 12.92f : native_exp2(2.4f * native_log2((c + 0.055f) / 1.055f));
 }
 PASTEL_FN float pastel_linear_to_srgb(float c) {
   c = fmin(fmax(c, 0.0f), 1.0f);
-  return c <= 0.0031308f ? 12.92f * c : 1.055f * pow(c, 1.0f / 2.4f) - 0.055f;
+  return c <= 0.0031308f ? 12.92f * c : 1.055f * native_exp2(native_log2(c) * (1.0f / 2.4f)) - 0.055f;
 }
 
 /* Linear RGB (D65) to XYZ. */
