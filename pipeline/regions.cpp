@@ -34,6 +34,7 @@ class DisjointSets {
     for (std::uint32_t x = 0; x < nodes_.size(); ++x) nodes_[x].parent = find(x);
   }
   std::uint32_t size(std::uint32_t root) const { return nodes_[root].size; }
+  void prefetch(std::uint32_t x) const { __builtin_prefetch(&nodes_[x]); }
   float threshold(std::uint32_t root) const { return nodes_[root].threshold; }
 
  private:
@@ -46,6 +47,9 @@ class DisjointSets {
 };
 
 constexpr std::uint32_t kNoEdge = 0xffffffu;
+// Edges come in weight order, so their pixels are all over the image: asking for the records of the edge
+// this many ahead hides most of the memory latency once the image outgrows the caches.
+constexpr std::size_t kPrefetchAhead = 32;
 
 }  // namespace
 
@@ -67,6 +71,11 @@ std::vector<std::uint32_t> felzenszwalb_from_sorted_edges(const std::vector<std:
   while (valid < keys.size() && keys[valid] != kNoEdge) ++valid;
 
   for (std::size_t e = 0; e < valid; ++e) {
+    if (e + kPrefetchAhead < valid) {
+      const auto [p_ahead, q_ahead] = endpoints(edge_ids[e + kPrefetchAhead]);
+      sets.prefetch(p_ahead);
+      sets.prefetch(q_ahead);
+    }
     const auto [p, q] = endpoints(edge_ids[e]);
     const auto a = sets.find(p);
     const auto b = sets.find(q);
