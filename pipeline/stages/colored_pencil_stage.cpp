@@ -17,12 +17,14 @@ namespace scratch = buffers::scratch;
 namespace {
 km::pastel_vec3 vec(const std::array<float, 3>& c) { return km::pastel_vec3_make(c[0], c[1], c[2]); }
 
-// The search's work: each candidate (region, ordered pair, transparency) costs its region's summary colours
-// on the device and about two more in the host's choice among them. About 35 s at the 1.75e7 a second
-// measured on a 2-core x86 CPU (PoCL); the default 24 pencils on 1024x678 take some 6e6.
+// The search's work: each candidate (region, ordered pair, transparency) the device scores costs its region's
+// summary colours there and about two more in the host's choice among them; each region's known score costs
+// its colours for each of the kNearPairs ordered pairs and transparencies it tries. About 35 s at the 1.75e7 a
+// second measured on a 2-core x86 CPU (PoCL).
 constexpr double kMaxSearchWork = 6e8;
 constexpr double kMeasuredSearchWorkPerSecond = 1.75e7;
 constexpr double kHostWorkPerCandidate = 2.0;
+constexpr std::size_t kNearPencils = 3;
 
 // A gamut as the kernels read it (colored_pencil.cl: gamut_at): the primaries and separation axis, the
 // mapping's source and target ranges, the primaries in CIELAB; a float4 each.
@@ -74,15 +76,21 @@ ParameterList ColorSearchStage::parameters() const {
           {"transparencies", std::to_string(options_.transparencies.size())}};
 }
 
-void ColorSearchStage::refuse_work_beyond_bound(std::size_t regions, std::size_t per_region, std::size_t width) const {
-  const double work =
-      static_cast<double>(regions) * static_cast<double>(per_region) * (static_cast<double>(width) + kHostWorkPerCandidate);
+double ColorSearchStage::known_score_work(std::size_t regions, std::size_t width) const {
+  return static_cast<double>(regions) * static_cast<double>(kNearPencils * (kNearPencils - 1)) *
+         static_cast<double>(options_.transparencies.size()) * static_cast<double>(width);
+}
+
+void ColorSearchStage::refuse_work_beyond_bound(std::size_t regions, std::size_t candidates, std::size_t width) const {
+  const double work = known_score_work(regions, width) +
+                      static_cast<double>(candidates) * (static_cast<double>(width) + kHostWorkPerCandidate);
   if (work <= kMaxSearchWork) return;
-  throw Error("the colored-pencil search would take " + rounded(work, 2) + " steps (" + std::to_string(regions) +
-              " regions x " + std::to_string(per_region) + " pairs and transparencies x " + std::to_string(width) +
-              " colours; about " + rounded(work / kMeasuredSearchWorkPerSecond / 60.0, 2) +
-              " min on a 2-core CPU); it takes at most " + rounded(kMaxSearchWork, 2) +
-              ": use fewer regions (a larger --seg-k or --seg-min-size), a smaller --palette or fewer --transparency values");
+  throw Error(
+      "the colored-pencil search would take " + rounded(work, 2) + " steps (" + std::to_string(regions) + " regions, " +
+      std::to_string(candidates) + " pairs and transparencies to score over " + std::to_string(width) +
+      " colours each; about " + rounded(work / kMeasuredSearchWorkPerSecond / 60.0, 2) +
+      " min on a 2-core CPU); it takes at most " + rounded(kMaxSearchWork, 2) +
+      ": use fewer regions (a larger --seg-k or --seg-min-size), a smaller --palette or fewer --transparency values");
 }
 
 void ColorSearchStage::run(StageContext& context) {
@@ -156,7 +164,8 @@ void ColorSearchStage::run(StageContext& context) {
   for (int c = 0; c < colours; ++c)
     pencil_lab[c] = km::pastel_xyz_to_lab(km::pastel_srgb_to_xyz(vec(palette_.pencils[c].srgb)));
   const std::size_t per_region = static_cast<std::size_t>(colours) * colours * transparencies;
-  refuse_work_beyond_bound(regions, per_region, width);
+  // Before any scoring where even the known scores or every pair is too much; after the cut, on what is left.
+  if (known_score_work(regions, width) > kMaxSearchWork) refuse_work_beyond_bound(regions, regions * per_region, width);
 
   // A score is the pair's error plus the hue prior of its two pencils. Each region's candidates are cut to
   // the pairs whose hue prior alone stays under a score some pair is known to reach (the best of the ordered
@@ -182,7 +191,7 @@ void ColorSearchStage::run(StageContext& context) {
         const auto d = km::pastel_sub(pencil_lab[c], region_lab[r]);
         return km::pastel_dot(d, d);
       };
-      const auto kept = std::min<std::size_t>(nearest.size(), 3);
+      const auto kept = std::min(nearest.size(), kNearPencils);
       std::partial_sort(
           nearest.begin(), nearest.begin() + static_cast<std::ptrdiff_t>(kept), nearest.end(),
           [&](int a, int b) { return distance(a) < distance(b) || (distance(a) == distance(b) && a < b); });
@@ -206,6 +215,8 @@ void ColorSearchStage::run(StageContext& context) {
         }
     }
   });
+
+  refuse_work_beyond_bound(regions, candidates.size(), width);
 
   // Scored in chunks of candidates; each region's winner, the first minimum in (first, second, transparency)
   // order, updated as its chunks come back.

@@ -64,7 +64,9 @@ class ColorSearchStage : public Stage {
 
  private:
   // Settings whose search would take minutes (every pixel its own region, say) are refused before it starts.
-  void refuse_work_beyond_bound(std::size_t regions, std::size_t per_region, std::size_t width) const;
+  void refuse_work_beyond_bound(std::size_t regions, std::size_t candidates, std::size_t width) const;
+  // The steps of finding each region's known score (scoring its near pairs on the host).
+  double known_score_work(std::size_t regions, std::size_t width) const;
   ImageSize size_;
   Palette palette_;
   ColorSearchOptions options_;
