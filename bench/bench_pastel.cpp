@@ -242,15 +242,24 @@ void BM_ColorSearch(benchmark::State& state) {
   const auto image = sample(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
   StyleOptions options;
   options.segment.k = 100;
+  std::uint64_t candidates = 0;
+  double scoring_ms = 0.0;
   const auto search_ms = [&] {
-    const auto report = render(bench_runtime(), Style::ColoredPencil, image, options).report;
+    Executor executor(bench_runtime());
+    const auto report = render(Placement(bench_runtime()), Style::ColoredPencil, image, options, &executor).report;
+    candidates = executor.board().get(board::kSearchCandidates);
     for (const auto& stage : report.stages) {
-      if (stage.name == "color-search") return stage.ms();
+      if (stage.name != "color-search") continue;
+      scoring_ms = stage.command_ms.count("pair_errors") ? stage.command_ms.at("pair_errors") : 0.0;
+      return stage.ms();
     }
     return 0.0;
   };
   search_ms();
   for (auto _ : state) state.SetIterationTime(search_ms() / 1000.0);
+  // The device's share of the search against the candidates it scored, for the roofline.
+  state.counters["candidates"] = static_cast<double>(candidates);
+  state.counters["pair_errors_ms"] = scoring_ms;
 }
 
 // OpenCV's pencil filter with the parameters a user would take from its documentation.

@@ -30,6 +30,8 @@ inline constexpr BoardKey<std::shared_ptr<const RegionTable>> kRegions{"regions"
 inline constexpr BoardKey<std::shared_ptr<SortedEdges>> kSortedEdges{"sorted-edges"};
 inline constexpr BoardKey<std::uint32_t> kDartCount{"dart_count"};
 inline constexpr BoardKey<std::shared_ptr<const std::vector<PencilPair>>> kPencilPairs{"pencil_pairs"};
+// The (region, pair, transparency) candidates the colored-pencil search scored on the device.
+inline constexpr BoardKey<std::uint64_t> kSearchCandidates{"search_candidates"};
 }  // namespace board
 
 }  // namespace pastel

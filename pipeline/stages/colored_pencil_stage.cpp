@@ -284,6 +284,7 @@ void ColorSearchStage::run(StageContext& context) {
   upload(context, buffers::kPencilPairs, pair_table);
   upload(context, buffers::kPencilGamuts, gamut_table);
   context.put(board::kPencilPairs, std::shared_ptr<const std::vector<PencilPair>>(pairs));
+  context.put(board::kSearchCandidates, static_cast<std::uint64_t>(candidates.size()));
 }
 
 std::vector<BufferSpec> PencilDensitiesStage::specs(const Blackboard&) const {

@@ -57,6 +57,7 @@ class ColorSearchStage : public Stage {
     reads(board::kRegionCount);
     reads(board::kLabels);
     writes(board::kPencilPairs);
+    writes(board::kSearchCandidates);
   }
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
   ParameterList parameters() const override;
