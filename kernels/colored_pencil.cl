@@ -45,20 +45,19 @@ inline gamut_record gamut_at(__global const float4* table, uint index) {
   return record;
 }
 
-/* errors[i] = for candidate i, candidates[i] = region * per_region + gamut with gamut = (first * colours + second)
+/* errors[i] = for candidate i, candidates[i] = (region, gamut) with gamut = (first * colours + second)
  * * transparencies + t (the search's list: the pairs its hue costs leave in the running), the weighted mean
  * over the region's colours (samples[COLORS * region + k] = X, Y, Z, weight, L, a, b, 0) of the error of the
  * low-passed drawing (pastel_lowpass_error). Built with -D COLORS=n only: the other kernels of this file do
  * not need it. */
 #ifdef COLORS
-__kernel void pair_errors(__global const float8* samples, __global const uint* candidates, int count, int per_region,
+__kernel void pair_errors(__global const float8* samples, __global const uint2* candidates, int count,
                           __global const float4* pair_gamuts, float variance_weight, __global float* errors) {
   const int id = get_global_id(0);
   if (id >= count) return;
-  const uint candidate = candidates[id];
-  const uint region = candidate / (uint)per_region;
+  const uint region = candidates[id].x;
   /* Gamuts depend only on (first, second, transparency): the host computes each once. */
-  const gamut_record gamut = gamut_at(pair_gamuts, candidate % (uint)per_region);
+  const gamut_record gamut = gamut_at(pair_gamuts, candidates[id].y);
   float error = 0.0f, weight = 0.0f;
   for (int k = 0; k < COLORS; ++k) {
     const float8 sample = samples[COLORS * region + k];

@@ -180,7 +180,7 @@ inline constexpr TableBufferKey kOrientedSums{"oriented-sums", sizeof(float)};
 // colours (2 float4 each), the candidates it scores and their errors.
 inline constexpr TableBufferKey kPencilPairGamuts{"pencil-pair-gamuts", 11 * 4 * sizeof(float)};
 inline constexpr TableBufferKey kPencilSamples{"pencil-samples", 2 * 4 * sizeof(float)};
-inline constexpr TableBufferKey kPencilCandidates{"pencil-candidates", sizeof(cl_uint)};
+inline constexpr TableBufferKey kPencilCandidates{"pencil-candidates", sizeof(cl_uint2)};
 inline constexpr TableBufferKey kPencilErrors{"pencil-errors", sizeof(float)};
 // km-composite: per region its pencils' KM primaries or pigments (4 float4).
 inline constexpr TableBufferKey kPencilPrimaries{"pencil-primaries", 4 * 4 * sizeof(float)};

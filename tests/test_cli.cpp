@@ -795,7 +795,8 @@ TEST_F(Cli, RefusesBadInputsCleanly) {
   expect_refused("render " + photo + out + " --intensity-sigma 0.005", "cannot resolve --intensity-sigma 0.005");
   expect_refused("render " + std::string(PASTEL_EXAMPLES) + "/coffee.png" + out + " --filter exact -S 200 -T 50 --tau 90",
                  "min on a 2-core CPU");
-  // Every pixel of a noise image its own region, each scored against 64 x 64 pencils at 8 transparencies.
+  // Every pixel of a noise image its own region, each scored against 64 x 64 pencils at 8 transparencies, with
+  // no hue prior to rule pairs out.
   cv::Mat noise(100, 100, CV_8UC3);
   cv::randu(noise, 0, 255);
   ASSERT_TRUE(cv::imwrite(path("noise.png"), noise));
@@ -803,8 +804,9 @@ TEST_F(Cli, RefusesBadInputsCleanly) {
   many << "GIMP Palette\n";
   for (int c = 0; c < 64; ++c) many << (c * 37) % 256 << " " << (c * 91) % 256 << " " << (c * 53) % 256 << " p" << c << "\n";
   many.close();
-  expect_refused("render " + path("noise.png") + out + " --style colored-pencil --seg-k 0.0001 --seg-min-size 1 --palette " +
-                     path("many.gpl") + " --transparency 0.1,0.2,0.3,0.4,0.5,0.6,0.7,0.8",
+  expect_refused("render " + path("noise.png") + out +
+                     " --style colored-pencil --seg-k 0.0001 --seg-min-size 1 --palette " + path("many.gpl") +
+                     " --transparency 0.1,0.2,0.3,0.4,0.5,0.6,0.7,0.8 --hue-prior 0",
                  "min on a 2-core CPU); it takes at most");
   expect_refused("render " + photo + out + " -l 0", "stroke length");
   expect_refused("render " + photo + out + " --tau 400", "angular spread");

@@ -173,20 +173,26 @@ void ColorSearchStage::run(StageContext& context) {
   // the two's rounding): no pair cut could have won, so the winner is the exhaustive search's, and the
   // device scores about a quarter of the pairs.
   std::vector<float> hue_cost(regions * static_cast<std::size_t>(colours));
-  std::vector<cl_uint> candidates;
+  std::vector<float> bound(regions);
+  const auto permitted = [&](std::uint32_t r, int c) {
+    const auto& mine = allowed[r];
+    return mine.empty() || std::find(mine.begin(), mine.end(), c) != mine.end();
+  };
+  // Whether the pair (first, second) is in the running for region r, at every transparency.
+  const auto in_running = [&](std::uint32_t r, int first, int second) {
+    const float* costs = &hue_cost[r * static_cast<std::size_t>(colours)];
+    return first != second && permitted(r, first) && permitted(r, second) && costs[first] + costs[second] <= bound[r];
+  };
+  std::size_t candidate_count = 0;
   context.host_work([&] {
     std::vector<int> nearest;
     for (std::uint32_t r = 0; r < regions; ++r) {
-      const auto& mine = allowed[r];
-      const auto permitted = [&](int c) {
-        return mine.empty() || std::find(mine.begin(), mine.end(), c) != mine.end();
-      };
       float* costs = &hue_cost[r * static_cast<std::size_t>(colours)];
       for (int c = 0; c < colours; ++c)
         costs[c] = 0.5f * options_.hue_prior * km::pastel_hue_mismatch(region_lab[r], pencil_lab[c]);
       nearest.clear();
       for (int c = 0; c < colours; ++c)
-        if (permitted(c)) nearest.push_back(c);
+        if (permitted(r, c)) nearest.push_back(c);
       const auto distance = [&](int c) {
         const auto d = km::pastel_sub(pencil_lab[c], region_lab[r]);
         return km::pastel_dot(d, d);
@@ -204,19 +210,25 @@ void ColorSearchStage::run(StageContext& context) {
             known = std::min(known, region_error(summaries[r], g, options_.fit_gamut, options_.variance_weight) +
                                         costs[first] + costs[second]);
           }
-      const float bound = known * 1.01f + 0.01f;
+      bound[r] = known * 1.01f + 0.01f;
       for (int first = 0; first < colours; ++first)
-        for (int second = 0; second < colours; ++second) {
-          if (first == second || !permitted(first) || !permitted(second) || costs[first] + costs[second] > bound)
-            continue;
-          for (int t = 0; t < transparencies; ++t)
-            candidates.push_back(static_cast<cl_uint>(
-                r * per_region + (static_cast<std::size_t>(first) * colours + second) * transparencies + t));
-        }
+        for (int second = 0; second < colours; ++second)
+          if (in_running(r, first, second)) candidate_count += static_cast<std::size_t>(transparencies);
     }
   });
-
-  refuse_work_beyond_bound(regions, candidates.size(), width);
+  refuse_work_beyond_bound(regions, candidate_count, width);
+  // (region, gamut) per candidate, gamut = (first * colours + second) * transparencies + t.
+  std::vector<cl_uint2> candidates;
+  context.host_work([&] {
+    candidates.reserve(candidate_count);
+    for (std::uint32_t r = 0; r < regions; ++r)
+      for (int first = 0; first < colours; ++first)
+        for (int second = 0; second < colours; ++second) {
+          if (!in_running(r, first, second)) continue;
+          for (int t = 0; t < transparencies; ++t)
+            candidates.push_back({{r, static_cast<cl_uint>((first * colours + second) * transparencies + t)}});
+        }
+  });
 
   // Scored in chunks of candidates; each region's winner, the first minimum in (first, second, transparency)
   // order, updated as its chunks come back.
@@ -226,16 +238,15 @@ void ColorSearchStage::run(StageContext& context) {
   std::vector<float> winner_score(regions, std::numeric_limits<float>::infinity());
   for (std::size_t begin = 0; begin < candidates.size(); begin += chunk) {
     const std::size_t count = std::min(chunk, candidates.size() - begin);
-    context.write(context.buffer(scratch::kPencilCandidates), 0, count * sizeof(cl_uint), candidates.data() + begin);
+    context.write(context.buffer(scratch::kPencilCandidates), 0, count * sizeof(cl_uint2), candidates.data() + begin);
     kernel.set_args(context.buffer(scratch::kPencilSamples), context.buffer(scratch::kPencilCandidates),
-                    static_cast<int>(count), static_cast<int>(per_region), context.buffer(scratch::kPencilPairGamuts),
-                    options_.variance_weight, context.buffer(scratch::kPencilErrors));
+                    static_cast<int>(count), context.buffer(scratch::kPencilPairGamuts), options_.variance_weight,
+                    context.buffer(scratch::kPencilErrors));
     context.launch(kernel, count);
     const auto errors = download<float>(context, scratch::kPencilErrors, count);
     context.host_work([&] {
       for (std::size_t i = 0; i < count; ++i) {
-        const std::size_t id = candidates[begin + i];
-        const std::size_t r = id / per_region, gamut = id % per_region;
+        const std::size_t r = candidates[begin + i].s[0], gamut = candidates[begin + i].s[1];
         const int first = static_cast<int>(gamut / (static_cast<std::size_t>(colours) * transparencies));
         const int second = static_cast<int>(gamut / transparencies % colours);
         const int t = static_cast<int>(gamut % transparencies);
