@@ -356,16 +356,22 @@ def scaling_section(r):
                       table(["style", "size", "ms", "ms / Mpx", "peak device MiB"], rows)])
 
 
+NEW_SIZES = [(731, 487), (743, 495), (757, 505)]
+
+
 def cold_start_section(cli):
-    """Per style, the render's own time (`--profile` total_ms): with empty caches, at a size never drawn (caches
-    warm from another), warm (median of 3), and with empty caches after `pastel warm-up`."""
+    """Per style, the render's own time (`--profile` total_ms): with empty caches; at sizes never drawn (caches
+    warm from another) against warm renders of them (median of 3); and the first renders after `pastel warm-up`
+    into empty caches against warm ones."""
     import cv2  # python3-opencv, installed by ./bootstrap bench
     log("timing cold, first-size and warm renders ...")
     sample = os.path.join(ROOT, "examples", "coffee.png")
     rows = []
     with tempfile.TemporaryDirectory() as folder:
-        other_size = os.path.join(folder, "other-size.png")
-        cv2.imwrite(other_size, cv2.resize(cv2.imread(sample), (731, 487), interpolation=cv2.INTER_AREA))
+        new_sizes = []
+        for width, height in NEW_SIZES:
+            new_sizes.append(os.path.join(folder, f"size-{width}x{height}.png"))
+            cv2.imwrite(new_sizes[-1], cv2.resize(cv2.imread(sample), (width, height), interpolation=cv2.INTER_AREA))
         out, profile = os.path.join(folder, "out.png"), os.path.join(folder, "profile.json")
 
         def render_ms(photo, style, cache):
@@ -376,6 +382,14 @@ def cold_start_section(cli):
             with open(profile) as file:
                 return json.load(file)["total_ms"]
 
+        def first_against_warm(photos, style, cache):
+            """Each photo's first render in `cache` over the median of 3 more: the median ratio and the first times."""
+            firsts, ratios = [], []
+            for photo in photos:
+                firsts.append(render_ms(photo, style, cache))
+                ratios.append(firsts[-1] / statistics.median(render_ms(photo, style, cache) for _ in range(3)))
+            return statistics.median(ratios), firsts
+
         warmed = os.path.join(folder, "warmed-up")
         env = dict(os.environ, PASTEL_CACHE_DIR=warmed)
         env.pop("POCL_CACHE_DIR", None)
@@ -385,20 +399,21 @@ def cold_start_section(cli):
         for style in STYLES:
             cache = os.path.join(folder, style + "-cache")
             cold = render_ms(sample, style, cache)
-            first_size = render_ms(other_size, style, cache)
-            warm = statistics.median(render_ms(other_size, style, cache) for _ in range(3))
-            after = render_ms(sample, style, warmed)
-            sample_warm = statistics.median(render_ms(sample, style, warmed) for _ in range(3))
-            rows.append([style, f"{cold:.0f}", f"{first_size:.0f}", f"{warm:.0f}", f"{first_size / warm:.2f}",
-                         f"{after:.0f}", f"{sample_warm:.0f}", f"{after / sample_warm:.2f}", f"{warm_up_s:.1f}"])
+            first_ratio, firsts = first_against_warm(new_sizes, style, cache)
+            after_ratio, afters = first_against_warm([sample] + new_sizes, style, warmed)
+            rows.append([style, f"{cold:.0f}", " / ".join(f"{t:.0f}" for t in firsts), f"{first_ratio:.2f}",
+                         f"{afters[0]:.0f}", f"{after_ratio:.2f}", f"{warm_up_s:.1f}"])
+    sizes = ", ".join(f"{w}x{h}" for w, h in NEW_SIZES)
     return "\n".join(["## Cold and warm start", "",
                       "The render's own time (`--profile` total_ms, ms) per style, fresh processes: *cold* is "
                       "`examples/coffee.png` (600x400) with empty caches; *first size* is then the same photo at "
-                      "731x487, a size never drawn; *warm* that one again (median of 3); *after warm-up* is the "
-                      "sample, its first render after `pastel warm-up` into empty caches (one warm-up for every "
-                      "style; its wall time is the last column), against the sample warm.", "",
-                      table(["style", "cold", "first size", "warm", "first size / warm", "after warm-up",
-                             "sample warm", "after warm-up / warm", "warm-up s"], rows)])
+                      f"{sizes}, sizes never drawn, each its first render, and *first size / warm* the median over "
+                      "them of that over the median of 3 renders more at the size; *after warm-up* is the sample's "
+                      "first render after `pastel warm-up` into empty caches (one warm-up for every style; its wall "
+                      "time is the last column), and its ratio the median of the same first-over-warm ratios for the "
+                      "sample and the three sizes in those caches.", "",
+                      table(["style", "cold", "first size", "first size / warm", "after warm-up",
+                             "after warm-up / warm", "warm-up s"], rows)])
 
 
 # G'MIC's own pencil and painting filters, with the parameters its documentation shows.
