@@ -44,7 +44,7 @@ void LinesStage::run(StageContext& context) {
   auto across = context.kernel("lines.cl", "dog_across");
   across.set_args(context.buffer(buffers::kLuma), context.buffer(buffers::kEtf), size_.width, size_.height,
                   across_weights, reach, context.buffer(buffers::kLinesAcross));
-  context.launch(across, width, height, 16, 4);
+  context.launch(across, (width + 7) / 8, height, 16, 4);
 }
 
 std::vector<BufferSpec> LinesCompositeStage::specs(const Blackboard&) const { return {target_.spec(size_)}; }
