@@ -163,6 +163,31 @@ TEST(PastelStyle, EveryStyleRendersAtAPowerOfTwoSize) {
   }
 }
 
+// From a quarter megapixel up, pastel and charcoal find their regions on the photo at half size (the
+// segmentation reduced, its labels carried back); below it, and for the pencils, at full size.
+TEST(PastelStyle, SegmentsPhotosFromAQuarterMegapixelAtHalfSize) {
+  Fresh fresh;
+  const auto halves = [&](Style style, ImageSize size) {
+    Graph graph;
+    build_graph(graph, style, synthetic_photo(fresh, size, 3, 1), StyleOptions{});
+    bool reduced = false, expanded = false;
+    for (const auto& stage : graph.stages()) {
+      reduced |= stage->name() == "reduce-segment-rgb";
+      expanded |= stage->name() == "segment-expand";
+    }
+    EXPECT_EQ(reduced, expanded);
+    return reduced;
+  };
+  for (const Style style : {Style::Pastel, Style::Charcoal}) {
+    SCOPED_TRACE(style_name(style));
+    EXPECT_TRUE(halves(style, {512, 512}));
+    EXPECT_TRUE(halves(style, {1024, 678}));
+    EXPECT_FALSE(halves(style, {511, 512}));
+    EXPECT_FALSE(halves(style, {600, 400}));
+  }
+  EXPECT_FALSE(halves(Style::PencilClassic, {1024, 678}));
+}
+
 TEST(PastelStyle, PigmentFollowsThePhotograph) {
   // The red disc must come out redder than its surroundings: the colours come from the picture.
   Fresh fresh;
