@@ -19,8 +19,8 @@ km::pastel_vec3 vec(const std::array<float, 3>& c) { return km::pastel_vec3_make
 
 // The search's work: each candidate (region, ordered pair, transparency) the device scores costs its region's
 // summary colours there and about two more in the host's choice among them; each region's known score costs
-// its colours for each of the kNearPairs ordered pairs and transparencies it tries. About 35 s at the 1.75e7 a
-// second measured on a 2-core x86 CPU (PoCL).
+// its colours for each ordered pair of its kNearPencils nearest pencils at each transparency. About 35 s at
+// the 1.75e7 a second measured on a 2-core x86 CPU (PoCL).
 constexpr double kMaxSearchWork = 6e8;
 constexpr double kMeasuredSearchWorkPerSecond = 1.75e7;
 constexpr double kHostWorkPerCandidate = 2.0;
