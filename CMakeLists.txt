@@ -38,6 +38,7 @@ pastel_embed_kernels(pastel_kernels
   kernels/rng.h
   kernels/kubelka_munk.h
   kernels/prefetch.h
+  kernels/lanes.h
   kernels/load.cl
   kernels/blur.cl
   kernels/etf.cl

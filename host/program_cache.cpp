@@ -24,7 +24,7 @@ compute::program& ProgramCache::program(const std::string& file, const std::stri
 
   // The headers shared with the host go before every program.
   const std::string source = std::string(kernel_source("rng.h")) + "\n" + kernel_source("kubelka_munk.h") + "\n" +
-                             kernel_source("prefetch.h") + "\n" + kernel_source(file);
+                             kernel_source("prefetch.h") + "\n" + kernel_source("lanes.h") + "\n" + kernel_source(file);
   const compute::device device = context_.get_device();
   const bool cpu = (device.type() & CL_DEVICE_TYPE_CPU) != 0;
   const std::string build_options = std::string("-cl-std=CL1.2 ") + (cpu ? "-DCPU_DEVICE " : "") + options;

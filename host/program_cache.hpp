@@ -12,8 +12,9 @@ namespace pastel {
 
 // Builds each (kernel file, options) program once per context from the sources embedded at build time.
 // Every program is prefixed with the headers the host shares with the kernels, rng.h (the counter-based
-// generator) and kubelka_munk.h (colour maths), and with prefetch.h (cache hints, which CPU devices get
-// through -DCPU_DEVICE). Binaries are kept on disk (BinaryCache) so later processes skip the compiler.
+// generator) and kubelka_munk.h (colour maths), with prefetch.h (cache hints, which CPU devices get
+// through -DCPU_DEVICE) and lanes.h (loads and bilinear samples for kernels that work in float8 lanes). Binaries are
+// kept on disk (BinaryCache) so later processes skip the compiler.
 class ProgramCache {
  public:
   explicit ProgramCache(const boost::compute::context& context, BinaryCache disk = {})

@@ -1,7 +1,8 @@
 /* Choosing darts from a tiled progressive Poisson-disk set by rank, against a density map.
  *
  * The set covers one TILE x TILE tile with `per_tile` candidates, stored in (cell, rank) order for a grid
- * of cells (cells_per_tile_side to a side); the image is covered by tiles_x x tiles_y copies. Candidate id = tile * per_tile + j.
+ * of cells (cells_per_tile_side to a side); the image is covered by tiles_x x tiles_y copies. Candidate
+ * id = tile * per_tile + j.
  * A candidate is kept when its rank is under its region's darts-per-pixel times the tile area, so every
  * kept subset is a prefix of the progressive sequence and stays well spread.
  * strokes[region] = (l, w, S, T, tau, density, darts_per_pixel, reach). */

@@ -1,44 +1,8 @@
-/* Line integral convolution over a direction field, 8 pixels of a row per work-item. */
-
-/* The four pixels around each of 8 points (centres at integer coordinates, clamped at the border) and the
- * points' weights. */
-typedef struct {
-  int8 i00, i10, i01, i11;
-  float8 fx, fy;
-} bilinear_cells;
-
-inline bilinear_cells cells_at(int width, int height, float8 px, float8 py) {
-  const float8 qx = clamp(px, 0.0f, (float)(width - 1));
-  const float8 qy = clamp(py, 0.0f, (float)(height - 1));
-  const int8 x0 = min(convert_int8(qx), max(width - 2, 0));
-  const int8 y0 = min(convert_int8(qy), max(height - 2, 0));
-  const int8 x1 = min(x0 + 1, width - 1);
-  const int8 y1 = min(y0 + 1, height - 1);
-  bilinear_cells c;
-  c.i00 = y0 * width + x0;
-  c.i10 = y0 * width + x1;
-  c.i01 = y1 * width + x0;
-  c.i11 = y1 * width + x1;
-  c.fx = qx - convert_float8(x0);
-  c.fy = qy - convert_float8(y0);
-  return c;
-}
-
-/* One value per lane from lane-chosen places: the only part of a strip's step that is not a vector
- * instruction. */
-inline float8 gather(__global const float* values, int8 index) {
-  return (float8)(values[index.s0], values[index.s1], values[index.s2], values[index.s3], values[index.s4],
-                  values[index.s5], values[index.s6], values[index.s7]);
-}
+/* Line integral convolution over a direction field, 8 pixels of a row per work-item (lanes.h). */
 
 inline int8 gather_labels(__global const uint* labels, int8 index) {
   return (int8)(labels[index.s0], labels[index.s1], labels[index.s2], labels[index.s3], labels[index.s4],
                 labels[index.s5], labels[index.s6], labels[index.s7]);
-}
-
-inline float8 sample_scalar(__global const float* image, bilinear_cells c) {
-  return mix(mix(gather(image, c.i00), gather(image, c.i10), c.fx),
-             mix(gather(image, c.i01), gather(image, c.i11), c.fx), c.fy);
 }
 
 /* The corner's direction (x at 2 i and y at 2 i + 1 of the interleaved field) with its sign turned to agree

@@ -4,28 +4,9 @@
  * box along the curve of the variance of Kang's Gaussian G_σm); step 3, the soft threshold, is in
  * lines_composite. */
 
-/* One value per lane from lane-chosen places. */
-inline float8 gather8(__global const float* values, int8 index) {
-  return (float8)(values[index.s0], values[index.s1], values[index.s2], values[index.s3], values[index.s4],
-                  values[index.s5], values[index.s6], values[index.s7]);
-}
-
-/* The image at 8 points, bilinear between pixel centres, clamped at the border. */
-inline float8 bilinear8(__global const float* image, int width, int height, float8 px, float8 py) {
-  px = clamp(px, 0.0f, (float)(width - 1));
-  py = clamp(py, 0.0f, (float)(height - 1));
-  const int8 x0 = min(convert_int8(px), max(width - 2, 0)), y0 = min(convert_int8(py), max(height - 2, 0));
-  const int8 x1 = min(x0 + 1, width - 1), y1 = min(y0 + 1, height - 1);
-  const float8 fx = px - convert_float8(x0), fy = py - convert_float8(y0);
-  const float8 top = mix(gather8(image, y0 * width + x0), gather8(image, y0 * width + x1), fx);
-  const float8 bottom = mix(gather8(image, y1 * width + x0), gather8(image, y1 * width + x1), fx);
-  return mix(top, bottom, fy);
-}
-
 /* Step 1 (eq. 6): across the flow, along the gradient direction n = (-t.y, t.x), the luminance weighted by
  * f(s) = G_σc(s) - ρ G_σs(s) (σs = 1.6 σc) for s in [-reach, reach]; `weights` holds f at s = 0..reach, each
- * Gaussian normalized over the taps. A work-item takes 8 pixels of a row as float8 lanes (PoCL runs a
- * work-item's loop as scalar code). */
+ * Gaussian normalized over the taps. A work-item takes 8 pixels of a row as float8 lanes (lanes.h). */
 __kernel void dog_across(__global const float* luma, __global const float2* etf, int width, int height,
                          __constant float* weights, int reach, __global float* across) {
   const int x = 8 * (int)get_global_id(0);
@@ -35,13 +16,13 @@ __kernel void dog_across(__global const float* luma, __global const float2* etf,
   const int8 column = min(x + (int8)(0, 1, 2, 3, 4, 5, 6, 7), width - 1);
   const int8 own = y * width + column;
   __global const float* field = (__global const float*)etf;
-  const float8 nx = -gather8(field, 2 * own + 1), ny = gather8(field, 2 * own);
+  const float8 nx = -gather(field, 2 * own + 1), ny = gather(field, 2 * own);
   const float8 px = convert_float8(column), py = (float8)((float)y);
-  float8 sum = weights[0] * gather8(luma, own);
+  float8 sum = weights[0] * gather(luma, own);
   for (int s = 1; s <= reach; ++s) {
     const float d = (float)s;
-    sum += weights[s] * (bilinear8(luma, width, height, px + d * nx, py + d * ny) +
-                         bilinear8(luma, width, height, px - d * nx, py - d * ny));
+    sum += weights[s] * (sample_scalar(luma, cells_at(width, height, px + d * nx, py + d * ny)) +
+                         sample_scalar(luma, cells_at(width, height, px - d * nx, py - d * ny)));
   }
   float out[8];
   vstore8(sum, 0, out);
