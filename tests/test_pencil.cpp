@@ -62,9 +62,11 @@ TEST(PencilNoise, MatchesTheFormulaPixelByPixel) {
 
 TEST(PencilNoise, WhiteFractionPerRegionMatchesTheProbability) {
   // Monte Carlo: in each region half the pixels sit below the region mean and half above; the share of
-  // white pixels must be 1 - λ_j (1 - I/255)^2 for each half, within four binomial standard errors.
+  // white pixels must be 1 - λ_j (1 - I/255)^2 for each half, within six binomial standard errors: with
+  // eight tallies at four, a correct kernel failed about once in two thousand runs (a white share near 1
+  // has a heavier tail than the normal); at six it is about once in ten million.
   Fresh fresh;
-  const ImageSize size{200, 200};
+  const ImageSize size{400, 400};
   const std::uint32_t regions = 4;
   std::vector<float> luma(size.pixels()), region_color(4 * regions);
   std::vector<std::uint32_t> labels(size.pixels());
@@ -91,7 +93,7 @@ TEST(PencilNoise, WhiteFractionPerRegionMatchesTheProbability) {
     const double intensity = levels[key.first][key.second];
     const double lambda = key.second == 0 ? options.lambda1 : options.lambda2;
     const double p_white = 1.0 - lambda * (1.0 - intensity) * (1.0 - intensity);
-    EXPECT_NEAR(t.first / t.second, p_white, 4.0 * std::sqrt(p_white * (1 - p_white) / t.second) + 1e-9);
+    EXPECT_NEAR(t.first / t.second, p_white, 6.0 * std::sqrt(p_white * (1 - p_white) / t.second) + 1e-9);
   }
 }
 
