@@ -1,9 +1,11 @@
 cmake_minimum_required(VERSION 3.18)
-project(pastel VERSION 0.1.0 LANGUAGES CXX)
+project(pastel VERSION 0.2.0 LANGUAGES CXX)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
+# The static parts are linked into the shared library.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
@@ -22,6 +24,9 @@ find_package(nlohmann_json REQUIRED)
 find_package(Threads REQUIRED)
 
 include(cmake/EmbedKernels.cmake)
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+configure_file(cmake/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/include/pastel/version.hpp @ONLY)
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 if(PASTEL_FUZZ)
@@ -97,7 +102,8 @@ add_library(pastel_core
   pipeline/styles.cpp
   pipeline/filter_accuracy.cpp
   pipeline/bilateral_levels.cpp)
-target_include_directories(pastel_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${Boost_INCLUDE_DIRS})
+target_include_directories(pastel_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/include
+                                              ${CMAKE_CURRENT_BINARY_DIR}/include)
 target_include_directories(pastel_core SYSTEM PUBLIC ${Boost_INCLUDE_DIRS})
 target_link_libraries(pastel_core PUBLIC OpenCL::OpenCL pastel_kernels Threads::Threads)
 
@@ -107,8 +113,46 @@ add_library(pastel_io apps/image_io.cpp apps/image_header.cpp apps/exif_orientat
 target_include_directories(pastel_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(pastel_io PUBLIC pastel_core ${OpenCV_LIBS} TIFF::TIFF nlohmann_json::nlohmann_json)
 
+# The settings of a render, described once for the command line and the library's Options.
+add_library(pastel_settings api/render_settings.cpp api/profile.cpp)
+target_link_libraries(pastel_settings PUBLIC pastel_io CLI11::CLI11 nlohmann_json::nlohmann_json)
+
+# The public library: include/pastel/*.hpp over everything above, which it keeps to itself (its symbols
+# are not exported, so a program may link other versions of OpenCV or CLI11 beside it).
+add_library(libpastel SHARED api/pastel.cpp)
+target_link_libraries(libpastel PRIVATE pastel_settings)
+target_link_options(libpastel PRIVATE -Wl,--exclude-libs,ALL)
+target_include_directories(libpastel PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                            $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>
+                                            $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+# 0.x keeps its interface within a minor version, so the minor version is part of the SONAME.
+set_target_properties(libpastel PROPERTIES OUTPUT_NAME pastel EXPORT_NAME pastel VERSION ${PROJECT_VERSION}
+                                           SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR}
+                                           CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+add_library(Pastel::pastel ALIAS libpastel)
+
 add_executable(pastel apps/pastel.cpp apps/output_files.cpp apps/stage_dump.cpp)
-target_link_libraries(pastel PRIVATE pastel_io CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(pastel PRIVATE pastel_settings libpastel)
+file(RELATIVE_PATH PASTEL_BIN_TO_LIB /${CMAKE_INSTALL_BINDIR} /${CMAKE_INSTALL_LIBDIR})
+set_target_properties(pastel PROPERTIES INSTALL_RPATH "$ORIGIN/${PASTEL_BIN_TO_LIB}")
+
+install(TARGETS pastel RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS libpastel EXPORT PastelTargets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(FILES include/pastel/pastel.hpp include/pastel/error.hpp ${CMAKE_CURRENT_BINARY_DIR}/include/pastel/version.hpp
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/pastel)
+set(PASTEL_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/Pastel)
+install(EXPORT PastelTargets NAMESPACE Pastel:: DESTINATION ${PASTEL_CMAKE_DIR})
+configure_package_config_file(cmake/PastelConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/PastelConfig.cmake
+                              INSTALL_DESTINATION ${PASTEL_CMAKE_DIR})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/PastelConfigVersion.cmake
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/PastelConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/PastelConfigVersion.cmake
+        DESTINATION ${PASTEL_CMAKE_DIR})
+# Relative to the .pc file, so that the installed tree can be moved (or installed with --prefix).
+file(RELATIVE_PATH PASTEL_PC_TO_PREFIX /${CMAKE_INSTALL_LIBDIR}/pkgconfig /)
+string(REGEX REPLACE "/$" "" PASTEL_PC_TO_PREFIX ${PASTEL_PC_TO_PREFIX})
+configure_file(cmake/pastel.pc.in ${CMAKE_CURRENT_BINARY_DIR}/pastel.pc @ONLY)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/pastel.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 
 if(PASTEL_BUILD_TESTS)
   enable_testing()

@@ -35,9 +35,27 @@ target_compile_definitions(pastel_tests PRIVATE
   PASTEL_EXAMPLES="${PROJECT_SOURCE_DIR}/examples")
 add_dependencies(pastel_tests pastel)
 
+# The public interface through the shared library, with nothing of the source tree on the include path.
+add_executable(pastel_api_tests api/test_renderer.cpp)
+target_compile_options(pastel_api_tests PRIVATE -Wno-conversion)
+target_link_libraries(pastel_api_tests PRIVATE Pastel::pastel opencv_imgcodecs opencv_imgproc GTest::gtest GTest::gtest_main)
+target_compile_definitions(pastel_api_tests PRIVATE
+  PASTEL_CLI="$<TARGET_FILE:pastel>"
+  PASTEL_EXAMPLES="${PROJECT_SOURCE_DIR}/examples")
+add_dependencies(pastel_api_tests pastel)
+
 include(GoogleTest)
 # A GoogleTest skip is reported as skipped, never as a pass.
 gtest_discover_tests(pastel_tests DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 900 SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
+gtest_discover_tests(pastel_api_tests DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 900 SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
+
+# `cmake --install` into a folder of its own, then examples/cmake-consumer built against it with
+# find_package alone, and again with pkg-config's flags; both programs run.
+add_test(NAME Install.AConsumerBuildsWithFindPackageAndPkgConfig
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install-test -DCXX=${CMAKE_CXX_COMPILER}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer.cmake)
+set_tests_properties(Install.AConsumerBuildsWithFindPackageAndPkgConfig PROPERTIES TIMEOUT 900)
 
 # The placements again over two devices of one kind (two PoCL pthread devices), whatever POCL_DEVICES the
 # suite runs under.

@@ -1,0 +1,230 @@
+// The public interface (include/pastel/pastel.hpp) over the pipeline: settings parsed by the command line's
+// own description, the photo handed to the load stage as it is, the picture converted back as the
+// command line encodes it.
+#include "pastel/pastel.hpp"
+
+#include <CLI/CLI.hpp>
+#include <cstring>
+#include <mutex>
+#include <opencv2/core.hpp>
+
+#include "api/profile.hpp"
+#include "api/render_settings.hpp"
+#include "host/device.hpp"
+#include "host/memory_budget.hpp"
+#include "pipeline/palette.hpp"
+#include "pipeline/presets.hpp"
+#include "pipeline/styles.hpp"
+
+namespace pastel {
+namespace {
+
+int bytes_per_sample(SampleType type) {
+  switch (type) {
+    case SampleType::UInt8:
+      return 1;
+    case SampleType::UInt16:
+      return 2;
+    case SampleType::Float32:
+      return 4;
+  }
+  throw InvalidArgument("unknown sample type");
+}
+
+// `settings` as the flags they stand for, parsed by the command line's description.
+RenderSettings parse_settings(const Options& options) {
+  RenderSettings settings;
+  CLI::App parser{"pastel settings"};
+  add_render_settings(parser, settings);
+  std::vector<std::string> arguments{"--style", options.style, "--seed", std::to_string(options.seed)};
+  if (!options.preset.empty()) arguments.insert(arguments.end(), {"--preset", options.preset});
+  for (const auto& [name, value] : options.settings) {
+    const std::string flag = "--" + name;
+    const CLI::Option* option = nullptr;
+    try {
+      option = parser.get_option(flag);
+    } catch (const CLI::OptionNotFound&) {
+    }
+    if (option == nullptr || name.size() < 2 || name == "style" || name == "preset" || name == "seed") {
+      throw InvalidArgument(
+          "unknown setting '" + name + "'" +
+          (name == "style" || name == "preset" || name == "seed" ? " (it is a field of Options)" : ""));
+    }
+    if (option->get_expected_max() == 0) {  // a switch
+      if (value != "true" && value != "false") {
+        throw InvalidArgument("setting '" + name + "' is a switch: \"true\" or \"false\", not '" + value + "'");
+      }
+      if (value == "true") arguments.push_back(flag);
+    } else {
+      if (value.empty()) throw InvalidArgument("setting '" + name + "' has an empty value");
+      arguments.push_back(flag);
+      arguments.push_back(value);
+    }
+  }
+  std::reverse(arguments.begin(), arguments.end());  // CLI11 takes a vector last argument first
+  try {
+    parser.parse(arguments);
+  } catch (const CLI::ParseError& error) {
+    throw InvalidArgument(std::string("settings: ") + error.what());
+  }
+  record_given_settings(parser, settings);
+  return settings;
+}
+
+// The photo as the load stage takes it: packed rows, BGR(A) order as OpenCV decodes files.
+std::shared_ptr<RawImage> raw_photo(const ImageView& photo) {
+  if (photo.width <= 0 || photo.height <= 0) {
+    throw InvalidArgument("the photo is empty (" + std::to_string(photo.width) + "x" + std::to_string(photo.height) +
+                          ")");
+  }
+  if (photo.channels != 1 && photo.channels != 3 && photo.channels != 4) {
+    throw InvalidArgument("the photo has " + std::to_string(photo.channels) +
+                          " channels; grey (1), RGB (3) or RGBA (4) expected");
+  }
+  if (photo.data == nullptr) throw InvalidArgument("the photo has no pixels (null data)");
+  const int sample = bytes_per_sample(photo.type);
+  const std::size_t row_bytes = static_cast<std::size_t>(photo.width) * photo.channels * sample;
+  const std::size_t stride = photo.row_stride == 0 ? row_bytes : photo.row_stride;
+  if (stride < row_bytes) {
+    throw InvalidArgument("the photo's row stride " + std::to_string(stride) + " is below its row of " +
+                          std::to_string(row_bytes) + " bytes");
+  }
+  auto raw = std::make_shared<RawImage>();
+  raw->size = {photo.width, photo.height};
+  raw->channels = photo.channels;
+  raw->bytes_per_sample = sample;
+  const int depth = sample == 1 ? CV_8U : sample == 2 ? CV_16U : CV_32F;
+  const cv::Mat given(photo.height, photo.width, CV_MAKETYPE(depth, photo.channels), const_cast<void*>(photo.data),
+                      stride);
+  if (depth == CV_32F && !cv::checkRange(given)) throw InvalidArgument("the photo has NaN or infinite samples");
+  raw->samples.resize(row_bytes * static_cast<std::size_t>(photo.height));
+  cv::Mat packed(photo.height, photo.width, given.type(), raw->samples.data());
+  if (photo.channels == 1) {
+    given.copyTo(packed);
+  } else {
+    const int swap[] = {0, 2, 1, 1, 2, 0, 3, 3};  // R and B trade places; alpha stays
+    cv::mixChannels(&given, 1, &packed, 1, swap, static_cast<std::size_t>(photo.channels));
+  }
+  return raw;
+}
+
+// The picture in the photo's sample type, rounded and saturated as the command line encodes it.
+Image picture_of(const FloatImage& picture, SampleType type) {
+  Image image;
+  image.width = picture.size.width;
+  image.height = picture.size.height;
+  image.channels = picture.channels;
+  image.type = type;
+  const int sample = bytes_per_sample(type);
+  image.bytes.resize(picture.data.size() * static_cast<std::size_t>(sample));
+  const cv::Mat from(image.height, image.width, CV_32FC(image.channels), const_cast<float*>(picture.data.data()));
+  const int depth = sample == 1 ? CV_8U : sample == 2 ? CV_16U : CV_32F;
+  cv::Mat to(image.height, image.width, CV_MAKETYPE(depth, image.channels), image.bytes.data());
+  from.convertTo(to, to.type(), sample == 1 ? 255.0 : sample == 2 ? 65535.0 : 1.0);
+  return image;
+}
+
+}  // namespace
+
+const char* version() { return PASTEL_VERSION_STRING; }
+
+std::vector<DeviceInfo> available_devices() {
+  std::vector<DeviceInfo> found;
+  for (const auto& entry : list_devices())
+    found.push_back({entry.index, entry.device.name(), describe_device(entry.device)});
+  return found;
+}
+
+std::vector<PresetInfo> available_presets() {
+  std::vector<PresetInfo> found;
+  for (const auto& preset : presets()) found.push_back({preset.name, "pastel, charcoal", preset.origin});
+  for (const auto& preset : pencil_presets()) found.push_back({preset.name, "pencil, pencil-classic", preset.origin});
+  return found;
+}
+
+std::vector<PaletteInfo> available_palettes() {
+  std::vector<PaletteInfo> found;
+  for (const auto& palette : builtin_palettes())
+    found.push_back({palette.name, static_cast<int>(palette.pencils.size())});
+  return found;
+}
+
+std::vector<std::string> available_styles() {
+  std::vector<std::string> names;
+  for (const auto& def : style_registry()) names.emplace_back(def.name);
+  return names;
+}
+
+struct Renderer::State {
+  std::vector<std::unique_ptr<Runtime>> runtimes;
+  std::unique_ptr<Placement> placement;
+  std::mutex rendering;
+  std::string profile;
+};
+
+Renderer::Renderer(const std::string& device) : state_(std::make_unique<State>()) {
+  std::vector<Runtime*> placed;
+  std::vector<boost::compute::device> chosen;
+  try {
+    chosen = choose_devices(device);
+  } catch (const Error& error) {
+    throw InvalidArgument("device '" + device + "': " + error.what());
+  }
+  for (const auto& one : chosen) {
+    state_->runtimes.push_back(std::make_unique<Runtime>(one));
+    placed.push_back(state_->runtimes.back().get());
+  }
+  share_host_memory(placed);
+  state_->placement = std::make_unique<Placement>(placed);
+}
+
+Renderer::~Renderer() = default;
+Renderer::Renderer(Renderer&&) noexcept = default;
+Renderer& Renderer::operator=(Renderer&&) noexcept = default;
+
+Image Renderer::render(const ImageView& photo, const Options& options) {
+  const std::lock_guard<std::mutex> lock(state_->rendering);
+  const Placement& placement = *state_->placement;
+  RenderSettings settings;
+  ResolvedSettings resolved;
+  std::shared_ptr<RawImage> image;
+  try {
+    settings = parse_settings(options);
+    resolved = resolve_settings(settings, checked_style(settings), placement);
+    image = raw_photo(photo);
+    const auto per_pixel = style_def(resolved.style).memory;
+    const Runtime& main = *placement.devices()[placement.fastest()];
+    const double pixels = static_cast<double>(image->size.pixels());
+    if (pixels * static_cast<double>(per_pixel.device) > static_cast<double>(main.memory_limit())) {
+      throw InvalidArgument("a " + std::to_string(photo.width) + "x" + std::to_string(photo.height) +
+                            " photo needs more " + "device memory for " + settings.style + " than " +
+                            main.device().name() + " has");
+    }
+  } catch (const InvalidArgument&) {
+    throw;
+  } catch (const Error& error) {
+    throw InvalidArgument(error.what());
+  }
+  const AutoRegions analysis = fit_settings_to_photo(settings, resolved, placement, image);
+  Rendering rendering = pastel::render(placement, resolved.style, image, settings.options);
+  auto& stages = rendering.report.stages;
+  stages.insert(stages.begin(), analysis.stages.begin(), analysis.stages.end());
+  rendering.report.wall_ms += analysis.wall_ms;
+  state_->profile = profile_json(placement, rendering.report);
+  return picture_of(rendering.picture, photo.type);
+}
+
+std::string Renderer::device_name() const {
+  const Placement& placement = *state_->placement;
+  return placement.devices()[placement.fastest()]->device().name();
+}
+
+std::string Renderer::last_profile() const { return state_->profile; }
+
+std::size_t Renderer::programs_built() const {
+  std::size_t built = 0;
+  for (const auto& runtime : state_->runtimes) built += runtime->programs().builds();
+  return built;
+}
+
+}  // namespace pastel

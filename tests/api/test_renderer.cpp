@@ -1,0 +1,262 @@
+// The public interface, as a program built against the installed library sees it: this suite includes
+// nothing but pastel/pastel.hpp (and OpenCV, to read the command line's pictures back).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
+#include <limits>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <pastel/pastel.hpp>
+#include <random>
+#include <string>
+#include <vector>
+
+namespace {
+
+std::string test_device() {
+  const char* device = std::getenv("PASTEL_TEST_DEVICE");
+  return device ? device : "";
+}
+
+pastel::Renderer& shared_renderer() {
+  static pastel::Renderer renderer(test_device());
+  return renderer;
+}
+
+// A photo with something to draw: a gradient, a disc and stripes, 8-bit RGB, seeded noise over it.
+std::vector<unsigned char> photo_bytes(int width, int height, std::uint32_t seed) {
+  std::mt19937 random(seed);
+  std::uniform_int_distribution<int> noise(-12, 12);
+  std::vector<unsigned char> rgb(static_cast<std::size_t>(width) * height * 3);
+  for (int y = 0; y < height; ++y) {
+    for (int x = 0; x < width; ++x) {
+      const double u = static_cast<double>(x) / width, v = static_cast<double>(y) / height;
+      const bool disc = std::hypot(u - 0.35, v - 0.5) < 0.22;
+      const bool stripe = u > 0.6 && static_cast<int>(v * 8) % 2 == 0;
+      const double base[3] = {disc ? 200 : 60 + 120 * u, stripe ? 40 : 90 + 100 * v, disc ? 50.0 : 150.0};
+      for (int c = 0; c < 3; ++c)
+        rgb[(static_cast<std::size_t>(y) * width + x) * 3 + c] =
+            static_cast<unsigned char>(std::clamp(static_cast<int>(base[c]) + noise(random), 0, 255));
+    }
+  }
+  return rgb;
+}
+
+pastel::ImageView view_of(const std::vector<unsigned char>& rgb, int width, int height) {
+  return {rgb.data(), width, height, 3, pastel::SampleType::UInt8, 0};
+}
+
+double mean_difference(const pastel::Image& a, const pastel::Image& b) {
+  double sum = 0.0;
+  for (std::size_t i = 0; i < a.bytes.size(); ++i) sum += std::abs(static_cast<int>(a.bytes[i]) - b.bytes[i]);
+  return sum / static_cast<double>(a.bytes.size());
+}
+
+struct Seeded : ::testing::Test {
+  std::uint32_t seed = std::random_device{}();
+  void SetUp() override { RecordProperty("seed", std::to_string(seed)); }
+};
+
+using Renderer = Seeded;
+
+TEST_F(Renderer, DrawsEveryStyleAtThePhotosSize) {
+  SCOPED_TRACE("seed " + std::to_string(seed));
+  const int width = 72 + static_cast<int>(seed % 17), height = 50 + static_cast<int>(seed / 17 % 13);
+  const auto rgb = photo_bytes(width, height, seed);
+  for (const auto& style : pastel::available_styles()) {
+    SCOPED_TRACE(style);
+    pastel::Options options;
+    options.style = style;
+    const pastel::Image drawing = shared_renderer().render(view_of(rgb, width, height), options);
+    EXPECT_EQ(drawing.width, width);
+    EXPECT_EQ(drawing.height, height);
+    EXPECT_EQ(drawing.channels, 3);
+    EXPECT_EQ(drawing.type, pastel::SampleType::UInt8);
+    ASSERT_EQ(drawing.bytes.size(), static_cast<std::size_t>(width) * height * 3);
+    const auto [lo, hi] = std::minmax_element(drawing.bytes.begin(), drawing.bytes.end());
+    EXPECT_GT(*hi - *lo, 40) << "a drawing with next to no contrast";
+  }
+  EXPECT_EQ(pastel::available_styles().size(), 5u);
+}
+
+TEST_F(Renderer, DrawsWhatTheCommandLineDrawsWithTheSameSettings) {
+  cv::Mat bgr = cv::imread(PASTEL_EXAMPLES "/coffee.png", cv::IMREAD_COLOR);
+  ASSERT_FALSE(bgr.empty());
+  cv::Mat rgb;
+  cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
+  const std::uint32_t picture_seed = seed % 1000;
+  const std::string output = ::testing::TempDir() + "pastel-api-cli-" + std::to_string(seed) + ".png";
+  const std::string command = std::string(PASTEL_CLI) + " render " PASTEL_EXAMPLES "/coffee.png -o " + output +
+                              " --style pencil --outline 0.9 --lic-length 8 --seed " + std::to_string(picture_seed) +
+                              (test_device().empty() ? "" : " --device " + test_device());
+  ASSERT_EQ(std::system(command.c_str()), 0) << command;
+  cv::Mat cli = cv::imread(output, cv::IMREAD_COLOR);
+  std::remove(output.c_str());
+  ASSERT_FALSE(cli.empty());
+  cv::cvtColor(cli, cli, cv::COLOR_BGR2RGB);
+
+  pastel::Options options;
+  options.style = "pencil";
+  options.seed = picture_seed;
+  options.settings = {{"outline", "0.9"}, {"lic-length", "8"}};
+  const pastel::ImageView photo{rgb.data, rgb.cols, rgb.rows, 3, pastel::SampleType::UInt8, rgb.step[0]};
+  const pastel::Image drawing = shared_renderer().render(photo, options);
+  ASSERT_EQ(drawing.width, cli.cols);
+  ASSERT_EQ(drawing.height, cli.rows);
+  EXPECT_EQ(std::memcmp(drawing.bytes.data(), cli.data, drawing.bytes.size()), 0);
+}
+
+TEST_F(Renderer, TakesEverySampleTypeLayoutAndAWindowOfALargerImage) {
+  const int width = 64, height = 48;
+  const auto rgb = photo_bytes(width, height, seed);
+  pastel::Options options;
+  options.style = "charcoal";
+  options.seed = seed;
+  const pastel::Image eight = shared_renderer().render(view_of(rgb, width, height), options);
+
+  std::vector<std::uint16_t> sixteen(rgb.size());
+  std::vector<float> floats(rgb.size());
+  for (std::size_t i = 0; i < rgb.size(); ++i) {
+    sixteen[i] = static_cast<std::uint16_t>(rgb[i] * 257);
+    floats[i] = static_cast<float>(rgb[i]) / 255.0f;
+  }
+  const pastel::Image from16 =
+      shared_renderer().render({sixteen.data(), width, height, 3, pastel::SampleType::UInt16, 0}, options);
+  const pastel::Image from_float =
+      shared_renderer().render({floats.data(), width, height, 3, pastel::SampleType::Float32, 0}, options);
+  ASSERT_EQ(from16.type, pastel::SampleType::UInt16);
+  ASSERT_EQ(from_float.type, pastel::SampleType::Float32);
+  // The same photo in another type: the same picture, to a step of 8 bits.
+  double worst16 = 0.0, worst_float = 0.0;
+  for (std::size_t i = 0; i < eight.bytes.size(); ++i) {
+    std::uint16_t v16;
+    float vf;
+    std::memcpy(&v16, from16.bytes.data() + 2 * i, 2);
+    std::memcpy(&vf, from_float.bytes.data() + 4 * i, 4);
+    worst16 = std::max(worst16, std::abs(v16 / 65535.0 - eight.bytes[i] / 255.0));
+    worst_float = std::max(worst_float, std::abs(static_cast<double>(vf) - eight.bytes[i] / 255.0));
+  }
+  EXPECT_LE(worst16, 1.0 / 255.0);
+  EXPECT_LE(worst_float, 1.0 / 255.0);
+
+  // The photo as the left part of a wider one, rows `stride` bytes apart: the same picture exactly.
+  const int wider = width + 1 + static_cast<int>(seed % 9);
+  const std::size_t stride = static_cast<std::size_t>(wider) * 3;
+  std::vector<unsigned char> large(stride * height, 0);
+  for (int y = 0; y < height; ++y)
+    std::memcpy(&large[y * stride], &rgb[static_cast<std::size_t>(y) * width * 3], width * 3);
+  const pastel::Image window =
+      shared_renderer().render({large.data(), width, height, 3, pastel::SampleType::UInt8, stride}, options);
+  EXPECT_EQ(window.bytes, eight.bytes);
+
+  // Grey and RGBA photos: RGB pictures of their size.
+  std::vector<unsigned char> grey(static_cast<std::size_t>(width) * height),
+      rgba(static_cast<std::size_t>(width) * height * 4);
+  for (std::size_t i = 0; i < grey.size(); ++i) {
+    grey[i] = rgb[3 * i + 1];
+    for (int c = 0; c < 3; ++c) rgba[4 * i + c] = rgb[3 * i + c];
+    rgba[4 * i + 3] = 255;
+  }
+  const pastel::Image from_grey =
+      shared_renderer().render({grey.data(), width, height, 1, pastel::SampleType::UInt8, 0}, options);
+  const pastel::Image from_rgba =
+      shared_renderer().render({rgba.data(), width, height, 4, pastel::SampleType::UInt8, 0}, options);
+  EXPECT_EQ(from_grey.channels, 3);
+  EXPECT_EQ(from_rgba.bytes, eight.bytes);
+}
+
+TEST_F(Renderer, TheSeedDecidesThePicture) {
+  const auto rgb = photo_bytes(80, 60, seed);
+  pastel::Options options;
+  options.seed = seed;
+  const pastel::Image first = shared_renderer().render(view_of(rgb, 80, 60), options);
+  const pastel::Image again = shared_renderer().render(view_of(rgb, 80, 60), options);
+  options.seed = seed + 1;
+  const pastel::Image other = shared_renderer().render(view_of(rgb, 80, 60), options);
+  EXPECT_EQ(first.bytes, again.bytes);
+  EXPECT_GT(mean_difference(first, other), 1.0);
+}
+
+TEST_F(Renderer, ASecondRenderOfAnotherSizeBuildsNoProgram) {
+  pastel::Renderer renderer(test_device());
+  EXPECT_EQ(renderer.programs_built(), 0u);
+  const auto small = photo_bytes(60, 44, seed);
+  renderer.render(view_of(small, 60, 44));
+  const std::size_t built = renderer.programs_built();
+  EXPECT_GT(built, 0u);
+  const int width = 97 + static_cast<int>(seed % 31), height = 71 + static_cast<int>(seed % 23);
+  const auto large = photo_bytes(width, height, seed);
+  renderer.render(view_of(large, width, height));
+  EXPECT_EQ(renderer.programs_built(), built);
+  const std::string profile = renderer.last_profile();
+  EXPECT_NE(profile.find("\"stages\""), std::string::npos);
+  EXPECT_NE(profile.find("thick-filter"), std::string::npos);
+  EXPECT_FALSE(renderer.device_name().empty());
+}
+
+TEST(RendererErrors, BadArgumentsAreOneLineInvalidArguments) {
+  const auto rgb = photo_bytes(40, 30, 7);
+  const pastel::ImageView good = view_of(rgb, 40, 30);
+  const auto expect_refused = [&](const pastel::ImageView& photo, const pastel::Options& options,
+                                  const std::string& says) {
+    try {
+      shared_renderer().render(photo, options);
+      ADD_FAILURE() << "accepted; expected a refusal saying '" << says << "'";
+    } catch (const pastel::InvalidArgument& error) {
+      const std::string message = error.what();
+      EXPECT_NE(message.find(says), std::string::npos) << message;
+      EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+    }
+  };
+  pastel::Options options;
+  options.style = "watercolour";
+  expect_refused(good, options, "watercolour");
+  options = {};
+  options.settings["no-such-flag"] = "1";
+  expect_refused(good, options, "unknown setting 'no-such-flag'");
+  options.settings = {{"length", "long"}};
+  expect_refused(good, options, "length");
+  options.settings = {{"length", "1e9"}};
+  expect_refused(good, options, "-l");
+  options.settings = {{"darker", "maybe"}};
+  expect_refused(good, options, "switch");
+  options.settings = {{"style", "pencil"}};
+  expect_refused(good, options, "field of Options");
+  options.settings = {{"palette", "artist-24"}};  // pastel reads no palette
+  expect_refused(good, options, "--palette applies to colored-pencil");
+  options = {};
+  options.preset = "no-such-preset";
+  expect_refused(good, options, "no-such-preset");
+  options = {};
+  expect_refused({rgb.data(), 0, 30, 3, pastel::SampleType::UInt8, 0}, options, "empty");
+  expect_refused({rgb.data(), 40, 30, 2, pastel::SampleType::UInt8, 0}, options, "2 channels");
+  expect_refused({nullptr, 40, 30, 3, pastel::SampleType::UInt8, 0}, options, "null");
+  expect_refused({rgb.data(), 40, 30, 3, pastel::SampleType::UInt8, 100}, options, "stride");
+  std::vector<float> floats(40 * 30 * 3, 0.5f);
+  floats[17] = std::numeric_limits<float>::quiet_NaN();
+  expect_refused({floats.data(), 40, 30, 3, pastel::SampleType::Float32, 0}, options, "NaN");
+  EXPECT_THROW(pastel::Renderer("no-such-device-anywhere"), pastel::InvalidArgument);
+  // Still drawing after every refusal.
+  EXPECT_EQ(shared_renderer().render(good).width, 40);
+}
+
+TEST(Listings, NameThePresetsPalettesAndDevices) {
+  const auto presets = pastel::available_presets();
+  const auto named = [&](const std::string& name) {
+    return std::any_of(presets.begin(), presets.end(), [&](const pastel::PresetInfo& p) { return p.name == name; });
+  };
+  EXPECT_TRUE(named("building"));
+  EXPECT_TRUE(named("pencil-drawn"));
+  const auto palettes = pastel::available_palettes();
+  ASSERT_FALSE(palettes.empty());
+  EXPECT_TRUE(std::any_of(palettes.begin(), palettes.end(),
+                          [](const pastel::PaletteInfo& p) { return p.name == "artist-24" && p.pencils == 24; }));
+  EXPECT_FALSE(pastel::available_devices().empty());
+  EXPECT_STREQ(pastel::version(), PASTEL_VERSION_STRING);
+}
+
+}  // namespace
