@@ -13,6 +13,7 @@ usage: bench/report.py [--build build] [--repetitions 5] [--out bench/README.md]
        bench/report.py --only batch [PHOTO...]  (a 16-photo batch against 16 processes, into the existing report)
        bench/report.py --only devices [PHOTO]  (one render on one device and on two, into the existing report)
        bench/report.py --only cold      (cold, first-size, warm and after-warm-up renders per style, likewise)
+       bench/report.py --only python    (the Python package against the C++ interface, likewise)
 Extra photos are added to the accuracy table (at 320 pixels wide) and to the gallery's fidelity table (contact
 sheets in out/gallery/; Debian's python3-opencv and python3-skimage). G'MIC (Debian's `gmic`) is timed and
 shown when installed."""
@@ -550,6 +551,32 @@ def devices_section(cli, photos, repetitions):
                       table(["style", "devices", "ms", "speed vs one device"], rows)])
 
 
+def python_section(build):
+    """The Python package against the public C++ interface (bench/python_overhead.py), when both are built."""
+    python = os.path.join(ROOT, "build-python", "venv", "bin", "python")
+    client = os.path.join(build, "bench", "pastel_api_render")
+    if not (os.path.exists(python) and os.path.exists(client)):
+        return ""
+    import cv2
+    log("timing the Python package against the C++ interface ...")
+    with tempfile.TemporaryDirectory() as folder:
+        photo = os.path.join(folder, "coffee-1024x678.ppm")
+        image = cv2.imread(os.path.join(ROOT, "examples", "coffee.png"))
+        cv2.imwrite(photo, cv2.resize(image, (1024, 678), interpolation=cv2.INTER_AREA))
+        run = subprocess.run([python, os.path.join(ROOT, "bench", "python_overhead.py"), photo, client, "pastel", "pencil",
+                              "colored-pencil"], check=True, capture_output=True, text=True)
+    rows = []
+    for line in run.stdout.split("\n"):
+        if line.strip():
+            style, cpp, py, share = line.split()
+            rows.append([style, ms(float(cpp)), ms(float(py)), share + "x"])
+    return "\n".join(["## Python package", "",
+                      "`pastel.Renderer.render` on a 1024x678 uint8 array (the sample, resized) against the public C++ "
+                      "interface (`bench/api_render.cpp`, its own process) on the same pixels, medians of 15 renders "
+                      "in 5 interleaved rounds (`bench/python_overhead.py`). Target: at most 1.05x.", "",
+                      table(["style", "C++ ms", "Python ms", "Python / C++"], rows)])
+
+
 def replace_section(text, title, section, before):
     """`text` with the section headed `title` replaced by `section` (put before the one headed `before` when
     absent)."""
@@ -578,7 +605,7 @@ def main():
     parser.add_argument("--repetitions", type=int, default=5)
     parser.add_argument("--out", default=os.path.join(ROOT, "bench", "README.md"))
     parser.add_argument("--filter", default="", help="only benchmarks matching this regex")
-    parser.add_argument("--only", choices=["gmic", "fidelity", "defaults", "batch", "devices", "cold"],
+    parser.add_argument("--only", choices=["gmic", "fidelity", "defaults", "batch", "devices", "cold", "python"],
                         help="re-measure one section into the existing report")
     parser.add_argument("photos", nargs="*")
     args = parser.parse_args()
@@ -598,6 +625,11 @@ def main():
         with open(args.out) as file:
             text = replace_section(file.read(), "## Cold and warm start", cold_start_section(cli),
                                    "## Fast thick filter accuracy")
+        write_atomically(args.out, text)
+        return
+    if args.only == "python":
+        with open(args.out) as file:
+            text = replace_section(file.read(), "## Python package", python_section(args.build), "## Cold and warm start")
         write_atomically(args.out, text)
         return
     if args.only == "devices":
@@ -637,7 +669,8 @@ def main():
     fidelity = fidelity_section(cli, [os.path.join(ROOT, "examples", "coffee.png")] + args.photos)
     sections = [limits, styles_section(r), defaults_section(r), fidelity, gmic_section(cli, 3), presets_section(r),
                 filter_section(r), segmentation_section(r), roofline_section(r, gbps, gflops), stages_section(r),
-                scaling_section(r), batch_section(cli, args.photos, 3), devices_section(cli, args.photos, 3), cold,
+                scaling_section(r), batch_section(cli, args.photos, 3), devices_section(cli, args.photos, 3),
+                python_section(args.build), cold,
                 accuracy]
     write_atomically(args.out, "\n\n".join(["\n".join(header)] + [s for s in sections if s]) + "\n")
 

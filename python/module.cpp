@@ -1,0 +1,155 @@
+// pastel._pastel: the public C++ interface for Python. Arrays come in as NumPy hands them over (read where
+// each row's pixels are packed, copied otherwise), the render runs without the GIL, the picture goes back
+// as an array that owns the library's buffer.
+#include <nanobind/nanobind.h>
+#include <nanobind/ndarray.h>
+#include <nanobind/stl/map.h>
+#include <nanobind/stl/string.h>
+#include <nanobind/stl/vector.h>
+
+#include <cstring>
+#include <pastel/pastel.hpp>
+
+namespace nb = nanobind;
+
+namespace {
+
+using Photo = nb::ndarray<nb::ro, nb::device::cpu>;
+
+struct Layout {
+  pastel::SampleType type;
+  std::size_t item;
+};
+
+Layout layout_of(const Photo& photo) {
+  if (photo.dtype() == nb::dtype<std::uint8_t>()) return {pastel::SampleType::UInt8, 1};
+  if (photo.dtype() == nb::dtype<std::uint16_t>()) return {pastel::SampleType::UInt16, 2};
+  if (photo.dtype() == nb::dtype<float>()) return {pastel::SampleType::Float32, 4};
+  throw pastel::InvalidArgument("the photo's dtype must be uint8, uint16 or float32 (convert with .astype)");
+}
+
+// A view of the photo: its own memory where every row is packed pixels (any distance between rows),
+// otherwise `copy`, packed.
+pastel::ImageView view_of(const Photo& photo, std::vector<unsigned char>& copy) {
+  const Layout layout = layout_of(photo);
+  if (photo.ndim() != 2 && photo.ndim() != 3) {
+    throw pastel::InvalidArgument("the photo must be H x W (grey) or H x W x C, not " + std::to_string(photo.ndim()) +
+                                  "-dimensional");
+  }
+  const auto height = static_cast<std::int64_t>(photo.shape(0)), width = static_cast<std::int64_t>(photo.shape(1));
+  const auto channels = photo.ndim() == 3 ? static_cast<std::int64_t>(photo.shape(2)) : 1;
+  if (height == 0 || width == 0) {
+    throw pastel::InvalidArgument("the photo is empty (" + std::to_string(height) + "x" + std::to_string(width) + ")");
+  }
+  if (channels != 1 && channels != 3 && channels != 4) {
+    throw pastel::InvalidArgument("the photo has " + std::to_string(channels) +
+                                  " channels; grey (1), RGB (3) or RGBA (4) expected");
+  }
+  if (width > (1 << 20) || height > (1 << 20)) throw pastel::InvalidArgument("the photo is over 2^20 pixels a side");
+  const std::int64_t row = photo.stride(0), pixel = photo.stride(1), sample = photo.ndim() == 3 ? photo.stride(2) : 1;
+  pastel::ImageView view{
+      photo.data(), static_cast<int>(width), static_cast<int>(height), static_cast<int>(channels), layout.type, 0};
+  const bool rows_packed = (channels == 1 || sample == 1) && pixel == channels && row >= width * channels;
+  if (rows_packed) {
+    view.row_stride = static_cast<std::size_t>(row) * layout.item;
+    return view;
+  }
+  copy.resize(static_cast<std::size_t>(width * height * channels) * layout.item);
+  const auto* from = static_cast<const unsigned char*>(photo.data());
+  unsigned char* to = copy.data();
+  for (std::int64_t y = 0; y < height; ++y)
+    for (std::int64_t x = 0; x < width; ++x)
+      for (std::int64_t c = 0; c < channels; ++c, to += layout.item)
+        std::memcpy(to, from + (y * row + x * pixel + c * sample) * static_cast<std::int64_t>(layout.item),
+                    layout.item);
+  view.data = copy.data();
+  return view;
+}
+
+nb::object render(pastel::Renderer& renderer, const Photo& photo, const std::string& style, const std::string& preset,
+                  std::uint32_t seed, const std::map<std::string, std::string>& settings) {
+  std::vector<unsigned char> copy;
+  const pastel::ImageView view = view_of(photo, copy);
+  const pastel::Options options{style, preset, seed, settings};
+  auto* drawing = new pastel::Image;
+  {
+    const nb::gil_scoped_release unlocked;
+    try {
+      *drawing = renderer.render(view, options);
+    } catch (...) {
+      delete drawing;
+      throw;
+    }
+  }
+  const nb::capsule owner(drawing, [](void* image) noexcept { delete static_cast<pastel::Image*>(image); });
+  const std::size_t shape[3] = {static_cast<std::size_t>(drawing->height), static_cast<std::size_t>(drawing->width),
+                                static_cast<std::size_t>(drawing->channels)};
+  const nb::dlpack::dtype dtype = drawing->type == pastel::SampleType::UInt8    ? nb::dtype<std::uint8_t>()
+                                  : drawing->type == pastel::SampleType::UInt16 ? nb::dtype<std::uint16_t>()
+                                                                                : nb::dtype<float>();
+  return nb::cast(nb::ndarray<nb::numpy>(drawing->bytes.data(), 3, shape, owner, nullptr, dtype));
+}
+
+}  // namespace
+
+NB_MODULE(_pastel, module) {
+  static PyObject* error = PyErr_NewExceptionWithDoc(
+      "pastel.Error", "Pastel could not draw (one line a user can be shown).", PyExc_Exception, nullptr);
+  static PyObject* invalid = PyErr_NewExceptionWithDoc(
+      "pastel.InvalidArgument", "An argument Pastel refuses: an unknown name, a value out of range, an unusable array.",
+      PyTuple_Pack(2, error, PyExc_ValueError), nullptr);
+  module.attr("Error") = nb::handle(error);
+  module.attr("InvalidArgument") = nb::handle(invalid);
+  nb::register_exception_translator([](const std::exception_ptr& raised, void*) {
+    try {
+      std::rethrow_exception(raised);
+    } catch (const pastel::InvalidArgument& refused) {
+      PyErr_SetString(invalid, refused.what());
+    } catch (const pastel::Error& failed) {
+      PyErr_SetString(error, failed.what());
+    }
+  });
+
+  module.def("version", [] { return std::string(pastel::version()); });
+  module.def("styles", &pastel::available_styles);
+  module.def("devices", [] {
+    nb::list found;
+    for (const auto& device : pastel::available_devices()) {
+      nb::dict entry;
+      entry["index"] = device.index;
+      entry["name"] = device.name;
+      entry["description"] = device.description;
+      found.append(entry);
+    }
+    return found;
+  });
+  module.def("presets", [] {
+    nb::list found;
+    for (const auto& preset : pastel::available_presets()) {
+      nb::dict entry;
+      entry["name"] = preset.name;
+      entry["styles"] = preset.styles;
+      entry["source"] = preset.source;
+      found.append(entry);
+    }
+    return found;
+  });
+  module.def("palettes", [] {
+    nb::list found;
+    for (const auto& palette : pastel::available_palettes()) {
+      nb::dict entry;
+      entry["name"] = palette.name;
+      entry["pencils"] = palette.pencils;
+      found.append(entry);
+    }
+    return found;
+  });
+
+  nb::class_<pastel::Renderer>(module, "Renderer")
+      .def(nb::init<const std::string&>(), nb::arg("device") = "")
+      .def("render", &render, nb::arg("photo"), nb::arg("style"), nb::arg("preset"), nb::arg("seed"),
+           nb::arg("settings"))
+      .def_prop_ro("device_name", &pastel::Renderer::device_name)
+      .def_prop_ro("programs_built", &pastel::Renderer::programs_built)
+      .def("last_profile", &pastel::Renderer::last_profile);
+}

@@ -1,0 +1,166 @@
+"""The Python package on PoCL (or whatever PASTEL_TEST_DEVICE names): arrays in and out, errors, threads."""
+
+import os
+import threading
+import time
+
+import numpy as np
+import pytest
+
+import pastel
+
+DEVICE = os.environ.get("PASTEL_TEST_DEVICE", "")
+
+
+@pytest.fixture(scope="module")
+def renderer():
+    return pastel.Renderer(DEVICE)
+
+
+@pytest.fixture
+def rng():
+    seed = int.from_bytes(os.urandom(4), "little")
+    print(f"random inputs from seed {seed}")
+    return np.random.default_rng(seed)
+
+
+def photo(rng, height=48, width=64):
+    """A gradient, a disc and seeded noise: something to draw."""
+    y, x = np.mgrid[0:height, 0:width]
+    disc = (x - width * 0.35) ** 2 + (y - height * 0.5) ** 2 < (0.22 * width) ** 2
+    rgb = np.stack([np.where(disc, 200, 60 + 120 * x / width), 90 + 100 * y / height, np.where(disc, 50, 150)], -1)
+    return np.clip(rgb + rng.integers(-12, 13, rgb.shape), 0, 255).astype(np.uint8)
+
+
+def test_every_style_draws_an_rgb_array_of_the_photos_size(renderer, rng):
+    image = photo(rng, 40 + int(rng.integers(0, 20)), 50 + int(rng.integers(0, 20)))
+    for style in pastel.styles():
+        drawing = renderer.render(image, style=style)
+        assert drawing.shape == image.shape and drawing.dtype == np.uint8, style
+        assert int(drawing.max()) - int(drawing.min()) > 40, style
+        assert drawing.flags.c_contiguous and drawing.flags.owndata is False  # the library's buffer, not a copy
+
+
+def test_dtypes_and_channel_layouts(renderer, rng):
+    image = photo(rng)
+    eight = renderer.render(image, style="charcoal")
+    sixteen = renderer.render(image.astype(np.uint16) * 257, style="charcoal")
+    floats = renderer.render(image.astype(np.float32) / 255, style="charcoal")
+    assert sixteen.dtype == np.uint16 and floats.dtype == np.float32
+    assert np.abs(sixteen / 65535.0 - eight / 255.0).max() <= 1 / 255
+    assert np.abs(floats - eight / 255.0).max() <= 1 / 255
+    rgba = np.concatenate([image, np.full(image.shape[:2] + (1,), 255, np.uint8)], -1)
+    assert np.array_equal(renderer.render(rgba, style="charcoal"), eight)
+    grey = image[:, :, 1].copy()
+    assert renderer.render(grey, style="charcoal").shape == image.shape
+    assert np.array_equal(renderer.render(grey[:, :, None], style="charcoal"), renderer.render(grey, style="charcoal"))
+
+
+def test_non_contiguous_arrays_are_copied_and_draw_as_their_contiguous_copy(renderer, rng):
+    wide = photo(rng, 48, 130)
+    for view in (wide[:, ::2], wide[::-1], wide[:, :64], np.ascontiguousarray(wide.transpose(1, 0, 2)).transpose(1, 0, 2),
+                 np.asfortranarray(wide)):
+        assert np.array_equal(renderer.render(view, style="pencil"), renderer.render(np.ascontiguousarray(view), style="pencil"))
+    read_only = wide.copy()
+    read_only.setflags(write=False)
+    assert renderer.render(read_only, style="pencil").shape == wide.shape
+
+
+def test_flags_as_keywords_and_the_seed(renderer, rng):
+    image = photo(rng)
+    first = renderer.render(image, style="pencil", seed=5, lic_length=8, outline=0.9)
+    assert np.array_equal(first, renderer.render(image, style="pencil", seed=5, lic_length=8, outline=0.9))
+    assert not np.array_equal(first, renderer.render(image, style="pencil", seed=5, lic_length=20, outline=0.9))
+    colored = renderer.render(image, style="colored-pencil", palette="artist-24", transparency=[0.3, 0.6], fit_gamut=True)
+    assert colored.shape == image.shape
+    assert not np.array_equal(renderer.render(image, seed=1), renderer.render(image, seed=2))
+
+
+def test_a_second_call_compiles_nothing(rng):
+    fresh = pastel.Renderer(DEVICE)
+    fresh.render(photo(rng, 40, 52))
+    built = fresh.programs_built
+    assert built > 0
+    fresh.render(photo(rng, 61, 83))
+    assert fresh.programs_built == built
+    assert '"stages"' in fresh.last_profile()
+    assert fresh.device_name
+
+
+@pytest.mark.parametrize("bad, says", [
+    (np.zeros((40, 30, 3), np.int32), "dtype"),
+    (np.zeros((40, 30, 3), np.float64), "dtype"),
+    (np.zeros((40, 30, 2), np.uint8), "2 channels"),
+    (np.zeros((40, 30, 5), np.uint8), "5 channels"),
+    (np.zeros((0, 30, 3), np.uint8), "empty"),
+    (np.zeros((40, 0), np.uint8), "empty"),
+    (np.zeros(30, np.uint8), "1-dimensional"),
+    (np.zeros((4, 4, 4, 3), np.uint8), "4-dimensional"),
+    (np.full((8, 8, 3), np.nan, np.float32), "NaN"),
+])
+def test_bad_arrays_raise_one_line_invalid_arguments(renderer, bad, says):
+    with pytest.raises(pastel.InvalidArgument) as raised:
+        renderer.render(bad)
+    assert says in str(raised.value) and "\n" not in str(raised.value)
+    assert isinstance(raised.value, ValueError) and isinstance(raised.value, pastel.Error)
+
+
+@pytest.mark.parametrize("arguments, says", [
+    ({"style": "watercolour"}, "watercolour"),
+    ({"preset": "no-such-preset"}, "no-such-preset"),
+    ({"no_such_flag": 1}, "unknown setting 'no-such-flag'"),
+    ({"length": "long"}, "length"),
+    ({"length": 1e9}, "-l"),
+    ({"darker": "maybe"}, "switch"),
+    ({"palette": "artist-24"}, "--palette applies to colored-pencil"),
+    ({"seed": -1}, "seed"),
+    ({"seed": 2**32}, "seed"),
+])
+def test_bad_names_and_values_raise_invalid_arguments(renderer, rng, arguments, says):
+    with pytest.raises(pastel.InvalidArgument) as raised:
+        renderer.render(photo(rng, 16, 16), **arguments)
+    assert says in str(raised.value) and "\n" not in str(raised.value)
+    assert renderer.render(photo(rng, 16, 16)).shape == (16, 16, 3)  # the interpreter and renderer go on
+
+
+def test_unknown_device_and_non_arrays():
+    with pytest.raises(pastel.InvalidArgument):
+        pastel.Renderer("no-such-device-anywhere")
+    with pytest.raises(TypeError):
+        pastel.render("not an array")
+
+
+def test_the_gil_is_released_while_drawing(renderer, rng):
+    image = photo(rng, 600, 800)
+    renderer.render(image, style="pencil")  # compiled before the count
+    ticks = 0
+    done = threading.Event()
+
+    def count():
+        nonlocal ticks
+        while not done.is_set():
+            ticks += 1
+            time.sleep(0.001)
+
+    counter = threading.Thread(target=count)
+    counter.start()
+    before = ticks
+    start = time.perf_counter()
+    renderer.render(image, style="pencil")
+    seconds = time.perf_counter() - start
+    during = ticks - before
+    done.set()
+    counter.join()
+    # A render that held the GIL would leave the counter at most the tick it was in.
+    assert seconds > 0.05 and during >= 10, (during, seconds)
+
+
+def test_module_level_render_and_listings(rng):
+    image = photo(rng)
+    assert pastel.render(image, style="pencil", device=DEVICE or None).shape == image.shape
+    assert {"pastel", "pencil", "pencil-classic", "charcoal", "colored-pencil"} == set(pastel.styles())
+    names = {p["name"] for p in pastel.presets()}
+    assert {"building", "pencil-drawn"} <= names
+    assert any(p["name"] == "artist-24" and p["pencils"] == 24 for p in pastel.palettes())
+    assert pastel.devices() and all(isinstance(d["index"], int) for d in pastel.devices())
+    assert pastel.__version__ == "0.2.0"
