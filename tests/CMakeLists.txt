@@ -50,10 +50,12 @@ gtest_discover_tests(pastel_tests DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 900 S
 gtest_discover_tests(pastel_api_tests DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 900 SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
 
 # `cmake --install` into a folder of its own, then examples/cmake-consumer built against it with
-# find_package alone, and again with pkg-config's flags; both programs run.
+# find_package alone, and again with pkg-config's flags; both programs run. They are compiled with this
+# build's flags, so that a sanitized library is loaded by a sanitized program.
 add_test(NAME Install.AConsumerBuildsWithFindPackageAndPkgConfig
          COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
                  -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install-test -DCXX=${CMAKE_CXX_COMPILER}
+                 "-DCXX_FLAGS=${CMAKE_CXX_FLAGS}"
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer.cmake)
 set_tests_properties(Install.AConsumerBuildsWithFindPackageAndPkgConfig PROPERTIES TIMEOUT 900)
 

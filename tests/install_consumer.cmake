@@ -1,6 +1,6 @@
 # Installs the build into WORK_DIR/prefix and builds examples/cmake-consumer against it twice: with
 # find_package(Pastel) alone, and with the flags `pkg-config pastel` gives. Both programs must draw.
-#   cmake -DBUILD_DIR=build -DSOURCE_DIR=. -DWORK_DIR=DIR -DCXX=c++ -P tests/install_consumer.cmake
+#   cmake -DBUILD_DIR=build -DSOURCE_DIR=. -DWORK_DIR=DIR -DCXX=c++ [-DCXX_FLAGS=...] -P tests/install_consumer.cmake
 cmake_minimum_required(VERSION 3.18)
 file(REMOVE_RECURSE ${WORK_DIR})
 set(prefix ${WORK_DIR}/prefix)
@@ -59,13 +59,13 @@ function(check_drawing program ppm)
 endfunction()
 
 run(${CMAKE_COMMAND} -S ${SOURCE_DIR}/examples/cmake-consumer -B ${WORK_DIR}/consumer -DCMAKE_PREFIX_PATH=${prefix}
-    -DCMAKE_CXX_COMPILER=${CXX} -DCMAKE_BUILD_TYPE=Release)
+    -DCMAKE_CXX_COMPILER=${CXX} "-DCMAKE_CXX_FLAGS=${CXX_FLAGS}" -DCMAKE_BUILD_TYPE=Release)
 run(${CMAKE_COMMAND} --build ${WORK_DIR}/consumer)
 check_drawing(${WORK_DIR}/consumer/pastel_consumer ${WORK_DIR}/find-package.ppm)
 
 set(ENV{PKG_CONFIG_PATH} ${libdir}/pkgconfig)
 run(pkg-config --cflags --libs pastel)
-string(STRIP "${run_output}" flags)
+string(STRIP "${run_output} ${CXX_FLAGS}" flags)
 separate_arguments(flags UNIX_COMMAND "${flags}")
 run(${CXX} ${SOURCE_DIR}/examples/cmake-consumer/main.cpp ${flags} -Wl,-rpath,${libdir} -o ${WORK_DIR}/pkg-config-consumer)
 check_drawing(${WORK_DIR}/pkg-config-consumer ${WORK_DIR}/pkg-config.ppm)

@@ -730,6 +730,25 @@ TEST_F(Cli, ListsPresetsAndDevices) {
   EXPECT_NE(devices.out.find("0: "), std::string::npos);
 }
 
+TEST_F(Cli, PrintsItsVersionAndAHelpThatTeaches) {
+  const auto version = run("--version", "PASTEL_CACHE_DIR=" + path("kernel-cache"));
+  ASSERT_EQ(version.status, 0) << version.err;
+  EXPECT_EQ(version.out.rfind("pastel 0.2.0\nOpenCL devices:\n  0: ", 0), 0u) << version.out;
+  EXPECT_NE(version.out.find("kernel cache: " + path("kernel-cache")), std::string::npos) << version.out;
+  const auto help = run("render --help");
+  ASSERT_EQ(help.status, 0) << help.err;
+  std::size_t at = 0;
+  // The groups in this order, each holding one of its flags.
+  for (const char* part : {"Common:", "--style", "Pastel and charcoal:", "--detail", "Thick filter (pastel, charcoal):",
+                           "--tau", "Pencil:", "--lambda1", "Colored pencil:", "--palette", "Segmentation:", "--seg-k",
+                           "Input and output:", "--output-dir", "Devices:", "--place", "Examples:"}) {
+    at = help.out.find(part, at);
+    ASSERT_NE(at, std::string::npos) << part << " missing or out of order in\n" << help.out;
+  }
+  EXPECT_EQ(std::count(help.out.begin() + static_cast<std::ptrdiff_t>(at), help.out.end(), '\n'), 7)
+      << "three examples";
+}
+
 TEST_F(Cli, RefusesBadInputsCleanly) {
   const std::string photo = path("photo.png");
   const std::string out = " -o " + path("out.png");
