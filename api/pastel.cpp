@@ -3,14 +3,19 @@
 // command line encodes it.
 #include "pastel/pastel.hpp"
 
+#include <pthread.h>
+
 #include <CLI/CLI.hpp>
+#include <atomic>
 #include <cstring>
 #include <mutex>
+#include <new>
 #include <opencv2/core.hpp>
 
 #include "api/profile.hpp"
 #include "api/render_settings.hpp"
 #include "host/device.hpp"
+#include "host/error.hpp"
 #include "host/memory_budget.hpp"
 #include "pipeline/palette.hpp"
 #include "pipeline/presets.hpp"
@@ -18,6 +23,46 @@
 
 namespace pastel {
 namespace {
+
+// A message a user is shown: one line, and not pages of it where a caller quoted a long text back.
+std::string shown(const std::string& message) {
+  constexpr std::size_t kLongest = 2000;
+  const std::string line = one_line(message);
+  return line.size() <= kLongest ? line : line.substr(0, kLongest) + "...";
+}
+
+// Runs `work`, every failure leaving as pastel::Error or InvalidArgument with a message shown() makes.
+template <class Work>
+auto one_line_errors(Work work) -> decltype(work()) {
+  try {
+    return work();
+  } catch (const InvalidArgument& refused) {
+    throw InvalidArgument(shown(refused.what()));
+  } catch (const Error& failed) {
+    throw Error(shown(failed.what()));
+  } catch (const std::bad_alloc&) {
+    throw Error("out of host memory");
+  }
+}
+
+// PoCL's worker threads do not survive fork(): a child forked after OpenCL was used in this process would
+// wait for them forever, so it is told instead.
+std::atomic<bool> opencl_used{false}, forked_after_opencl{false};
+
+void use_opencl() {
+  static const bool registered = [] {
+    pthread_atfork(nullptr, nullptr, [] { forked_after_opencl = opencl_used.load(); });
+    return true;
+  }();
+  (void)registered;
+  if (forked_after_opencl) {
+    throw Error(
+        "this process was forked after it used OpenCL, and OpenCL's threads do not carry over into a "
+        "forked child: start workers with spawn (multiprocessing.set_start_method(\"spawn\")), or use pastel "
+        "in the children only");
+  }
+  opencl_used = true;
+}
 
 int bytes_per_sample(SampleType type) {
   switch (type) {
@@ -33,8 +78,19 @@ int bytes_per_sample(SampleType type) {
 
 // `settings` as the flags they stand for, parsed by the command line's description.
 RenderSettings parse_settings(const Options& options) {
+  // A message cannot quote a NUL (what() ends at it), and no name or value holds one.
+  const auto refuse_nul = [](const std::string& text, const std::string& what) {
+    if (text.find('\0') != std::string::npos) throw InvalidArgument(what + " holds a NUL character");
+  };
+  refuse_nul(options.style, "the style");
+  refuse_nul(options.preset, "the preset");
+  for (const auto& [name, value] : options.settings) {
+    refuse_nul(name, "a setting's name");
+    refuse_nul(value, "setting '" + name + "'");
+  }
   RenderSettings settings;
   CLI::App parser{"pastel settings"};
+  parser.set_help_flag();  // "help" is no setting
   add_render_settings(parser, settings);
   std::vector<std::string> arguments{"--style", options.style, "--seed", std::to_string(options.seed)};
   if (!options.preset.empty()) arguments.insert(arguments.end(), {"--preset", options.preset});
@@ -163,55 +219,84 @@ struct Renderer::State {
 };
 
 Renderer::Renderer(const std::string& device) : state_(std::make_unique<State>()) {
-  std::vector<Runtime*> placed;
-  std::vector<boost::compute::device> chosen;
-  try {
-    chosen = choose_devices(device);
-  } catch (const Error& error) {
-    throw InvalidArgument("device '" + device + "': " + error.what());
-  }
-  for (const auto& one : chosen) {
-    state_->runtimes.push_back(std::make_unique<Runtime>(one));
-    placed.push_back(state_->runtimes.back().get());
-  }
-  share_host_memory(placed);
-  state_->placement = std::make_unique<Placement>(placed);
+  one_line_errors([&] {
+    use_opencl();
+    if (device.find('\0') != std::string::npos) throw InvalidArgument("the device name holds a NUL character");
+    std::vector<boost::compute::device> chosen;
+    try {
+      chosen = choose_devices(device);
+    } catch (const Error& error) {
+      throw InvalidArgument("device '" + device + "': " + error.what());
+    }
+    std::vector<Runtime*> placed;
+    for (const auto& one : chosen) {
+      state_->runtimes.push_back(std::make_unique<Runtime>(one));
+      placed.push_back(state_->runtimes.back().get());
+    }
+    share_host_memory(placed);
+    state_->placement = std::make_unique<Placement>(placed);
+  });
 }
 
 Renderer::~Renderer() = default;
 Renderer::Renderer(Renderer&&) noexcept = default;
 Renderer& Renderer::operator=(Renderer&&) noexcept = default;
 
-Image Renderer::render(const ImageView& photo, const Options& options) {
-  const std::lock_guard<std::mutex> lock(state_->rendering);
-  const Placement& placement = *state_->placement;
-  RenderSettings settings;
-  ResolvedSettings resolved;
-  std::shared_ptr<RawImage> image;
+namespace {
+
+// The settings resolved for a photo of `width` x `height`; InvalidArgument for what they refuse and for a
+// photo the device has too little memory for.
+std::pair<RenderSettings, ResolvedSettings> checked_settings(const Placement& placement, int width, int height,
+                                                             const Options& options) {
   try {
-    settings = parse_settings(options);
-    resolved = resolve_settings(settings, checked_style(settings), placement);
-    image = raw_photo(photo);
+    RenderSettings settings = parse_settings(options);
+    const ResolvedSettings resolved = resolve_settings(settings, checked_style(settings), placement);
     const auto per_pixel = style_def(resolved.style).memory;
     const Runtime& main = *placement.devices()[placement.fastest()];
-    const double pixels = static_cast<double>(image->size.pixels());
+    const double pixels = static_cast<double>(std::max(width, 0)) * static_cast<double>(std::max(height, 0));
     if (pixels * static_cast<double>(per_pixel.device) > static_cast<double>(main.memory_limit())) {
-      throw InvalidArgument("a " + std::to_string(photo.width) + "x" + std::to_string(photo.height) +
-                            " photo needs more " + "device memory for " + settings.style + " than " +
-                            main.device().name() + " has");
+      throw InvalidArgument("a " + std::to_string(width) + "x" + std::to_string(height) + " photo needs more device " +
+                            "memory for " + settings.style + " than " + main.device().name() + " has");
     }
+    return {std::move(settings), resolved};
   } catch (const InvalidArgument&) {
     throw;
   } catch (const Error& error) {
     throw InvalidArgument(error.what());
   }
-  const AutoRegions analysis = fit_settings_to_photo(settings, resolved, placement, image);
-  Rendering rendering = pastel::render(placement, resolved.style, image, settings.options);
-  auto& stages = rendering.report.stages;
-  stages.insert(stages.begin(), analysis.stages.begin(), analysis.stages.end());
-  rendering.report.wall_ms += analysis.wall_ms;
-  state_->profile = profile_json(placement, rendering.report);
-  return picture_of(rendering.picture, photo.type);
+}
+
+}  // namespace
+
+void Renderer::check(int width, int height, const Options& options) const {
+  one_line_errors([&] {
+    use_opencl();
+    checked_settings(*state_->placement, width, height, options);
+  });
+}
+
+Image Renderer::render(const ImageView& photo, const Options& options) {
+  return one_line_errors([&] {
+    use_opencl();
+    const std::lock_guard<std::mutex> lock(state_->rendering);
+    const Placement& placement = *state_->placement;
+    auto [settings, resolved] = checked_settings(placement, photo.width, photo.height, options);
+    const std::shared_ptr<RawImage> image = raw_photo(photo);
+    AutoRegions analysis;
+    try {
+      analysis = fit_settings_to_photo(settings, resolved, placement, image);
+    } catch (const Error& error) {
+      // A user's region map or its presets that cannot be read or do not fit the photo.
+      if (!settings.regions.empty()) throw InvalidArgument(error.what());
+      throw;
+    }
+    Rendering rendering = pastel::render(placement, resolved.style, image, settings.options);
+    auto& stages = rendering.report.stages;
+    stages.insert(stages.begin(), analysis.stages.begin(), analysis.stages.end());
+    rendering.report.wall_ms += analysis.wall_ms;
+    state_->profile = profile_json(placement, rendering.report);
+    return picture_of(rendering.picture, photo.type);
+  });
 }
 
 std::string Renderer::device_name() const {

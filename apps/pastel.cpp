@@ -39,8 +39,6 @@
 #include "pipeline/stages/stage_util.hpp"
 #include "pipeline/styles.hpp"
 
-std::string one_line(const std::string& message);
-
 namespace {
 
 using namespace pastel;
@@ -535,31 +533,6 @@ int render_command(RenderArguments& args) {
 
 }  // namespace
 
-// An error is one line whatever names it quotes: control characters (a newline in a file name) are shown
-// as escapes.
-// Bytes that are not UTF-8 (a file name in another encoding) are escaped as well, so a terminal shows the line
-// as it is.
-std::string one_line(const std::string& message) {
-  std::string out;
-  for (std::size_t i = 0; i < message.size();) {
-    const auto c = static_cast<unsigned char>(message[i]);
-    // The length of a well-formed UTF-8 sequence starting here, 0 if there is none.
-    std::size_t length = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xe ? 3 : (c >> 3) == 0x1e ? 4 : 0;
-    for (std::size_t k = 1; k < length; ++k)
-      if (i + k >= message.size() || (static_cast<unsigned char>(message[i + k]) >> 6) != 0x2) length = 0;
-    if (length > 1 || (length == 1 && c >= 0x20 && c != 0x7f)) {
-      out.append(message, i, length);
-      i += length;
-      continue;
-    }
-    char escape[8];
-    std::snprintf(escape, sizeof(escape), c == '\n' ? "\\n" : c == '\t' ? "\\t" : "\\x%02x", c);
-    out += escape;
-    ++i;
-  }
-  return out;
-}
-
 // CLI11's messages in the tool's own words: the flag, what it takes, what it got.
 std::string parse_error_line(const CLI::ParseError& error, const CLI::App& render,
                              const std::vector<std::string>& arguments) {
@@ -678,7 +651,8 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& version) {
     return app.exit(version);
   } catch (const CLI::ParseError& error) {
-    std::cerr << "pastel: error: " << one_line(parse_error_line(error, *render, {argv + 1, argv + argc})) << "\n";
+    std::cerr << "pastel: error: " << pastel::one_line(parse_error_line(error, *render, {argv + 1, argv + argc}))
+              << "\n";
     return 2;
   }
   try {
@@ -691,7 +665,7 @@ int main(int argc, char** argv) {
     if (status == 0) pocl_cache.record();
     return status;
   } catch (const std::exception& error) {
-    std::cerr << "pastel: error: " << one_line(error.what()) << "\n";
+    std::cerr << "pastel: error: " << pastel::one_line(error.what()) << "\n";
     return 1;
   }
   return 0;

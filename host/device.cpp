@@ -69,7 +69,8 @@ compute::device choose_device(const std::string& spec) {
     return found->device;
   }
   if (is_index(wanted)) {
-    const auto index = std::stoul(wanted);
+    // More digits than any count of devices: out of range without converting (stoul would throw).
+    const auto index = wanted.size() > 9 ? entries.size() : std::stoul(wanted);
     if (index >= entries.size()) {
       throw Error("device index " + spec + " is out of range: " + std::to_string(entries.size()) +
                   " device(s) found (see `pastel devices`)");

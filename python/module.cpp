@@ -8,6 +8,7 @@
 #include <nanobind/stl/vector.h>
 
 #include <cstring>
+#include <new>
 #include <pastel/pastel.hpp>
 
 namespace nb = nanobind;
@@ -54,7 +55,12 @@ pastel::ImageView view_of(const Photo& photo, std::vector<unsigned char>& copy) 
     view.row_stride = static_cast<std::size_t>(row) * layout.item;
     return view;
   }
-  copy.resize(static_cast<std::size_t>(width * height * channels) * layout.item);
+  try {
+    copy.resize(static_cast<std::size_t>(width * height * channels) * layout.item);
+  } catch (const std::bad_alloc&) {
+    throw pastel::InvalidArgument("the photo (" + std::to_string(height) + "x" + std::to_string(width) +
+                                  ") is too large to copy into packed rows");
+  }
   const auto* from = static_cast<const unsigned char*>(photo.data());
   unsigned char* to = copy.data();
   for (std::int64_t y = 0; y < height; ++y)
@@ -68,9 +74,13 @@ pastel::ImageView view_of(const Photo& photo, std::vector<unsigned char>& copy) 
 
 nb::object render(pastel::Renderer& renderer, const Photo& photo, const std::string& style, const std::string& preset,
                   std::uint32_t seed, const std::map<std::string, std::string>& settings) {
+  const pastel::Options options{style, preset, seed, settings};
+  // Refused before a copy is made (a broadcast array can stand for terabytes).
+  if (photo.ndim() >= 2 && photo.shape(0) <= (1u << 20) && photo.shape(1) <= (1u << 20)) {
+    renderer.check(static_cast<int>(photo.shape(1)), static_cast<int>(photo.shape(0)), options);
+  }
   std::vector<unsigned char> copy;
   const pastel::ImageView view = view_of(photo, copy);
-  const pastel::Options options{style, preset, seed, settings};
   auto* drawing = new pastel::Image;
   {
     const nb::gil_scoped_release unlocked;

@@ -26,8 +26,9 @@ namespace pastel {
 enum class SampleType { UInt8, UInt16, Float32 };  // float samples are in [0, 1]
 
 // Pixels the library reads and does not keep: rows top to bottom, samples interleaved in R, G, B(, A) order
-// (1 channel: grey; alpha is ignored), in the machine's byte order. row_stride is the distance in bytes from
-// one row's start to the next (0: rows packed); it lets a caller hand over a window of a larger image.
+// (1 channel: grey; where alpha is below 1 the paper shows through), in the machine's byte order; float
+// samples outside [0, 1] are clamped. row_stride is the distance in bytes from one row's start to the next
+// (0: rows packed); it lets a caller hand over a window of a larger image.
 struct ImageView {
   const void* data = nullptr;
   int width = 0, height = 0, channels = 0;
@@ -86,7 +87,7 @@ PASTEL_API std::vector<std::string> available_styles();
 class PASTEL_API Renderer {
  public:
   // `device` as `pastel render --device` takes it: an index from available_devices(), "cpu", "gpu" or a substring of
-  // a device's name; empty: the fastest one found.
+  // a device's name; empty: the first GPU, else the first CPU device.
   explicit Renderer(const std::string& device = {});
   ~Renderer();
   Renderer(Renderer&&) noexcept;
@@ -96,6 +97,9 @@ class PASTEL_API Renderer {
 
   // The drawing of `photo`: RGB, the photo's size and sample type.
   Image render(const ImageView& photo, const Options& options = {});
+  // Throws what render() would throw for these options and a photo of this size, without a photo: a caller
+  // can check before it decodes or copies one.
+  void check(int width, int height, const Options& options = {}) const;
 
   std::string device_name() const;
   // The last render's stage times and timeline as JSON (the document `pastel render --profile` writes).

@@ -3,15 +3,19 @@
     import pastel
     drawing = pastel.render(photo, style="pencil", outline=0.8)   # photo: H x W x 3 uint8 array
 
-Arrays are H x W (grey) or H x W x 1/3/4 (RGB order, alpha ignored) of uint8, uint16 or float32 (in [0, 1]);
+Arrays are H x W (grey) or H x W x 1/3/4 (RGB order; where alpha is below 1 the paper shows through) of uint8,
+uint16 or float32 (clamped to [0, 1]), in any layout and byte order (copied where the rows are not packed);
 the drawing is H x W x 3 of the same dtype. Any `pastel render` flag is a keyword, its dashes as underscores
 (``lic_length=8``, ``palette="artist-24"``, ``transparency=[0.2, 0.5]``, ``darker=True``).
 """
 
 from __future__ import annotations
 
+import operator
 import threading
-from typing import Any, Dict, List, Optional
+from typing import Any, Dict, Optional
+
+import numpy as np
 
 from ._pastel import Error, InvalidArgument, Renderer as _Renderer, devices, palettes, presets, styles, version
 
@@ -19,22 +23,60 @@ __version__ = version()
 __all__ = ["Error", "InvalidArgument", "Renderer", "render", "devices", "presets", "palettes", "styles", "__version__"]
 
 
-def _setting(value: Any) -> str:
-    if isinstance(value, bool):
+_DTYPES = (np.dtype(np.uint8), np.dtype(np.uint16), np.dtype(np.float32))
+
+
+def _as_photo(photo: Any) -> np.ndarray:
+    """The photo as an array the extension reads: native byte order, strides in whole samples."""
+    if photo is None or isinstance(photo, (str, bytes, int, float, complex)):
+        raise TypeError(f"the photo must be an array (H x W, or H x W x 1, 3 or 4), not {type(photo).__name__}")
+    array = np.asarray(photo)
+    if array.dtype.newbyteorder("=") not in _DTYPES:
+        raise InvalidArgument(f"the photo's dtype must be uint8, uint16 or float32, not {array.dtype} (convert with .astype)")
+    if not array.dtype.isnative:
+        array = array.astype(array.dtype.newbyteorder("="))
+    if any(stride % array.itemsize for stride in array.strides):
+        array = np.ascontiguousarray(array)
+    return array
+
+
+def _setting(name: str, value: Any) -> str:
+    if isinstance(value, np.ndarray):
+        value = value.tolist()
+    if isinstance(value, (bool, np.bool_)):
         return "true" if value else "false"
     if isinstance(value, (list, tuple)):
-        return ",".join(_setting(v) for v in value)
+        if any(isinstance(v, (list, tuple, np.ndarray)) for v in value):
+            raise InvalidArgument(f"setting '{name}' takes a flat list of values")
+        return ",".join(_setting(name, v) for v in value)
     return str(value)
 
 
 def _settings(flags: Dict[str, Any]) -> Dict[str, str]:
-    return {name.replace("_", "-"): _setting(value) for name, value in flags.items()}
+    settings: Dict[str, str] = {}
+    for name, value in flags.items():
+        flag = name.replace("_", "-")
+        if flag in settings:
+            raise InvalidArgument(f"setting '{flag}' is given twice")
+        settings[flag] = _setting(flag, value)
+    return settings
+
+
+def _seed(seed: Any) -> int:
+    try:
+        value = operator.index(seed) if not isinstance(seed, (bool, np.bool_)) else None
+    except TypeError:
+        value = None
+    if value is None or not 0 <= value < 2**32:
+        raise InvalidArgument(f"seed must be an integer in [0, 2^32), not {seed!r}")
+    return value
 
 
 class Renderer:
     """One device (or several, comma separated) with its compiled kernels, reused from one render to the
     next: only the first render compiles. ``device`` as ``pastel render --device`` takes it: an index from
-    ``devices()``, "cpu", "gpu" or part of a device's name; "" takes the fastest."""
+    ``devices()``, "cpu", "gpu" or part of a device's name; "" takes the first GPU, else the first CPU.
+    Not for processes forked after pastel was used (multiprocessing's "fork"): use "spawn" there."""
 
     def __init__(self, device: str = "") -> None:
         self._renderer = _Renderer(str(device))
@@ -55,9 +97,8 @@ class Renderer:
     def render(self, photo: Any, style: str = "pastel", preset: Optional[str] = None, seed: int = 1,
                **flags: Any) -> Any:
         """The drawing of ``photo``. Raises InvalidArgument (a ValueError) for arguments it refuses."""
-        if not isinstance(seed, int) or isinstance(seed, bool) or not 0 <= seed < 2**32:
-            raise InvalidArgument(f"seed must be an integer in [0, 2^32), not {seed!r}")
-        return self._renderer.render(photo, str(style), "" if preset is None else str(preset), seed, _settings(flags))
+        return self._renderer.render(_as_photo(photo), str(style), "" if preset is None else str(preset), _seed(seed),
+                                     _settings(flags))
 
 
 _renderers: Dict[str, Renderer] = {}

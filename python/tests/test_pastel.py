@@ -64,6 +64,11 @@ def test_non_contiguous_arrays_are_copied_and_draw_as_their_contiguous_copy(rend
     read_only = wide.copy()
     read_only.setflags(write=False)
     assert renderer.render(read_only, style="pencil").shape == wide.shape
+    # Another byte order, and strides that are no whole number of samples: read as the native, packed array.
+    sixteen = wide.astype(np.uint16) * 257
+    assert np.array_equal(renderer.render(sixteen.astype(">u2"), style="pencil"), renderer.render(sixteen, style="pencil"))
+    odd = np.ndarray((20, 10, 3), np.uint16, buffer=np.zeros(20 * 65 + 8, np.uint8), strides=(65, 6, 2))
+    assert np.array_equal(renderer.render(odd, style="pencil"), renderer.render(np.ascontiguousarray(odd), style="pencil"))
 
 
 def test_flags_as_keywords_and_the_seed(renderer, rng):
@@ -97,6 +102,9 @@ def test_a_second_call_compiles_nothing(rng):
     (np.zeros(30, np.uint8), "1-dimensional"),
     (np.zeros((4, 4, 4, 3), np.uint8), "4-dimensional"),
     (np.full((8, 8, 3), np.nan, np.float32), "NaN"),
+    (np.array([["a", "b"], ["c", "d"]]), "dtype"),
+    (np.zeros((4, 4), object), "dtype"),
+    (np.broadcast_to(np.zeros((1, 1, 3), np.uint8), (1 << 19, 1 << 19, 3)), "device memory"),
 ])
 def test_bad_arrays_raise_one_line_invalid_arguments(renderer, bad, says):
     with pytest.raises(pastel.InvalidArgument) as raised:
@@ -115,6 +123,13 @@ def test_bad_arrays_raise_one_line_invalid_arguments(renderer, bad, says):
     ({"palette": "artist-24"}, "--palette applies to colored-pencil"),
     ({"seed": -1}, "seed"),
     ({"seed": 2**32}, "seed"),
+    ({"seed": 2.0}, "seed"),
+    ({"help": True}, "unknown setting 'help'"),
+    ({"lic_length": 3, "lic-length": 5}, "given twice"),
+    ({"style": "colored-pencil", "transparency": [[0.3], [0.5]]}, "flat list"),
+    ({"style": "pastel\nsecond line"}, "pastel\\nsecond line"),
+    ({"style": "pastel\x00"}, "NUL"),
+    ({"palette\x00": "x"}, "NUL"),
 ])
 def test_bad_names_and_values_raise_invalid_arguments(renderer, rng, arguments, says):
     with pytest.raises(pastel.InvalidArgument) as raised:
@@ -124,10 +139,49 @@ def test_bad_names_and_values_raise_invalid_arguments(renderer, rng, arguments, 
 
 
 def test_unknown_device_and_non_arrays():
-    with pytest.raises(pastel.InvalidArgument):
-        pastel.Renderer("no-such-device-anywhere")
-    with pytest.raises(TypeError):
-        pastel.render("not an array")
+    for device in ("no-such-device-anywhere", "99999999999999999999"):
+        with pytest.raises(pastel.InvalidArgument):
+            pastel.Renderer(device)
+    for not_an_array in ("not an array", None, 5):
+        with pytest.raises(TypeError) as raised:
+            pastel.render(not_an_array)
+        assert "\n" not in str(raised.value)
+
+
+def test_numpy_scalars_and_arrays_as_values(renderer, rng):
+    image = photo(rng, 24, 32)
+    first = renderer.render(image, style="colored-pencil", seed=np.uint32(4), transparency=np.array([0.3, 0.6]),
+                            fit_gamut=np.bool_(True))
+    assert np.array_equal(first, renderer.render(image, style="colored-pencil", seed=4, transparency=[0.3, 0.6],
+                                                 fit_gamut=True))
+
+
+def test_a_child_forked_after_a_render_is_told_not_left_waiting(renderer, rng):
+    image = photo(rng, 24, 32)
+    renderer.render(image)
+    reader, writer = os.pipe()
+    child = os.fork()
+    if child == 0:  # the child: report what rendering did, never return into pytest
+        os.close(reader)
+        try:
+            pastel.Renderer(DEVICE).render(image)
+            said = "rendered"
+        except pastel.Error as error:
+            said = str(error)
+        except BaseException as error:  # noqa: B036 - anything else is reported too
+            said = f"{type(error).__name__}: {error}"
+        os.write(writer, said.encode())
+        os._exit(0)
+    os.close(writer)
+    deadline = time.monotonic() + 60
+    while time.monotonic() < deadline and os.waitpid(child, os.WNOHANG) == (0, 0):
+        time.sleep(0.05)
+    else:
+        if time.monotonic() >= deadline:
+            os.kill(child, 9)
+    with os.fdopen(reader) as said:
+        message = said.read()
+    assert "forked after it used OpenCL" in message and "spawn" in message, message
 
 
 def test_the_gil_is_released_while_drawing(renderer, rng):

@@ -240,6 +240,13 @@ TEST(RendererErrors, BadArgumentsAreOneLineInvalidArguments) {
   floats[17] = std::numeric_limits<float>::quiet_NaN();
   expect_refused({floats.data(), 40, 30, 3, pastel::SampleType::Float32, 0}, options, "NaN");
   EXPECT_THROW(pastel::Renderer("no-such-device-anywhere"), pastel::InvalidArgument);
+  EXPECT_THROW(pastel::Renderer("99999999999999999999"), pastel::InvalidArgument);
+  // check() refuses what render() would, without a photo: a size beyond the device, then bad settings.
+  EXPECT_THROW(shared_renderer().check(1 << 20, 1 << 20), pastel::InvalidArgument);
+  options = {};
+  options.settings["tau"] = "-5";
+  EXPECT_THROW(shared_renderer().check(40, 30, options), pastel::InvalidArgument);
+  EXPECT_NO_THROW(shared_renderer().check(40, 30));
   // Still drawing after every refusal.
   EXPECT_EQ(shared_renderer().render(good).width, 40);
 }
