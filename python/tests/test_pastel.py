@@ -1,6 +1,8 @@
 """The Python package on PoCL (or whatever PASTEL_TEST_DEVICE names): arrays in and out, errors, threads."""
 
 import os
+import subprocess
+import sys
 import threading
 import time
 
@@ -218,3 +220,16 @@ def test_module_level_render_and_listings(rng):
     assert any(p["name"] == "artist-24" and p["pencils"] == 24 for p in pastel.palettes())
     assert pastel.devices() and all(isinstance(d["index"], int) for d in pastel.devices())
     assert pastel.__version__ == "0.2.0"
+
+
+def test_the_example_script_draws_the_sample_in_every_style(tmp_path):
+    root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+    run = subprocess.run([sys.executable, os.path.join(root, "examples", "python", "draw.py"),
+                          os.path.join(root, "examples", "coffee.png"), str(tmp_path)],
+                         capture_output=True, text=True, timeout=600)
+    assert run.returncode == 0, run.stderr
+    from PIL import Image  # pillow: installed with the tests (pyproject's "test" extra, ./bootstrap test)
+
+    for style in pastel.styles():
+        with Image.open(tmp_path / f"coffee-{style}.png") as drawing:
+            assert drawing.size == (600, 400) and drawing.mode == "RGB"
