@@ -159,6 +159,14 @@ NB_MODULE(_pastel, module) {
       .def(nb::init<const std::string&>(), nb::arg("device") = "")
       .def("render", &render, nb::arg("photo"), nb::arg("style"), nb::arg("preset"), nb::arg("seed"),
            nb::arg("settings"))
+      .def(
+          "check",
+          [](const pastel::Renderer& renderer, int width, int height, const std::string& style,
+             const std::string& preset, std::uint32_t seed, const std::map<std::string, std::string>& settings) {
+            renderer.check(width, height, {style, preset, seed, settings});
+          },
+          nb::arg("width"), nb::arg("height"), nb::arg("style"), nb::arg("preset"), nb::arg("seed"),
+          nb::arg("settings"))
       .def_prop_ro("device_name", &pastel::Renderer::device_name)
       .def_prop_ro("programs_built", &pastel::Renderer::programs_built)
       .def("last_profile", &pastel::Renderer::last_profile);

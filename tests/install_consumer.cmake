@@ -67,6 +67,7 @@ set(ENV{PKG_CONFIG_PATH} ${libdir}/pkgconfig)
 run(pkg-config --cflags --libs pastel)
 string(STRIP "${run_output} ${CXX_FLAGS}" flags)
 separate_arguments(flags UNIX_COMMAND "${flags}")
-run(${CXX} ${SOURCE_DIR}/examples/cmake-consumer/main.cpp ${flags} -Wl,-rpath,${libdir} -o ${WORK_DIR}/pkg-config-consumer)
+run(${CXX} -std=c++17 ${SOURCE_DIR}/examples/cmake-consumer/main.cpp ${flags} -Wl,-rpath,${libdir}
+    -o ${WORK_DIR}/pkg-config-consumer)
 check_drawing(${WORK_DIR}/pkg-config-consumer ${WORK_DIR}/pkg-config.ppm)
 message(STATUS "installed, and built against with find_package and pkg-config: ${prefix}")

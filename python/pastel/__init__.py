@@ -94,6 +94,12 @@ class Renderer:
         """The last render's stage times as JSON, the document ``pastel render --profile`` writes."""
         return self._renderer.last_profile()
 
+    def check(self, width: int, height: int, style: str = "pastel", preset: Optional[str] = None, seed: int = 1,
+              **flags: Any) -> None:
+        """Raises what ``render`` would for these settings and a photo of this size, without a photo."""
+        self._renderer.check(operator.index(width), operator.index(height), str(style),
+                             "" if preset is None else str(preset), _seed(seed), _settings(flags))
+
     def render(self, photo: Any, style: str = "pastel", preset: Optional[str] = None, seed: int = 1,
                **flags: Any) -> Any:
         """The drawing of ``photo``. Raises InvalidArgument (a ValueError) for arguments it refuses."""

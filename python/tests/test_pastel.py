@@ -233,3 +233,11 @@ def test_the_example_script_draws_the_sample_in_every_style(tmp_path):
     for style in pastel.styles():
         with Image.open(tmp_path / f"coffee-{style}.png") as drawing:
             assert drawing.size == (600, 400) and drawing.mode == "RGB"
+
+
+def test_check_refuses_before_there_is_a_photo(renderer):
+    renderer.check(640, 480, style="pencil", outline=0.5)
+    with pytest.raises(pastel.InvalidArgument, match="device memory"):
+        renderer.check(1 << 20, 1 << 20)
+    with pytest.raises(pastel.InvalidArgument, match="--tau"):
+        renderer.check(64, 48, tau=-3)
