@@ -266,10 +266,14 @@ std::pair<RenderSettings, ResolvedSettings> checked_settings(const Placement& pl
   }
 }
 
+constexpr const char* kMovedFrom =
+    "this pastel::Renderer was moved from; only assigning to it or destroying it is left";
+
 }  // namespace
 
 void Renderer::check(int width, int height, const Options& options) const {
   one_line_errors([&] {
+    if (!state_) throw Error(kMovedFrom);
     use_opencl();
     checked_settings(*state_->placement, width, height, options);
   });
@@ -277,6 +281,7 @@ void Renderer::check(int width, int height, const Options& options) const {
 
 Image Renderer::render(const ImageView& photo, const Options& options) {
   return one_line_errors([&] {
+    if (!state_) throw Error(kMovedFrom);
     use_opencl();
     const std::lock_guard<std::mutex> lock(state_->rendering);
     const Placement& placement = *state_->placement;
@@ -300,13 +305,21 @@ Image Renderer::render(const ImageView& photo, const Options& options) {
 }
 
 std::string Renderer::device_name() const {
+  if (!state_) throw Error(kMovedFrom);
   const Placement& placement = *state_->placement;
   return placement.devices()[placement.fastest()]->device().name();
 }
 
-std::string Renderer::last_profile() const { return state_->profile; }
+// Both wait for a render in progress, which writes what they read.
+std::string Renderer::last_profile() const {
+  if (!state_) throw Error(kMovedFrom);
+  const std::lock_guard<std::mutex> lock(state_->rendering);
+  return state_->profile;
+}
 
 std::size_t Renderer::programs_built() const {
+  if (!state_) throw Error(kMovedFrom);
+  const std::lock_guard<std::mutex> lock(state_->rendering);
   std::size_t built = 0;
   for (const auto& runtime : state_->runtimes) built += runtime->programs().builds();
   return built;

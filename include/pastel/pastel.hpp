@@ -83,7 +83,7 @@ PASTEL_API std::vector<std::string> available_styles();
 // Renders photos on one device (or several, comma separated), keeping its context, compiled programs and
 // caches from one render to the next: the first render compiles (or reads compiled programs from the disk
 // cache), later ones of any size compile nothing. One render at a time per Renderer; calls from several
-// threads wait for each other.
+// threads wait for each other. A Renderer moved from throws pastel::Error from every call but assignment.
 class PASTEL_API Renderer {
  public:
   // `device` as `pastel render --device` takes it: an index from available_devices(), "cpu", "gpu" or a substring of
@@ -104,7 +104,8 @@ class PASTEL_API Renderer {
   std::string device_name() const;
   // The last render's stage times and timeline as JSON (the document `pastel render --profile` writes).
   std::string last_profile() const;
-  // How many OpenCL programs this Renderer has built or read from the disk cache so far.
+  // How many OpenCL programs this Renderer has built or read from the disk cache so far. This and
+  // last_profile() wait for a render in progress.
   std::size_t programs_built() const;
 
  private:

@@ -196,6 +196,19 @@ TEST_F(Renderer, ASecondRenderOfAnotherSizeBuildsNoProgram) {
   EXPECT_NE(profile.find("\"stages\""), std::string::npos);
   EXPECT_NE(profile.find("thick-filter"), std::string::npos);
   EXPECT_FALSE(renderer.device_name().empty());
+
+  // Moved: the new one draws on, the old one refuses every call in one line.
+  pastel::Renderer moved = std::move(renderer);
+  EXPECT_EQ(moved.programs_built(), built);
+  EXPECT_EQ(moved.render(view_of(small, 60, 44)).width, 60);
+  try {
+    renderer.render(view_of(small, 60, 44));  // NOLINT(bugprone-use-after-move): what is tested
+    ADD_FAILURE() << "a moved-from Renderer rendered";
+  } catch (const pastel::Error& error) {
+    EXPECT_NE(std::string(error.what()).find("moved from"), std::string::npos) << error.what();
+  }
+  EXPECT_THROW(renderer.programs_built(), pastel::Error);
+  EXPECT_THROW(renderer.check(10, 10), pastel::Error);
 }
 
 TEST(RendererErrors, BadArgumentsAreOneLineInvalidArguments) {
