@@ -64,6 +64,10 @@ void use_opencl() {
   opencl_used = true;
 }
 
+int opencv_depth(SampleType type) {
+  return type == SampleType::UInt8 ? CV_8U : type == SampleType::UInt16 ? CV_16U : CV_32F;
+}
+
 int bytes_per_sample(SampleType type) {
   switch (type) {
     case SampleType::UInt8:
@@ -149,7 +153,7 @@ std::shared_ptr<RawImage> raw_photo(const ImageView& photo) {
   raw->size = {photo.width, photo.height};
   raw->channels = photo.channels;
   raw->bytes_per_sample = sample;
-  const int depth = sample == 1 ? CV_8U : sample == 2 ? CV_16U : CV_32F;
+  const int depth = opencv_depth(photo.type);
   const cv::Mat given(photo.height, photo.width, CV_MAKETYPE(depth, photo.channels), const_cast<void*>(photo.data),
                       stride);
   if (depth == CV_32F && !cv::checkRange(given)) throw InvalidArgument("the photo has NaN or infinite samples");
@@ -174,7 +178,7 @@ Image picture_of(const FloatImage& picture, SampleType type) {
   const int sample = bytes_per_sample(type);
   image.bytes.resize(picture.data.size() * static_cast<std::size_t>(sample));
   const cv::Mat from(image.height, image.width, CV_32FC(image.channels), const_cast<float*>(picture.data.data()));
-  const int depth = sample == 1 ? CV_8U : sample == 2 ? CV_16U : CV_32F;
+  const int depth = opencv_depth(type);
   cv::Mat to(image.height, image.width, CV_MAKETYPE(depth, image.channels), image.bytes.data());
   from.convertTo(to, to.type(), sample == 1 ? 255.0 : sample == 2 ? 65535.0 : 1.0);
   return image;

@@ -30,8 +30,10 @@ Layout layout_of(const Photo& photo) {
 }
 
 // A view of the photo: its own memory where every row is packed pixels (any distance between rows),
-// otherwise `copy`, packed.
-pastel::ImageView view_of(const Photo& photo, std::vector<unsigned char>& copy) {
+// otherwise `copy`, packed, once `renderer` has checked the options for a photo of this size (a broadcast
+// array can stand for terabytes).
+pastel::ImageView view_of(const Photo& photo, const pastel::Renderer& renderer, const pastel::Options& options,
+                          std::vector<unsigned char>& copy) {
   const Layout layout = layout_of(photo);
   if (photo.ndim() != 2 && photo.ndim() != 3) {
     throw pastel::InvalidArgument("the photo must be H x W (grey) or H x W x C, not " + std::to_string(photo.ndim()) +
@@ -55,6 +57,7 @@ pastel::ImageView view_of(const Photo& photo, std::vector<unsigned char>& copy) 
     view.row_stride = static_cast<std::size_t>(row) * layout.item;
     return view;
   }
+  renderer.check(view.width, view.height, options);
   try {
     copy.resize(static_cast<std::size_t>(width * height * channels) * layout.item);
   } catch (const std::bad_alloc&) {
@@ -75,12 +78,8 @@ pastel::ImageView view_of(const Photo& photo, std::vector<unsigned char>& copy) 
 nb::object render(pastel::Renderer& renderer, const Photo& photo, const std::string& style, const std::string& preset,
                   std::uint32_t seed, const std::map<std::string, std::string>& settings) {
   const pastel::Options options{style, preset, seed, settings};
-  // Refused before a copy is made (a broadcast array can stand for terabytes).
-  if (photo.ndim() >= 2 && photo.shape(0) <= (1u << 20) && photo.shape(1) <= (1u << 20)) {
-    renderer.check(static_cast<int>(photo.shape(1)), static_cast<int>(photo.shape(0)), options);
-  }
   std::vector<unsigned char> copy;
-  const pastel::ImageView view = view_of(photo, copy);
+  const pastel::ImageView view = view_of(photo, renderer, options, copy);
   auto* drawing = new pastel::Image;
   {
     const nb::gil_scoped_release unlocked;
