@@ -32,6 +32,11 @@ RawImage decode_image(const std::vector<unsigned char>& bytes, const std::string
   if (is_jpeg(bytes) && !jpeg_reaches_its_end(bytes)) {
     throw Error(input + " is a damaged JPEG (Premature end of JPEG file); it would render with grey patches");
   }
+  // OpenCV takes the first decoder whose signature the bytes carry, whatever the header says they are, and
+  // its DICOM reader (GDCM: "DICM" at byte 128) aborts the process on a damaged file; the tool reads no DICOM.
+  if (bytes.size() >= 132 && std::equal(bytes.begin() + 128, bytes.begin() + 132, "DICM")) {
+    throw Error(input + " carries a DICOM signature (DICM at byte 128), which this tool does not read");
+  }
   cv::Mat mat;
   std::string messages;
   try {

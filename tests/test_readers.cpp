@@ -349,6 +349,12 @@ TEST(DecodeImage, RefusesFormatsItCannotSizeAndSizesOverTheLimit) {
   expect_error([&] { decode_image({gif.begin(), gif.end()}, "x.gif", kAnyPixels); }, "not an image this tool reads");
   expect_error([&] { decode_image({}, "empty.png", kAnyPixels); }, "is empty");
   expect_error([&] { decode_image({png.begin(), png.begin() + 40}, "cut.png", kAnyPixels); }, "not an image the decoders can read (damaged, cut short");
+  // A PNG with DICOM's signature at byte 128 would reach OpenCV's DICOM reader, which aborts on it (found by
+  // fuzz_image: a WebP header, then DICM).
+  auto dicom = png;
+  dicom.resize(std::max<std::size_t>(dicom.size(), 132));
+  std::copy_n("DICM", 4, dicom.begin() + 128);
+  expect_error([&] { decode_image(dicom, "dicom.png", kAnyPixels); }, "DICOM signature");
 }
 
 // Every scan of a progressive JPEG and every restart interval is walked to the end-of-image marker; a file
