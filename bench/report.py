@@ -375,8 +375,8 @@ def cold_start_section(cli):
             cv2.imwrite(new_sizes[-1], cv2.resize(cv2.imread(sample), (width, height), interpolation=cv2.INTER_AREA))
         out, profile = os.path.join(folder, "out.png"), os.path.join(folder, "profile.json")
 
-        def render_ms(photo, style, cache):
-            env = dict(os.environ, PASTEL_CACHE_DIR=cache)
+        def render_ms(photo, style, cache, **settings):
+            env = dict(os.environ, PASTEL_CACHE_DIR=cache, **settings)
             env.pop("POCL_CACHE_DIR", None)
             subprocess.run([cli, "render", photo, "-o", out, "--style", style, "--profile", profile], check=True,
                            env=env, capture_output=True)
@@ -400,21 +400,35 @@ def cold_start_section(cli):
         for style in STYLES:
             cache = os.path.join(folder, style + "-cache")
             cold = render_ms(sample, style, cache)
+            # The baseline: PoCL compiling a work-group function for every size a kernel is launched with.
+            specialised = render_ms(sample, style, cache + "-specialised", POCL_WORK_GROUP_SPECIALIZATION="1")
+            warm, warm_specialised = [], []
+            for _ in range(5):
+                warm.append(render_ms(sample, style, cache))
+                warm_specialised.append(render_ms(sample, style, cache + "-specialised",
+                                                  POCL_WORK_GROUP_SPECIALIZATION="1"))
+            warm_ratio = statistics.median(warm) / statistics.median(warm_specialised)
             first_ratio, firsts = first_against_warm(new_sizes, style, cache)
             after_ratio, afters = first_against_warm([sample] + new_sizes, style, warmed)
-            rows.append([style, f"{cold:.0f}", " / ".join(f"{t:.0f}" for t in firsts), f"{first_ratio:.2f}",
+            rows.append([style, f"{cold:.0f}", f"{specialised:.0f}", f"{cold / specialised:.2f}",
+                         f"{statistics.median(warm):.0f} / {statistics.median(warm_specialised):.0f}",
+                         f"{warm_ratio:.2f}", " / ".join(f"{t:.0f}" for t in firsts), f"{first_ratio:.2f}",
                          f"{afters[0]:.0f}", f"{after_ratio:.2f}", f"{warm_up_s:.1f}"])
     sizes = ", ".join(f"{w}x{h}" for w, h in NEW_SIZES)
     return "\n".join(["## Cold and warm start", "",
                       "The render's own time (`--profile` total_ms, ms) per style, fresh processes: *cold* is "
-                      "`examples/coffee.png` (600x400) with empty caches; *first size* is then the same photo at "
+                      "`examples/coffee.png` (600x400) with empty caches, beside it the same with PoCL compiling a work-group "
+                      "function for every work-group size too (`POCL_WORK_GROUP_SPECIALIZATION=1`, which the tool "
+                      "turns off where the user has not set it) and their ratio; *warm* is the median of 5 renders "
+                      "more of the sample in each of those caches, interleaved, and the ratio of the two; *first size* "
+                      "is then the same photo at "
                       f"{sizes}, sizes never drawn, each its first render, and *first size / warm* the median over "
                       "them of that over the median of 3 renders more at the size; *after warm-up* is the sample's "
                       "first render after `pastel warm-up` into empty caches (one warm-up for every style; its wall "
                       "time is the last column), and its ratio the median of the same first-over-warm ratios for the "
                       "sample and the three sizes in those caches.", "",
-                      table(["style", "cold", "first size", "first size / warm", "after warm-up",
-                             "after warm-up / warm", "warm-up s"], rows)])
+                      table(["style", "cold", "cold, specialised", "ratio", "warm / specialised", "ratio", "first size",
+                             "first size / warm", "after warm-up", "after warm-up / warm", "warm-up s"], rows)])
 
 
 # G'MIC's own pencil and painting filters, with the parameters its documentation shows.

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <boost/compute/system.hpp>
 #include <cctype>
+#include <cstdlib>
+#include <mutex>
 
 #include "host/error.hpp"
 #include "host/memory_budget.hpp"
@@ -22,9 +24,19 @@ bool is_index(const std::string& spec) {
   return !spec.empty() && std::all_of(spec.begin(), spec.end(), [](unsigned char c) { return std::isdigit(c); });
 }
 
+// PoCL compiles a work-group function for every (kernel, local size) it is launched with, and once more for
+// any local size when a program's binary is read (what the program cache keeps on disk): twice the compiler
+// time of a cold start, for work-group functions that run as fast as the specialised ones on these kernels
+// (bench/README.md, "Cold and warm start"). The generic one alone is used where the user has not chosen.
+void use_generic_work_group_functions() {
+  static std::once_flag once;
+  std::call_once(once, [] { ::setenv("POCL_WORK_GROUP_SPECIALIZATION", "0", 0); });
+}
+
 }  // namespace
 
 std::vector<DeviceEntry> list_devices() {
+  use_generic_work_group_functions();
   std::vector<DeviceEntry> entries;
   std::vector<compute::platform> platforms;
   try {

@@ -523,6 +523,29 @@ TEST_F(Cli, KeepsPoclsCacheWarmAcrossRuns) {
   EXPECT_EQ(file_bytes(path("d.png")), file_bytes(path("a.png")));
 }
 
+// PoCL keeps one shared object per (kernel, work-group size) it compiled. The tool asks it for the generic
+// work-group function only, so a cold render compiles each kernel once, and a second size compiles nothing.
+TEST_F(Cli, CompilesEachKernelOnceWhateverItsWorkGroupSize) {
+  const std::string cache = path("cache");
+  const std::string environment = "-u POCL_CACHE_DIR -u POCL_WORK_GROUP_SPECIALIZATION PASTEL_CACHE_DIR=" + cache;
+  const auto objects_per_kernel = [&] {
+    std::map<std::string, int> found;
+    for (const auto& entry : fs::recursive_directory_iterator(cache + "/pocl")) {
+      if (entry.path().extension() == ".so") ++found[entry.path().parent_path().parent_path().string()];
+    }
+    return found;
+  };
+  ASSERT_EQ(run("render " + path("photo.png") + " -o " + path("a.png"), environment).status, 0);
+  const auto compiled = objects_per_kernel();
+  ASSERT_GT(compiled.size(), 10u);
+  for (const auto& [kernel, objects] : compiled) EXPECT_EQ(objects, 1) << kernel;
+  cv::Mat other(137, 211, CV_8UC3, cv::Scalar(40, 160, 220));
+  other(cv::Rect(60, 20, 80, 80)).setTo(cv::Scalar(200, 30, 90));
+  ASSERT_TRUE(cv::imwrite(path("other.png"), other));
+  ASSERT_EQ(run("render " + path("other.png") + " -o " + path("b.png"), environment).status, 0);
+  EXPECT_EQ(objects_per_kernel(), compiled) << "a second size compiled kernels again";
+}
+
 // `pastel warm-up` leaves every style compiled: a render after it, of a photo and size it never saw, builds
 // no program and makes PoCL compile nothing. A device it cannot find is one line and exit 1.
 TEST_F(Cli, WarmUpCompilesWhatARenderRuns) {
