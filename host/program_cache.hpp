@@ -10,7 +10,8 @@
 
 namespace pastel {
 
-// Builds each (kernel file, options) program once per context from the sources embedded at build time.
+// Builds each (kernel file, options) program once per context from the sources embedded at build time; files
+// that the renders run together and build without options share one program (kFilesBuiltTogether).
 // Every program is prefixed with the headers the host shares with the kernels, rng.h (the counter-based
 // generator) and kubelka_munk.h (colour maths), with prefetch.h (cache hints, which CPU devices get
 // through -DCPU_DEVICE) and lanes.h (loads and bilinear samples for kernels that work in float8 lanes). Binaries are

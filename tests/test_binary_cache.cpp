@@ -3,10 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
-#include <functional>
 #include <fstream>
+#include <functional>
 
 #include "host/binary_cache.hpp"
+#include "host/error.hpp"
 #include "host/program_cache.hpp"
 #include "pipeline/dart_set.hpp"
 #include "tests/support.hpp"
@@ -80,6 +81,26 @@ TEST(BinaryCache, ASecondContextBuildsTheProgramFromDisk) {
   // Built from the binary: the program has no source to show.
   EXPECT_TRUE(program.source().empty());
   EXPECT_NO_THROW(programs.kernel("load.cl", "decode_image", kOptions));
+}
+
+// Files the renders run together and build without options are one program; any options make a file a
+// program of its own.
+TEST(ProgramCache, FilesTheRendersRunTogetherShareOneProgram) {
+  compute::context context(runtime().device());
+  ProgramCache programs(context, BinaryCache(std::string()));
+  programs.kernel("etf.cl", "sobel");
+  programs.kernel("segment.cl", "edge_keys");
+  programs.kernel("load.cl", "decode_image");
+  programs.kernel("paper.cl", "paper_height");
+  programs.kernel("scan.cl", "scan_blocks");
+  EXPECT_EQ(programs.builds(), 1u);
+  programs.kernel("detail.cl", "detail_mask");
+  programs.kernel("auto_regions.cl", "pixel_features");
+  EXPECT_EQ(programs.builds(), 2u);
+  programs.kernel("etf.cl", "sobel", kOptions);
+  programs.kernel("blur.cl", "blur_pass", "-DPIXEL=float");
+  EXPECT_EQ(programs.builds(), 4u);
+  EXPECT_THROW(programs.kernel("load.cl", "no_such_kernel"), Error);
 }
 
 TEST(BinaryCache, ADartSequenceReadBackIsTheOneBuilt) {
