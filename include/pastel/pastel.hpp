@@ -84,6 +84,8 @@ PASTEL_API std::vector<std::string> available_styles();
 // caches from one render to the next: the first render compiles (or reads compiled programs from the disk
 // cache), later ones of any size compile nothing. One render at a time per Renderer; calls from several
 // threads wait for each other. A Renderer moved from throws pastel::Error from every call but assignment.
+// Listing or choosing a device sets POCL_WORK_GROUP_SPECIALIZATION=0 in the process's environment unless it
+// is set already: PoCL then compiles each kernel once, not once per work-group size (half a cold start).
 class PASTEL_API Renderer {
  public:
   // `device` as `pastel render --device` takes it: an index from available_devices(), "cpu", "gpu" or a substring of
