@@ -3,17 +3,19 @@
  * D_i/m_i of its Sobel directions, and bit 0 set when the region is coherent (spread under the threshold)
  * or has no texture at all (then the direction is the default angle).
  *
- * -D RULE_PASTEL: the ETF where it is defined and the pixel is not flat, the region's direction elsewhere.
- * -D RULE_PENCIL: the region's direction in coherent regions and where the pixel is flat (its gradient under
+ * rule, as the host's DirectionRule counts them:
+ * 0, pastel: the ETF where it is defined and the pixel is not flat, the region's direction elsewhere.
+ * 1, pencil: the region's direction in coherent regions and where the pixel is flat (its gradient under
  * flat_threshold: there its own direction is noise, and LIC along noise draws fingerprint swirls), the
  * pixel's own elsewhere (§4.3, generalised to flat parts of textured regions).
- * -D RULE_CLASSIC (Mao et al.'s LIC filter): one direction per region, its dominant one where it is
+ * 2, classic (Mao et al.'s LIC filter): one direction per region, its dominant one where it is
  * coherent, a seeded random one where it is not.
- * The result is then turned by the rotation (cos, sin). */
+ * The result is then turned by the rotation (cos, sin). A render runs one rule over every pixel, so the
+ * branch costs nothing, and the rules share one program. */
 
 __kernel void stroke_directions(__global const float2* own_field, __global const float* magnitude,
                                 __global const uint* labels, __global const float4* region_flow, int count,
-                                float flat_threshold, uint seed, float rotate_cos, float rotate_sin,
+                                int rule, float flat_threshold, uint seed, float rotate_cos, float rotate_sin,
                                 __global float2* direction) {
   const int i = get_global_id(0);
   if (i >= count) return;
@@ -21,17 +23,15 @@ __kernel void stroke_directions(__global const float2* own_field, __global const
   const float2 own = own_field[i];
   const bool defined = dot(own, own) > 0.25f;
   const bool coherent = (((int)region.w) & 1) != 0;
-#if defined(RULE_CLASSIC)
-  const float angle = 3.14159265f * pastel_uniform(seed, PASTEL_STREAM_REGION_ANGLE, labels[i]);
-  const float2 d = coherent ? region.xy : (float2)(cos(angle), sin(angle));
-#else
-#if defined(RULE_PASTEL)
-  const bool use_region = !defined || (magnitude[i] < flat_threshold && coherent);
-#else
-  const bool use_region = !defined || coherent || magnitude[i] < flat_threshold;
-#endif
-  const float2 d = use_region ? region.xy : own;
-#endif
+  float2 d;
+  if (rule == 2) {
+    const float angle = 3.14159265f * pastel_uniform(seed, PASTEL_STREAM_REGION_ANGLE, labels[i]);
+    d = coherent ? region.xy : (float2)(cos(angle), sin(angle));
+  } else {
+    const bool flat = magnitude[i] < flat_threshold;
+    const bool use_region = !defined || (rule == 0 ? flat && coherent : coherent || flat);
+    d = use_region ? region.xy : own;
+  }
   /* An exact identity when the rotation is zero, so the rules above are reproduced bit for bit. */
   direction[i] = rotate_sin == 0.0f ? d : (float2)(rotate_cos * d.x - rotate_sin * d.y, rotate_sin * d.x + rotate_cos * d.y);
 }

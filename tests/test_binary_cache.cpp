@@ -93,6 +93,7 @@ TEST(ProgramCache, FilesTheRendersRunTogetherShareOneProgram) {
   programs.kernel("load.cl", "decode_image");
   programs.kernel("paper.cl", "paper_height");
   programs.kernel("scan.cl", "scan_blocks");
+  programs.kernel("directions.cl", "stroke_directions");
   EXPECT_EQ(programs.builds(), 1u);
   programs.kernel("detail.cl", "detail_mask");
   programs.kernel("auto_regions.cl", "pixel_features");

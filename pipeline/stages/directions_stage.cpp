@@ -9,13 +9,10 @@ namespace pastel {
 std::vector<BufferSpec> DirectionsStage::specs(const Blackboard&) const { return {output_.spec(size_)}; }
 
 void DirectionsStage::run(StageContext& context) {
-  const char* rule = rule_ == DirectionRule::Pastel   ? "-DRULE_PASTEL"
-                     : rule_ == DirectionRule::Pencil ? "-DRULE_PENCIL"
-                                                      : "-DRULE_CLASSIC";
-  auto kernel = context.kernel("directions.cl", "stroke_directions", rule);
+  auto kernel = context.kernel("directions.cl", "stroke_directions");
   kernel.set_args(context.buffer(field_), context.buffer(buffers::kMagnitude), context.buffer(buffers::kLabels),
-                  context.buffer(buffers::kRegionFlow), static_cast<int>(size_.pixels()), flat_threshold_, seed_,
-                  std::cos(rotation_), std::sin(rotation_), context.buffer(output_));
+                  context.buffer(buffers::kRegionFlow), static_cast<int>(size_.pixels()), static_cast<int>(rule_),
+                  flat_threshold_, seed_, std::cos(rotation_), std::sin(rotation_), context.buffer(output_));
   context.launch(kernel, size_.pixels());
 }
 

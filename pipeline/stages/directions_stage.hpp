@@ -7,6 +7,7 @@
 
 namespace pastel {
 
+// In this order: directions.cl takes the rule as its number.
 enum class DirectionRule { Pastel, Pencil, Classic };
 
 // "direction": a unit stroke direction per pixel from a per-pixel field and the region table (Sun & Huang).
