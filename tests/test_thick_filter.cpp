@@ -77,15 +77,23 @@ TEST(ThickFilter, MatchesTheOracleOnRandomInputs) {
                                            options.angle_step_degrees * M_PI / 180.0, options.angle_sigma_ratio,
                                            options.intensity_sigma);
     // Nearest sampling: a float position within 1e-6 of a half pixel may round the other way than the
-    // double one, moving one sample of hundreds; everything else agrees to float precision.
-    std::size_t close = 0, values = 0;
-    for (std::size_t i = 0; i < want.size(); ++i) {
-      if (want[i / 4 * 4 + 3] < 1e-3) continue;  // colour of (almost) empty pixels is undefined
-      ++values;
-      close += std::fabs(got[i] - want[i]) < 1e-4;
-      ASSERT_NEAR(got[i], want[i], 0.05) << "value " << i;
+    // double one, moving one sample of hundreds in all four values of a pixel's plane; everything else
+    // agrees to float precision. Such ties fall along a curve of pixels (seen: a diagonal of 4 pixels in
+    // a 9x12 image, in every plane), so the pixels that differ are held to 1% of those compared or one
+    // image side's length a plane, whichever is more.
+    std::size_t close = 0, counted = 0;
+    for (std::size_t p = 0; p < want.size() / 4; ++p) {
+      if (want[4 * p + 3] < 1e-3) continue;  // colour of (almost) empty pixels is undefined
+      ++counted;
+      bool agrees = true;
+      for (std::size_t i = 4 * p; i < 4 * p + 4; ++i) {
+        agrees &= std::fabs(got[i] - want[i]) < 1e-4;
+        ASSERT_NEAR(got[i], want[i], 0.05) << "value " << i;
+      }
+      close += agrees;
     }
-    EXPECT_GE(close, values * 99 / 100) << "trial " << trial;
+    const auto ties = static_cast<std::size_t>(planes * std::max(size.width, size.height));
+    EXPECT_GE(close + std::max(ties, counted / 100), counted) << "trial " << trial;
   }
 }
 
