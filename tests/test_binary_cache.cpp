@@ -94,12 +94,13 @@ TEST(ProgramCache, FilesTheRendersRunTogetherShareOneProgram) {
   programs.kernel("paper.cl", "paper_height");
   programs.kernel("scan.cl", "scan_blocks");
   programs.kernel("directions.cl", "stroke_directions");
+  programs.kernel("lic.cl", "line_integral_convolution");
   EXPECT_EQ(programs.builds(), 1u);
   programs.kernel("detail.cl", "detail_mask");
   programs.kernel("auto_regions.cl", "pixel_features");
   EXPECT_EQ(programs.builds(), 2u);
   programs.kernel("etf.cl", "sobel", kOptions);
-  programs.kernel("blur.cl", "blur_pass", "-DPIXEL=float");
+  programs.kernel("lic.cl", "line_integral_convolution", "-DSHARP_BOUNDARIES");
   EXPECT_EQ(programs.builds(), 4u);
   EXPECT_THROW(programs.kernel("load.cl", "no_such_kernel"), Error);
 }
