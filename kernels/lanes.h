@@ -2,10 +2,12 @@
  * the lanes are where its vector units come from): per-lane loads and bilinear samples. */
 
 /* The four pixels around each of 8 points (centres at integer coordinates, clamped at the border) and the
- * points' weights. */
+ * points' weights. A cell's right corners are its left corners' neighbours in memory (`paired`) unless the
+ * image is one pixel wide, where they are the same pixels. */
 typedef struct {
   int8 i00, i10, i01, i11;
   float8 fx, fy;
+  int paired;
 } bilinear_cells;
 
 inline bilinear_cells cells_at(int width, int height, float8 px, float8 py) {
@@ -22,6 +24,7 @@ inline bilinear_cells cells_at(int width, int height, float8 px, float8 py) {
   c.i11 = y1 * width + x1;
   c.fx = qx - convert_float8(x0);
   c.fy = qy - convert_float8(y0);
+  c.paired = width > 1;
   return c;
 }
 
@@ -32,8 +35,43 @@ inline float8 gather(__global const float* values, int8 index) {
                   values[index.s5], values[index.s6], values[index.s7]);
 }
 
+/* The values at `index` and at the pixels right of it, one two-value load a lane (`paired`), else one
+ * value for both. */
+inline void gather_pairs(__global const float* values, int8 index, int paired, float8* left, float8* right) {
+  if (!paired) {
+    *left = *right = gather(values, index);
+    return;
+  }
+  const float2 p0 = vload2(0, values + index.s0), p1 = vload2(0, values + index.s1);
+  const float2 p2 = vload2(0, values + index.s2), p3 = vload2(0, values + index.s3);
+  const float2 p4 = vload2(0, values + index.s4), p5 = vload2(0, values + index.s5);
+  const float2 p6 = vload2(0, values + index.s6), p7 = vload2(0, values + index.s7);
+  *left = (float8)(p0.x, p1.x, p2.x, p3.x, p4.x, p5.x, p6.x, p7.x);
+  *right = (float8)(p0.y, p1.y, p2.y, p3.y, p4.y, p5.y, p6.y, p7.y);
+}
+
+/* As gather_pairs for a field of two values a pixel (x at 2 i, y at 2 i + 1): one four-value load a lane. */
+inline void gather_vector_pairs(__global const float* field, int8 index, int paired, float8* left_x, float8* left_y,
+                                float8* right_x, float8* right_y) {
+  if (!paired) {
+    *left_x = *right_x = gather(field, 2 * index);
+    *left_y = *right_y = gather(field, 2 * index + 1);
+    return;
+  }
+  const float4 p0 = vload4(0, field + 2 * index.s0), p1 = vload4(0, field + 2 * index.s1);
+  const float4 p2 = vload4(0, field + 2 * index.s2), p3 = vload4(0, field + 2 * index.s3);
+  const float4 p4 = vload4(0, field + 2 * index.s4), p5 = vload4(0, field + 2 * index.s5);
+  const float4 p6 = vload4(0, field + 2 * index.s6), p7 = vload4(0, field + 2 * index.s7);
+  *left_x = (float8)(p0.x, p1.x, p2.x, p3.x, p4.x, p5.x, p6.x, p7.x);
+  *left_y = (float8)(p0.y, p1.y, p2.y, p3.y, p4.y, p5.y, p6.y, p7.y);
+  *right_x = (float8)(p0.z, p1.z, p2.z, p3.z, p4.z, p5.z, p6.z, p7.z);
+  *right_y = (float8)(p0.w, p1.w, p2.w, p3.w, p4.w, p5.w, p6.w, p7.w);
+}
+
 /* The image bilinear at the cells' points. */
 inline float8 sample_scalar(__global const float* image, bilinear_cells c) {
-  return mix(mix(gather(image, c.i00), gather(image, c.i10), c.fx),
-             mix(gather(image, c.i01), gather(image, c.i11), c.fx), c.fy);
+  float8 v00, v10, v01, v11;
+  gather_pairs(image, c.i00, c.paired, &v00, &v10);
+  gather_pairs(image, c.i01, c.paired, &v01, &v11);
+  return mix(mix(v00, v10, c.fx), mix(v01, v11, c.fx), c.fy);
 }

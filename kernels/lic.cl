@@ -5,23 +5,24 @@ inline int8 gather_labels(__global const uint* labels, int8 index) {
                 labels[index.s5], labels[index.s6], labels[index.s7]);
 }
 
-/* The corner's direction (x at 2 i and y at 2 i + 1 of the interleaved field) with its sign turned to agree
- * with `previous`: a direction and its negation are the same stroke, and averaging them raw would cancel. */
-inline void aligned_corner(__global const float* field, int8 index, float8 previous_x, float8 previous_y,
-                           float8* x, float8* y) {
-  const float8 cx = gather(field, 2 * index), cy = gather(field, 2 * index + 1);
-  const int8 flip = cx * previous_x + cy * previous_y < 0.0f;
-  *x = select(cx, -cx, flip);
-  *y = select(cy, -cy, flip);
+/* The corner's direction with its sign turned to agree with `previous`: a direction and its negation are the
+ * same stroke, and averaging them raw would cancel. */
+inline void align_corner(float8 previous_x, float8 previous_y, float8* x, float8* y) {
+  const int8 flip = *x * previous_x + *y * previous_y < 0.0f;
+  *x = select(*x, -*x, flip);
+  *y = select(*y, -*y, flip);
 }
 
-/* The unit direction field at the cells' points, bilinear over sign-aligned corners; zero where it vanishes. */
+/* The unit direction field (x at 2 i and y at 2 i + 1 of the interleaved field) at the cells' points,
+ * bilinear over sign-aligned corners; zero where it vanishes. */
 inline void sample_direction(__global const float* field, bilinear_cells c, float8* vx, float8* vy) {
   float8 ax, ay, bx, by, dx, dy, ex, ey;
-  aligned_corner(field, c.i00, *vx, *vy, &ax, &ay);
-  aligned_corner(field, c.i10, *vx, *vy, &bx, &by);
-  aligned_corner(field, c.i01, *vx, *vy, &dx, &dy);
-  aligned_corner(field, c.i11, *vx, *vy, &ex, &ey);
+  gather_vector_pairs(field, c.i00, c.paired, &ax, &ay, &bx, &by);
+  gather_vector_pairs(field, c.i01, c.paired, &dx, &dy, &ex, &ey);
+  align_corner(*vx, *vy, &ax, &ay);
+  align_corner(*vx, *vy, &bx, &by);
+  align_corner(*vx, *vy, &dx, &dy);
+  align_corner(*vx, *vy, &ex, &ey);
   const float8 x = mix(mix(ax, bx, c.fx), mix(dx, ex, c.fx), c.fy);
   const float8 y = mix(mix(ay, by, c.fx), mix(dy, ey, c.fx), c.fy);
   const float8 len = sqrt(x * x + y * y);

@@ -39,34 +39,36 @@ TEST(Lines, DogWeightsSumToOneMinusRho) {
 
 TEST(Lines, AcrossTheFlowMatchesItsOracle) {
   Fresh fresh;
-  const ImageSize size{37, 26};
-  const auto luma = fresh.floats(size.pixels());
-  std::vector<float> etf(2 * size.pixels());
-  for (std::size_t i = 0; i < size.pixels(); ++i) {
-    const float a = fresh.uniform(0.0f, 6.2831853f);
-    etf[2 * i] = std::cos(a);
-    etf[2 * i + 1] = std::sin(a);
-  }
-  LineOptions options;
-  options.sigma_c = fresh.uniform(0.6f, 1.5f);
-  Graph graph;
-  graph.emplace<HostBuffers>().add("luma", luma).add("etf", etf);
-  graph.emplace<LinesStage>(size, options);
-  auto executor = run_all(graph);
-  const auto got = read<float>(executor, "lines-across");
-  int reach = 0;
-  const auto f = dog_weights(options.sigma_c, options.rho, &reach);
-  for (int y = 0; y < size.height; ++y)
-    for (int x = 0; x < size.width; ++x) {
-      const std::size_t i = static_cast<std::size_t>(y) * size.width + x;
-      const double nx = -etf[2 * i + 1], ny = etf[2 * i];
-      double want = f[0] * luma[i];
-      for (int s = 1; s <= reach; ++s) {
-        want += f[s] * (bilinear(luma, size.width, size.height, x + s * nx, y + s * ny) +
-                        bilinear(luma, size.width, size.height, x - s * nx, y - s * ny));
-      }
-      ASSERT_NEAR(got[i], want, 1e-4) << x << "," << y;
+  // One pixel wide, a sample's cell has the same pixel at both of its corners of a row.
+  for (ImageSize size : {ImageSize{37, 26}, ImageSize{1, 7}}) {
+    const auto luma = fresh.floats(size.pixels());
+    std::vector<float> etf(2 * size.pixels());
+    for (std::size_t i = 0; i < size.pixels(); ++i) {
+      const float a = fresh.uniform(0.0f, 6.2831853f);
+      etf[2 * i] = std::cos(a);
+      etf[2 * i + 1] = std::sin(a);
     }
+    LineOptions options;
+    options.sigma_c = fresh.uniform(0.6f, 1.5f);
+    Graph graph;
+    graph.emplace<HostBuffers>().add("luma", luma).add("etf", etf);
+    graph.emplace<LinesStage>(size, options);
+    auto executor = run_all(graph);
+    const auto got = read<float>(executor, "lines-across");
+    int reach = 0;
+    const auto f = dog_weights(options.sigma_c, options.rho, &reach);
+    for (int y = 0; y < size.height; ++y)
+      for (int x = 0; x < size.width; ++x) {
+        const std::size_t i = static_cast<std::size_t>(y) * size.width + x;
+        const double nx = -etf[2 * i + 1], ny = etf[2 * i];
+        double want = f[0] * luma[i];
+        for (int s = 1; s <= reach; ++s) {
+          want += f[s] * (bilinear(luma, size.width, size.height, x + s * nx, y + s * ny) +
+                          bilinear(luma, size.width, size.height, x - s * nx, y - s * ny));
+        }
+        ASSERT_NEAR(got[i], want, 1e-4) << x << "," << y;
+      }
+  }
 }
 
 TEST(Lines, CompositeLaysTheSoftThresholdedLines) {

@@ -108,7 +108,8 @@ std::vector<float> run_lic(const std::vector<float>& noise, const std::vector<fl
 
 TEST(Lic, MatchesTheOracleOnCurvedFields) {
   Fresh fresh;
-  for (ImageSize size : {ImageSize{1, 1}, ImageSize{3, 7}, ImageSize{45, 37}}) {
+  // One pixel wide, a cell's corners are the same pixels; from two wide, its right corners are loaded with its left.
+  for (ImageSize size : {ImageSize{1, 1}, ImageSize{1, 9}, ImageSize{2, 6}, ImageSize{3, 7}, ImageSize{45, 37}}) {
     const auto noise = fresh.floats(size.pixels());
     std::vector<float> field;
     const float a = fresh.uniform(0.02f, 0.2f), b = fresh.uniform(0.02f, 0.2f);
