@@ -1,9 +1,14 @@
 #include "host/pocl_cache.hpp"
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <chrono>
 #include <cstdint>
-#include <cstdlib>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -11,10 +16,6 @@
 #include <optional>
 #include <random>
 #include <sstream>
-
-#include <fcntl.h>
-#include <sys/file.h>
-#include <unistd.h>
 
 namespace pastel {
 
@@ -45,7 +46,24 @@ std::uint64_t file_checksum(const fs::path& path, std::uint64_t* size) {
   return hash;
 }
 
-using Manifest = std::map<std::string, std::pair<std::uint64_t, std::uint64_t>>;
+// What the manifest records of a file. The modification time lets a run trust a file it finds as recorded
+// without reading it (as make and git trust theirs): a write cut short changes the length or the time.
+struct FileRecord {
+  std::uint64_t size = 0;
+  std::int64_t modified = 0;  // ns since the file clock's epoch
+  std::uint64_t checksum = 0;
+  bool operator==(const FileRecord& other) const {
+    return size == other.size && modified == other.modified && checksum == other.checksum;
+  }
+  bool operator!=(const FileRecord& other) const { return !(*this == other); }
+};
+
+using Manifest = std::map<std::string, FileRecord>;
+
+std::int64_t modification_time(const fs::directory_entry& entry, std::error_code& error) {
+  return static_cast<std::int64_t>(
+      std::chrono::duration_cast<std::chrono::nanoseconds>(entry.last_write_time(error).time_since_epoch()).count());
+}
 
 // Written into the folder when the tool creates it: only a folder holding it is ever removed, so a `pocl`
 // folder of the user's own under the cache folder is never touched.
@@ -72,24 +90,33 @@ bool pocl_file_name(const std::string& name) {
          name == "build.log" || ends_with(".partial");
 }
 
-// Every file PoCL keeps, by path relative to the folder: (length, checksum). PoCL touches `last_accessed`
-// on every use, so those are not part of the record.
-Manifest survey(const fs::path& folder) {
+// Every file PoCL keeps, by path relative to the folder, with its length, time and checksum; a file `known`
+// records with the same length and time keeps its checksum unread. PoCL touches `last_accessed` on every use,
+// so those are not part of the record.
+Manifest survey(const fs::path& folder, const Manifest& known) {
   Manifest files;
   std::error_code error;
   for (auto it = fs::recursive_directory_iterator(folder, error); !error && it != fs::recursive_directory_iterator();
        it.increment(error)) {
     if (!it->is_regular_file(error) || skipped(it->path().filename().string())) continue;
-    std::uint64_t size = 0;
-    const auto checksum = file_checksum(it->path(), &size);
-    files[fs::relative(it->path(), folder, error).string()] = {size, checksum};
+    const std::string path = fs::relative(it->path(), folder, error).string();
+    FileRecord record{it->file_size(error), modification_time(*it, error), 0};
+    const auto entry = known.find(path);
+    if (entry != known.end() && entry->second.size == record.size && entry->second.modified == record.modified) {
+      record.checksum = entry->second.checksum;
+    } else {
+      std::uint64_t size = 0;
+      record.checksum = file_checksum(it->path(), &size);
+      record.size = size;
+    }
+    files[path] = record;
   }
   return files;
 }
 
 // Whether the folder holds what the manifest records: every recorded file with its length and checksum, and
-// (when `exactly`) nothing else. Lengths are compared before anything is read, and anything that is neither
-// a file nor a folder (a FIFO PoCL would block on) is damage.
+// (when `exactly`) nothing else. Lengths are compared before anything is read, a file with its recorded time
+// is not read, and anything that is neither a file nor a folder (a FIFO PoCL would block on) is damage.
 bool holds(const fs::path& folder, const Manifest& recorded, bool exactly) {
   std::size_t matched = 0;
   std::error_code error;
@@ -104,9 +131,11 @@ bool holds(const fs::path& folder, const Manifest& recorded, bool exactly) {
       if (exactly) return false;
       continue;
     }
-    if (it->file_size(error) != entry->second.first) return false;
-    std::uint64_t size = 0;
-    if (file_checksum(it->path(), &size) != entry->second.second) return false;
+    if (it->file_size(error) != entry->second.size) return false;
+    if (modification_time(*it, error) != entry->second.modified) {
+      std::uint64_t size = 0;
+      if (file_checksum(it->path(), &size) != entry->second.checksum) return false;
+    }
     ++matched;
   }
   return !error && matched == recorded.size();
@@ -125,9 +154,12 @@ std::optional<Manifest> read_manifest(const fs::path& folder) {
   std::string line;
   while (std::getline(file, line)) {
     std::istringstream fields(line);
-    std::uint64_t size = 0, checksum = 0;
+    FileRecord record;
     std::string path;
-    if (fields >> size >> std::hex >> checksum >> std::dec && std::getline(fields >> std::ws, path)) files[path] = {size, checksum};
+    if (fields >> record.size >> record.modified >> std::hex >> record.checksum >> std::dec &&
+        std::getline(fields >> std::ws, path)) {
+      files[path] = record;
+    }
   }
   return files;
 }
@@ -239,16 +271,24 @@ PoclCacheGuard::~PoclCacheGuard() {
 void PoclCacheGuard::record() const {
   if (folder_.empty() || own_folder_ || ::flock(lock_, LOCK_EX | LOCK_NB) != 0) return;
   const fs::path folder(folder_);
-  const std::string temporary = (folder / kManifest).string() + "." + std::to_string(std::random_device{}()) + ".partial";
-  std::ofstream file(temporary);
-  for (const auto& [path, entry] : survey(folder)) {
-    if (path.find(".partial") != std::string::npos) continue;
-    file << entry.first << ' ' << std::hex << entry.second << std::dec << ' ' << path << '\n';
+  // The files the manifest lists were checked when this run started (or by the run that listed them since).
+  const Manifest known = read_manifest(folder).value_or(Manifest{});
+  Manifest files = survey(folder, known);
+  for (auto it = files.begin(); it != files.end();)
+    it = it->first.find(".partial") != std::string::npos ? files.erase(it) : std::next(it);
+  if (files != known) {
+    const std::string temporary =
+        (folder / kManifest).string() + "." + std::to_string(std::random_device{}()) + ".partial";
+    std::ofstream file(temporary);
+    for (const auto& [path, entry] : files) {
+      file << entry.size << ' ' << entry.modified << ' ' << std::hex << entry.checksum << std::dec << ' ' << path
+           << '\n';
+    }
+    file.close();
+    std::error_code error;
+    if (file) fs::rename(temporary, folder / kManifest, error);
+    if (!file || error) fs::remove(temporary, error);
   }
-  file.close();
-  std::error_code error;
-  if (file) fs::rename(temporary, folder / kManifest, error);
-  if (!file || error) fs::remove(temporary, error);
   ::flock(lock_, LOCK_SH);
 }
 

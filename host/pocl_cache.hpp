@@ -7,8 +7,9 @@ namespace pastel {
 // process when a file there is damaged (an assertion on a truncated program.bc, a failed dlopen of a
 // truncated .so). Unless the user names a folder (POCL_CACHE_DIR), the tool gives PoCL a private one,
 // `pocl` under its own cache folder, marked as the tool's (`pastel-owned`), and checks it before PoCL starts
-// against the manifest written after the last clean run (each file's path, length and checksum; lengths
-// first, so a huge file is not read). Processes share the folder under a lock (`pocl.lock`, flock): one that
+// against the manifest written after the last clean run (each file's path, length, modification time and
+// checksum; lengths first, so a huge file is not read, and only a file whose time changed is read: a warm
+// start reads none). Processes share the folder under a lock (`pocl.lock`, flock): one that
 // finds itself alone removes the folder when any file is missing, changed or added since (a write cut short
 // by a crash), so PoCL compiles afresh instead of loading it; one that starts beside others checks only the
 // recorded files (the others may be writing new ones) and, if one of those is damaged, compiles into a new
@@ -23,7 +24,8 @@ class PoclCacheGuard {
   ~PoclCacheGuard();
   PoclCacheGuard(const PoclCacheGuard&) = delete;
   PoclCacheGuard& operator=(const PoclCacheGuard&) = delete;
-  // After a clean run: the manifest of what the folder now holds, when no other process is using it.
+  // After a clean run: the manifest of what the folder now holds, when no other process is using it and it
+  // changed (only new or changed files are read).
   // Failures to write are ignored (the next run then finds files it has no record of and starts afresh).
   void record() const;
   const std::string& folder() const { return folder_; }

@@ -202,8 +202,9 @@ TEST_F(Cli, RendersEveryStyleAndDumpsItsStages) {
 }
 
 // Damaged caches are found and rebuilt: program binaries corrupted in place (same length) or cut short, and
-// PoCL's own bitcode and shared objects cut short (PoCL aborts on those when it loads them). The same
-// picture, exit 0, nothing printed.
+// PoCL's own bitcode and shared objects cut short (PoCL aborts on those when it loads them) or overwritten
+// in place. The same picture, exit 0, nothing printed. A run that compiles nothing leaves PoCL's
+// manifest as it was (it reads only the files whose time changed, and writes nothing when none did).
 TEST_F(Cli, RebuildsDamagedProgramAndPoclCaches) {
   const std::string cache = path("cache");
   const std::string environment = "-u POCL_CACHE_DIR PASTEL_CACHE_DIR=" + cache;
@@ -238,6 +239,23 @@ TEST_F(Cli, RebuildsDamagedProgramAndPoclCaches) {
     return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
   };
   EXPECT_EQ(bytes(path("again.png")), bytes(path("first.png")));
+  const std::string manifest = cache + "/pocl/pastel-manifest";
+  const auto listed = bytes(manifest);
+  const auto written = fs::last_write_time(manifest);
+  ASSERT_EQ(run(render + path("third.png"), environment).status, 0);
+  EXPECT_EQ(fs::last_write_time(manifest), written);
+  EXPECT_EQ(bytes(manifest), listed);
+  // PoCL's shared objects overwritten in place at their length: a new time, so the run reads them and finds
+  // their checksums changed.
+  for (const auto& entry : fs::recursive_directory_iterator(cache + "/pocl")) {
+    if (entry.path().extension() != ".so") continue;
+    std::fstream file(entry.path(), std::ios::binary | std::ios::in | std::ios::out);
+    file.seekp(static_cast<std::streamoff>(entry.file_size() / 2));
+    file.write(std::string(256, '\x5a').data(), 256);
+  }
+  const auto overwritten = run(render + path("fourth.png"), environment);
+  EXPECT_EQ(overwritten.status, 0) << overwritten.err;
+  EXPECT_EQ(bytes(path("fourth.png")), bytes(path("first.png")));
 }
 
 // An image too large for the memory this run may use is refused from its header, before it is decoded: a
