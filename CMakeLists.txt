@@ -19,6 +19,8 @@ find_package(OpenCL REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 # TIFFs whose samples OpenCV refuses (32-bit unsigned, 16- and 64-bit float) are read with libtiff.
 find_package(TIFF REQUIRED)
+find_package(PNG REQUIRED)
+find_package(JPEG REQUIRED)
 find_package(Boost 1.74 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
@@ -109,10 +111,21 @@ target_include_directories(pastel_core SYSTEM PUBLIC ${Boost_INCLUDE_DIRS})
 target_link_libraries(pastel_core PUBLIC OpenCL::OpenCL pastel_kernels Threads::Threads)
 
 # The readers of everything a user hands the tool (images, region maps and presets), apart from the tool.
+# PNG and JPEG go through libpng and libjpeg; every other image type through OpenCV's imgcodecs, in a module
+# loaded only when a file needs it (apps/codecs.hpp): Debian's imgcodecs links GDAL and GDCM, a hundred
+# libraries that took 80 ms of dynamic linking from every process.
+file(RELATIVE_PATH PASTEL_BIN_TO_LIB /${CMAKE_INSTALL_BINDIR} /${CMAKE_INSTALL_LIBDIR})
+add_library(pastel_opencv_codecs MODULE apps/opencv_codecs_module.cpp)
+target_link_libraries(pastel_opencv_codecs PRIVATE opencv_imgcodecs opencv_core)
+set_target_properties(pastel_opencv_codecs PROPERTIES OUTPUT_NAME pastel-opencv-codecs CXX_VISIBILITY_PRESET hidden)
+install(TARGETS pastel_opencv_codecs LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 add_library(pastel_io apps/image_io.cpp apps/image_header.cpp apps/exif_orientation.cpp apps/tiff_samples.cpp
-                      apps/region_map.cpp)
+                      apps/region_map.cpp apps/codecs.cpp apps/png_codec.cpp apps/jpeg_codec.cpp apps/opencv_codecs.cpp)
 target_include_directories(pastel_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(pastel_io PUBLIC pastel_core ${OpenCV_LIBS} TIFF::TIFF nlohmann_json::nlohmann_json)
+target_link_libraries(pastel_io PUBLIC pastel_core opencv_imgproc opencv_core PNG::PNG JPEG::JPEG TIFF::TIFF
+                                       nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
+target_compile_definitions(pastel_io PRIVATE PASTEL_BIN_TO_LIB="${PASTEL_BIN_TO_LIB}" PASTEL_BUILD_DIR="${CMAKE_CURRENT_BINARY_DIR}")
+add_dependencies(pastel_io pastel_opencv_codecs)
 
 # The settings of a render, described once for the command line and the library's Options.
 add_library(pastel_settings api/render_settings.cpp api/profile.cpp)
@@ -134,7 +147,6 @@ add_library(Pastel::pastel ALIAS libpastel)
 
 add_executable(pastel apps/pastel.cpp apps/output_files.cpp apps/stage_dump.cpp)
 target_link_libraries(pastel PRIVATE pastel_settings libpastel)
-file(RELATIVE_PATH PASTEL_BIN_TO_LIB /${CMAKE_INSTALL_BINDIR} /${CMAKE_INSTALL_LIBDIR})
 set_target_properties(pastel PROPERTIES INSTALL_RPATH "$ORIGIN/${PASTEL_BIN_TO_LIB}")
 
 install(TARGETS pastel RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

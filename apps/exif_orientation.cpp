@@ -63,6 +63,30 @@ int webp_orientation(const std::vector<unsigned char>& bytes) {
   return kAsStored;
 }
 
+// The orientation in a JPEG's APP1 "Exif" segment, looked for among the segments before the scan data.
+int jpeg_orientation(const std::vector<unsigned char>& bytes) {
+  std::size_t at = 2;
+  while (at + 4 <= bytes.size() && bytes[at] == 0xff) {
+    const unsigned char marker = bytes[at + 1];
+    if (marker == 0xff) {  // a fill byte before the marker
+      ++at;
+      continue;
+    }
+    if (marker == 0xda || marker == 0xd9) break;                 // the scan, or the end
+    if (marker == 0x01 || (marker >= 0xd0 && marker <= 0xd7)) {  // markers without a length
+      at += 2;
+      continue;
+    }
+    const std::uint32_t length = read_uint(bytes.data() + at + 2, 2, false);
+    if (length < 2 || length > bytes.size() - at - 2) break;
+    if (marker == 0xe1 && length >= 8 && std::memcmp(bytes.data() + at + 4, "Exif\0\0", 6) == 0) {
+      return tiff_orientation(bytes.data() + at + 4, length - 2);
+    }
+    at += 2 + static_cast<std::size_t>(length);
+  }
+  return kAsStored;
+}
+
 }  // namespace
 
 void apply_exif_orientation(cv::Mat& mat, int orientation) {
@@ -84,6 +108,10 @@ int png_or_webp_exif_orientation(const std::vector<unsigned char>& bytes) {
   if (bytes.size() >= 12 && std::memcmp(bytes.data(), "RIFF", 4) == 0 && std::memcmp(bytes.data() + 8, "WEBP", 4) == 0)
     return webp_orientation(bytes);
   return kAsStored;
+}
+
+int jpeg_exif_orientation(const std::vector<unsigned char>& bytes) {
+  return bytes.size() >= 2 && bytes[0] == 0xff && bytes[1] == 0xd8 ? jpeg_orientation(bytes) : kAsStored;
 }
 
 }  // namespace pastel

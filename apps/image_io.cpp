@@ -6,6 +6,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "apps/codecs.hpp"
 #include "apps/exif_orientation.hpp"
 #include "apps/image_header.hpp"
 #include "apps/tiff_samples.hpp"
@@ -48,7 +49,7 @@ RawImage decode_image(const std::vector<unsigned char>& bytes, const std::string
       // photo stands upright; IMREAD_UNCHANGED would ignore the orientation. PNGs and WebPs (alpha kept) are
       // turned here.
       const int flags = cv::IMREAD_ANYDEPTH | cv::IMREAD_ANYCOLOR | (is_jpeg(bytes) ? 0 : cv::IMREAD_UNCHANGED);
-      mat = cv::imdecode(cv::Mat(1, static_cast<int>(bytes.size()), CV_8U, const_cast<unsigned char*>(bytes.data())), flags);
+      mat = decode_image_file(bytes, flags);
       if (!mat.empty()) apply_exif_orientation(mat, png_or_webp_exif_orientation(bytes));
     }
     messages = quiet.text();
@@ -102,7 +103,8 @@ void check_image_type(const std::string& output) {
   try {
     const QuietStderr quiet;
     std::vector<unsigned char> bytes;
-    encodes = !extension.empty() && cv::haveImageWriter(output) && cv::imencode(extension, cv::Mat(1, 1, CV_8UC3, cv::Scalar::all(0)), bytes);
+    encodes = !extension.empty() && can_write_image_file(output) &&
+              encode_image_file(extension, cv::Mat(1, 1, CV_8UC3, cv::Scalar::all(0)), bytes);
   } catch (const cv::Exception&) {
     encodes = false;
   }
@@ -128,7 +130,7 @@ std::vector<unsigned char> encode_image(const std::string& path, const FloatImag
   std::vector<unsigned char> bytes;
   bool encoded = false;
   try {
-    encoded = cv::imencode(extension, out, bytes);
+    encoded = encode_image_file(extension, out, bytes);
   } catch (const cv::Exception&) {
     encoded = false;
   }

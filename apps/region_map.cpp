@@ -3,17 +3,18 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
-#include <iterator>
-#include <type_traits>
 #include <cstdio>
 #include <fstream>
+#include <iterator>
 #include <map>
-#include <set>
-#include <sstream>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <set>
+#include <sstream>
+#include <type_traits>
 
+#include "apps/codecs.hpp"
 #include "apps/image_header.hpp"
 #include "apps/tiff_samples.hpp"
 #include "host/error.hpp"
@@ -194,8 +195,7 @@ std::vector<unsigned char> decode_region_map(const std::vector<unsigned char>& b
     if (is_tiff(bytes)) {
       map = tiff_as_8bit_bgr(decode_tiff(bytes));
     } else {
-      map = cv::imdecode(cv::Mat(1, static_cast<int>(bytes.size()), CV_8U, const_cast<unsigned char*>(bytes.data())),
-                         cv::IMREAD_COLOR);
+      map = decode_image_file(bytes, cv::IMREAD_COLOR);
     }
   } catch (const cv::Exception&) {
     map.release();
@@ -281,7 +281,7 @@ RegionMapFiles region_map_files(const std::vector<unsigned char>& rows, ImageSiz
     }
   }
   RegionMapFiles files;
-  if (!cv::imencode(".png", map, files.map)) throw Error("could not encode the region map");
+  if (!encode_image_file(".png", map, files.map)) throw Error("could not encode the region map");
   nlohmann::json document = {{kDefaultKey, stroke_json(strokes[0])}};
   for (std::size_t r = 1; r < strokes.size(); ++r) document[color_key(colors[r - 1])] = stroke_json(strokes[r]);
   const std::string text = document.dump(2) + "\n";

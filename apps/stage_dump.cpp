@@ -2,9 +2,9 @@
 
 #include <cmath>
 #include <filesystem>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "apps/codecs.hpp"
 #include "host/error.hpp"
 #include "pipeline/buffer_keys.hpp"
 
@@ -14,7 +14,7 @@ namespace {
 
 void write(OutputFiles& outputs, const std::string& path, const cv::Mat& image) {
   std::vector<unsigned char> bytes;
-  if (!cv::imencode(".png", image, bytes)) throw Error("could not encode stage dump '" + path + "'");
+  if (!encode_image_file(".png", image, bytes)) throw Error("could not encode stage dump '" + path + "'");
   outputs.add(path, "stage dump", std::move(bytes), true);
 }
 

@@ -11,3 +11,5 @@ target_compile_options(_pastel PRIVATE -Wno-shadow)
 target_compile_options(nanobind-static PRIVATE -Wno-shadow)
 target_include_directories(_pastel PRIVATE ${PROJECT_SOURCE_DIR}/include ${PROJECT_BINARY_DIR}/include)
 install(TARGETS _pastel LIBRARY DESTINATION pastel COMPONENT python)
+# The OpenCV codec module beside the extension, for region maps of the types libpng and libjpeg do not read.
+install(TARGETS pastel_opencv_codecs LIBRARY DESTINATION pastel COMPONENT python)

@@ -25,11 +25,12 @@ add_executable(pastel_tests
   test_style.cpp
   test_image_header.cpp
   test_readers.cpp
+  test_codecs.cpp
   test_cli.cpp)
 target_include_directories(pastel_tests PRIVATE ${PROJECT_SOURCE_DIR})
 # Test arithmetic mixes ints, floats and doubles on purpose; the library keeps -Wconversion.
 target_compile_options(pastel_tests PRIVATE -Wno-conversion)
-target_link_libraries(pastel_tests PRIVATE pastel_io GTest::gtest GTest::gtest_main)
+target_link_libraries(pastel_tests PRIVATE pastel_io opencv_imgcodecs GTest::gtest GTest::gtest_main)
 target_compile_definitions(pastel_tests PRIVATE
   PASTEL_CLI="$<TARGET_FILE:pastel>"
   PASTEL_EXAMPLES="${PROJECT_SOURCE_DIR}/examples")

@@ -1,5 +1,6 @@
 # Installs the build into WORK_DIR/prefix and builds examples/cmake-consumer against it twice: with
-# find_package(Pastel) alone, and with the flags `pkg-config pastel` gives. Both programs must draw.
+# find_package(Pastel) alone, and with the flags `pkg-config pastel` gives. Both programs must draw, and the
+# installed tool must find its codec module in the install tree.
 #   cmake -DBUILD_DIR=build -DSOURCE_DIR=. -DWORK_DIR=DIR -DCXX=c++ [-DCXX_FLAGS=...] -P tests/install_consumer.cmake
 cmake_minimum_required(VERSION 3.18)
 file(REMOVE_RECURSE ${WORK_DIR})
@@ -70,4 +71,17 @@ separate_arguments(flags UNIX_COMMAND "${flags}")
 run(${CXX} -std=c++17 ${SOURCE_DIR}/examples/cmake-consumer/main.cpp ${flags} -Wl,-rpath,${libdir}
     -o ${WORK_DIR}/pkg-config-consumer)
 check_drawing(${WORK_DIR}/pkg-config-consumer ${WORK_DIR}/pkg-config.ppm)
+
+# The installed tool reads a PPM through the codec module installed beside its library, not the build tree's.
+set(ENV{LD_DEBUG} files)
+execute_process(COMMAND ${prefix}/bin/pastel render ${WORK_DIR}/pkg-config.ppm --style pencil -o ${WORK_DIR}/tool.png
+                RESULT_VARIABLE status ERROR_VARIABLE loaded)
+unset(ENV{LD_DEBUG})
+if(NOT status EQUAL 0 OR NOT EXISTS ${WORK_DIR}/tool.png)
+  message(FATAL_ERROR "the installed tool could not render a PPM (${status})")
+endif()
+string(FIND "${loaded}" "${libdir}/libpastel-opencv-codecs.so" installed_module)
+if(installed_module EQUAL -1)
+  message(FATAL_ERROR "the installed tool did not load ${libdir}/libpastel-opencv-codecs.so")
+endif()
 message(STATUS "installed, and built against with find_package and pkg-config: ${prefix}")

@@ -293,6 +293,26 @@ TEST_F(Cli, ReadsJpegsAsTheyAreMeantAndRefusesDamagedOnes) {
   expect_refused("render " + path("cut.jpg") + " -o " + path("cut.png"), "is a damaged JPEG (Premature end of JPEG file)");
 }
 
+// PNG and JPEG photos go through libpng and libjpeg and the picture out through libpng: OpenCV's imgcodecs
+// (GDAL, GDCM and a hundred libraries more in Debian's build) is never loaded; a BMP loads it, through the
+// tool's codec module, and draws the same picture.
+TEST_F(Cli, LoadsOpenCvsCodecsOnlyForImageTypesItsOwnReadersLeave) {
+  const cv::Mat photo = cv::imread(path("photo.png"));
+  ASSERT_TRUE(cv::imwrite(path("photo.bmp"), photo));
+  ASSERT_TRUE(cv::imwrite(path("photo.jpg"), photo));
+  for (const std::string name : {"photo.png", "photo.jpg"}) {
+    const auto own = run("render " + path(name) + " --style pencil -o " + path(name + ".png"), "LD_DEBUG=files");
+    ASSERT_EQ(own.status, 0) << own.err;
+    EXPECT_EQ(own.err.find("libopencv_imgcodecs"), std::string::npos) << name;
+    EXPECT_EQ(own.err.find("libpastel-opencv-codecs"), std::string::npos) << name;
+  }
+  const auto bmp = run("render " + path("photo.bmp") + " --style pencil -o " + path("bmp.png"), "LD_DEBUG=files");
+  ASSERT_EQ(bmp.status, 0) << bmp.err;
+  EXPECT_NE(bmp.err.find("libpastel-opencv-codecs"), std::string::npos);
+  EXPECT_NE(bmp.err.find("libopencv_imgcodecs"), std::string::npos);
+  EXPECT_EQ(file_bytes(path("bmp.png")), file_bytes(path("photo.png.png")));
+}
+
 // The output's bit depth follows its extension whatever the letters' case: TIFF 16-bit, the others 8-bit.
 TEST_F(Cli, WritesTheBitDepthItsExtensionNamesInAnyCase) {
   for (const auto& [name, depth] : std::vector<std::pair<std::string, int>>{

@@ -1,0 +1,14 @@
+#pragma once
+#include <opencv2/core.hpp>
+#include <optional>
+#include <vector>
+
+namespace pastel {
+
+// A JPEG by libjpeg, as cv::imdecode would give it: BGR, gray as one channel unless `color`, turned as its
+// EXIF orientation says when `oriented`. libjpeg's warnings ("Premature end of JPEG file") go to standard
+// error, as with OpenCV, for the caller to judge. Empty when libjpeg finds the file damaged; nullopt for the
+// colour spaces OpenCV converts itself (CMYK, YCCK).
+std::optional<cv::Mat> decode_jpeg(const std::vector<unsigned char>& bytes, bool color, bool oriented);
+
+}  // namespace pastel
