@@ -39,11 +39,12 @@ __kernel void maximum_of(__global float* values, int count) {
 /* The padded planes from the gradient: t0, the gradient turned 90 degrees and normalized (also written to
  * `etf`, the result when there are no iterations); ĝ, the magnitude over its maximum (written back to
  * `magnitude`); and e = exp(-2 η ĝ), which turns the magnitude weight into a ratio (see etf_iterate). The
- * padding of both tangent buffers is cleared here, once. */
+ * padding of both tangent buffers is cleared here, once. Without `iterating` only `etf` and `magnitude` are
+ * written (nothing reads the planes), over the image alone (pad 0). */
 __kernel void etf_initialize(__global const float2* gradient, __global float* magnitude,
                              __global const float* maxima, int max_index, int width, int height, int pad,
-                             int row_width, int rows, float eta, __global float* tangent, __global float* spare,
-                             __global float* decay, __global float2* etf) {
+                             int row_width, int rows, float eta, int iterating, __global float* tangent,
+                             __global float* spare, __global float* decay, __global float2* etf) {
   const int px = get_global_id(0);
   const int py = get_global_id(1);
   if (px >= row_width || py >= rows) return;
@@ -64,6 +65,7 @@ __kernel void etf_initialize(__global const float2* gradient, __global float* ma
     e = exp(-2.0f * eta * normalized);
     etf[i] = t;
   }
+  if (!iterating) return;
   tangent[p] = t.x;
   tangent[plane + p] = t.y;
   spare[p] = 0.0f;

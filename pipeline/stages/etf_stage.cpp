@@ -15,8 +15,10 @@ struct PaddedPlanes {
   std::size_t plane() const { return static_cast<std::size_t>(row_width) * static_cast<std::size_t>(rows); }
 };
 
-PaddedPlanes padded_planes(ImageSize size, int radius) {
-  const int pad = std::max(radius, 1);
+// The iterations' padded tangent planes; without iterations, the image itself (the planes go unwritten).
+PaddedPlanes padded_planes(ImageSize size, const EtfOptions& options) {
+  if (options.iterations == 0) return {0, size.width, size.height};
+  const int pad = std::max(options.radius, 1);
   return {pad, pad + (size.width + 7) / 8 * 8 + pad, size.height + 2 * pad};
 }
 
@@ -30,16 +32,13 @@ double EtfStage::reference_seconds() const {
 }
 
 std::vector<BufferSpec> EtfStage::specs(const Blackboard&) const {
-  const auto planes = padded_planes(size_, options_.radius);
-  return {buffers::kGradient.spec(size_),
-          buffers::kMagnitude.spec(size_),
-          buffers::kEtf.spec(size_),
-          scratch::kEtfBlurred.spec(size_),
-          scratch::kEtfScratch.spec(size_),
-          scratch::kEtfRowMax.spec(static_cast<std::size_t>(size_.height) + 1),
-          scratch::kEtfTangent.spec(planes.plane()),
-          scratch::kEtfTangentNext.spec(planes.plane()),
-          scratch::kEtfDecay.spec(planes.plane())};
+  const auto planes = padded_planes(size_, options_);
+  const std::size_t plane = options_.iterations > 0 ? planes.plane() : 1;
+  return {buffers::kGradient.spec(size_),   buffers::kMagnitude.spec(size_),
+          buffers::kEtf.spec(size_),        scratch::kEtfBlurred.spec(size_),
+          scratch::kEtfScratch.spec(size_), scratch::kEtfRowMax.spec(static_cast<std::size_t>(size_.height) + 1),
+          scratch::kEtfTangent.spec(plane), scratch::kEtfTangentNext.spec(plane),
+          scratch::kEtfDecay.spec(plane)};
 }
 
 ParameterList EtfStage::parameters() const {
@@ -67,14 +66,15 @@ void EtfStage::run(StageContext& context) {
   overall.set_args(row_max, size_.height);
   context.launch(overall, 1, 0, 1);
 
-  const auto planes = padded_planes(size_, options_.radius);
+  const auto planes = padded_planes(size_, options_);
   compute::buffer* current = &context.buffer(scratch::kEtfTangent);
   compute::buffer* next = &context.buffer(scratch::kEtfTangentNext);
   auto& decay = context.buffer(scratch::kEtfDecay);
   auto& etf = context.buffer(buffers::kEtf);
   auto initialize = context.kernel("etf.cl", "etf_initialize");
   initialize.set_args(context.buffer(buffers::kGradient), magnitude, row_max, size_.height, size_.width, size_.height,
-                      planes.pad, planes.row_width, planes.rows, options_.eta, *current, *next, decay, etf);
+                      planes.pad, planes.row_width, planes.rows, options_.eta, options_.iterations > 0 ? 1 : 0,
+                      *current, *next, decay, etf);
   context.launch(initialize, static_cast<std::size_t>(planes.row_width), static_cast<std::size_t>(planes.rows));
   auto iterate = context.kernel("etf.cl", "etf_iterate");
   for (int i = 0; i < options_.iterations; ++i) {
