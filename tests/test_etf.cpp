@@ -47,10 +47,13 @@ TEST(Etf, BlurAndSobelMatchTheOracle) {
 
 TEST(Etf, MatchesTheOracleAndIsUnitLength) {
   Fresh fresh;
-  for (ImageSize size : {ImageSize{3, 4}, ImageSize{29, 31}, ImageSize{64, 17}}) {
+  // No iterations (the pencil styles): the normalized Sobel tangents, written without the padded planes.
+  for (const auto& [size, iterations] :
+       {std::pair{ImageSize{3, 4}, 0}, std::pair{ImageSize{29, 31}, 0}, std::pair{ImageSize{3, 4}, fresh.integer(1, 3)},
+        std::pair{ImageSize{29, 31}, fresh.integer(1, 3)}, std::pair{ImageSize{64, 17}, fresh.integer(1, 3)}}) {
     EtfOptions options;
     options.radius = fresh.integer(2, 6);
-    options.iterations = fresh.integer(1, 3);
+    options.iterations = iterations;
     const auto run = run_etf(random_luma(fresh, size), size, options);
     const auto want = oracle::edge_tangent_flow(std::vector<double>(run.gradient.begin(), run.gradient.end()), size,
                                                 options.radius, options.iterations, options.eta);
