@@ -34,13 +34,13 @@ RegionTable region_statistics(const std::vector<std::uint32_t>& labels, std::uin
       s.gx += gx;
       s.gy += gy;
       s.g2 += gx * gx + gy * gy;
-      const double length = std::hypot(gx, gy);
-      if (length > kTextureFloor) {
-        // The stroke runs along the edge: the tangent (-gy, gx), as a doubled angle.
-        const double tx = -gy / length;
-        const double ty = gx / length;
-        s.cos2 += tx * tx - ty * ty;
-        s.sin2 += 2.0 * tx * ty;
+      const double squared = gx * gx + gy * gy;
+      if (squared > kTextureFloor * kTextureFloor) {
+        // The stroke runs along the edge: the unit tangent (-gy, gx) / |g| as a doubled angle,
+        // (cos 2θ, sin 2θ) = ((gy² - gx²), -2 gx gy) / |g|², without the square root.
+        const double inverse = 1.0 / squared;
+        s.cos2 += (gy * gy - gx * gx) * inverse;
+        s.sin2 += -2.0 * gx * gy * inverse;
         s.textured++;
       }
     }
