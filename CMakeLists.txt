@@ -69,6 +69,7 @@ pastel_embed_kernels(pastel_kernels
 
 add_library(pastel_core
   host/device.cpp
+  host/device_memory.cpp
   host/program_cache.cpp
   host/binary_cache.cpp
   host/pocl_cache.cpp

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <set>
 
+#include "host/device_memory.hpp"
 #include "host/error.hpp"
 
 namespace pastel {
@@ -251,7 +252,7 @@ Executor::Pooled Executor::acquire(std::size_t device, std::size_t bytes, const 
                 " MiB, limit " + std::to_string(runtime.memory_limit() >> 20) + " MiB); try a smaller image");
   }
   try {
-    compute::buffer created(runtime.context(), bytes);
+    compute::buffer created = create_device_buffer(runtime.context(), cl_device, bytes);
     pool.allocated_bytes += bytes;
     pool.peak_bytes = std::max(pool.peak_bytes, pool.allocated_bytes);
     return {created, {}};

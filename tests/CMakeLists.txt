@@ -4,6 +4,7 @@ add_executable(pastel_tests
   support.cpp
   oracles.cpp
   test_graph.cpp
+  test_device_memory.cpp
   test_placement.cpp
   test_binary_cache.cpp
   test_limits.cpp

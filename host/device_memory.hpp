@@ -1,0 +1,16 @@
+#pragma once
+#include <boost/compute/core.hpp>
+#include <cstddef>
+
+namespace pastel {
+
+// A device buffer of `bytes`. On a CPU device (PoCL's, whose device memory is host memory) a large buffer is
+// host memory of the tool's own, aligned to 2 MiB and marked for transparent huge pages (madvise), handed
+// to OpenCL with CL_MEM_USE_HOST_PTR: PoCL computes in it where it lies, and its first touch faults one
+// 2 MiB page where it faulted 512 of 4 KiB (a pastel render at 1024x678 took 100 000 page faults, at a few
+// microseconds each in a virtual machine). The memory is freed when OpenCL releases the buffer. Smaller
+// buffers, and every buffer of other devices, are OpenCL's own.
+boost::compute::buffer create_device_buffer(const boost::compute::context& context,
+                                            const boost::compute::device& device, std::size_t bytes);
+
+}  // namespace pastel

@@ -1,0 +1,38 @@
+// Device buffers on a CPU device: the large ones are the tool's own 2 MiB-aligned, huge-page memory used in
+// place by PoCL; what a kernel writes there reads back through OpenCL; small ones stay OpenCL's.
+#include <cstdint>
+#include <cstring>
+#include <vector>
+
+#include "host/device_memory.hpp"
+#include "tests/support.hpp"
+
+namespace pastel::test {
+namespace {
+
+TEST(DeviceMemory, LargeCpuBuffersAreHugePageHostMemoryUsedInPlace) {
+  Runtime& device = runtime();
+  ASSERT_EQ(device.device().type(), static_cast<cl_device_type>(CL_DEVICE_TYPE_CPU))
+      << "the tests run on PoCL's CPU device";
+  Fresh fresh;
+  const std::size_t count =
+      (std::size_t{3} << 20) / sizeof(std::uint32_t) + static_cast<std::size_t>(fresh.integer(1, 1000));
+  const auto large = create_device_buffer(device.context(), device.device(), count * sizeof(std::uint32_t));
+  EXPECT_NE(large.get_memory_flags() & CL_MEM_USE_HOST_PTR, 0u);
+  const auto address = reinterpret_cast<std::uintptr_t>(large.get_info<void*>(CL_MEM_HOST_PTR));
+  EXPECT_EQ(address % (std::uintptr_t{2} << 20), 0u);
+  std::vector<std::uint32_t> values(count);
+  for (auto& value : values) value = static_cast<std::uint32_t>(fresh.integer(0, 1 << 30));
+  device.queue().enqueue_write_buffer(large, 0, count * sizeof(std::uint32_t), values.data());
+  device.queue().finish();
+  // In place: the write landed in the tool's memory itself, not in a copy PoCL would keep (and fault in).
+  EXPECT_EQ(std::memcmp(reinterpret_cast<const void*>(address), values.data(), count * sizeof(std::uint32_t)), 0);
+  std::vector<std::uint32_t> back(count);
+  device.queue().enqueue_read_buffer(large, 0, count * sizeof(std::uint32_t), back.data());
+  EXPECT_EQ(back, values);
+  const auto small = create_device_buffer(device.context(), device.device(), 4096);
+  EXPECT_EQ(small.get_memory_flags() & CL_MEM_USE_HOST_PTR, 0u);
+}
+
+}  // namespace
+}  // namespace pastel::test
