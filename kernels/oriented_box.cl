@@ -10,12 +10,20 @@
  * coefficients. A pixel's angular samples θx + θ_j fall between two directions and are split between them
  * linearly.
  *
- * Channels per level (PLANE): the premultiplied noise of every layer (d c, d), then the weight itself.
+ * Channels per level (PLANE): the premultiplied noise of every layer (d c, d), then the weight itself. With
+ * -D MONOCHROME (charcoal, whose colours are grey: c's three components equal) a layer keeps (d c.x, d), and
+ * the filtered colour is that grey again, the same values with 5/9 of the channels (a third fewer bytes
+ * streamed per direction).
  * `boxed` holds a pixel's CHANNELS values together, as halves: the running sums stream them once per
  * direction, so their size is the filter's memory traffic, and a half's relative error (5e-4) averages
  * out over the 2S'+1 values summed. */
 
-#define PLANE (4 * LAYERS + 1)
+#ifdef MONOCHROME
+#define LAYER_VALUES 2
+#else
+#define LAYER_VALUES 4
+#endif
+#define PLANE (LAYER_VALUES * LAYERS + 1)
 #define CHANNELS (BINS * PLANE)
 #define VECTORS ((CHANNELS + 7) / 8)
 #define CHUNK 32
@@ -35,8 +43,15 @@ __kernel void weighted_samples(__global const float4* noise, int first, __global
   float ratio = exp((2.0f * intensity * h - h * h) * inverse_two_sigma_squared);
   const float ratio_step = exp(-2.0f * h * h * inverse_two_sigma_squared);
   for (int b = 0; b < BINS; ++b) {
-    for (int l = 0; l < LAYERS; ++l) vstore4(w * noise[first + l * layer_stride + i], 0, values + b * PLANE + 4 * l);
-    values[b * PLANE + 4 * LAYERS] = w;
+    for (int l = 0; l < LAYERS; ++l) {
+      const float4 weighted = w * noise[first + l * layer_stride + i];
+#ifdef MONOCHROME
+      vstore2(weighted.xw, 0, values + b * PLANE + 2 * l);
+#else
+      vstore4(weighted, 0, values + b * PLANE + 4 * l);
+#endif
+    }
+    values[b * PLANE + LAYER_VALUES * LAYERS] = w;
     w *= ratio;
     ratio *= ratio_step;
   }
@@ -254,9 +269,14 @@ __kernel void oriented_normalize(__global const float* acc, int first, int count
   const int n = get_global_id(0);
   if (n >= count) return;
   const int i = first + n;
-  const float total = acc[i * PLANE + 4 * LAYERS];
+  const float total = acc[i * PLANE + LAYER_VALUES * LAYERS];
   for (int l = 0; l < LAYERS; ++l) {
+#ifdef MONOCHROME
+    const float2 grey = vload2(0, acc + i * PLANE + 2 * l);
+    const float4 sum = (float4)(grey.x, grey.x, grey.x, grey.y);
+#else
     const float4 sum = vload4(0, acc + i * PLANE + 4 * l);
+#endif
     const float4 m = total > 0.0f ? sum / total : (float4)(0.0f);
     const float3 c = m.w > 1e-6f ? m.xyz / m.w : (float3)(0.0f);
     filtered[l * pixels + target + n] = (float4)(c, m.w);

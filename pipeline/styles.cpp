@@ -227,14 +227,15 @@ void build_pastel_graph(Graph& graph, std::shared_ptr<const RawImage> image, con
   graph.emplace<DartShapesStage>(size, grid, options.seed, options.jitter_degrees * static_cast<float>(M_PI) / 180.0f);
   graph.emplace<ColorCoordinationStage>(size, options.layers, options.coordination, options.seed);
   graph.emplace<BoldNoiseStage>(size, options.layers, grid);
+  ThickFilterOptions filter = options.filter;
+  filter.monochrome = options.coordination.monochrome;  // grey strokes: one channel for the three
   if (options.filter_layers_apart && options.layers > 1) {
     for (int layer = 0; layer < options.layers; ++layer) {
-      graph.emplace<ThickFilterStage>(size, 1, options.filter, rows, buffers::kNoise, buffers::kFilteredLayers[layer],
-                                      layer);
+      graph.emplace<ThickFilterStage>(size, 1, filter, rows, buffers::kNoise, buffers::kFilteredLayers[layer], layer);
     }
     graph.emplace<GatherLayersStage>(size, options.layers);
   } else {
-    graph.emplace<ThickFilterStage>(size, options.layers, options.filter, rows);
+    graph.emplace<ThickFilterStage>(size, options.layers, filter, rows);
   }
   // The passes over the layered picture, each reading the last one's result; the final one is "picture".
   const bool refine = options.detail.strength > 0.0f;

@@ -256,6 +256,21 @@ TEST(FastThickFilter, BandsOfRowsMatchTheWholeImage) {
   }
 }
 
+// Grey noise (charcoal's): the monochrome filter, one channel for the three, draws the full one's values bit
+// for bit, over one or two layers.
+TEST(FastThickFilter, MonochromeMatchesTheFullFilterOnGreyNoise) {
+  Fresh fresh;
+  for (const int planes : {1, 2}) {
+    const ImageSize size{fresh.integer(20, 60), fresh.integer(20, 60)};
+    auto in = random_inputs(fresh, size, planes);
+    for (std::size_t i = 0; i < in.noise.size(); i += 4) in.noise[i + 1] = in.noise[i + 2] = in.noise[i];
+    const StrokeParams stroke = random_stroke(fresh, false);
+    ThickFilterOptions monochrome;
+    monochrome.monochrome = true;
+    EXPECT_EQ(run_filter(in, stroke, monochrome), run_filter(in, stroke, {})) << planes << " layers";
+  }
+}
+
 TEST(FastThickFilter, LevelsFitTheRangeWeight) {
   for (const double sigma : {0.1, 0.2, 0.5}) {
     const auto fit = fit_bilateral_levels(sigma, default_bilateral_levels(sigma));

@@ -244,7 +244,8 @@ ParameterList ThickFilterStage::parameters() const {
           {"sharp_boundaries", options_.sharp_boundaries ? "true" : "false"},
           {"orientations", options_.orientations > 0 ? std::to_string(options_.orientations) : "per (S, T)"},
           {"sample_offset", std::to_string(options_.sample_offset)},
-          {"intensity_bins", std::to_string(levels())}};
+          {"intensity_bins", std::to_string(levels())},
+          {"monochrome", options_.monochrome ? "true" : "false"}};
 }
 
 int ThickFilterStage::levels() const {
@@ -283,7 +284,8 @@ void ThickFilterStage::run_fast(StageContext& context) {
   const std::string defines =
       "-DLAYERS=" + std::to_string(layers_) + " -DBINS=" + std::to_string(levels()) +
       " -DMAX_ORIENTATIONS=" + std::to_string(kMaxFilterOrientations) + " -DMAX_ANGLES=" + std::to_string(kMaxAngles) +
-      " -DCOEFFICIENT_STEPS=" + std::to_string(kCoefficientSteps) + " -DCOLUMN_STRIP=" + std::to_string(kColumnStrip);
+      " -DCOEFFICIENT_STEPS=" + std::to_string(kCoefficientSteps) + " -DCOLUMN_STRIP=" + std::to_string(kColumnStrip) +
+      (options_.monochrome ? " -DMONOCHROME" : "");
   upload(context, own(scratch::kOrientedCoefficients),
          fit_bilateral_levels(options_.intensity_sigma, levels(), kCoefficientSteps).coefficients);
   std::vector<cl_float2> angles(kMaxAngles * rows_.size(), cl_float2{{0.0f, 0.0f}});

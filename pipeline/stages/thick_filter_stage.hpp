@@ -36,6 +36,7 @@ struct ThickFilterOptions {
   // redone per band cost little (1024x678 is one band), small enough for any device.
   std::size_t band_bytes = std::size_t{512} << 20;
   int intensity_bins = 0;  // fast method: levels of the bilateral weight (0: from σ2)
+  bool monochrome = false;  // the noise's colours are grey (charcoal): the fast method filters one channel
 };
 
 // The thick convolution filter (eq. 4) of `layers` layers of premultiplied noise, from `first_layer` of
@@ -54,7 +55,8 @@ class ThickFilterStage : public Stage {
 
  private:
   int levels() const;
-  std::size_t plane() const { return 4 * static_cast<std::size_t>(layers_) + 1; }  // d c and d a layer, weight
+  // d c (or its grey) and d a layer, then the weight.
+  std::size_t plane() const { return (options_.monochrome ? 2 : 4) * static_cast<std::size_t>(layers_) + 1; }
   std::size_t level_vectors() const { return (plane() * static_cast<std::size_t>(levels()) + 7) / 8; }
   int largest_orientations() const;  // the most directions any (S, T) group of the stroke table takes
   // The fast method runs on horizontal bands of the image (with halo rows the boxes reach), so its working
