@@ -59,21 +59,31 @@ __kernel void weighted_samples(__global const float4* noise, int first, __global
   for (int v = 0; v < VECTORS; ++v) vstore_half8(vload8(v, values), i * VECTORS + v, weighted);
 }
 
-/* Box of radius `radius` along each row of the weighted samples, one work-item per row. */
+/* Box of radius `radius` along each row of the weighted samples, one work-item per row. The loops over a
+ * pixel's vectors are unrolled so that the sums stay in registers: kept in memory, each step's add waited on
+ * the last one's store. */
 __kernel void row_box(__global const half* weighted, int width, int height, int radius, __global half* boxed) {
   const int y = get_global_id(0);
   if (y >= height) return;
   const int first = y * width;
   float8 sum[VECTORS];
+#pragma unroll
   for (int v = 0; v < VECTORS; ++v) sum[v] = (float8)(0.0f);
-  for (int x = 0; x < min(radius, width); ++x)
+  for (int x = 0; x < min(radius, width); ++x) {
+#pragma unroll
     for (int v = 0; v < VECTORS; ++v) sum[v] += vload_half8((first + x) * VECTORS + v, weighted);
+  }
   for (int x = 0; x < width; ++x) {
-    if (x + radius < width)
+    if (x + radius < width) {
+#pragma unroll
       for (int v = 0; v < VECTORS; ++v) sum[v] += vload_half8((first + x + radius) * VECTORS + v, weighted);
+    }
+#pragma unroll
     for (int v = 0; v < VECTORS; ++v) vstore_half8(sum[v], (first + x) * VECTORS + v, boxed);
-    if (x - radius >= 0)
+    if (x - radius >= 0) {
+#pragma unroll
       for (int v = 0; v < VECTORS; ++v) sum[v] -= vload_half8((first + x - radius) * VECTORS + v, weighted);
+    }
   }
 }
 
@@ -174,6 +184,7 @@ __kernel void oriented_accumulate(__global const half* boxed, __global const flo
   }
   if (lo > hi) return;
   const int slope_fixed = (int)round(slope * 65536.0f);
+  /* Every loop over a pixel's vectors is unrolled, so that the sums stay in registers. */
   float8 sum[VECTORS];
 #define PIXEL_AT(m, n) (x_major ? (n) * width + (m) : (m) * width + (n))
 #define MINOR_AT(m) (line + ((((m) + major_origin) * slope_fixed + 32768) >> 16))
@@ -200,7 +211,7 @@ __kernel void oriented_accumulate(__global const half* boxed, __global const flo
     const int n_ = MINOR_AT(m);                                                               \
     if (n_ >= 0 && n_ < minors) {                                                             \
       const int i_ = PIXEL_AT(m, n_);                                                         \
-      for (int v = 0; v < VECTORS; ++v) sum[v] op vload_half8(i_ * VECTORS + v, boxed);      \
+      _Pragma("unroll") for (int v = 0; v < VECTORS; ++v) sum[v] op vload_half8(i_ * VECTORS + v, boxed); \
     }                                                                                         \
   }
   /* Most pixels have no share of a given direction: the line is walked in chunks, a chunk without one
@@ -218,6 +229,7 @@ __kernel void oriented_accumulate(__global const half* boxed, __global const flo
       continue;
     }
     if (!window_valid) {
+#pragma unroll
       for (int v = 0; v < VECTORS; ++v) sum[v] = (float8)(0.0f);
       for (int m = max(lo, start - half_length); m < min(start + half_length, hi + 1); ++m) ADD_SAMPLE(m, +=)
       window_valid = true;
@@ -235,6 +247,7 @@ __kernel void oriented_accumulate(__global const half* boxed, __global const flo
         if (share > 0.0f) {
           /* A copy, so that `sum` itself never has its address taken and stays in registers. */
           float values[8 * VECTORS];
+#pragma unroll
           for (int v = 0; v < VECTORS; ++v) vstore8(sum[v], v, values);
           const float u = clamp(luma[i], 0.0f, 1.0f) * (float)COEFFICIENT_STEPS;
           const int row = min((int)u, COEFFICIENT_STEPS - 1);
