@@ -33,7 +33,10 @@ int tiff_orientation(const unsigned char* data, std::size_t size) {
     if (at + 12 > size) break;
     if (read_uint(data + at, 2, little) != kOrientationTag) continue;
     const std::uint32_t type = read_uint(data + at + 2, 2, little);
-    const std::uint32_t value = type == 3 ? read_uint(data + at + 8, 2, little) : 0;  // SHORT, as EXIF has it
+    // SHORT, as EXIF has it, or LONG, as some writers put it.
+    const std::uint32_t value = type == 3   ? read_uint(data + at + 8, 2, little)
+                                : type == 4 ? read_uint(data + at + 8, 4, little)
+                                            : 0;
     return value >= 1 && value <= 8 ? static_cast<int>(value) : kAsStored;
   }
   return kAsStored;

@@ -4,33 +4,99 @@
 #include <zlib.h>
 
 #include <csetjmp>
+#include <cstring>
 #include <opencv2/imgproc.hpp>
+
+#include "apps/exif_orientation.hpp"
 
 namespace pastel {
 
-std::optional<cv::Mat> decode_png(const std::vector<unsigned char>& bytes, bool color) {
-  png_image image{};
-  image.version = PNG_IMAGE_VERSION;
-  if (!png_image_begin_read_from_memory(&image, bytes.data(), bytes.size())) return cv::Mat();
-  if (image.format & PNG_FORMAT_FLAG_LINEAR) {
-    png_image_free(&image);
-    return std::nullopt;
-  }
-  const bool alpha = (image.format & PNG_FORMAT_FLAG_ALPHA) != 0;
+namespace {
+
+struct Source {
+  const std::vector<unsigned char>* bytes;
+  std::size_t at = 0;
+};
+
+void read_from_memory(png_structp png, png_bytep data, png_size_t length) {
+  auto* source = static_cast<Source*>(png_get_io_ptr(png));
+  if (length > source->bytes->size() - source->at) png_error(png, "Read Error");
+  std::memcpy(data, source->bytes->data() + source->at, length);
+  source->at += length;
+}
+
+enum class Outcome { Decoded, Damaged, Sixteen };
+
+// OpenCV's PngDecoder, step for step: the channels it gives a file (3 for RGB and a palette, 4 with a
+// transparency chunk or an alpha channel, gray alone as 1), the same libpng transforms, no gamma handling,
+// and the file read through IEND. libpng reports a failure by longjmp to here: nothing in this frame has a
+// destructor to skip (`mat` and `rows` are the caller's).
+Outcome read_png(png_structp png, png_infop info, Source* source, bool color, cv::Mat* mat,
+                 std::vector<png_bytep>* rows) {
+  if (setjmp(png_jmpbuf(png))) return Outcome::Damaged;
+  png_set_read_fn(png, source, read_from_memory);
+  png_read_info(png, info);
+  png_uint_32 width = 0, height = 0;
+  int depth = 0, type = 0;
+  png_get_IHDR(png, info, &width, &height, &depth, &type, nullptr, nullptr, nullptr);
+  if (depth == 16) return Outcome::Sixteen;
+  const bool transparency = png_get_valid(png, info, PNG_INFO_tRNS) != 0;
   int channels = 1;
-  if (alpha) {
-    image.format = PNG_FORMAT_BGRA, channels = 4;
-  } else if (color || (image.format & PNG_FORMAT_FLAG_COLOR)) {
-    image.format = PNG_FORMAT_BGR, channels = 3;
-  } else {
-    image.format = PNG_FORMAT_GRAY;
+  if (color) {
+    channels = 3;
+  } else if (type == PNG_COLOR_TYPE_RGB || type == PNG_COLOR_TYPE_PALETTE) {
+    channels = transparency ? 4 : 3;
+  } else if (type == PNG_COLOR_TYPE_GRAY_ALPHA || type == PNG_COLOR_TYPE_RGB_ALPHA) {
+    channels = 4;
   }
-  cv::Mat mat(static_cast<int>(image.height), static_cast<int>(image.width), CV_8UC(channels));
-  if (!png_image_finish_read(&image, nullptr, mat.data, 0, nullptr)) {
-    png_image_free(&image);
-    return cv::Mat();
+  if (channels < 4) {
+    png_set_strip_alpha(png);
+  } else if (transparency) {
+    png_set_tRNS_to_alpha(png);
   }
-  if (color && alpha) cv::cvtColor(mat, mat, cv::COLOR_BGRA2BGR);
+  if (type == PNG_COLOR_TYPE_PALETTE) png_set_palette_to_rgb(png);
+  if ((type & PNG_COLOR_MASK_COLOR) == 0 && depth < 8) png_set_expand_gray_1_2_4_to_8(png);
+  if (channels > 1) {
+    if (type & PNG_COLOR_MASK_COLOR) {
+      png_set_bgr(png);
+    } else {
+      png_set_gray_to_rgb(png);
+    }
+  }
+  png_set_interlace_handling(png);
+  png_read_update_info(png, info);
+  if (png_get_rowbytes(png, info) != static_cast<png_size_t>(width) * static_cast<png_size_t>(channels)) {
+    return Outcome::Damaged;
+  }
+  *mat = cv::Mat(static_cast<int>(height), static_cast<int>(width), CV_8UC(channels));
+  rows->resize(height);
+  for (png_uint_32 y = 0; y < height; ++y) (*rows)[y] = mat->ptr(static_cast<int>(y));
+  png_read_image(png, rows->data());
+  png_read_end(png, nullptr);
+  return Outcome::Decoded;
+}
+
+}  // namespace
+
+std::optional<cv::Mat> decode_png(const std::vector<unsigned char>& bytes, bool color) {
+  png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  if (png == nullptr) return cv::Mat();
+  png_infop info = png_create_info_struct(png);
+  Source source{&bytes};
+  cv::Mat mat;
+  std::vector<png_bytep> rows;
+  Outcome outcome = Outcome::Damaged;
+  try {
+    if (info != nullptr) outcome = read_png(png, info, &source, color, &mat, &rows);
+  } catch (...) {
+    png_destroy_read_struct(&png, info ? &info : nullptr, nullptr);
+    throw;
+  }
+  png_destroy_read_struct(&png, info ? &info : nullptr, nullptr);
+  if (outcome == Outcome::Sixteen) return std::nullopt;
+  if (outcome == Outcome::Damaged) return cv::Mat();
+  // OpenCV turns a PNG as its eXIf chunk says when it decodes to colour (IMREAD_COLOR), not as stored.
+  if (color) apply_exif_orientation(mat, png_or_webp_exif_orientation(bytes));
   return mat;
 }
 

@@ -2,7 +2,9 @@
 // random images of every layout they decode what cv::imdecode decodes, sample for sample, and what they
 // encode cv::imdecode reads back exactly.
 #include <gtest/gtest.h>
+#include <zlib.h>
 
+#include <algorithm>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <string>
@@ -52,6 +54,49 @@ TEST(Codecs, DecodePngsAsOpenCvDoesInEveryLayout) {
   EXPECT_TRUE(decode_image_file(damaged, cv::IMREAD_UNCHANGED).empty());
 }
 
+// `png` with a chunk inserted after IHDR (its CRC computed).
+std::vector<unsigned char> with_chunk(std::vector<unsigned char> png, const char* type,
+                                      const std::vector<unsigned char>& data) {
+  std::vector<unsigned char> chunk;
+  const auto put32 = [&](std::uint32_t v) {
+    for (int shift = 24; shift >= 0; shift -= 8) chunk.push_back(static_cast<unsigned char>(v >> shift));
+  };
+  put32(static_cast<std::uint32_t>(data.size()));
+  chunk.insert(chunk.end(), type, type + 4);
+  chunk.insert(chunk.end(), data.begin(), data.end());
+  put32(static_cast<std::uint32_t>(crc32(0L, chunk.data() + 4, static_cast<uInt>(chunk.size() - 4))));
+  png.insert(png.begin() + 33, chunk.begin(), chunk.end());
+  return png;
+}
+
+// The variants OpenCV treats in its own way: gamma chunks ignored, gray with a transparent value kept gray
+// (RGB with one gets alpha), the eXIf orientation applied when decoding to colour only, and a file without
+// a whole IEND refused. Both decode each the same, or both refuse it.
+TEST(Codecs, DecodeUnusualPngsAsOpenCvDoes) {
+  Fresh fresh;
+  const auto rgb = opencv_encoded(".png", random_image(fresh, CV_8U, 3));
+  const auto gray = opencv_encoded(".png", random_image(fresh, CV_8U, 1));
+  const std::vector<unsigned char> exif6{'M', 'M', 0, 42, 0, 0, 0, 8, 0, 1, 0x01, 0x12, 0,
+                                         3,   0,   0, 0,  1, 0, 6, 0, 0, 0, 0,    0,    0};
+  std::vector<unsigned char> bad_end = rgb;
+  bad_end.back() ^= 0xff;
+  const std::vector<std::pair<std::string, std::vector<unsigned char>>> cases{
+      {"gAMA 1.0", with_chunk(rgb, "gAMA", {0, 1, 0x86, 0xa0})},
+      {"gAMA 0.22 gray", with_chunk(gray, "gAMA", {0, 0, 0x55, 0xf0})},
+      {"gray tRNS", with_chunk(gray, "tRNS", {0, static_cast<unsigned char>(fresh.integer(0, 255))})},
+      {"RGB tRNS", with_chunk(rgb, "tRNS", {0, 10, 0, 20, 0, 30})},
+      {"eXIf 6", with_chunk(rgb, "eXIf", exif6)},
+      {"no IEND", std::vector<unsigned char>(rgb.begin(), rgb.end() - 12)},
+      {"IEND CRC", bad_end}};
+  for (const auto& [name, png] : cases) {
+    for (const int flags : {static_cast<int>(cv::IMREAD_UNCHANGED), static_cast<int>(cv::IMREAD_COLOR)}) {
+      const cv::Mat want = cv::imdecode(png, flags);
+      const cv::Mat got = decode_image_file(png, flags);
+      EXPECT_TRUE(want.empty() ? got.empty() : same(got, want)) << name << " flags " << flags;
+    }
+  }
+}
+
 TEST(Codecs, DecodeJpegsAsOpenCvDoesGrayAndColourWithTheirOrientation) {
   Fresh fresh;
   for (int round = 0; round < 4; ++round) {
@@ -67,9 +112,10 @@ TEST(Codecs, DecodeJpegsAsOpenCvDoesGrayAndColourWithTheirOrientation) {
         const std::vector<unsigned char> exif{0xff, 0xe1, 0x00, 0x22, 'E', 'x',         'i', 'f', 0,    0,    'M', 'M',
                                               0,    42,   0,    0,    0,   8,           0,   1,   0x01, 0x12, 0,   3,
                                               0,    0,    0,    1,    0,   orientation, 0,   0,   0,    0,    0,   0};
-        std::vector<unsigned char> jpeg(stored.begin(), stored.begin() + 2);
-        jpeg.insert(jpeg.end(), exif.begin(), exif.end());
-        jpeg.insert(jpeg.end(), stored.begin() + 2, stored.end());
+        std::vector<unsigned char> jpeg(stored.size() + exif.size());
+        std::copy(stored.begin(), stored.begin() + 2, jpeg.begin());
+        std::copy(exif.begin(), exif.end(), jpeg.begin() + 2);
+        std::copy(stored.begin() + 2, stored.end(), jpeg.begin() + 2 + static_cast<std::ptrdiff_t>(exif.size()));
         for (const int flags :
              {static_cast<int>(cv::IMREAD_ANYDEPTH | cv::IMREAD_ANYCOLOR), static_cast<int>(cv::IMREAD_COLOR)}) {
           const cv::Mat want = cv::imdecode(jpeg, flags);
