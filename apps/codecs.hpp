@@ -14,7 +14,7 @@ namespace pastel {
 cv::Mat decode_image_file(const std::vector<unsigned char>& bytes, int flags);
 // False when the image cannot be encoded as `extension` (".png").
 bool encode_image_file(const std::string& extension, const cv::Mat& image, std::vector<unsigned char>& bytes);
-// Whether files named like `path` can be written.
-bool can_write_image_file(const std::string& path);
+// Whether files of `extension` (".png") can be written.
+bool can_write_image_file(const std::string& extension);
 
 }  // namespace pastel

@@ -2,8 +2,9 @@
 
 #include <cstdint>
 #include <cstring>
-
 #include <opencv2/core.hpp>
+
+#include "apps/image_header.hpp"
 
 namespace pastel {
 
@@ -106,15 +107,14 @@ void apply_exif_orientation(cv::Mat& mat, int orientation) {
 }
 
 int png_or_webp_exif_orientation(const std::vector<unsigned char>& bytes) {
-  static const unsigned char png_signature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
-  if (bytes.size() >= 8 && std::memcmp(bytes.data(), png_signature, 8) == 0) return png_orientation(bytes);
+  if (is_png(bytes)) return png_orientation(bytes);
   if (bytes.size() >= 12 && std::memcmp(bytes.data(), "RIFF", 4) == 0 && std::memcmp(bytes.data() + 8, "WEBP", 4) == 0)
     return webp_orientation(bytes);
   return kAsStored;
 }
 
 int jpeg_exif_orientation(const std::vector<unsigned char>& bytes) {
-  return bytes.size() >= 2 && bytes[0] == 0xff && bytes[1] == 0xd8 ? jpeg_orientation(bytes) : kAsStored;
+  return is_jpeg(bytes) ? jpeg_orientation(bytes) : kAsStored;
 }
 
 }  // namespace pastel

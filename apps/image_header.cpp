@@ -13,6 +13,8 @@ namespace pastel {
 
 namespace {
 
+const unsigned char kPngSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+
 // Random access to the first bytes of an image, from a file (only what the header needs is read) or memory.
 class ByteSource {
  public:
@@ -233,8 +235,7 @@ std::optional<ImageSize> jp2_size(ByteSource& source, std::uint64_t begin, std::
 std::optional<ImageSize> image_size(ByteSource& source, std::uint64_t length) {
   unsigned char head[26] = {};
   if (!source.read(0, head, std::min<std::uint64_t>(length, sizeof head))) return std::nullopt;
-  static const unsigned char png[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
-  if (std::equal(png, png + 8, head) && starts_with(head + 12, "IHDR")) {
+  if (std::equal(kPngSignature, kPngSignature + 8, head) && starts_with(head + 12, "IHDR")) {
     return sized(big_endian(&head[16], 4), big_endian(&head[20], 4));
   }
   if (head[0] == 0xff && head[1] == 0xd8) return jpeg_size(source);
@@ -307,6 +308,10 @@ bool jpeg_reaches_its_end(const std::vector<unsigned char>& bytes) {
     }
   }
   return false;
+}
+
+bool is_png(const std::vector<unsigned char>& bytes) {
+  return bytes.size() >= 8 && std::equal(kPngSignature, kPngSignature + 8, bytes.begin());
 }
 
 bool is_jpeg(const std::vector<unsigned char>& bytes) { return bytes.size() >= 2 && bytes[0] == 0xff && bytes[1] == 0xd8; }

@@ -19,7 +19,9 @@ std::optional<ImageSize> declared_image_size(const std::vector<unsigned char>& b
 // The formats read_image_size knows, for messages.
 constexpr const char* kReadableFormats = "PNG, JPEG, TIFF, BMP, WebP, PNM/PAM/PFM, JPEG 2000, Sun raster, Radiance HDR";
 
-// Whether the bytes start as a JPEG does (start-of-image marker), or a TIFF (either byte order).
+// Whether the bytes start as a PNG does (its signature), a JPEG (start-of-image marker), or a TIFF (either
+// byte order).
+bool is_png(const std::vector<unsigned char>& bytes);
 bool is_jpeg(const std::vector<unsigned char>& bytes);
 bool is_tiff(const std::vector<unsigned char>& bytes);
 // Whether a JPEG's segments and entropy-coded scans run to its end-of-image marker: libjpeg decodes a file

@@ -103,7 +103,7 @@ void check_image_type(const std::string& output) {
   try {
     const QuietStderr quiet;
     std::vector<unsigned char> bytes;
-    encodes = !extension.empty() && can_write_image_file(output) &&
+    encodes = !extension.empty() && can_write_image_file(extension) &&
               encode_image_file(extension, cv::Mat(1, 1, CV_8UC3, cv::Scalar::all(0)), bytes);
   } catch (const cv::Exception&) {
     encodes = false;

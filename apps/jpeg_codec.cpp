@@ -45,7 +45,7 @@ Outcome decompress(jpeg_decompress_struct* info, ErrorJump* error, const std::ve
 
 }  // namespace
 
-std::optional<cv::Mat> decode_jpeg(const std::vector<unsigned char>& bytes, bool color, bool oriented) {
+std::optional<cv::Mat> decode_jpeg(const std::vector<unsigned char>& bytes, bool color) {
   jpeg_decompress_struct info{};
   ErrorJump error{};
   info.err = jpeg_std_error(&error.manager);
@@ -61,7 +61,7 @@ std::optional<cv::Mat> decode_jpeg(const std::vector<unsigned char>& bytes, bool
   jpeg_destroy_decompress(&info);
   if (outcome == Outcome::Unsupported) return std::nullopt;
   if (outcome == Outcome::Damaged) return cv::Mat();
-  if (oriented) apply_exif_orientation(mat, jpeg_exif_orientation(bytes));
+  apply_exif_orientation(mat, jpeg_exif_orientation(bytes));
   return mat;
 }
 

@@ -1,5 +1,7 @@
 #include "tests/support.hpp"
 
+#include <zlib.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -86,6 +88,20 @@ RawImage sample_photo(int width) {
   image.bytes_per_sample = 1;
   image.samples.assign(resized.datastart, resized.dataend);
   return image;
+}
+
+std::vector<unsigned char> with_png_chunk(std::vector<unsigned char> png, const char* type,
+                                          const std::vector<unsigned char>& data) {
+  std::vector<unsigned char> chunk;
+  const auto put_be = [&](std::uint32_t v) {
+    for (int shift = 24; shift >= 0; shift -= 8) chunk.push_back(static_cast<unsigned char>(v >> shift));
+  };
+  put_be(static_cast<std::uint32_t>(data.size()));
+  chunk.insert(chunk.end(), type, type + 4);
+  chunk.insert(chunk.end(), data.begin(), data.end());
+  put_be(static_cast<std::uint32_t>(crc32(0L, chunk.data() + 4, static_cast<uInt>(chunk.size() - 4))));
+  png.insert(png.begin() + 8 + 25, chunk.begin(), chunk.end());  // the signature, then IHDR's 25 bytes
+  return png;
 }
 
 }  // namespace pastel::test

@@ -82,4 +82,8 @@ std::shared_ptr<RawImage> painted_photo(ImageSize size, const std::function<std:
 // The bundled sample photo (examples/coffee.png) resized to `width`, 8-bit, as load_image decodes it.
 RawImage sample_photo(int width);
 
+// `png` with a chunk of `type` and `data` inserted after IHDR, its CRC computed.
+std::vector<unsigned char> with_png_chunk(std::vector<unsigned char> png, const char* type,
+                                          const std::vector<unsigned char>& data);
+
 }  // namespace pastel::test

@@ -2,7 +2,6 @@
 // random images of every layout they decode what cv::imdecode decodes, sample for sample, and what they
 // encode cv::imdecode reads back exactly.
 #include <gtest/gtest.h>
-#include <zlib.h>
 
 #include <algorithm>
 #include <opencv2/imgcodecs.hpp>
@@ -54,21 +53,6 @@ TEST(Codecs, DecodePngsAsOpenCvDoesInEveryLayout) {
   EXPECT_TRUE(decode_image_file(damaged, cv::IMREAD_UNCHANGED).empty());
 }
 
-// `png` with a chunk inserted after IHDR (its CRC computed).
-std::vector<unsigned char> with_chunk(std::vector<unsigned char> png, const char* type,
-                                      const std::vector<unsigned char>& data) {
-  std::vector<unsigned char> chunk;
-  const auto put32 = [&](std::uint32_t v) {
-    for (int shift = 24; shift >= 0; shift -= 8) chunk.push_back(static_cast<unsigned char>(v >> shift));
-  };
-  put32(static_cast<std::uint32_t>(data.size()));
-  chunk.insert(chunk.end(), type, type + 4);
-  chunk.insert(chunk.end(), data.begin(), data.end());
-  put32(static_cast<std::uint32_t>(crc32(0L, chunk.data() + 4, static_cast<uInt>(chunk.size() - 4))));
-  png.insert(png.begin() + 33, chunk.begin(), chunk.end());
-  return png;
-}
-
 // The variants OpenCV treats in its own way: gamma chunks ignored, gray with a transparent value kept gray
 // (RGB with one gets alpha), the eXIf orientation applied when decoding to colour only, and a file without
 // a whole IEND refused. Both decode each the same, or both refuse it.
@@ -81,11 +65,11 @@ TEST(Codecs, DecodeUnusualPngsAsOpenCvDoes) {
   std::vector<unsigned char> bad_end = rgb;
   bad_end.back() ^= 0xff;
   const std::vector<std::pair<std::string, std::vector<unsigned char>>> cases{
-      {"gAMA 1.0", with_chunk(rgb, "gAMA", {0, 1, 0x86, 0xa0})},
-      {"gAMA 0.22 gray", with_chunk(gray, "gAMA", {0, 0, 0x55, 0xf0})},
-      {"gray tRNS", with_chunk(gray, "tRNS", {0, static_cast<unsigned char>(fresh.integer(0, 255))})},
-      {"RGB tRNS", with_chunk(rgb, "tRNS", {0, 10, 0, 20, 0, 30})},
-      {"eXIf 6", with_chunk(rgb, "eXIf", exif6)},
+      {"gAMA 1.0", with_png_chunk(rgb, "gAMA", {0, 1, 0x86, 0xa0})},
+      {"gAMA 0.22 gray", with_png_chunk(gray, "gAMA", {0, 0, 0x55, 0xf0})},
+      {"gray tRNS", with_png_chunk(gray, "tRNS", {0, static_cast<unsigned char>(fresh.integer(0, 255))})},
+      {"RGB tRNS", with_png_chunk(rgb, "tRNS", {0, 10, 0, 20, 0, 30})},
+      {"eXIf 6", with_png_chunk(rgb, "eXIf", exif6)},
       {"no IEND", std::vector<unsigned char>(rgb.begin(), rgb.end() - 12)},
       {"IEND CRC", bad_end}};
   for (const auto& [name, png] : cases) {
@@ -139,7 +123,9 @@ TEST(Codecs, EncodedPngsReadBackExactly) {
       }
     }
   }
-  EXPECT_TRUE(can_write_image_file("picture.PNG"));
+  EXPECT_TRUE(can_write_image_file(".png"));
+  EXPECT_TRUE(can_write_image_file(".jpg"));  // through the OpenCV module
+  EXPECT_FALSE(can_write_image_file(".gif"));
 }
 
 }  // namespace

@@ -72,15 +72,6 @@ TEST(DecodeImage, ScalesSigned32BitSamplesByTheirFullRange) {
   }
 }
 
-std::uint32_t png_crc(const unsigned char* data, std::size_t size) {
-  std::uint32_t crc = 0xffffffffu;
-  for (std::size_t i = 0; i < size; ++i) {
-    crc ^= data[i];
-    for (int bit = 0; bit < 8; ++bit) crc = (crc >> 1) ^ (0xedb88320u & (0u - (crc & 1u)));
-  }
-  return ~crc;
-}
-
 // `png` with an eXIf chunk after IHDR whose IFD0 holds only the orientation, in either byte order.
 std::vector<unsigned char> with_exif_orientation(std::vector<unsigned char> png, int orientation, bool little) {
   std::vector<unsigned char> exif = little ? std::vector<unsigned char>{'I', 'I', 42, 0, 8, 0, 0, 0, 1, 0, 0x12, 0x01, 3, 0, 1, 0, 0, 0}
@@ -89,16 +80,7 @@ std::vector<unsigned char> with_exif_orientation(std::vector<unsigned char> png,
   const std::vector<unsigned char> tail = little ? std::vector<unsigned char>{value, 0, 0, 0, 0, 0, 0, 0}
                                                  : std::vector<unsigned char>{0, value, 0, 0, 0, 0, 0, 0};
   exif.insert(exif.end(), tail.begin(), tail.end());
-  std::vector<unsigned char> chunk;
-  const auto put_be = [&](std::uint32_t v) {
-    for (int i = 3; i >= 0; --i) chunk.push_back(static_cast<unsigned char>(v >> (8 * i)));
-  };
-  put_be(static_cast<std::uint32_t>(exif.size()));
-  chunk.insert(chunk.end(), {'e', 'X', 'I', 'f'});
-  chunk.insert(chunk.end(), exif.begin(), exif.end());
-  put_be(png_crc(chunk.data() + 4, chunk.size() - 4));
-  png.insert(png.begin() + 8 + 25, chunk.begin(), chunk.end());  // the signature, then IHDR's 25 bytes
-  return png;
+  return with_png_chunk(std::move(png), "eXIf", exif);
 }
 
 // OpenCV decodes PNGs as stored; the tool turns them as their EXIF orientation says, each of the eight
