@@ -22,6 +22,11 @@ std::string profile_json(const Placement& placement, const RunReport& report) {
     return entries;
   };
   nlohmann::json device_names = nlohmann::json::array();
+  std::size_t compiled = 0, loaded = 0;
+  for (auto* runtime : placed) {
+    compiled += runtime->programs().compiled();
+    loaded += runtime->programs().loaded();
+  }
   nlohmann::json trace = nlohmann::json::array();
   const auto lane_name = [&](int lane, const std::string& name) {
     trace.push_back({{"name", "thread_name"}, {"ph", "M"}, {"pid", 1}, {"tid", lane + 1}, {"args", {{"name", name}}}});
@@ -46,6 +51,7 @@ std::string profile_json(const Placement& placement, const RunReport& report) {
                                    {"transfers", timings(report.transfers)},
                                    {"total_ms", report.wall_ms},
                                    {"peak_device_bytes", report.peak_device_bytes},
+                                   {"programs", {{"compiled", compiled}, {"loaded", loaded}}},
                                    {"displayTimeUnit", "ms"},
                                    {"traceEvents", trace}};
   return document.dump(2) + "\n";

@@ -436,4 +436,15 @@ AutoRegions fit_settings_to_photo(RenderSettings& settings, const ResolvedSettin
   return analysis;
 }
 
+std::vector<ProgramKey> programs_to_render(const RenderSettings& settings, const ResolvedSettings& resolved,
+                                           const std::shared_ptr<const RawImage>& image) {
+  std::vector<ProgramKey> programs;
+  if (resolved.automatic) programs = analysis_programs();
+  StyleOptions options = settings.options;
+  // Strokes the analysis has not chosen yet: the preset's stand in (the kernels are the same).
+  if (options.region_strokes.empty()) options.region_strokes = {resolved.stroke};
+  add_programs(programs, render_programs(resolved.style, image, options));
+  return programs;
+}
+
 }  // namespace pastel

@@ -67,4 +67,9 @@ ResolvedSettings resolve_settings(RenderSettings& settings, Style style, const P
 AutoRegions fit_settings_to_photo(RenderSettings& settings, const ResolvedSettings& resolved,
                                   const Placement& placement, const std::shared_ptr<const RawImage>& image);
 
+// The programs a render of the photo with these settings builds (before fit_settings_to_photo: the
+// analysis's, then the style's), so that a start with empty caches can build them ahead.
+std::vector<ProgramKey> programs_to_render(const RenderSettings& settings, const ResolvedSettings& resolved,
+                                           const std::shared_ptr<const RawImage>& image);
+
 }  // namespace pastel

@@ -25,6 +25,7 @@
 #include "apps/image_header.hpp"
 #include "apps/image_io.hpp"
 #include "apps/output_files.hpp"
+#include "apps/program_helper.hpp"
 #include "apps/region_map.hpp"
 #include "apps/stage_dump.hpp"
 #include "host/binary_cache.hpp"
@@ -229,6 +230,7 @@ WriteOutputs render_photo(RenderArguments args, const Devices& devices, RenderSt
   };
   if (const auto declared = read_image_size(args.input)) check_size(*declared);
   auto image = std::make_shared<RawImage>(read_photo(args.input, photo_pixel_limit(style, runtime)));
+  const ProgramHelper helper(runtime, programs_to_render(args, resolved, image));
   const AutoRegions analysis = fit_settings_to_photo(args, resolved, *devices.placement, image);
   const auto& options = args.options;
   announce_long_render(estimate_render(style, image, options), args);
@@ -596,6 +598,12 @@ int main(int argc, char** argv) {
   auto* warm_up = app.add_subcommand(
       "warm-up", "compile every style's kernels for a device now, so that the first render is as fast as the next");
   std::string warm_up_device;
+  // Started by a render whose caches are empty (apps/program_helper.hpp); not for users, so not in the help.
+  auto* build_programs = app.add_subcommand("build-programs", "")->group("");
+  std::string build_device;
+  std::vector<std::string> build_list;
+  build_programs->add_option("--device", build_device)->required();
+  build_programs->add_option("programs", build_list);
   warm_up->add_option("--device", warm_up_device,
                       "OpenCL device(s) to compile for: an index, cpu, gpu or a name substring; several separated "
                       "by commas (default: the one render would take)");
@@ -659,9 +667,10 @@ int main(int argc, char** argv) {
     if (*preset_list) return list_presets_command();
     if (*palette_list) return list_palettes_command();
     const PoclCacheGuard pocl_cache(BinaryCache().folder());
-    const int status = *devices   ? list_devices_command()
-                       : *warm_up ? warm_up_command(warm_up_device)
-                                  : render_command(args);
+    const int status = *devices          ? list_devices_command()
+                       : *warm_up        ? warm_up_command(warm_up_device)
+                       : *build_programs ? build_programs_command(build_device, build_list)
+                                         : render_command(args);
     if (status == 0) pocl_cache.record();
     return status;
   } catch (const std::exception& error) {

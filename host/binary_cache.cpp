@@ -1,5 +1,10 @@
 #include "host/binary_cache.hpp"
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cstdint>
 #include <cstdlib>
@@ -47,6 +52,54 @@ std::string BinaryCache::path(const std::string& key) const {
   return folder_ + "/" + name;
 }
 
+namespace {
+
+// Reads the magic word and the key; false for another key or format.
+bool header_matches(std::ifstream& file, const std::string& key) {
+  char magic[sizeof(kMagic)];
+  std::uint64_t key_size = 0;
+  if (!file.read(magic, sizeof(magic)) || !std::equal(magic, magic + sizeof(magic), kMagic)) return false;
+  if (!file.read(reinterpret_cast<char*>(&key_size), sizeof(key_size)) || key_size != key.size()) return false;
+  std::string stored(key.size(), '\0');
+  return file.read(stored.data(), static_cast<std::streamsize>(stored.size())) && stored == key;
+}
+
+bool is_regular_file(const std::string& where) {
+  std::error_code error;
+  return fs::is_regular_file(fs::symlink_status(where, error));
+}
+
+}  // namespace
+
+bool BinaryCache::contains(const std::string& key) const {
+  if (!enabled()) return false;
+  const std::string where = path(key);
+  if (!is_regular_file(where)) return false;
+  std::ifstream file(where, std::ios::binary);
+  return file && header_matches(file, key);
+}
+
+BinaryCache::Claim::~Claim() {
+  if (descriptor_ >= 0) ::close(descriptor_);  // closing releases the flock
+}
+
+BinaryCache::Claim BinaryCache::claim(const std::string& key, Wait wait) const {
+  if (!enabled()) return {};
+  std::error_code error;
+  fs::create_directories(folder_, error);
+  const std::string where = path(key) + ".lock";
+  // O_NOFOLLOW and O_NONBLOCK: a link or a FIFO put there is neither followed nor waited on.
+  const int descriptor = ::open(where.c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW | O_NONBLOCK, 0644);
+  if (descriptor < 0) return {};
+  struct stat status {};
+  if (::fstat(descriptor, &status) != 0 || !S_ISREG(status.st_mode) ||
+      ::flock(descriptor, LOCK_EX | (wait == Wait::No ? LOCK_NB : 0)) != 0) {
+    ::close(descriptor);
+    return {};
+  }
+  return Claim(descriptor);
+}
+
 std::optional<std::vector<unsigned char>> BinaryCache::load(const std::string& key) const {
   if (!enabled()) return std::nullopt;
   const std::string where = path(key);
@@ -60,12 +113,8 @@ std::optional<std::vector<unsigned char>> BinaryCache::load(const std::string& k
   std::ifstream file(where, std::ios::binary);
   if (!file) return std::nullopt;
   const auto verified = [&]() -> std::optional<std::vector<unsigned char>> {
-    char magic[sizeof(kMagic)];
-    std::uint64_t key_size = 0, size = 0, checksum = 0;
-    if (!file.read(magic, sizeof(magic)) || !std::equal(magic, magic + sizeof(magic), kMagic)) return std::nullopt;
-    if (!file.read(reinterpret_cast<char*>(&key_size), sizeof(key_size)) || key_size != key.size()) return std::nullopt;
-    std::string stored(key.size(), '\0');
-    if (!file.read(stored.data(), static_cast<std::streamsize>(stored.size())) || stored != key) return std::nullopt;
+    std::uint64_t size = 0, checksum = 0;
+    if (!header_matches(file, key)) return std::nullopt;
     if (!file.read(reinterpret_cast<char*>(&size), sizeof(size)) || !file.read(reinterpret_cast<char*>(&checksum), sizeof(checksum)))
       return std::nullopt;
     // The length is checked against the file before anything that large is allocated.

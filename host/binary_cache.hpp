@@ -1,6 +1,7 @@
 #pragma once
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace pastel {
@@ -21,8 +22,30 @@ class BinaryCache {
   bool enabled() const { return !folder_.empty(); }
   const std::string& folder() const { return folder_; }
   std::optional<std::vector<unsigned char>> load(const std::string& key) const;
+  // Whether a file for the key is there, by its header alone (load still verifies the binary).
+  bool contains(const std::string& key) const;
   // Failures to write are ignored: the cache only saves time.
   void store(const std::string& key, const std::vector<unsigned char>& binary) const;
+
+  // The right to make a key's binary, across processes: an flock on a lock file beside it, released when the
+  // Claim goes. A process that finds a binary missing claims it, looks again (another may have stored it
+  // meanwhile) and only then makes it, so two processes never make the same one. Without a folder, or
+  // where no lock file can be made, no claim is held and callers go on alone.
+  class Claim {
+   public:
+    Claim() = default;
+    explicit Claim(int descriptor) : descriptor_(descriptor) {}
+    Claim(Claim&& other) noexcept : descriptor_(std::exchange(other.descriptor_, -1)) {}
+    Claim& operator=(Claim&&) = delete;
+    ~Claim();
+    bool held() const { return descriptor_ >= 0; }
+
+   private:
+    int descriptor_ = -1;
+  };
+  enum class Wait { Yes, No };
+  // Wait::No: returns at once, holding nothing, when another process holds the claim.
+  Claim claim(const std::string& key, Wait wait) const;
 
  private:
   std::string path(const std::string& key) const;

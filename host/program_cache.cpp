@@ -35,6 +35,10 @@ std::vector<std::string> files_built_with(const std::string& file, const std::st
 
 }  // namespace
 
+ProgramKey program_holding(const ProgramKey& program) {
+  return {files_built_with(program.file, program.options).front(), program.options};
+}
+
 const char* kernel_source(const std::string& file) {
   const auto& sources = embedded::kernel_sources();
   const auto found = sources.find(file);
@@ -42,32 +46,37 @@ const char* kernel_source(const std::string& file) {
   return found->second;
 }
 
-compute::program& ProgramCache::program(const std::string& file, const std::string& options) {
-  const auto files = files_built_with(file, options);
-  const auto key = std::make_pair(files.front(), options);
-  if (auto found = programs_.find(key); found != programs_.end()) return found->second;
-
+ProgramCache::Source ProgramCache::source_of(const ProgramKey& program) const {
+  Source source;
+  source.files = files_built_with(program.file, program.options);
   // The headers shared with the host go before every program.
-  std::string source = std::string(kernel_source("rng.h")) + "\n" + kernel_source("kubelka_munk.h") + "\n" +
-                       kernel_source("prefetch.h") + "\n" + kernel_source("lanes.h");
-  for (const auto& part : files) source += std::string("\n") + kernel_source(part);
+  source.text = std::string(kernel_source("rng.h")) + "\n" + kernel_source("kubelka_munk.h") + "\n" +
+                kernel_source("prefetch.h") + "\n" + kernel_source("lanes.h");
+  for (const auto& part : source.files) source.text += std::string("\n") + kernel_source(part);
   const compute::device device = context_.get_device();
   const bool cpu = (device.type() & CL_DEVICE_TYPE_CPU) != 0;
-  const std::string build_options = std::string("-cl-std=CL1.2 ") + (cpu ? "-DCPU_DEVICE " : "") + options;
-  const std::string disk_key = device.platform().name() + "\n" + device.platform().version() + "\n" + device.name() +
-                               "\n" + device.driver_version() + "\n" + build_options + "\n" + source;
-  if (const auto binary = disk_.load(disk_key)) {
-    try {
-      auto cached = compute::program::create_with_binary(*binary, context_);
-      cached.build(build_options);
-      return programs_.emplace(key, cached).first->second;
-    } catch (const compute::opencl_error&) {
-      // A binary the driver no longer accepts: build from source and replace it.
-    }
-  }
-  auto program = compute::program::create_with_source(source, context_);
+  source.build_options = std::string("-cl-std=CL1.2 ") + (cpu ? "-DCPU_DEVICE " : "") + program.options;
+  source.disk_key = device.platform().name() + "\n" + device.platform().version() + "\n" + device.name() + "\n" +
+                    device.driver_version() + "\n" + source.build_options + "\n" + source.text;
+  return source;
+}
+
+std::optional<compute::program> ProgramCache::load_from_disk(const Source& source) const {
+  const auto binary = disk_.load(source.disk_key);
+  if (!binary) return std::nullopt;
   try {
-    program.build(build_options);
+    auto cached = compute::program::create_with_binary(*binary, context_);
+    cached.build(source.build_options);
+    return cached;
+  } catch (const compute::opencl_error&) {
+    return std::nullopt;  // a binary the driver no longer accepts: built from source and replaced
+  }
+}
+
+compute::program ProgramCache::build_from_source(const Source& source) const {
+  auto program = compute::program::create_with_source(source.text, context_);
+  try {
+    program.build(source.build_options);
   } catch (const compute::opencl_error& error) {
     std::string log;
     try {
@@ -75,12 +84,40 @@ compute::program& ProgramCache::program(const std::string& file, const std::stri
     } catch (const compute::opencl_error&) {
       log = "(no build log)";
     }
-    std::string names = files.front();
-    for (std::size_t i = 1; i < files.size(); ++i) names += " + " + files[i];
+    std::string names = source.files.front();
+    for (std::size_t i = 1; i < source.files.size(); ++i) names += " + " + source.files[i];
     throw Error("kernel file " + names + " failed to build (" + error.error_string() + "): " + log);
   }
-  disk_.store(disk_key, program.binary());
-  return programs_.emplace(key, program).first->second;
+  disk_.store(source.disk_key, program.binary());
+  return program;
+}
+
+compute::program& ProgramCache::program(const std::string& file, const std::string& options) {
+  const ProgramKey asked{file, options};
+  if (std::find(requested_.begin(), requested_.end(), asked) == requested_.end()) requested_.push_back(asked);
+  const auto key = std::make_pair(program_holding(asked).file, options);
+  if (auto found = programs_.find(key); found != programs_.end()) return found->second;
+  const auto source = source_of(asked);
+  if (auto cached = load_from_disk(source)) return programs_.emplace(key, *cached).first->second;
+  const auto claim = disk_.claim(source.disk_key, BinaryCache::Wait::Yes);
+  // Another process may have stored it while this one waited for the claim.
+  if (auto cached = load_from_disk(source)) return programs_.emplace(key, *cached).first->second;
+  auto built = build_from_source(source);
+  ++compiled_;
+  return programs_.emplace(key, built).first->second;
+}
+
+void ProgramCache::build_unless_claimed(const ProgramKey& program) {
+  const auto source = source_of(program);
+  if (disk_.contains(source.disk_key)) return;
+  const auto claim = disk_.claim(source.disk_key, BinaryCache::Wait::No);
+  if (!claim.held() || disk_.contains(source.disk_key)) return;
+  build_from_source(source);
+}
+
+bool ProgramCache::missing(const ProgramKey& program) const {
+  return programs_.count(std::make_pair(program_holding(program).file, program.options)) == 0 &&
+         !disk_.contains(source_of(program).disk_key);
 }
 
 compute::kernel ProgramCache::kernel(const std::string& file, const std::string& name, const std::string& options) {

@@ -1,6 +1,7 @@
 #include "pipeline/auto_regions.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -171,18 +172,29 @@ void build_analysis(Graph& graph, std::shared_ptr<const RawImage> small_image, c
   add_segmentation(graph, small, options.segment, [&] { graph.emplace<EtfStage>(small, sobel); });
   graph.emplace<PixelFeaturesStage>(small);
 }
+
+// The analysis's two graphs, the reduction's and the analysis's, on a stand-in photo: what they run.
+std::array<Graph, 2> stand_in_analysis() {
+  const auto stand_in = stand_in_photo({64, 64});
+  std::array<Graph, 2> graphs;
+  build_reduction(graphs[0], stand_in, 1, AutoRegionOptions{});
+  build_analysis(graphs[1], stand_in, AutoRegionOptions{});
+  return graphs;
+}
 }  // namespace
 
 std::vector<std::string> analysis_stage_names() {
-  const auto stand_in = stand_in_photo({64, 64});
-  Graph reduce, analyse;
-  build_reduction(reduce, stand_in, 1, AutoRegionOptions{});
-  build_analysis(analyse, stand_in, AutoRegionOptions{});
   std::vector<std::string> names;
-  for (const Graph* graph : {&reduce, &analyse}) {
-    for (const auto& stage : graph->stages()) names.push_back(kAnalysisStagePrefix + stage->name());
+  for (const auto& graph : stand_in_analysis()) {
+    for (const auto& stage : graph.stages()) names.push_back(kAnalysisStagePrefix + stage->name());
   }
   return names;
+}
+
+std::vector<ProgramKey> analysis_programs() {
+  std::vector<ProgramKey> programs;
+  for (const auto& graph : stand_in_analysis()) add_programs(programs, graph.programs());
+  return programs;
 }
 
 AutoRegions analyse_regions(const Placement& placement, std::shared_ptr<const RawImage> image, const AutoRegionOptions& options) {

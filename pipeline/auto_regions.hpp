@@ -63,6 +63,8 @@ constexpr float kAutoDetailStrength = 0.5f;
 inline constexpr const char* kAnalysisStagePrefix = "auto-";
 // Their names so, as `--place` may name them.
 std::vector<std::string> analysis_stage_names();
+// The programs the analysis builds, in the order its stages first need them.
+std::vector<ProgramKey> analysis_programs();
 
 // Reduces the photo, segments it, merges the regions into coarse ones (Ward, on colour and detail),
 // measures their features (per-pixel work on the device) and chooses each one's strokes.

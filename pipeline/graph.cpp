@@ -163,6 +163,12 @@ Stage& Graph::add(std::unique_ptr<Stage> stage) {
   return *stages_.back();
 }
 
+std::vector<ProgramKey> Graph::programs() const {
+  std::vector<ProgramKey> all;
+  for (const auto& stage : stages_) add_programs(all, stage->programs());
+  return all;
+}
+
 std::pair<double, const Stage*> Graph::reference_seconds() const {
   double total = 0.0, most = 0.0;
   const Stage* heaviest = nullptr;

@@ -72,6 +72,10 @@ class Stage {
   // the blackboard (how many regions, how many darts).
   virtual std::vector<BufferSpec> specs(const Blackboard& board) const = 0;
   virtual ParameterList parameters() const { return {}; }
+  // The programs the stage's kernels come from, as far as they are known before it runs (one whose options
+  // follow from the data, as the colour search's palette width, is left out): a start with empty caches
+  // builds them ahead, in another process (`pastel build-programs`).
+  virtual std::vector<ProgramKey> programs() const { return {}; }
   virtual void run(StageContext& context) = 0;
   // Seconds the stage takes on the reference device (PoCL on 2 x86 cores), from its measured cost per
   // sample: long renders are announced before they start. Stages whose cost no option raises return 0
@@ -140,6 +144,9 @@ class StageContext {
   const std::string& stage() const { return stage_; }
 
   compute::kernel kernel(const std::string& file, const std::string& name, const std::string& options = "");
+  compute::kernel kernel(const ProgramKey& program, const std::string& name) {
+    return kernel(program.file, name, program.options);
+  }
   // Enqueues a 1-D or 2-D range; its device time is recorded. The global size is rounded up to a multiple of
   // the local one (kernels check their bounds); a local size of 0 takes the device's fixed default (graph.cpp:
   // kCpuLocalSizes, kGpuLocalSizes), never the driver's choice: PoCL compiles a kernel once per local size,
@@ -197,6 +204,8 @@ class Graph {
   const std::vector<std::string>& kept() const { return kept_; }
   // The stages' reference_seconds, summed, and the stage that takes the most of them.
   std::pair<double, const Stage*> reference_seconds() const;
+  // The stages' programs, each once, in the order the stages first need them.
+  std::vector<ProgramKey> programs() const;
 
  private:
   std::vector<std::unique_ptr<Stage>> stages_;

@@ -378,6 +378,13 @@ RenderEstimate estimate_render(Style style, std::shared_ptr<const RawImage> imag
   return {seconds + style_def(style).other_seconds_per_pixel * pixels, heaviest ? heaviest->name() : std::string()};
 }
 
+std::vector<ProgramKey> render_programs(Style style, std::shared_ptr<const RawImage> image,
+                                        const StyleOptions& options) {
+  Graph graph;
+  build_graph(graph, style, std::move(image), options);
+  return graph.programs();
+}
+
 Rendering render(const Placement& placement, Style style, std::shared_ptr<const RawImage> image, const StyleOptions& options,
                  Executor* executor) {
   validate(*image);

@@ -183,6 +183,10 @@ struct RenderEstimate {
 };
 RenderEstimate estimate_render(Style style, std::shared_ptr<const RawImage> image, const StyleOptions& options);
 
+// The programs the style's graph builds for the photo, in the order its stages first need them.
+std::vector<ProgramKey> render_programs(Style style, std::shared_ptr<const RawImage> image,
+                                        const StyleOptions& options);
+
 // Runs the style's graph on the placement's devices (a Runtime: all on it); pass an executor to keep its
 // buffers (stage dumps, tests).
 Rendering render(const Placement& placement, Style style, std::shared_ptr<const RawImage> image, const StyleOptions& options,

@@ -6,6 +6,7 @@
 #include <cstring>
 #include <opencv2/imgproc.hpp>
 #include <queue>
+#include <set>
 
 #include "pipeline/auto_regions.hpp"
 #include "pipeline/region_merge.hpp"
@@ -329,6 +330,20 @@ TEST(AutoStrokes, ATexturedSalientSquareGetsFinerStrokesThanItsBackground) {
   EXPECT_LE(fine.width, coarse.width);
   EXPECT_LT(fine.along, coarse.along);
   EXPECT_LE(map.rows.size(), AutoRegionOptions{}.regions);
+}
+
+// analysis_programs, which a start with empty caches builds ahead, is what the analysis asks the program
+// cache for.
+TEST(AutoStrokes, DeclaresTheProgramsItBuilds) {
+  Fresh fresh;
+  Runtime alone(runtime().device());
+  analyse_regions(alone, textured_square(fresh, {fresh.integer(200, 260), fresh.integer(140, 180)}),
+                  AutoRegionOptions{});
+  const auto named = [](const ProgramKey& program) { return program.file + " " + program.options; };
+  std::set<std::string> asked, declared;
+  for (const auto& program : alone.programs().requested()) asked.insert(named(program));
+  for (const auto& program : analysis_programs()) declared.insert(named(program));
+  EXPECT_EQ(declared, asked);
 }
 
 TEST(AutoStrokes, SameMapOnEveryDevice) {

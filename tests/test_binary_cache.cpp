@@ -1,6 +1,10 @@
 // Program binaries on disk: a round trip, misses for another key or a damaged file, and a program that a
 // second context builds from the file; a dart sequence read back equals the one built.
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <sys/file.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -81,6 +85,67 @@ TEST(BinaryCache, ASecondContextBuildsTheProgramFromDisk) {
   // Built from the binary: the program has no source to show.
   EXPECT_TRUE(program.source().empty());
   EXPECT_NO_THROW(programs.kernel("load.cl", "decode_image", kOptions));
+}
+
+// A claim is held by one holder at a time (flock: another open file, as in another process, is refused it
+// without waiting), and is free again once released; a disabled cache, a link or a FIFO at the lock's
+// path hold none and never block.
+TEST(BinaryCache, AClaimIsHeldByOneHolderAtATime) {
+  TemporaryFolder folder;
+  const BinaryCache cache(folder.path.string());
+  const std::string key = "device\n" + std::to_string(Fresh().seed());
+  fs::path lock;
+  {
+    const auto first = cache.claim(key, BinaryCache::Wait::Yes);
+    ASSERT_TRUE(first.held());
+    EXPECT_FALSE(cache.claim(key, BinaryCache::Wait::No).held());
+    EXPECT_TRUE(cache.claim(key + " other", BinaryCache::Wait::No).held());
+    for (const auto& entry : fs::directory_iterator(folder.path)) {
+      if (entry.path().string().find(".bin.lock") != std::string::npos && lock.empty()) lock = entry.path();
+    }
+  }
+  EXPECT_TRUE(cache.claim(key, BinaryCache::Wait::No).held());
+  EXPECT_FALSE(BinaryCache(std::string()).claim(key, BinaryCache::Wait::Yes).held());
+  ASSERT_FALSE(lock.empty());
+  fs::remove(lock);
+  fs::create_symlink(folder.path / "elsewhere", lock);
+  EXPECT_FALSE(cache.claim(key, BinaryCache::Wait::Yes).held());
+  EXPECT_FALSE(fs::exists(folder.path / "elsewhere"));
+  fs::remove(lock);
+  ASSERT_EQ(::mkfifo(lock.c_str(), 0644), 0);
+  EXPECT_FALSE(cache.claim(key, BinaryCache::Wait::Yes).held());
+}
+
+// build_unless_claimed stores a missing program, and leaves one alone that another process has claimed.
+TEST(ProgramCache, BuildsAheadUnlessAnotherProcessClaimedTheProgram) {
+  TemporaryFolder folder;
+  compute::context context(runtime().device());
+  ProgramCache programs(context, BinaryCache(folder.path.string()));
+  const ProgramKey load{"load.cl", kOptions};
+  EXPECT_TRUE(programs.missing(load));
+  programs.build_unless_claimed(load);
+  EXPECT_FALSE(programs.missing(load));
+  EXPECT_EQ(programs.builds(), 0u) << "built ahead, not kept";
+  fs::path binary;
+  for (const auto& entry : fs::directory_iterator(folder.path)) {
+    if (entry.path().extension() == ".bin") binary = entry.path();
+  }
+  ASSERT_FALSE(binary.empty());
+  fs::remove(binary);
+  EXPECT_TRUE(programs.missing(load));
+  {
+    // The claim as another process holds it: the lock file beside the binary, locked through its own open.
+    const int other = ::open((binary.string() + ".lock").c_str(), O_RDWR | O_CREAT, 0644);
+    ASSERT_GE(other, 0);
+    ASSERT_EQ(::flock(other, LOCK_EX), 0);
+    programs.build_unless_claimed(load);
+    EXPECT_TRUE(programs.missing(load));
+    ::close(other);
+  }
+  programs.build_unless_claimed(load);
+  EXPECT_FALSE(programs.missing(load));
+  EXPECT_NO_THROW(programs.kernel(load, "decode_image"));
+  EXPECT_EQ(programs.compiled(), 0u) << "loaded from what was built ahead";
 }
 
 // Files the renders run together and build without options are one program; any options make a file a

@@ -14,6 +14,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <set>
 #include <sstream>
+#include <thread>
 
 namespace {
 
@@ -205,6 +206,44 @@ TEST_F(Cli, RendersEveryStyleAndDumpsItsStages) {
 // PoCL's own bitcode and shared objects cut short (PoCL aborts on those when it loads them) or overwritten
 // in place. The same picture, exit 0, nothing printed. A run that compiles nothing leaves PoCL's
 // manifest as it was (it reads only the files whose time changed, and writes nothing when none did).
+// With empty caches a render starts `pastel build-programs` beside it, which compiles from the last program
+// the render needs while the render compiles from the first: each program is compiled once, the render
+// loads what the helper stored, and the picture is the one a render alone draws.
+TEST_F(Cli, ColdRenderCompilesBesideAHelperProcess) {
+  if (std::thread::hardware_concurrency() < 2) GTEST_SKIP() << "one core: the render starts no helper";
+  std::map<std::string, nlohmann::json> programs;
+  std::map<std::string, std::string> pictures;
+  std::map<std::string, std::set<std::string>> stored;
+  for (const std::string mode : {"alone", "helped"}) {
+    const std::string cache = path("cache-" + mode);
+    const std::string environment = "-u POCL_CACHE_DIR -u PASTEL_BUILD_HELPER PASTEL_CACHE_DIR=" + cache +
+                                    (mode == "alone" ? " PASTEL_BUILD_HELPER=off" : "");
+    const auto result = run("render " + path("photo.png") + " --style pencil -o " + path(mode + ".png") +
+                                " --profile " + path(mode + ".json"),
+                            environment);
+    ASSERT_EQ(result.status, 0) << result.err;
+    EXPECT_EQ(result.err, "");
+    std::ifstream profile(path(mode + ".json"));
+    programs[mode] = nlohmann::json::parse(profile).at("programs");
+    std::ifstream picture(path(mode + ".png"), std::ios::binary);
+    pictures[mode] = std::string(std::istreambuf_iterator<char>(picture), std::istreambuf_iterator<char>());
+    for (const auto& entry : fs::directory_iterator(cache)) {
+      EXPECT_NE(entry.path().extension(), ".partial") << entry.path();
+      if (entry.path().extension() == ".bin") stored[mode].insert(entry.path().filename().string());
+    }
+  }
+  EXPECT_EQ(stored["helped"], stored["alone"]);
+  const auto total = programs["alone"].at("compiled").get<std::size_t>();
+  EXPECT_GE(total, 3u);
+  EXPECT_EQ(programs["alone"].at("loaded"), 0);
+  const auto compiled = programs["helped"].at("compiled").get<std::size_t>();
+  const auto loaded = programs["helped"].at("loaded").get<std::size_t>();
+  EXPECT_EQ(compiled + loaded, total);
+  EXPECT_GE(compiled, 1u) << "the render compiles the first programs it needs itself";
+  EXPECT_GE(loaded, 1u) << "the helper compiled none of the render's programs";
+  EXPECT_EQ(pictures["helped"], pictures["alone"]);
+}
+
 TEST_F(Cli, RebuildsDamagedProgramAndPoclCaches) {
   const std::string cache = path("cache");
   const std::string environment = "-u POCL_CACHE_DIR PASTEL_CACHE_DIR=" + cache;

@@ -7,6 +7,7 @@
 #include <functional>
 #include <iterator>
 #include <set>
+#include <tuple>
 
 #include "host/error.hpp"
 #include "pipeline/styles.hpp"
@@ -88,6 +89,46 @@ std::set<std::string> pocl_cache_entries() {
     if (name != "last_accessed" && name.rfind("tempfile_", 0) != 0) entries.insert(it->path().string());
   }
   return entries;
+}
+
+// What a render declares it will build (render_programs: a start with empty caches builds it ahead in a
+// second process) is what it asks the program cache for, in every style and with the options that change a
+// program: the detail pass and the lines, the exact filter, sharp boundaries, the thickness mixing. Only
+// the colour search's program is left out, whose -DCOLORS (its palette's width) the photo decides.
+TEST(PastelStyle, DeclaresTheProgramsItBuilds) {
+  Fresh fresh;
+  const auto photo = synthetic_photo(fresh, {fresh.integer(120, 160), fresh.integer(90, 120)}, 3, 1);
+  std::vector<std::tuple<std::string, Style, std::function<void(StyleOptions&)>>> cases;
+  for (const auto& def : style_registry()) cases.emplace_back(def.name, def.style, [](StyleOptions&) {});
+  cases.emplace_back("pastel, detail and lines", Style::Pastel, [](StyleOptions& o) {
+    o.detail.strength = 0.5f;
+    o.lines.strength = 0.5f;
+  });
+  cases.emplace_back("charcoal, exact filter", Style::Charcoal,
+                     [](StyleOptions& o) { o.filter.method = FilterMethod::Exact; });
+  cases.emplace_back("pastel, sharp boundaries", Style::Pastel,
+                     [](StyleOptions& o) { o.filter.sharp_boundaries = true; });
+  cases.emplace_back("colored pencil, sharp boundaries and thickness", Style::ColoredPencil, [](StyleOptions& o) {
+    o.colored.sharp_boundaries = true;
+    o.colored.composite.density_is_thickness = true;
+  });
+  for (const auto& [name, style, change] : cases) {
+    SCOPED_TRACE(name);
+    StyleOptions options = small_options();
+    options.seed = fresh.seed();
+    change(options);
+    Runtime alone(runtime().device());
+    render(alone, style, photo, options);
+    const auto named = [](const ProgramKey& program) { return program.file + " " + program.options; };
+    std::set<std::string> asked, declared;
+    for (const auto& program : alone.programs().requested()) {
+      if (program.options.rfind("-DCOLORS=", 0) != 0) asked.insert(named(program));
+    }
+    const auto listed = render_programs(style, photo, options);
+    for (const auto& program : listed) declared.insert(named(program));
+    EXPECT_EQ(declared, asked);
+    EXPECT_EQ(listed.size(), declared.size()) << "a program listed twice";
+  }
 }
 
 // A photo of a size the process has not drawn compiles nothing: every style at three sizes, after the first

@@ -6,14 +6,20 @@
 
 namespace pastel {
 
+namespace {
+const ProgramKey kAutoRegionsProgram{"auto_regions.cl", ""};
+}  // namespace
+
 namespace scratch = buffers::scratch;
 
 std::vector<BufferSpec> PixelFeaturesStage::specs(const Blackboard&) const {
   return {buffers::kPixelFeatures.spec(size_)};
 }
 
+std::vector<ProgramKey> PixelFeaturesStage::programs() const { return {kAutoRegionsProgram}; }
+
 void PixelFeaturesStage::run(StageContext& context) {
-  auto kernel = context.kernel("auto_regions.cl", "pixel_features");
+  auto kernel = context.kernel(kAutoRegionsProgram, "pixel_features");
   const int count = static_cast<int>(size_.pixels());
   kernel.set_args(context.buffer(buffers::kRgb), context.buffer(buffers::kGradient), count, kFeatureEdgeThreshold,
                   context.buffer(buffers::kPixelFeatures));
@@ -27,12 +33,14 @@ std::vector<BufferSpec> AutoParamLabelsStage::specs(const Blackboard&) const {
           scratch::kCoarseRows.spec(regions)};
 }
 
+std::vector<ProgramKey> AutoParamLabelsStage::programs() const { return {kAutoRegionsProgram}; }
+
 void AutoParamLabelsStage::run(StageContext& context) {
   upload(context, buffers::kStrokes, rows_);
   upload(context, scratch::kCoarseLabels, map_->labels);
   upload(context, scratch::kCoarseColors, map_->colors);
   upload(context, scratch::kCoarseRows, map_->rows);
-  auto kernel = context.kernel("auto_regions.cl", "upsample_regions");
+  auto kernel = context.kernel(kAutoRegionsProgram, "upsample_regions");
   kernel.set_args(context.buffer(buffers::kRgb), size_.width, size_.height, context.buffer(scratch::kCoarseLabels),
                   map_->small.width, map_->small.height, 1.0f / static_cast<float>(map_->factor),
                   context.buffer(scratch::kCoarseColors), context.buffer(scratch::kCoarseRows),

@@ -18,6 +18,7 @@ class PixelFeaturesStage : public Stage {
   explicit PixelFeaturesStage(ImageSize size)
       : Stage("pixel-features", {buffers::kRgb, buffers::kGradient}, {buffers::kPixelFeatures}), size_(size) {}
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
+  std::vector<ProgramKey> programs() const override;
   void run(StageContext& context) override;
 
  private:
@@ -45,6 +46,7 @@ class AutoParamLabelsStage : public Stage {
         rows_(std::move(rows)),
         map_(std::move(map)) {}
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
+  std::vector<ProgramKey> programs() const override;
   void run(StageContext& context) override;
 
  private:

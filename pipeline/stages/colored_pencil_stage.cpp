@@ -12,6 +12,14 @@
 
 namespace pastel {
 
+namespace {
+const ProgramKey kColoredPencilProgram{"colored_pencil.cl", ""};
+}  // namespace
+
+ProgramKey KmCompositeStage::program() const {
+  return {"colored_pencil.cl", options_.density_is_thickness ? "-DKM_THICKNESS" : ""};
+}
+
 namespace scratch = buffers::scratch;
 
 namespace {
@@ -302,8 +310,10 @@ std::vector<BufferSpec> PencilDensitiesStage::specs(const Blackboard&) const {
   return {buffers::kToneBottom.spec(size_), buffers::kToneTop.spec(size_)};
 }
 
+std::vector<ProgramKey> PencilDensitiesStage::programs() const { return {kColoredPencilProgram}; }
+
 void PencilDensitiesStage::run(StageContext& context) {
-  auto kernel = context.kernel("colored_pencil.cl", "pencil_densities");
+  auto kernel = context.kernel(kColoredPencilProgram, "pencil_densities");
   kernel.set_args(context.buffer(buffers::kRgb), context.buffer(buffers::kLabels), static_cast<int>(size_.pixels()),
                   context.buffer(buffers::kPencilGamuts), context.buffer(buffers::kPencilPairs),
                   context.buffer(buffers::kToneBottom), context.buffer(buffers::kToneTop));
@@ -314,6 +324,8 @@ std::vector<BufferSpec> KmCompositeStage::specs(const Blackboard& board) const {
   const std::size_t regions = board.get(board::kRegionCount);
   return {target_.spec(size_), scratch::kPencilPrimaries.spec(regions), scratch::kPencilPigments.spec(regions)};
 }
+
+std::vector<ProgramKey> KmCompositeStage::programs() const { return {program()}; }
 
 void KmCompositeStage::run(StageContext& context) {
   const auto& pairs = *context.get(board::kPencilPairs);
@@ -339,7 +351,7 @@ void KmCompositeStage::run(StageContext& context) {
   });
   upload(context, scratch::kPencilPrimaries, primaries);
   upload(context, scratch::kPencilPigments, pigments);
-  auto kernel = context.kernel("colored_pencil.cl", "km_composite", options_.density_is_thickness ? "-DKM_THICKNESS" : "");
+  auto kernel = context.kernel(program(), "km_composite");
   kernel.set_args(context.buffer(buffers::kLicBottom), context.buffer(buffers::kLicTop),
                   context.buffer(buffers::kPaper), context.buffer(buffers::kLabels), size_.width, size_.height,
                   context.buffer(scratch::kPencilPrimaries), context.buffer(scratch::kPencilPigments),

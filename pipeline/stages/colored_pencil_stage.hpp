@@ -81,6 +81,7 @@ class PencilDensitiesStage : public Stage {
               {buffers::kToneBottom, buffers::kToneTop}),
         size_(size) {}
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
+  std::vector<ProgramKey> programs() const override;
   void run(StageContext& context) override;
 
  private:
@@ -114,9 +115,11 @@ class KmCompositeStage : public Stage {
     reads(board::kPencilPairs);
   }
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
+  std::vector<ProgramKey> programs() const override;
   void run(StageContext& context) override;
 
  private:
+  ProgramKey program() const;
   ImageSize size_;
   Palette palette_;
   KmCompositeOptions options_;

@@ -7,6 +7,12 @@
 
 namespace pastel {
 
+namespace {
+const ProgramKey kPaperProgram{"paper.cl", ""};
+}  // namespace
+
+ProgramKey CompositeStage::program() const { return {"composite.cl", "-DLAYERS=" + std::to_string(layers_)}; }
+
 namespace scratch = buffers::scratch;
 
 namespace {
@@ -25,8 +31,10 @@ std::vector<BufferSpec> PaperStage::specs(const Blackboard&) const {
           scratch::kPaperCoarseLattice.spec(coarse_lattice(size_).pixels())};
 }
 
+std::vector<ProgramKey> PaperStage::programs() const { return {kPaperProgram}; }
+
 void PaperStage::run(StageContext& context) {
-  auto lattice = context.kernel("paper.cl", "paper_lattice");
+  auto lattice = context.kernel(kPaperProgram, "paper_lattice");
   const std::pair<TableBufferKey, ImageSize> octaves[2] = {{scratch::kPaperFineLattice, fine_lattice(size_)},
                                                            {scratch::kPaperCoarseLattice, coarse_lattice(size_)}};
   for (cl_uint octave = 1; octave <= 2; ++octave) {
@@ -34,7 +42,7 @@ void PaperStage::run(StageContext& context) {
     lattice.set_args(seed_, octave, points.width, points.height, context.buffer(name));
     context.launch(lattice, static_cast<std::size_t>(points.width), static_cast<std::size_t>(points.height), 64, 1);
   }
-  auto kernel = context.kernel("paper.cl", "paper_height");
+  auto kernel = context.kernel(kPaperProgram, "paper_height");
   kernel.set_args(size_.width, size_.height, context.buffer(scratch::kPaperFineLattice), octaves[0].second.width,
                   context.buffer(scratch::kPaperCoarseLattice), octaves[1].second.width,
                   context.buffer(buffers::kPaper));
@@ -48,10 +56,12 @@ ParameterList CompositeStage::parameters() const {
           {"layers", std::to_string(layers_)}};
 }
 
+std::vector<ProgramKey> CompositeStage::programs() const { return {program()}; }
+
 void CompositeStage::run(StageContext& context) {
   // As composite.cl numbers them.
   const int mode = options_.charcoal ? 2 : options_.mode == Compositing::Alpha ? 1 : 0;
-  auto kernel = context.kernel("composite.cl", "composite_layers", "-DLAYERS=" + std::to_string(layers_));
+  auto kernel = context.kernel(program(), "composite_layers");
   const auto& c = options_.paper_color;
   kernel.set_args(context.buffer(source_), context.buffer(buffers::kPaper), static_cast<int>(size_.pixels()),
                   compute::float4_(c[0], c[1], c[2], 1.0f), options_.paper_texture, options_.grain, mode,

@@ -17,6 +17,7 @@ class PaperStage : public Stage {
         size_(size),
         seed_(seed) {}
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
+  std::vector<ProgramKey> programs() const override;
   void run(StageContext& context) override;
 
  private:
@@ -48,9 +49,11 @@ class CompositeStage : public Stage {
         target_(with_layout_of(target, buffers::kPicture)) {}
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
   ParameterList parameters() const override;
+  std::vector<ProgramKey> programs() const override;
   void run(StageContext& context) override;
 
  private:
+  ProgramKey program() const;
   ImageSize size_;
   int layers_;
   CompositeOptions options_;

@@ -37,6 +37,8 @@ std::vector<BufferSpec> DartsStage::specs(const Blackboard&) const {
           buffers::kCellRanges.spec(static_cast<std::size_t>(grid_.cells_x) * grid_.cells_y)};
 }
 
+std::vector<ProgramKey> DartsStage::programs() const { return {dart_program(grid_), scan_program()}; }
+
 void DartsStage::run(StageContext& context) {
   const DartSet* set = nullptr;
   context.host_work([&] { set = &dart_set(grid_.layout.per_tile, grid_.layout.tile, grid_.layout.cell, seed_); });
@@ -50,7 +52,7 @@ void DartsStage::run(StageContext& context) {
   auto& keep = context.buffer(scratch::kDartKeep);
   auto& slots = context.buffer(scratch::kDartSlots);
   const auto total = grid_.candidates();
-  auto keep_kernel = context.kernel("darts.cl", "keep_darts", grid_.defines());
+  auto keep_kernel = context.kernel(dart_program(grid_), "keep_darts");
   keep_kernel.set_args(context.buffer(scratch::kDartPositions), context.buffer(scratch::kDartRanks),
                        static_cast<cl_uint>(grid_.layout.per_tile), grid_.tiles_x, size_.width, size_.height,
                        context.buffer(buffers::kParamLabels), context.buffer(buffers::kStrokes),
@@ -64,10 +66,10 @@ void DartsStage::run(StageContext& context) {
   context.read(slots, total * sizeof(cl_uint), sizeof(cl_uint), &count);
   context.put(board::kDartCount, static_cast<std::uint32_t>(count));
 
-  auto compact = context.kernel("darts.cl", "compact_darts", grid_.defines());
+  auto compact = context.kernel(dart_program(grid_), "compact_darts");
   compact.set_args(keep, slots, static_cast<cl_uint>(total), context.buffer(buffers::kDartIds));
   context.launch(compact, total);
-  auto ranges = context.kernel("darts.cl", "cell_ranges", grid_.defines());
+  auto ranges = context.kernel(dart_program(grid_), "cell_ranges");
   ranges.set_args(slots, context.buffer(scratch::kDartCellFirst), static_cast<cl_uint>(grid_.layout.per_tile),
                   grid_.tiles_x, grid_.cells_x, grid_.cells_y, grid_.layout.tile / grid_.layout.cell,
                   context.buffer(buffers::kCellRanges));

@@ -8,6 +8,9 @@
 
 namespace pastel {
 
+// darts.cl with the layout's defines: the darts and the dart shapes stages build it.
+inline ProgramKey dart_program(const DartGrid& grid) { return {"darts.cl", grid.defines()}; }
+
 // Keeps darts of the tiled progressive Poisson-disk set by rank against each region's density, compacts
 // them in order ("dart-ids", the count on the blackboard as "dart_count") and finds each cell's range of
 // kept darts ("cell-ranges"). "dart-positions" is the tile's point set, for the stages after.
@@ -25,6 +28,7 @@ class DartsStage : public Stage {
   }
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
   ParameterList parameters() const override;
+  std::vector<ProgramKey> programs() const override;
   void run(StageContext& context) override;
   double reference_seconds() const override;
 

@@ -6,6 +6,10 @@
 
 namespace pastel {
 
+namespace {
+const ProgramKey kDetailProgram{"detail.cl", ""};
+}  // namespace
+
 namespace scratch = buffers::scratch;
 
 float detail_spread(const DetailOptions& options) {
@@ -24,15 +28,17 @@ ParameterList DetailMaskStage::parameters() const {
           {"sigma", std::to_string(options_.blur_sigma)}};
 }
 
+std::vector<ProgramKey> DetailMaskStage::programs() const { return {kDetailProgram, blur_program("float4")}; }
+
 void DetailMaskStage::run(StageContext& context) {
   const int count = static_cast<int>(size_.pixels());
-  auto difference = context.kernel("detail.cl", "detail_difference");
+  auto difference = context.kernel(kDetailProgram, "detail_difference");
   difference.set_args(context.buffer(source_), context.buffer(buffers::kRgb), context.buffer(buffers::kMagnitude),
                       count, context.buffer(scratch::kDetailDifference));
   context.launch(difference, static_cast<std::size_t>(count), 0, 64);
   gaussian_blur(context, context.buffer(scratch::kDetailDifference), context.buffer(scratch::kDetailScratch),
                 context.buffer(scratch::kDetailBlurred), size_, options_.blur_sigma, "float4");
-  auto mask = context.kernel("detail.cl", "detail_mask");
+  auto mask = context.kernel(kDetailProgram, "detail_mask");
   mask.set_args(context.buffer(scratch::kDetailBlurred), count, options_.threshold, options_.strength, seed_,
                 options_.seed_share, context.buffer(buffers::kDetailMask), context.buffer(buffers::kDetailSeeds));
   context.launch(mask, static_cast<std::size_t>(count), 0, 64);
@@ -40,8 +46,10 @@ void DetailMaskStage::run(StageContext& context) {
 
 std::vector<BufferSpec> DetailCompositeStage::specs(const Blackboard&) const { return {target_.spec(size_)}; }
 
+std::vector<ProgramKey> DetailCompositeStage::programs() const { return {kDetailProgram}; }
+
 void DetailCompositeStage::run(StageContext& context) {
-  auto kernel = context.kernel("detail.cl", "detail_composite");
+  auto kernel = context.kernel(kDetailProgram, "detail_composite");
   const int count = static_cast<int>(size_.pixels());
   kernel.set_args(context.buffer(source_), context.buffer(buffers::kRgb), context.buffer(buffers::kDetailMask),
                   context.buffer(buffers::kDetailStreaks), context.buffer(buffers::kPaper), count, options_.seed_share,

@@ -35,6 +35,7 @@ class DetailMaskStage : public Stage {
         source_(with_layout_of(source, buffers::kPicture)) {}
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
   ParameterList parameters() const override;
+  std::vector<ProgramKey> programs() const override;
   void run(StageContext& context) override;
 
  private:
@@ -56,6 +57,7 @@ class DetailCompositeStage : public Stage {
         source_(with_layout_of(source, buffers::kPicture)),
         target_(with_layout_of(target, buffers::kPicture)) {}
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
+  std::vector<ProgramKey> programs() const override;
   void run(StageContext& context) override;
 
  private:

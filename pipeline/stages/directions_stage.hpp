@@ -30,6 +30,7 @@ class DirectionsStage : public Stage {
         output_(with_layout_of(output, buffers::kDirection)),
         rotation_(rotation_radians) {}
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
+  std::vector<ProgramKey> programs() const override;
   void run(StageContext& context) override;
 
  private:

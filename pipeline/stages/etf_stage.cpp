@@ -6,6 +6,10 @@
 
 namespace pastel {
 
+namespace {
+const ProgramKey kEtfProgram{"etf.cl", ""};
+}  // namespace
+
 namespace scratch = buffers::scratch;
 
 namespace {
@@ -47,6 +51,8 @@ ParameterList EtfStage::parameters() const {
           {"eta", std::to_string(options_.eta)}};
 }
 
+std::vector<ProgramKey> EtfStage::programs() const { return {blur_program("float"), kEtfProgram}; }
+
 void EtfStage::run(StageContext& context) {
   const auto w = static_cast<std::size_t>(size_.width);
   const auto h = static_cast<std::size_t>(size_.height);
@@ -56,13 +62,13 @@ void EtfStage::run(StageContext& context) {
   gaussian_blur(context, context.buffer(buffers::kLuma), context.buffer(scratch::kEtfScratch), blurred, size_,
                 options_.blur_sigma, "float");
 
-  auto sobel = context.kernel("etf.cl", "sobel");
+  auto sobel = context.kernel(kEtfProgram, "sobel");
   sobel.set_args(blurred, size_.width, size_.height, context.buffer(buffers::kGradient), magnitude);
   context.launch(sobel, w, h);
-  auto rows = context.kernel("etf.cl", "row_maximum");
+  auto rows = context.kernel(kEtfProgram, "row_maximum");
   rows.set_args(magnitude, size_.width, size_.height, row_max);
   context.launch(rows, h);
-  auto overall = context.kernel("etf.cl", "maximum_of");
+  auto overall = context.kernel(kEtfProgram, "maximum_of");
   overall.set_args(row_max, size_.height);
   context.launch(overall, 1, 0, 1);
 
@@ -71,12 +77,12 @@ void EtfStage::run(StageContext& context) {
   compute::buffer* next = &context.buffer(scratch::kEtfTangentNext);
   auto& decay = context.buffer(scratch::kEtfDecay);
   auto& etf = context.buffer(buffers::kEtf);
-  auto initialize = context.kernel("etf.cl", "etf_initialize");
+  auto initialize = context.kernel(kEtfProgram, "etf_initialize");
   initialize.set_args(context.buffer(buffers::kGradient), magnitude, row_max, size_.height, size_.width, size_.height,
                       planes.pad, planes.row_width, planes.rows, options_.eta, options_.iterations > 0 ? 1 : 0,
                       *current, *next, decay, etf);
   context.launch(initialize, static_cast<std::size_t>(planes.row_width), static_cast<std::size_t>(planes.rows));
-  auto iterate = context.kernel("etf.cl", "etf_iterate");
+  auto iterate = context.kernel(kEtfProgram, "etf_iterate");
   for (int i = 0; i < options_.iterations; ++i) {
     const int last = i + 1 == options_.iterations ? 1 : 0;
     iterate.set_args(*current, decay, size_.width, size_.height, planes.pad, planes.row_width, planes.rows,

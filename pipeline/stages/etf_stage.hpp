@@ -25,6 +25,7 @@ class EtfStage : public Stage {
         options_(options) {}
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
   ParameterList parameters() const override;
+  std::vector<ProgramKey> programs() const override;
   void run(StageContext& context) override;
   double reference_seconds() const override;
 

@@ -7,6 +7,10 @@
 
 namespace pastel {
 
+namespace {
+const ProgramKey kLinesProgram{"lines.cl", ""};
+}  // namespace
+
 std::vector<float> dog_weights(float sigma_c, float rho, int* reach) {
   const double sigma_s = 1.6 * sigma_c;
   *reach = static_cast<int>(std::ceil(3.0 * sigma_s));
@@ -36,12 +40,14 @@ ParameterList LinesStage::parameters() const {
           {"rho", std::to_string(options_.rho)}};
 }
 
+std::vector<ProgramKey> LinesStage::programs() const { return {kLinesProgram}; }
+
 void LinesStage::run(StageContext& context) {
   int reach = 0;
   const auto weights = dog_weights(options_.sigma_c, options_.rho, &reach);
   const auto across_weights = context.table(weights.data(), weights.size() * sizeof(float));
   const auto width = static_cast<std::size_t>(size_.width), height = static_cast<std::size_t>(size_.height);
-  auto across = context.kernel("lines.cl", "dog_across");
+  auto across = context.kernel(kLinesProgram, "dog_across");
   across.set_args(context.buffer(buffers::kLuma), context.buffer(buffers::kEtf), size_.width, size_.height,
                   across_weights, reach, context.buffer(buffers::kLinesAcross));
   context.launch(across, (width + 7) / 8, height, 16, 4);
@@ -49,8 +55,10 @@ void LinesStage::run(StageContext& context) {
 
 std::vector<BufferSpec> LinesCompositeStage::specs(const Blackboard&) const { return {target_.spec(size_)}; }
 
+std::vector<ProgramKey> LinesCompositeStage::programs() const { return {kLinesProgram}; }
+
 void LinesCompositeStage::run(StageContext& context) {
-  auto kernel = context.kernel("lines.cl", "lines_composite");
+  auto kernel = context.kernel(kLinesProgram, "lines_composite");
   const int count = static_cast<int>(size_.pixels());
   kernel.set_args(context.buffer(source_), context.buffer(buffers::kLinesAlong), context.buffer(buffers::kPaper), count,
                   options_.sharpness, options_.strength, options_.shade, grain_, static_cast<int>(options_.black),
@@ -82,8 +90,10 @@ LineOutlinesStage::LineOutlinesStage(ImageSize size, LineOptions options, float 
 
 std::vector<BufferSpec> LineOutlinesStage::specs(const Blackboard&) const { return {buffers::kOutlines.spec(size_)}; }
 
+std::vector<ProgramKey> LineOutlinesStage::programs() const { return {kLinesProgram}; }
+
 void LineOutlinesStage::run(StageContext& context) {
-  auto kernel = context.kernel("lines.cl", "line_outlines");
+  auto kernel = context.kernel(kLinesProgram, "line_outlines");
   const int count = static_cast<int>(size_.pixels());
   auto& paper = context.buffer(buffers::kPaper);
   // Without regions the kernel never reads them: the paper stands in as a valid buffer.

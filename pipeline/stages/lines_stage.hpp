@@ -32,6 +32,7 @@ class LinesStage : public Stage {
       : Stage("lines", {buffers::kLuma, buffers::kEtf}, {buffers::kLinesAcross}), size_(size), options_(options) {}
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
   ParameterList parameters() const override;
+  std::vector<ProgramKey> programs() const override;
   void run(StageContext& context) override;
 
  private:
@@ -52,6 +53,7 @@ class LinesCompositeStage : public Stage {
         source_(with_layout_of(source, buffers::kPicture)),
         target_(with_layout_of(target, buffers::kPicture)) {}
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
+  std::vector<ProgramKey> programs() const override;
   void run(StageContext& context) override;
 
  private:
@@ -72,6 +74,7 @@ class LineOutlinesStage : public Stage {
  public:
   LineOutlinesStage(ImageSize size, LineOptions options, float strength, bool with_regions);
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
+  std::vector<ProgramKey> programs() const override;
   void run(StageContext& context) override;
 
  private:

@@ -16,6 +16,7 @@ class LoadStage : public Stage {
         image_(std::move(image)),
         paper_color_(paper_color) {}
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
+  std::vector<ProgramKey> programs() const override;
   void run(StageContext& context) override;
 
  private:

@@ -4,6 +4,10 @@
 
 namespace pastel {
 
+namespace {
+ProgramKey noise_program(int layers) { return {"noise.cl", "-DLAYERS=" + std::to_string(layers)}; }
+}  // namespace
+
 namespace scratch = buffers::scratch;
 
 namespace {
@@ -24,9 +28,11 @@ std::vector<BufferSpec> DartShapesStage::specs(const Blackboard& board) const {
   return {buffers::kDartShape.spec(dart_count(board)), buffers::kDartSize.spec(dart_count(board))};
 }
 
+std::vector<ProgramKey> DartShapesStage::programs() const { return {dart_program(grid_)}; }
+
 void DartShapesStage::run(StageContext& context) {
   const auto count = static_cast<cl_uint>(context.get(board::kDartCount));
-  auto kernel = context.kernel("darts.cl", "dart_shapes", grid_.defines());
+  auto kernel = context.kernel(dart_program(grid_), "dart_shapes");
   kernel.set_args(context.buffer(buffers::kDartIds), count, context.buffer(scratch::kDartPositions),
                   static_cast<cl_uint>(grid_.layout.per_tile), grid_.tiles_x, size_.width,
                   context.buffer(buffers::kParamLabels), context.buffer(buffers::kStrokes),
@@ -47,9 +53,11 @@ ParameterList ColorCoordinationStage::parameters() const {
           {"layers", std::to_string(layers_)}};
 }
 
+std::vector<ProgramKey> ColorCoordinationStage::programs() const { return {noise_program(layers_)}; }
+
 void ColorCoordinationStage::run(StageContext& context) {
   const auto count = static_cast<cl_uint>(context.get(board::kDartCount));
-  auto kernel = context.kernel("noise.cl", "coordinate_colors", "-DLAYERS=" + std::to_string(layers_));
+  auto kernel = context.kernel(noise_program(layers_), "coordinate_colors");
   kernel.set_args(context.buffer(buffers::kDartIds), context.buffer(buffers::kDartShape), count,
                   context.buffer(buffers::kRgb), size_.width, seed_, options_.strength,
                   static_cast<int>(options_.monochrome), static_cast<int>(options_.darker),
@@ -61,8 +69,10 @@ std::vector<BufferSpec> BoldNoiseStage::specs(const Blackboard&) const {
   return {buffers::kNoise.spec(size_, layers_)};
 }
 
+std::vector<ProgramKey> BoldNoiseStage::programs() const { return {noise_program(layers_)}; }
+
 void BoldNoiseStage::run(StageContext& context) {
-  auto kernel = context.kernel("noise.cl", "deposit_bold_noise", "-DLAYERS=" + std::to_string(layers_));
+  auto kernel = context.kernel(noise_program(layers_), "deposit_bold_noise");
   kernel.set_args(context.buffer(buffers::kDartShape), context.buffer(buffers::kDartSize),
                   context.buffer(buffers::kDartColor), context.buffer(buffers::kCellRanges), grid_.layout.cell,
                   grid_.layout.neighbour_cells(), grid_.layout.reach, grid_.cells_x, grid_.cells_y, size_.width,

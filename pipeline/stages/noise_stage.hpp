@@ -4,6 +4,7 @@
 #include "pipeline/buffer_keys.hpp"
 #include "pipeline/graph.hpp"
 #include "pipeline/image.hpp"
+#include "pipeline/stages/darts_stage.hpp"
 #include "pipeline/stroke_table.hpp"
 
 namespace pastel {
@@ -23,6 +24,7 @@ class DartShapesStage : public Stage {
     reads(board::kDartCount);
   }
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
+  std::vector<ProgramKey> programs() const override;
   void run(StageContext& context) override;
 
  private:
@@ -52,6 +54,7 @@ class ColorCoordinationStage : public Stage {
   }
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
   ParameterList parameters() const override;
+  std::vector<ProgramKey> programs() const override;
   void run(StageContext& context) override;
 
  private:
@@ -71,6 +74,7 @@ class BoldNoiseStage : public Stage {
         layers_(layers),
         grid_(grid) {}
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
+  std::vector<ProgramKey> programs() const override;
   void run(StageContext& context) override;
   double reference_seconds() const override;
 

@@ -11,6 +11,12 @@
 
 namespace pastel {
 
+namespace {
+const ProgramKey kPencilProgram{"pencil.cl", ""};
+}  // namespace
+
+ProgramKey LicStage::program() const { return {"lic.cl", options_.sharp_boundaries ? "-DSHARP_BOUNDARIES" : ""}; }
+
 namespace scratch = buffers::scratch;
 
 std::vector<BufferSpec> PencilNoiseStage::specs(const Blackboard&) const { return {output_.spec(size_)}; }
@@ -21,8 +27,10 @@ ParameterList PencilNoiseStage::parameters() const {
           {"lambda2", std::to_string(options_.lambda2)}};
 }
 
+std::vector<ProgramKey> PencilNoiseStage::programs() const { return {kPencilProgram}; }
+
 void PencilNoiseStage::run(StageContext& context) {
-  auto kernel = context.kernel("pencil.cl", "pencil_noise");
+  auto kernel = context.kernel(kPencilProgram, "pencil_noise");
   kernel.set_args(context.buffer(tone_), context.buffer(buffers::kLabels), context.buffer(buffers::kRegionColor),
                   static_cast<int>(size_.pixels()), seed_, options_.lambda1, options_.lambda2, options_.max1,
                   options_.max2, options_.min1, options_.min2, static_cast<int>(options_.rule == NoiseRule::Classic),
@@ -45,9 +53,10 @@ ParameterList LicStage::parameters() const {
   return {{"steps", std::to_string(options_.steps)}, {"step", std::to_string(options_.step)}};
 }
 
+std::vector<ProgramKey> LicStage::programs() const { return {program()}; }
+
 void LicStage::run(StageContext& context) {
-  auto kernel =
-      context.kernel("lic.cl", "line_integral_convolution", options_.sharp_boundaries ? "-DSHARP_BOUNDARIES" : "");
+  auto kernel = context.kernel(program(), "line_integral_convolution");
   kernel.set_args(context.buffer(noise_), context.buffer(field_), context.buffer(buffers::kLabels), size_.width,
                   size_.height, options_.steps, options_.step, context.buffer(output_));
   context.launch(kernel, static_cast<std::size_t>(size_.width + 7) / 8, static_cast<std::size_t>(size_.height));
@@ -55,8 +64,10 @@ void LicStage::run(StageContext& context) {
 
 std::vector<BufferSpec> OutlinesStage::specs(const Blackboard&) const { return {output_.spec(size_)}; }
 
+std::vector<ProgramKey> OutlinesStage::programs() const { return {kPencilProgram}; }
+
 void OutlinesStage::run(StageContext& context) {
-  auto kernel = context.kernel("pencil.cl", "outlines");
+  auto kernel = context.kernel(kPencilProgram, "outlines");
   kernel.set_args(context.buffer(buffers::kBoundaries), size_.width, size_.height, strength_, context.buffer(output_));
   context.launch(kernel, static_cast<std::size_t>(size_.width), static_cast<std::size_t>(size_.height));
 }
@@ -73,13 +84,15 @@ std::vector<BufferSpec> PencilToneStage::specs(const Blackboard&) const {
           scratch::kToneScratch.spec(small)};
 }
 
+std::vector<ProgramKey> PencilToneStage::programs() const { return {blur_program("float"), kPencilProgram}; }
+
 void PencilToneStage::run(StageContext& context) {
   const int factor = tone_reduction(options_.sigma);
   const auto small = ReduceStage::reduced(size_, factor);
   // The box of the reduction has variance (factor^2 - 1) / 12 in full-size pixels; the small blur adds the rest.
   const float box_variance = static_cast<float>(factor * factor - 1) / 12.0f;
   const float small_sigma = std::sqrt(std::max(options_.sigma * options_.sigma - box_variance, 0.0f)) / static_cast<float>(factor);
-  auto reduce = context.kernel("blur.cl", "reduce_box", "-DPIXEL=float");
+  auto reduce = context.kernel(blur_program("float"), "reduce_box");
   auto& between = context.buffer(scratch::kToneScratch);
   for (const auto& [source, target] :
        {std::pair<ImageBufferKey, ImageBufferKey>{buffers::kLic, scratch::kToneLicBlurred},
@@ -89,7 +102,7 @@ void PencilToneStage::run(StageContext& context) {
     context.launch(reduce, static_cast<std::size_t>(small.width), static_cast<std::size_t>(small.height));
     gaussian_blur(context, blurred, between, blurred, small, small_sigma, "float");
   }
-  auto kernel = context.kernel("pencil.cl", "follow_tone");
+  auto kernel = context.kernel(kPencilProgram, "follow_tone");
   kernel.set_args(context.buffer(buffers::kLic), context.buffer(scratch::kToneLicBlurred),
                   context.buffer(scratch::kToneLumaBlurred), size_.width, size_.height, factor, small.width,
                   small.height, graphite_, paper_, options_.strength, context.buffer(buffers::kLicToned));
@@ -98,8 +111,10 @@ void PencilToneStage::run(StageContext& context) {
 
 std::vector<BufferSpec> PencilLayerStage::specs(const Blackboard&) const { return {buffers::kPencilLayer.spec(size_)}; }
 
+std::vector<ProgramKey> PencilLayerStage::programs() const { return {kPencilProgram}; }
+
 void PencilLayerStage::run(StageContext& context) {
-  auto kernel = context.kernel("pencil.cl", "pencil_layer");
+  auto kernel = context.kernel(kPencilProgram, "pencil_layer");
   kernel.set_args(context.buffer(tone_), context.buffer(buffers::kOutlines), static_cast<int>(size_.pixels()),
                   compute::float4_(graphite_[0], graphite_[1], graphite_[2], 1.0f),
                   context.buffer(buffers::kPencilLayer));

@@ -34,6 +34,7 @@ class PencilNoiseStage : public Stage {
         output_(with_layout_of(output, buffers::kPencilNoise)) {}
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
   ParameterList parameters() const override;
+  std::vector<ProgramKey> programs() const override;
   void run(StageContext& context) override;
 
  private:
@@ -65,10 +66,12 @@ class LicStage : public Stage {
         output_(with_layout_of(output, buffers::kPencilNoise)) {}
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
   ParameterList parameters() const override;
+  std::vector<ProgramKey> programs() const override;
   void run(StageContext& context) override;
   double reference_seconds() const override;
 
  private:
+  ProgramKey program() const;
   ImageSize size_;
   LicOptions options_;
   ImageBufferKey noise_, field_, output_;
@@ -83,6 +86,7 @@ class OutlinesStage : public Stage {
         strength_(strength),
         output_(with_layout_of(output, buffers::kOutlines)) {}
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
+  std::vector<ProgramKey> programs() const override;
   void run(StageContext& context) override;
 
  private:
@@ -109,6 +113,7 @@ class PencilToneStage : public Stage {
         graphite_(graphite),
         paper_(paper) {}
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
+  std::vector<ProgramKey> programs() const override;
   void run(StageContext& context) override;
 
  private:
@@ -127,6 +132,7 @@ class PencilLayerStage : public Stage {
         graphite_(graphite),
         tone_(with_layout_of(tone, buffers::kLic)) {}
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
+  std::vector<ProgramKey> programs() const override;
   void run(StageContext& context) override;
 
  private:

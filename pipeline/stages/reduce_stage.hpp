@@ -22,6 +22,7 @@ class ReduceStage : public Stage {
   ImageSize small_size() const { return reduced(size_, factor_); }
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
   ParameterList parameters() const override { return {{"factor", std::to_string(factor_)}}; }
+  std::vector<ProgramKey> programs() const override;
   void run(StageContext& context) override;
 
  private:

@@ -7,6 +7,10 @@
 
 namespace pastel {
 
+namespace {
+const ProgramKey kSegmentProgram{"segment.cl", ""};
+}  // namespace
+
 namespace scratch = buffers::scratch;
 
 namespace {
@@ -22,6 +26,8 @@ std::vector<BufferSpec> SegmentBlurStage::specs(const Blackboard&) const {
   return {buffers::kSegmentBlurred.spec(size_), scratch::kSegmentBlurScratch.spec(size_)};
 }
 
+std::vector<ProgramKey> SegmentBlurStage::programs() const { return {blur_program("float4")}; }
+
 void SegmentBlurStage::run(StageContext& context) {
   // The blur runs on the 0..1 colour; the edge kernel scales differences to 0..255 units.
   gaussian_blur(context, context.buffer(input_), context.buffer(scratch::kSegmentBlurScratch),
@@ -32,8 +38,10 @@ std::vector<BufferSpec> SegmentEdgesStage::specs(const Blackboard&) const {
   return {buffers::kEdgeKeys.spec(edge_count(size_)), buffers::kEdgeIds.spec(edge_count(size_))};
 }
 
+std::vector<ProgramKey> SegmentEdgesStage::programs() const { return {kSegmentProgram}; }
+
 void SegmentEdgesStage::run(StageContext& context) {
-  auto kernel = context.kernel("segment.cl", "edge_keys");
+  auto kernel = context.kernel(kSegmentProgram, "edge_keys");
   kernel.set_args(context.buffer(buffers::kSegmentBlurred), size_.width, size_.height, 255.0f * options_.key_scale,
                   context.buffer(buffers::kEdgeKeys), context.buffer(buffers::kEdgeIds));
   context.launch(kernel, static_cast<std::size_t>(size_.width), static_cast<std::size_t>(size_.height));
@@ -45,13 +53,15 @@ std::vector<BufferSpec> SegmentSortStage::specs(const Blackboard&) const {
           scratch::kSortScratchIds.spec(edges), scratch::kSortHistogram.spec(256 * kSortChunks)};
 }
 
+std::vector<ProgramKey> SegmentSortStage::programs() const { return {kSegmentProgram, scan_program()}; }
+
 void SegmentSortStage::run(StageContext& context) {
   const auto count = static_cast<cl_uint>(edge_count(size_));
   const auto chunk = static_cast<cl_uint>((count + kSortChunks - 1) / kSortChunks);
   auto& histogram = context.buffer(scratch::kSortHistogram);
-  auto histogram_kernel = context.kernel("segment.cl", "radix_histogram");
-  auto scan_kernel = context.kernel("scan.cl", "exclusive_scan_serial");
-  auto scatter_kernel = context.kernel("segment.cl", "radix_scatter");
+  auto histogram_kernel = context.kernel(kSegmentProgram, "radix_histogram");
+  auto scan_kernel = context.kernel(scan_program(), "exclusive_scan_serial");
+  auto scatter_kernel = context.kernel(kSegmentProgram, "radix_scatter");
   // Three passes: edges -> sorted -> scratch -> sorted.
   compute::buffer* keys_in = &context.buffer(buffers::kEdgeKeys);
   compute::buffer* ids_in = &context.buffer(buffers::kEdgeIds);
@@ -122,8 +132,10 @@ std::vector<BufferSpec> SegmentRegionsStage::specs(const Blackboard& board) cons
   return {buffers::kRegionColor.spec(regions), buffers::kRegionFlow.spec(regions), buffers::kBoundaries.spec(size_)};
 }
 
+std::vector<ProgramKey> SegmentRegionsStage::programs() const { return {kSegmentProgram}; }
+
 void SegmentRegionsStage::run(StageContext& context) {
-  auto boundary = context.kernel("segment.cl", "region_boundaries");
+  auto boundary = context.kernel(kSegmentProgram, "region_boundaries");
   boundary.set_args(context.buffer(buffers::kLabels), size_.width, size_.height, context.buffer(buffers::kBoundaries));
   context.launch(boundary, static_cast<std::size_t>(size_.width), static_cast<std::size_t>(size_.height));
 

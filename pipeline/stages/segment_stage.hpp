@@ -24,6 +24,7 @@ class SegmentBlurStage : public Stage {
         input_(with_layout_of(input, buffers::kRgb)) {}
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
   ParameterList parameters() const override { return {{"sigma", std::to_string(options_.sigma)}}; }
+  std::vector<ProgramKey> programs() const override;
   void run(StageContext& context) override;
 
  private:
@@ -40,6 +41,7 @@ class SegmentEdgesStage : public Stage {
         size_(size),
         options_(options) {}
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
+  std::vector<ProgramKey> programs() const override;
   void run(StageContext& context) override;
 
  private:
@@ -66,6 +68,7 @@ class SegmentSortStage : public Stage {
     writes(board::kSortedEdges);
   }
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
+  std::vector<ProgramKey> programs() const override;
   void run(StageContext& context) override;
 
  private:
@@ -139,6 +142,7 @@ class SegmentRegionsStage : public Stage {
   }
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
   Affinity affinity() const override { return Affinity::Host; }
+  std::vector<ProgramKey> programs() const override;
   void run(StageContext& context) override;
 
  private:

@@ -31,13 +31,13 @@ void exclusive_scan(StageContext& context, compute::buffer& values, compute::buf
   const auto blocks = scan_block_count(count);
   const auto n = static_cast<cl_uint>(count);
   const auto block = static_cast<cl_uint>(kScanBlock);
-  auto scan_blocks = context.kernel("scan.cl", "scan_blocks");
+  auto scan_blocks = context.kernel(scan_program(), "scan_blocks");
   scan_blocks.set_args(values, n, block, sums, totals);
   context.launch(scan_blocks, blocks);
-  auto scan_totals = context.kernel("scan.cl", "exclusive_scan_serial");
+  auto scan_totals = context.kernel(scan_program(), "exclusive_scan_serial");
   scan_totals.set_args(totals, static_cast<cl_uint>(blocks));
   context.launch(scan_totals, 1, 0, 1);
-  auto add_offsets = context.kernel("scan.cl", "add_block_offsets");
+  auto add_offsets = context.kernel(scan_program(), "add_block_offsets");
   add_offsets.set_args(sums, n, block, totals);
   context.launch(add_offsets, count);
 }
@@ -47,8 +47,7 @@ void gaussian_blur(StageContext& context, compute::buffer& source, compute::buff
   const auto weights = gaussian_weights(sigma);
   const auto weight_buffer = context.table(weights.data(), weights.size() * sizeof(float));
   const int radius = gaussian_radius(sigma);
-  const std::string options = "-DPIXEL=" + pixel_type;
-  auto pass = context.kernel("blur.cl", "blur_pass", options);
+  auto pass = context.kernel(blur_program(pixel_type), "blur_pass");
   pass.set_args(source, scratch, size.width, size.height, weight_buffer, radius, 0);
   context.launch(pass, static_cast<std::size_t>(size.width), static_cast<std::size_t>(size.height), 64, 1);
   // Arguments are captured at enqueue, so the same kernel object serves the second pass.

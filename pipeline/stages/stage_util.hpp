@@ -40,10 +40,12 @@ std::vector<float> gaussian_weights(float sigma);
 // scan_block_count(count) uints.
 constexpr std::size_t kScanBlock = 1024;
 inline std::size_t scan_block_count(std::size_t count) { return (count + kScanBlock - 1) / kScanBlock; }
+inline ProgramKey scan_program() { return {"scan.cl", ""}; }
 void exclusive_scan(StageContext& context, compute::buffer& values, compute::buffer& sums, compute::buffer& totals,
                     std::size_t count);
 
 // Separable Gaussian of `source` into `target`, through `scratch`; pixel_type is "float" or "float4".
+inline ProgramKey blur_program(const std::string& pixel_type) { return {"blur.cl", "-DPIXEL=" + pixel_type}; }
 void gaussian_blur(StageContext& context, compute::buffer& source, compute::buffer& scratch, compute::buffer& target,
                    ImageSize size, float sigma, const std::string& pixel_type);
 

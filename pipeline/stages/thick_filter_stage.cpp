@@ -252,6 +252,22 @@ int ThickFilterStage::levels() const {
   return options_.intensity_bins > 0 ? options_.intensity_bins : default_bilateral_levels(options_.intensity_sigma);
 }
 
+std::vector<ProgramKey> ThickFilterStage::programs() const { return {program()}; }
+
+ProgramKey ThickFilterStage::program() const {
+  if (exact()) {
+    std::string defines =
+        "-DLAYERS=" + std::to_string(layers_) + " -DINTENSITY_STEPS=" + std::to_string(kIntensitySteps);
+    if (options_.sharp_boundaries) defines += " -DSHARP_BOUNDARIES";
+    return {"thick_filter.cl", defines};
+  }
+  return {"oriented_box.cl", "-DLAYERS=" + std::to_string(layers_) + " -DBINS=" + std::to_string(levels()) +
+                                 " -DMAX_ORIENTATIONS=" + std::to_string(kMaxFilterOrientations) +
+                                 " -DMAX_ANGLES=" + std::to_string(kMaxAngles) + " -DCOEFFICIENT_STEPS=" +
+                                 std::to_string(kCoefficientSteps) + " -DCOLUMN_STRIP=" + std::to_string(kColumnStrip) +
+                                 (options_.monochrome ? " -DMONOCHROME" : "")};
+}
+
 void ThickFilterStage::run(StageContext& context) {
   if (exact()) {
     run_exact(context);
@@ -268,9 +284,7 @@ void ThickFilterStage::run_exact(StageContext& context) {
     weights[static_cast<std::size_t>(k)] = static_cast<float>(std::exp(-delta * delta / (2.0 * sigma * sigma)));
   }
   upload(context, own(scratch::kThickFilterWeights), weights);
-  std::string defines = "-DLAYERS=" + std::to_string(layers_) + " -DINTENSITY_STEPS=" + std::to_string(kIntensitySteps);
-  if (options_.sharp_boundaries) defines += " -DSHARP_BOUNDARIES";
-  auto kernel = context.kernel("thick_filter.cl", "thick_filter", defines);
+  auto kernel = context.kernel(program(), "thick_filter");
   kernel.set_args(context.buffer(source_), context.buffer(buffers::kLuma), context.buffer(buffers::kDirection),
                   context.buffer(buffers::kParamLabels), context.buffer(buffers::kStrokes),
                   context.buffer(buffers::kLabels), size_.width, size_.height,
@@ -281,11 +295,6 @@ void ThickFilterStage::run_exact(StageContext& context) {
 }
 
 void ThickFilterStage::run_fast(StageContext& context) {
-  const std::string defines =
-      "-DLAYERS=" + std::to_string(layers_) + " -DBINS=" + std::to_string(levels()) +
-      " -DMAX_ORIENTATIONS=" + std::to_string(kMaxFilterOrientations) + " -DMAX_ANGLES=" + std::to_string(kMaxAngles) +
-      " -DCOEFFICIENT_STEPS=" + std::to_string(kCoefficientSteps) + " -DCOLUMN_STRIP=" + std::to_string(kColumnStrip) +
-      (options_.monochrome ? " -DMONOCHROME" : "");
   upload(context, own(scratch::kOrientedCoefficients),
          fit_bilateral_levels(options_.intensity_sigma, levels(), kCoefficientSteps).coefficients);
   std::vector<cl_float2> angles(kMaxAngles * rows_.size(), cl_float2{{0.0f, 0.0f}});
@@ -306,12 +315,13 @@ void ThickFilterStage::run_fast(StageContext& context) {
   }
   upload(context, own(scratch::kOrientedAngles), angles);
   upload(context, own(scratch::kOrientedAngleCounts), angle_counts);
-  auto weigh = context.kernel("oriented_box.cl", "weighted_samples", defines);
-  auto row_box = context.kernel("oriented_box.cl", "row_box", defines);
-  auto column_box = context.kernel("oriented_box.cl", "column_box", defines);
-  auto shares = context.kernel("oriented_box.cl", "direction_shares", defines);
-  auto accumulate = context.kernel("oriented_box.cl", "oriented_accumulate", defines);
-  auto normalize = context.kernel("oriented_box.cl", "oriented_normalize", defines);
+  const ProgramKey fast = program();
+  auto weigh = context.kernel(fast, "weighted_samples");
+  auto row_box = context.kernel(fast, "row_box");
+  auto column_box = context.kernel(fast, "column_box");
+  auto shares = context.kernel(fast, "direction_shares");
+  auto accumulate = context.kernel(fast, "oriented_accumulate");
+  auto normalize = context.kernel(fast, "oriented_normalize");
   auto& boxed = context.buffer(own(scratch::kOrientedBoxed));
   auto& sums = context.buffer(own(scratch::kOrientedSums));
   const float inverse_two_sigma_squared = 1.0f / (2.0f * options_.intensity_sigma * options_.intensity_sigma);

@@ -50,10 +50,12 @@ class ThickFilterStage : public Stage {
                    int first_layer = 0);
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
   ParameterList parameters() const override;
+  std::vector<ProgramKey> programs() const override;
   void run(StageContext& context) override;
   double reference_seconds() const override;
 
  private:
+  ProgramKey program() const;
   int levels() const;
   // d c (or its grey) and d a layer, then the weight.
   std::size_t plane() const { return (options_.monochrome ? 2 : 4) * static_cast<std::size_t>(layers_) + 1; }
