@@ -375,11 +375,15 @@ def cold_start_section(cli):
             cv2.imwrite(new_sizes[-1], cv2.resize(cv2.imread(sample), (width, height), interpolation=cv2.INTER_AREA))
         out, profile = os.path.join(folder, "out.png"), os.path.join(folder, "profile.json")
 
-        def render_ms(photo, style, cache, **settings):
+        def render_ms(photo, style, cache, wall=False, **settings):
+            """The render's own time (`--profile` total_ms), or the whole process's (wall: a cold start's wait)."""
             env = dict(os.environ, PASTEL_CACHE_DIR=cache, **settings)
             env.pop("POCL_CACHE_DIR", None)
+            start = time.monotonic()
             subprocess.run([cli, "render", photo, "-o", out, "--style", style, "--profile", profile], check=True,
                            env=env, capture_output=True)
+            if wall:
+                return 1000 * (time.monotonic() - start)
             with open(profile) as file:
                 return json.load(file)["total_ms"]
 
@@ -399,35 +403,41 @@ def cold_start_section(cli):
         warm_up_s = time.monotonic() - start
         for style in STYLES:
             cache = os.path.join(folder, style + "-cache")
-            cold = render_ms(sample, style, cache)
-            # The baseline: PoCL compiling a work-group function for every size a kernel is launched with.
-            specialised = render_ms(sample, style, cache + "-specialised", POCL_WORK_GROUP_SPECIALIZATION="1")
-            warm, warm_specialised = [], []
+            # Cold: empty caches each time, with the helper process and without it (the baseline), interleaved.
+            colds, alones = [], []
+            for attempt in range(3):
+                for times, settings in ((colds, {}), (alones, {"PASTEL_BUILD_HELPER": "off"})):
+                    suffix = "" if settings else "-alone"
+                    if attempt > 0:
+                        shutil.rmtree(cache + suffix)
+                    times.append(render_ms(sample, style, cache + suffix, wall=True, **settings))
+            cold, alone = statistics.median(colds), statistics.median(alones)
+            warm, warm_alone = [], []
             for _ in range(5):
                 warm.append(render_ms(sample, style, cache))
-                warm_specialised.append(render_ms(sample, style, cache + "-specialised",
-                                                  POCL_WORK_GROUP_SPECIALIZATION="1"))
-            warm_ratio = statistics.median(warm) / statistics.median(warm_specialised)
+                warm_alone.append(render_ms(sample, style, cache + "-alone", PASTEL_BUILD_HELPER="off"))
+            warm_ratio = statistics.median(warm) / statistics.median(warm_alone)
             first_ratio, firsts = first_against_warm(new_sizes, style, cache)
             after_ratio, afters = first_against_warm([sample] + new_sizes, style, warmed)
-            rows.append([style, f"{cold:.0f}", f"{specialised:.0f}", f"{cold / specialised:.2f}",
-                         f"{statistics.median(warm):.0f} / {statistics.median(warm_specialised):.0f}",
+            rows.append([style, f"{cold:.0f}", f"{alone:.0f}", f"{cold / alone:.2f}",
+                         f"{statistics.median(warm):.0f} / {statistics.median(warm_alone):.0f}",
                          f"{warm_ratio:.2f}", " / ".join(f"{t:.0f}" for t in firsts), f"{first_ratio:.2f}",
                          f"{afters[0]:.0f}", f"{after_ratio:.2f}", f"{warm_up_s:.1f}"])
     sizes = ", ".join(f"{w}x{h}" for w, h in NEW_SIZES)
     return "\n".join(["## Cold and warm start", "",
-                      "The render's own time (`--profile` total_ms, ms) per style, fresh processes: *cold* is "
-                      "`examples/coffee.png` (600x400) with empty caches, beside it the same with PoCL compiling a work-group "
-                      "function for every work-group size too (`POCL_WORK_GROUP_SPECIALIZATION=1`, which the tool "
-                      "turns off where the user has not set it) and their ratio; *warm* is the median of 5 renders "
-                      "more of the sample in each of those caches, interleaved, and the ratio of the two; *first size* "
+                      "Per style, fresh processes, ms: *cold* is the whole `pastel render` process for "
+                      "`examples/coffee.png` (600x400) with empty caches, the median of 3, beside it the same without "
+                      "the process that compiles beside the render (`PASTEL_BUILD_HELPER=off`, the baseline), "
+                      "interleaved, and their ratio; the rest is the render's own time (`--profile` total_ms): *warm* "
+                      "is the median of 5 renders more of the sample in each of those caches, interleaved, and the "
+                      "ratio of the two; *first size* "
                       "is then the same photo at "
                       f"{sizes}, sizes never drawn, each its first render, and *first size / warm* the median over "
                       "them of that over the median of 3 renders more at the size; *after warm-up* is the sample's "
                       "first render after `pastel warm-up` into empty caches (one warm-up for every style; its wall "
                       "time is the last column), and its ratio the median of the same first-over-warm ratios for the "
                       "sample and the three sizes in those caches.", "",
-                      table(["style", "cold", "cold, specialised", "ratio", "warm / specialised", "ratio", "first size",
+                      table(["style", "cold", "cold, alone", "ratio", "warm / alone", "ratio", "first size",
                              "first size / warm", "after warm-up", "after warm-up / warm", "warm-up s"], rows)])
 
 
