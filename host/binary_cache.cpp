@@ -6,12 +6,15 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
+#include <chrono>
 #include <cstdint>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <random>
+#include <thread>
 
 namespace pastel {
 
@@ -38,6 +41,9 @@ std::uint64_t fnv1a(const unsigned char* bytes, std::size_t size) {
   return hash;
 }
 std::uint64_t fnv1a(const std::string& text) { return fnv1a(reinterpret_cast<const unsigned char*>(text.data()), text.size()); }
+
+// A holder that stopped (or hangs) keeps its claim: past this, the waiter goes on without one.
+constexpr std::chrono::seconds kLongestClaimWait{120};
 
 // The file format's first bytes; a file written by an older format reads as damaged and is replaced.
 constexpr char kMagic[8] = {'P', 'A', 'S', 'T', 'E', 'L', 'C', '2'};
@@ -92,12 +98,18 @@ BinaryCache::Claim BinaryCache::claim(const std::string& key, Wait wait) const {
   const int descriptor = ::open(where.c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW | O_NONBLOCK, 0644);
   if (descriptor < 0) return {};
   struct stat status {};
-  if (::fstat(descriptor, &status) != 0 || !S_ISREG(status.st_mode) ||
-      ::flock(descriptor, LOCK_EX | (wait == Wait::No ? LOCK_NB : 0)) != 0) {
-    ::close(descriptor);
-    return {};
+  if (::fstat(descriptor, &status) == 0 && S_ISREG(status.st_mode)) {
+    const auto start = std::chrono::steady_clock::now();
+    while (::flock(descriptor, LOCK_EX | LOCK_NB) != 0) {
+      if (errno != EWOULDBLOCK || wait == Wait::No || std::chrono::steady_clock::now() - start > kLongestClaimWait) {
+        break;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    if (::flock(descriptor, LOCK_EX | LOCK_NB) == 0) return Claim(descriptor);
   }
-  return Claim(descriptor);
+  ::close(descriptor);
+  return {};
 }
 
 std::optional<std::vector<unsigned char>> BinaryCache::load(const std::string& key) const {

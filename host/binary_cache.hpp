@@ -44,7 +44,8 @@ class BinaryCache {
     int descriptor_ = -1;
   };
   enum class Wait { Yes, No };
-  // Wait::No: returns at once, holding nothing, when another process holds the claim.
+  // Wait::No: returns at once, holding nothing, when another process holds the claim; Wait::Yes waits for it,
+  // for at most two minutes (a holder that stopped must not stop this process too).
   Claim claim(const std::string& key, Wait wait) const;
 
  private:

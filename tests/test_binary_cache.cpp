@@ -98,11 +98,9 @@ TEST(BinaryCache, AClaimIsHeldByOneHolderAtATime) {
   {
     const auto first = cache.claim(key, BinaryCache::Wait::Yes);
     ASSERT_TRUE(first.held());
+    for (const auto& entry : fs::directory_iterator(folder.path)) lock = entry.path();  // the only file yet
     EXPECT_FALSE(cache.claim(key, BinaryCache::Wait::No).held());
     EXPECT_TRUE(cache.claim(key + " other", BinaryCache::Wait::No).held());
-    for (const auto& entry : fs::directory_iterator(folder.path)) {
-      if (entry.path().string().find(".bin.lock") != std::string::npos && lock.empty()) lock = entry.path();
-    }
   }
   EXPECT_TRUE(cache.claim(key, BinaryCache::Wait::No).held());
   EXPECT_FALSE(BinaryCache(std::string()).claim(key, BinaryCache::Wait::Yes).held());
