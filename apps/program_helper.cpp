@@ -6,8 +6,10 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <cerrno>
+#include <chrono>
+#include <csignal>
 #include <cstdlib>
+#include <regex>
 #include <thread>
 
 #include "host/error.hpp"
@@ -20,6 +22,7 @@ namespace {
 
 // FILE|OPTIONS: no kernel file name or -D option holds a '|'.
 constexpr char kSeparator = '|';
+constexpr std::chrono::seconds kLongestExitWait{10};
 
 std::string device_index(const boost::compute::device& device) {
   for (const auto& entry : list_devices()) {
@@ -64,18 +67,34 @@ ProgramHelper::ProgramHelper(Runtime& runtime, const std::vector<ProgramKey>& ne
 
 ProgramHelper::~ProgramHelper() {
   if (pid_ < 0) return;
+  // By now the render has every program it needs, so the helper has none left to compile: one that has not
+  // exited soon after is stopped or stuck, and is ended rather than waited for.
+  const auto start = std::chrono::steady_clock::now();
   int status = 0;
-  while (::waitpid(pid_, &status, 0) < 0 && errno == EINTR) {
+  while (::waitpid(pid_, &status, WNOHANG) == 0) {
+    if (std::chrono::steady_clock::now() - start > kLongestExitWait) {
+      ::kill(pid_, SIGKILL);
+      ::waitpid(pid_, &status, 0);
+      return;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
 }
 
 int build_programs_command(const std::string& device_spec, const std::vector<std::string>& programs) {
-  Runtime runtime(device_spec);
+  // The options a stage builds with are -D words; nothing else reaches the driver (PoCL crashed on a bare -D).
+  static const std::regex kDefines(R"(^( *-D[A-Za-z_][A-Za-z0-9_]*(=[A-Za-z0-9_.]+)?)* *$)");
+  std::vector<ProgramKey> keys;
   for (const auto& program : programs) {
     const auto separator = program.find(kSeparator);
     if (separator == std::string::npos) throw Error("build-programs takes FILE|OPTIONS, not '" + program + "'");
-    runtime.programs().build_unless_claimed({program.substr(0, separator), program.substr(separator + 1)});
+    keys.push_back({program.substr(0, separator), program.substr(separator + 1)});
+    if (!std::regex_match(keys.back().options, kDefines)) {
+      throw Error("build-programs: options are -DNAME or -DNAME=VALUE words, not '" + keys.back().options + "'");
+    }
   }
+  Runtime runtime(device_spec);
+  for (const auto& key : keys) runtime.programs().build_unless_claimed(key);
   return 0;
 }
 

@@ -244,6 +244,20 @@ TEST_F(Cli, ColdRenderCompilesBesideAHelperProcess) {
   EXPECT_EQ(pictures["helped"], pictures["alone"]);
 }
 
+// The hidden helper command takes only what a stage builds with: -D words reach the driver, nothing else.
+TEST_F(Cli, BuildProgramsRefusesOptionsNoStageBuildsWith) {
+  const std::string environment = "-u POCL_CACHE_DIR PASTEL_CACHE_DIR=" + path("cache");
+  for (const std::string program : {"etf.cl|-D", "etf.cl|-I", "etf.cl|-DX=1 -D", "etf.cl|-DX=$(touch x)", "etf.cl"}) {
+    const auto result = run("build-programs --device 0 -- '" + program + "'", environment);
+    EXPECT_EQ(result.status, 1) << program;
+    EXPECT_EQ(std::count(result.err.begin(), result.err.end(), '\n'), 1) << result.err;
+    EXPECT_EQ(result.err.rfind("pastel: error: build-programs", 0), 0u) << result.err;
+  }
+  const auto empty = run("build-programs --device 0 -- 'nosuch.cl|'", environment);
+  EXPECT_EQ(empty.status, 1);
+  EXPECT_NE(empty.err.find("no embedded kernel file named 'nosuch.cl'"), std::string::npos) << empty.err;
+}
+
 TEST_F(Cli, RebuildsDamagedProgramAndPoclCaches) {
   const std::string cache = path("cache");
   const std::string environment = "-u POCL_CACHE_DIR PASTEL_CACHE_DIR=" + cache;
