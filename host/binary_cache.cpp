@@ -102,11 +102,12 @@ BinaryCache::Claim BinaryCache::claim(const std::string& key, Wait wait) const {
     const auto start = std::chrono::steady_clock::now();
     while (::flock(descriptor, LOCK_EX | LOCK_NB) != 0) {
       if (errno != EWOULDBLOCK || wait == Wait::No || std::chrono::steady_clock::now() - start > kLongestClaimWait) {
-        break;
+        ::close(descriptor);
+        return {};
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
-    if (::flock(descriptor, LOCK_EX | LOCK_NB) == 0) return Claim(descriptor);
+    return Claim(descriptor);
   }
   ::close(descriptor);
   return {};

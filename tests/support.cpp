@@ -52,6 +52,12 @@ void HostBuffers::run(StageContext& context) {
   for (const auto& put : board_values_) put(context);
 }
 
+std::set<std::string> program_names(const std::vector<ProgramKey>& programs) {
+  std::set<std::string> names;
+  for (const auto& program : programs) names.insert(program.file + " " + program.options);
+  return names;
+}
+
 Executor run_all(Graph& graph) {
   Executor executor(runtime());
   executor.keep_everything(true);

@@ -9,6 +9,7 @@
 #include <cstring>
 #include <functional>
 #include <random>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -75,6 +76,9 @@ std::vector<T> read(Executor& executor, const std::string& name) {
 
 // Runs `graph` keeping every buffer.
 Executor run_all(Graph& graph);
+
+// Programs as "FILE OPTIONS" lines, a set (the order the stages ask in is not the point), readable in a failure.
+std::set<std::string> program_names(const std::vector<ProgramKey>& programs);
 
 // An 8-bit BGR photo whose pixel (x, y) is `bgr(x, y)`, each channel in [0, 1].
 std::shared_ptr<RawImage> painted_photo(ImageSize size, const std::function<std::array<double, 3>(int, int)>& bgr);

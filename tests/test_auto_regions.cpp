@@ -339,11 +339,7 @@ TEST(AutoStrokes, DeclaresTheProgramsItBuilds) {
   Runtime alone(runtime().device());
   analyse_regions(alone, textured_square(fresh, {fresh.integer(200, 260), fresh.integer(140, 180)}),
                   AutoRegionOptions{});
-  const auto named = [](const ProgramKey& program) { return program.file + " " + program.options; };
-  std::set<std::string> asked, declared;
-  for (const auto& program : alone.programs().requested()) asked.insert(named(program));
-  for (const auto& program : analysis_programs()) declared.insert(named(program));
-  EXPECT_EQ(declared, asked);
+  EXPECT_EQ(program_names(analysis_programs()), program_names(alone.programs().requested()));
 }
 
 TEST(AutoStrokes, SameMapOnEveryDevice) {

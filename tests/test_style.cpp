@@ -119,15 +119,13 @@ TEST(PastelStyle, DeclaresTheProgramsItBuilds) {
     change(options);
     Runtime alone(runtime().device());
     render(alone, style, photo, options);
-    const auto named = [](const ProgramKey& program) { return program.file + " " + program.options; };
-    std::set<std::string> asked, declared;
+    std::vector<ProgramKey> asked;
     for (const auto& program : alone.programs().requested()) {
-      if (program.options.rfind("-DCOLORS=", 0) != 0) asked.insert(named(program));
+      if (program.options.rfind("-DCOLORS=", 0) != 0) asked.push_back(program);
     }
     const auto listed = render_programs(style, photo, options);
-    for (const auto& program : listed) declared.insert(named(program));
-    EXPECT_EQ(declared, asked);
-    EXPECT_EQ(listed.size(), declared.size()) << "a program listed twice";
+    EXPECT_EQ(program_names(listed), program_names(asked));
+    EXPECT_EQ(listed.size(), program_names(listed).size()) << "a program listed twice";
   }
 }
 
