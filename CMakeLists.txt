@@ -132,9 +132,15 @@ add_dependencies(pastel_io pastel_opencv_codecs)
 add_library(pastel_settings api/render_settings.cpp api/profile.cpp)
 target_link_libraries(pastel_settings PUBLIC pastel_io CLI11::CLI11 nlohmann_json::nlohmann_json)
 
+# pastel::Renderer, compiled once for the public library and the tool (which draws through it, with the
+# private api/renderer_access.hpp besides).
+add_library(pastel_renderer OBJECT api/pastel.cpp)
+target_link_libraries(pastel_renderer PUBLIC pastel_settings)
+set_target_properties(pastel_renderer PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+
 # The public library: include/pastel/*.hpp over everything above, which it keeps to itself (its symbols
 # are not exported, so a program may link other versions of OpenCV or CLI11 beside it).
-add_library(libpastel SHARED api/pastel.cpp)
+add_library(libpastel SHARED $<TARGET_OBJECTS:pastel_renderer>)
 target_link_libraries(libpastel PRIVATE pastel_settings)
 target_link_options(libpastel PRIVATE -Wl,--exclude-libs,ALL)
 target_include_directories(libpastel PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
@@ -147,7 +153,7 @@ set_target_properties(libpastel PROPERTIES OUTPUT_NAME pastel EXPORT_NAME pastel
 add_library(Pastel::pastel ALIAS libpastel)
 
 add_executable(pastel apps/pastel.cpp apps/output_files.cpp apps/program_helper.cpp apps/stage_dump.cpp)
-target_link_libraries(pastel PRIVATE pastel_settings libpastel)
+target_link_libraries(pastel PRIVATE pastel_renderer pastel_settings)
 set_target_properties(pastel PROPERTIES INSTALL_RPATH "$ORIGIN/${PASTEL_BIN_TO_LIB}")
 
 install(TARGETS pastel RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -14,6 +14,7 @@
 
 #include "api/profile.hpp"
 #include "api/render_settings.hpp"
+#include "api/renderer_access.hpp"
 #include "host/device.hpp"
 #include "host/error.hpp"
 #include "host/memory_budget.hpp"
@@ -220,49 +221,168 @@ struct Renderer::State {
   std::unique_ptr<Placement> placement;
   std::mutex rendering;
   std::string profile;
+  // Where the per-pixel stages, and most of the memory, are.
+  const Runtime& main() const { return *placement->devices()[placement->fastest()]; }
 };
 
-Renderer::Renderer(const std::string& device) : state_(std::make_unique<State>()) {
+namespace {
+
+constexpr const char* kMovedFrom =
+    "this pastel::Renderer was moved from; only assigning to it or destroying it is left";
+
+// "STAGE=DEVICE": DEVICE as --device takes it, one of the renderer's.
+void place_stage(const std::string& entry, Placement& placement) {
+  const std::size_t equals = entry.find('=');
+  if (equals == std::string::npos || equals == 0 || equals + 1 == entry.size()) {
+    throw InvalidArgument("--place takes STAGE=DEVICE entries separated by commas, not '" + entry + "'");
+  }
+  const std::string stage = entry.substr(0, equals);
+  boost::compute::device device;
+  try {
+    device = choose_device(entry.substr(equals + 1));
+  } catch (const Error& error) {
+    throw InvalidArgument("--place '" + entry + "': " + error.what());
+  }
+  const auto& devices = placement.devices();
+  std::size_t index = devices.size();
+  for (std::size_t i = 0; i < devices.size(); ++i)
+    if (devices[i]->device().id() == device.id()) index = i;
+  if (index == devices.size()) {
+    throw InvalidArgument("--place '" + entry + "': device '" + device.name() + "' is not one of --device's");
+  }
+  if (placement.overrides().count(stage)) throw InvalidArgument("--place names stage '" + stage + "' twice");
+  placement.place(stage, index);
+}
+
+std::vector<boost::compute::device> chosen_devices(const std::string& spec) {
+  if (spec.find('\0') != std::string::npos) throw InvalidArgument("the device name holds a NUL character");
+  try {
+    return choose_devices(spec);
+  } catch (const Error& error) {
+    throw InvalidArgument("--device '" + spec + "': " + error.what());
+  }
+}
+
+}  // namespace
+
+Renderer::Renderer(const std::string& device) : Renderer(RendererOptions{device, {}, 0.0}) {}
+
+Renderer::Renderer(const RendererOptions& options) : state_(std::make_unique<State>()) {
   one_line_errors([&] {
     use_opencl();
-    if (device.find('\0') != std::string::npos) throw InvalidArgument("the device name holds a NUL character");
-    std::vector<boost::compute::device> chosen;
-    try {
-      chosen = choose_devices(device);
-    } catch (const Error& error) {
-      throw InvalidArgument("device '" + device + "': " + error.what());
+    const double limit = options.device_memory_limit_mib;
+    if (!(limit >= 0.0 && limit <= 1e9)) {
+      throw InvalidArgument("--device-memory-limit must be in [0, 1e9] MiB (0: the device's own)");
     }
     std::vector<Runtime*> placed;
-    for (const auto& one : chosen) {
+    for (const auto& one : chosen_devices(options.device)) {
       state_->runtimes.push_back(std::make_unique<Runtime>(one));
       placed.push_back(state_->runtimes.back().get());
     }
     share_host_memory(placed);
+    if (limit > 0.0) {
+      for (Runtime* runtime : placed) runtime->set_memory_limit(static_cast<std::size_t>(limit * 1048576.0));
+    }
     state_->placement = std::make_unique<Placement>(placed);
+    for (const auto& entry : options.place) place_stage(entry, *state_->placement);
   });
+}
+
+Renderer::State& RendererAccess::state(const Renderer& renderer) {
+  if (!renderer.state_) throw Error(kMovedFrom);
+  return *renderer.state_;
 }
 
 Renderer::~Renderer() = default;
 Renderer::Renderer(Renderer&&) noexcept = default;
 Renderer& Renderer::operator=(Renderer&&) noexcept = default;
 
+std::vector<Renderer> RendererAccess::one_per_device(const RendererOptions& options) {
+  std::vector<Renderer> renderers;
+  std::vector<Runtime*> runtimes;
+  for (const auto& device : chosen_devices(options.device)) {
+    for (const auto& entry : list_devices()) {
+      if (entry.device.id() != device.id()) continue;
+      renderers.emplace_back(RendererOptions{std::to_string(entry.index), {}, options.device_memory_limit_mib});
+      runtimes.push_back(renderers.back().state_->runtimes.front().get());
+    }
+  }
+  share_host_memory(runtimes);
+  return renderers;
+}
+
+ResolvedSettings RendererAccess::resolve(const Renderer& renderer, RenderSettings& settings) {
+  return resolve_settings(settings, checked_style(settings), *state(renderer).placement);
+}
+
+std::size_t RendererAccess::pixel_limit(const Renderer& renderer, Style style) {
+  const auto per_pixel = style_def(style).memory;
+  const std::size_t host_memory = available_memory();
+  const double device = static_cast<double>(state(renderer).main().memory_limit());
+  return static_cast<std::size_t>(
+      std::min(device / static_cast<double>(per_pixel.device),
+               host_memory > 0 ? static_cast<double>(host_memory) / static_cast<double>(per_pixel.host) : 1e18));
+}
+
+void RendererAccess::check_size(const Renderer& renderer, Style style, int width, int height) {
+  const auto per_pixel = style_def(style).memory;
+  const double device_limit = static_cast<double>(state(renderer).main().memory_limit());
+  const double host_limit = static_cast<double>(available_memory());
+  const double pixels = static_cast<double>(std::max(width, 0)) * static_cast<double>(std::max(height, 0));
+  const double device = pixels * static_cast<double>(per_pixel.device),
+               host = pixels * static_cast<double>(per_pixel.host);
+  if (device > device_limit || (host_limit > 0 && host > host_limit)) {
+    const auto mib = [](double bytes) { return std::to_string(static_cast<long long>(bytes / 1048576.0)) + " MiB"; };
+    throw InvalidArgument(std::to_string(width) + "x" + std::to_string(height) + " pixels would need about " +
+                          mib(device) + " of device memory and " + mib(host) + " of host memory for " +
+                          style_def(style).name + ", more than this run may use (" + mib(device_limit) + " and " +
+                          mib(host_limit) + "); use a smaller image");
+  }
+}
+
+ToolRendering RendererAccess::render(Renderer& renderer, std::shared_ptr<const RawImage> photo, RenderSettings settings,
+                                     const RenderHooks& hooks) {
+  Renderer::State& held = state(renderer);
+  const std::lock_guard<std::mutex> lock(held.rendering);
+  const Placement& placement = *held.placement;
+  const ResolvedSettings resolved = resolve(renderer, settings);
+  check_size(renderer, resolved.style, photo->size.width, photo->size.height);
+  std::shared_ptr<void> building;
+  if (hooks.before_building) {
+    Runtime& main = *placement.devices()[placement.fastest()];
+    building = hooks.before_building(main, programs_to_render(settings, resolved, photo));
+  }
+  AutoRegions analysis;
+  try {
+    analysis = fit_settings_to_photo(settings, resolved, placement, photo);
+  } catch (const Error& error) {
+    // A user's region map or its presets that cannot be read or do not fit the photo.
+    if (!settings.regions.empty()) throw InvalidArgument(error.what());
+    throw;
+  }
+  const StyleOptions& options = settings.options;
+  if (hooks.before_rendering) hooks.before_rendering(estimate_render(resolved.style, photo, options), settings);
+  ToolRendering drawn;
+  if (hooks.keep_stages) {
+    drawn.executor = std::make_shared<Executor>(placement);
+    drawn.executor->keep_everything(true);
+  }
+  drawn.rendering = pastel::render(placement, resolved.style, photo, options, drawn.executor.get());
+  auto& stages = drawn.rendering.report.stages;
+  stages.insert(stages.begin(), analysis.stages.begin(), analysis.stages.end());
+  drawn.rendering.report.wall_ms += analysis.wall_ms;
+  drawn.region_strokes = options.region_strokes;
+  held.profile = profile_json(placement, drawn.rendering.report);
+  return drawn;
+}
+
 namespace {
 
-// The settings resolved for a photo of `width` x `height`; InvalidArgument for what they refuse and for a
-// photo the device has too little memory for.
-std::pair<RenderSettings, ResolvedSettings> checked_settings(const Placement& placement, int width, int height,
-                                                             const Options& options) {
+// The settings' refusals, and a photo of a size beyond the renderer's memory, as InvalidArgument.
+void check_settings(const Renderer& renderer, RenderSettings settings, int width, int height) {
   try {
-    RenderSettings settings = parse_settings(options);
-    const ResolvedSettings resolved = resolve_settings(settings, checked_style(settings), placement);
-    const auto per_pixel = style_def(resolved.style).memory;
-    const Runtime& main = *placement.devices()[placement.fastest()];
-    const double pixels = static_cast<double>(std::max(width, 0)) * static_cast<double>(std::max(height, 0));
-    if (pixels * static_cast<double>(per_pixel.device) > static_cast<double>(main.memory_limit())) {
-      throw InvalidArgument("a " + std::to_string(width) + "x" + std::to_string(height) + " photo needs more device " +
-                            "memory for " + settings.style + " than " + main.device().name() + " has");
-    }
-    return {std::move(settings), resolved};
+    const ResolvedSettings resolved = RendererAccess::resolve(renderer, settings);
+    RendererAccess::check_size(renderer, resolved.style, width, height);
   } catch (const InvalidArgument&) {
     throw;
   } catch (const Error& error) {
@@ -270,62 +390,41 @@ std::pair<RenderSettings, ResolvedSettings> checked_settings(const Placement& pl
   }
 }
 
-constexpr const char* kMovedFrom =
-    "this pastel::Renderer was moved from; only assigning to it or destroying it is left";
-
 }  // namespace
 
 void Renderer::check(int width, int height, const Options& options) const {
   one_line_errors([&] {
-    if (!state_) throw Error(kMovedFrom);
+    RendererAccess::state(*this);
     use_opencl();
-    checked_settings(*state_->placement, width, height, options);
+    check_settings(*this, parse_settings(options), width, height);
   });
 }
 
 Image Renderer::render(const ImageView& photo, const Options& options) {
   return one_line_errors([&] {
-    if (!state_) throw Error(kMovedFrom);
+    RendererAccess::state(*this);
     use_opencl();
-    const std::lock_guard<std::mutex> lock(state_->rendering);
-    const Placement& placement = *state_->placement;
-    auto [settings, resolved] = checked_settings(placement, photo.width, photo.height, options);
-    const std::shared_ptr<RawImage> image = raw_photo(photo);
-    AutoRegions analysis;
-    try {
-      analysis = fit_settings_to_photo(settings, resolved, placement, image);
-    } catch (const Error& error) {
-      // A user's region map or its presets that cannot be read or do not fit the photo.
-      if (!settings.regions.empty()) throw InvalidArgument(error.what());
-      throw;
-    }
-    Rendering rendering = pastel::render(placement, resolved.style, image, settings.options);
-    auto& stages = rendering.report.stages;
-    stages.insert(stages.begin(), analysis.stages.begin(), analysis.stages.end());
-    rendering.report.wall_ms += analysis.wall_ms;
-    state_->profile = profile_json(placement, rendering.report);
-    return picture_of(rendering.picture, photo.type);
+    RenderSettings settings = parse_settings(options);
+    check_settings(*this, settings, photo.width, photo.height);  // before the photo is copied
+    const ToolRendering drawn = RendererAccess::render(*this, raw_photo(photo), std::move(settings));
+    return picture_of(drawn.rendering.picture, photo.type);
   });
 }
 
-std::string Renderer::device_name() const {
-  if (!state_) throw Error(kMovedFrom);
-  const Placement& placement = *state_->placement;
-  return placement.devices()[placement.fastest()]->device().name();
-}
+std::string Renderer::device_name() const { return RendererAccess::state(*this).main().device().name(); }
 
 // Both wait for a render in progress, which writes what they read.
 std::string Renderer::last_profile() const {
-  if (!state_) throw Error(kMovedFrom);
-  const std::lock_guard<std::mutex> lock(state_->rendering);
-  return state_->profile;
+  State& state = RendererAccess::state(*this);
+  const std::lock_guard<std::mutex> lock(state.rendering);
+  return state.profile;
 }
 
 std::size_t Renderer::programs_built() const {
-  if (!state_) throw Error(kMovedFrom);
-  const std::lock_guard<std::mutex> lock(state_->rendering);
+  State& state = RendererAccess::state(*this);
+  const std::lock_guard<std::mutex> lock(state.rendering);
   std::size_t built = 0;
-  for (const auto& runtime : state_->runtimes) built += runtime->programs().builds();
+  for (const auto& runtime : state.runtimes) built += runtime->programs().builds();
   return built;
 }
 

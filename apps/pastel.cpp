@@ -6,7 +6,6 @@
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <atomic>
-#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -15,13 +14,13 @@
 #include <future>
 #include <iostream>
 #include <map>
-#include <nlohmann/json.hpp>
 #include <optional>
 #include <set>
 #include <thread>
 
 #include "api/profile.hpp"
 #include "api/render_settings.hpp"
+#include "api/renderer_access.hpp"
 #include "apps/image_header.hpp"
 #include "apps/image_io.hpp"
 #include "apps/output_files.hpp"
@@ -31,10 +30,8 @@
 #include "host/binary_cache.hpp"
 #include "host/device.hpp"
 #include "host/error.hpp"
-#include "host/memory_budget.hpp"
 #include "host/pocl_cache.hpp"
 #include "host/quiet_stderr.hpp"
-#include "pipeline/auto_regions.hpp"
 #include "pipeline/palette.hpp"
 #include "pipeline/presets.hpp"
 #include "pipeline/stages/stage_util.hpp"
@@ -105,40 +102,6 @@ int list_palettes_command() {
   return 0;
 }
 
-// The devices of --device, each with its context, queue and programs, and where each stage runs on them.
-struct Devices {
-  std::vector<std::unique_ptr<Runtime>> runtimes;
-  std::unique_ptr<Placement> placement;
-  // Where the per-pixel stages, and most of the memory, are.
-  Runtime& main() const { return *placement->devices()[placement->fastest()]; }
-};
-
-// "--place STAGE=DEVICE,...": DEVICE as --device takes it, one of --device's.
-void apply_placement(const std::vector<std::string>& entries, Placement& placement) {
-  for (const auto& entry : entries) {
-    const std::size_t equals = entry.find('=');
-    if (equals == std::string::npos || equals == 0 || equals + 1 == entry.size()) {
-      throw Error("--place takes STAGE=DEVICE entries separated by commas, not '" + entry + "'");
-    }
-    const std::string stage = entry.substr(0, equals);
-    compute::device device;
-    try {
-      device = choose_device(entry.substr(equals + 1));
-    } catch (const Error& error) {
-      throw Error("--place '" + entry + "': " + error.what());
-    }
-    const auto& devices = placement.devices();
-    std::size_t index = devices.size();
-    for (std::size_t i = 0; i < devices.size(); ++i)
-      if (devices[i]->device().id() == device.id()) index = i;
-    if (index == devices.size()) {
-      throw Error("--place '" + entry + "': device '" + device.name() + "' is not one of --device's");
-    }
-    if (placement.overrides().count(stage)) throw Error("--place names stage '" + stage + "' twice");
-    placement.place(stage, index);
-  }
-}
-
 // The files this run reads; none of them may be written.
 std::vector<std::string> input_files(const RenderArguments& args) {
   std::vector<std::string> inputs{args.input, args.regions, args.region_presets};
@@ -155,9 +118,9 @@ std::string region_presets_path(const std::string& map) {
 }
 
 // Settings in range can still multiply a render's time; whoever asked for them hears so before it starts.
-void announce_long_render(const RenderEstimate& estimate, const RenderArguments& args) {
+void announce_long_render(const RenderEstimate& estimate, const RenderSettings& settings, const std::string& input) {
   if (estimate.seconds < kAnnouncedRenderSeconds) return;
-  const bool exact = args.filter == "exact" || args.options.filter.sharp_boundaries;
+  const bool exact = settings.filter == "exact" || settings.options.filter.sharp_boundaries;
   const std::map<std::string, std::string> raised_by{
       {"thick-filter", exact ? "-S, -T, --tau" : "--filter-orientations, --filter-bins, --layers"},
       {"etf", "--etf-radius, --etf-iterations"},
@@ -168,23 +131,12 @@ void announce_long_render(const RenderEstimate& estimate, const RenderArguments&
   auto options = raised_by.find(estimate.heaviest);
   if (options == raised_by.end()) options = raised_by.find(estimate.heaviest.substr(0, estimate.heaviest.rfind('-')));
   const std::lock_guard<std::recursive_mutex> lock(stderr_mutex());
-  std::cerr << "pastel: note: " << one_line(args.input) << ": this render takes about " << rounded(estimate.seconds, 2)
+  std::cerr << "pastel: note: " << one_line(input) << ": this render takes about " << rounded(estimate.seconds, 2)
             << " s on a 2-core CPU (less on a GPU), most of it in " << estimate.heaviest
             << (options != raised_by.end() ? " (" + options->second + ")" : std::string()) << "\n";
 }
 
 enum class RenderStep { CheckOptions, Render };
-
-// One photo into args.output, on `runtime`; CheckOptions stops once every option is checked, before the
-// photo or an output is looked at (a batch checks its options once, not once per photo).
-// The most pixels a photo may have for `style` on `runtime` and in the host memory available now.
-std::size_t photo_pixel_limit(Style style, const Runtime& runtime) {
-  const auto per_pixel = style_def(style).memory;
-  const std::size_t host_memory = available_memory();
-  return static_cast<std::size_t>(
-      std::min(static_cast<double>(runtime.memory_limit()) / static_cast<double>(per_pixel.device),
-               host_memory > 0 ? static_cast<double>(host_memory) / static_cast<double>(per_pixel.host) : 1e18));
-}
 
 // Decodes a photo of at most so many pixels (load_image; a batch hands over the photo it decoded ahead).
 using PhotoReader = std::function<RawImage(const std::string& path, std::size_t max_pixels)>;
@@ -192,9 +144,10 @@ using PhotoReader = std::function<RawImage(const std::string& path, std::size_t 
 // next photo renders).
 using WriteOutputs = std::function<void()>;
 
-WriteOutputs render_photo(RenderArguments args, const Devices& devices, RenderStep stop_after = RenderStep::Render,
+// One photo into args.output, through `renderer`; CheckOptions stops once every option is checked, before
+// the photo or an output is looked at (a batch checks its options once, not once per photo).
+WriteOutputs render_photo(RenderArguments args, Renderer& renderer, RenderStep stop_after = RenderStep::Render,
                           const PhotoReader& read_photo = load_image) {
-  Runtime& runtime = devices.main();
   const Style style = checked_style(args);
   auto outputs = std::make_shared<OutputFiles>(input_files(args));
   const std::string save_presets = region_presets_path(args.save_regions);
@@ -212,45 +165,34 @@ WriteOutputs render_photo(RenderArguments args, const Devices& devices, RenderSt
     }
     if (!args.dump_stages.empty()) outputs->plan_folder(args.dump_stages, "--dump-stages folder");
   }
-  const ResolvedSettings resolved = resolve_settings(args, style, *devices.placement);
+  RenderSettings checked = args;
+  RendererAccess::resolve(renderer, checked);
   if (stop_after == RenderStep::CheckOptions) return {};
   // An image too large for this run's memory is refused from its header, before anything is decoded.
-  const auto per_pixel = style_def(style).memory;
-  const std::size_t host_memory = available_memory();
-  const auto check_size = [&](ImageSize size) {
-    const auto pixels = static_cast<double>(size.width) * static_cast<double>(size.height);
-    const double device = pixels * static_cast<double>(per_pixel.device), host = pixels * static_cast<double>(per_pixel.host);
-    const auto mib = [](double bytes) { return std::to_string(static_cast<long long>(bytes / 1048576.0)) + " MiB"; };
-    if (device > static_cast<double>(runtime.memory_limit()) || (host_memory > 0 && host > static_cast<double>(host_memory))) {
-      throw Error("input '" + args.input + "': " + std::to_string(size.width) + "x" + std::to_string(size.height) +
-                  " pixels would need about " + mib(device) + " of device and " + mib(host) + " of host memory for " +
-                  args.style + ", more than this run may use (" + mib(static_cast<double>(runtime.memory_limit())) +
-                  " and " + mib(static_cast<double>(host_memory)) + "); use a smaller image");
+  if (const auto declared = read_image_size(args.input)) {
+    try {
+      RendererAccess::check_size(renderer, style, declared->width, declared->height);
+    } catch (const Error& error) {
+      throw Error("input '" + args.input + "': " + error.what());
     }
+  }
+  auto image = std::make_shared<const RawImage>(read_photo(args.input, RendererAccess::pixel_limit(renderer, style)));
+  RenderHooks hooks;
+  hooks.before_building = [](Runtime& runtime, const std::vector<ProgramKey>& programs) {
+    return std::make_shared<ProgramHelper>(runtime, programs);
   };
-  if (const auto declared = read_image_size(args.input)) check_size(*declared);
-  auto image = std::make_shared<RawImage>(read_photo(args.input, photo_pixel_limit(style, runtime)));
-  const ProgramHelper helper(runtime, programs_to_render(args, resolved, image));
-  const AutoRegions analysis = fit_settings_to_photo(args, resolved, *devices.placement, image);
-  const auto& options = args.options;
-  announce_long_render(estimate_render(style, image, options), args);
-  auto executor = std::make_shared<Executor>(*devices.placement);
-  executor->keep_everything(!args.dump_stages.empty());
-  auto rendering = std::make_shared<Rendering>(render(*devices.placement, style, image, options, executor.get()));
-  auto& stages = rendering->report.stages;
-  stages.insert(stages.begin(), analysis.stages.begin(), analysis.stages.end());
-  rendering->report.wall_ms += analysis.wall_ms;
-  // Only the stage dumps read the executor's buffers after the render: otherwise its device memory goes now.
-  if (args.dump_stages.empty()) executor.reset();
-  return [args, outputs, rendering, executor, image, strokes = options.region_strokes, save_presets, &devices] {
-    outputs->add(args.output, "output", encode_image(args.output, rendering->picture));
-    if (!args.profile.empty()) {
-      const std::string profile = profile_json(*devices.placement, rendering->report);
-      outputs->add(args.profile, "--profile", {profile.begin(), profile.end()});
-    }
-    if (executor) dump_stages(*executor, args.dump_stages, *outputs);
+  hooks.before_rendering = [&args](const RenderEstimate& estimate, const RenderSettings& settings) {
+    announce_long_render(estimate, settings, args.input);
+  };
+  hooks.keep_stages = !args.dump_stages.empty();
+  auto drawn = std::make_shared<ToolRendering>(RendererAccess::render(renderer, image, args, hooks));
+  const std::string profile = args.profile.empty() ? std::string() : renderer.last_profile();
+  return [args, outputs, drawn, image, profile, save_presets] {
+    outputs->add(args.output, "output", encode_image(args.output, drawn->rendering.picture));
+    if (!args.profile.empty()) outputs->add(args.profile, "--profile", {profile.begin(), profile.end()});
+    if (drawn->executor) dump_stages(*drawn->executor, args.dump_stages, *outputs);
     if (!args.save_regions.empty()) {
-      auto files = region_map_files(rendering->param_labels, image->size, strokes);
+      auto files = region_map_files(drawn->rendering.param_labels, image->size, drawn->region_strokes);
       outputs->add(args.save_regions, "--save-regions", std::move(files.map));
       outputs->add(save_presets, "--save-regions JSON", std::move(files.presets));
     }
@@ -331,7 +273,7 @@ class BatchProgress {
   Clock::time_point start_ = Clock::now();
 };
 
-int render_batch(const RenderArguments& args, const Devices& devices) {
+int render_batch(const RenderArguments& args, const RendererOptions& devices) {
   for (const char* option : {"--profile", "--dump-stages", "--save-regions", "--regions", "--region-presets", "--place"}) {
     if (args.given.count(option)) {
       throw Error(std::string(option) + " is for one photo, not a batch (--output-dir" +
@@ -344,7 +286,8 @@ int render_batch(const RenderArguments& args, const Devices& devices) {
     throw Error("--output-dir '" + args.output_dir + "' " +
                 (std::filesystem::exists(args.output_dir, error) ? "is not a folder" : "does not exist"));
   }
-  render_photo(args, devices, RenderStep::CheckOptions);
+  std::vector<Renderer> renderers = RendererAccess::one_per_device(devices);
+  render_photo(args, renderers.front(), RenderStep::CheckOptions);
   OutputFiles({}).plan_folder(args.output_dir, "--output-dir");  // one line if it takes no file, not one per photo
   const auto photos = batch_photos(args.inputs);
   if (photos.empty()) throw Error("no photos to render: the folders given hold no image files");
@@ -367,12 +310,10 @@ int render_batch(const RenderArguments& args, const Devices& devices) {
     }
     failures[i] = std::move(failure);
   };
-  const auto work = [&](Runtime& runtime) {
-    Devices one_device;
-    one_device.placement = std::make_unique<Placement>(runtime);
+  const auto work = [&](Renderer& renderer) {
     const auto decode_ahead = [&](std::size_t i) {
       if (i >= photos.size()) return std::future<RawImage>();
-      return std::async(std::launch::async, load_image, photos[i], photo_pixel_limit(style, runtime));
+      return std::async(std::launch::async, load_image, photos[i], RendererAccess::pixel_limit(renderer, style));
     };
     struct Writing {
       std::size_t photo;
@@ -406,7 +347,7 @@ int render_batch(const RenderArguments& args, const Devices& devices) {
         return image.size.pixels() <= max_pixels ? image : load_image(path, max_pixels);
       };
       try {
-        auto write = render_photo(one, one_device, RenderStep::Render, read_ahead);
+        auto write = render_photo(one, renderer, RenderStep::Render, read_ahead);
         finish_writing();  // one write at a time: a picture waits in memory for at most one other
         writing = Writing{current, start, std::async(std::launch::async, std::move(write))};
       } catch (const std::exception& reason) {
@@ -418,10 +359,9 @@ int render_batch(const RenderArguments& args, const Devices& devices) {
     }
     finish_writing();
   };
-  const auto& placed = devices.placement->devices();
   std::vector<std::thread> workers;
-  for (std::size_t d = 1; d < placed.size(); ++d) workers.emplace_back(work, std::ref(*placed[d]));
-  work(*placed[0]);
+  for (std::size_t d = 1; d < renderers.size(); ++d) workers.emplace_back(work, std::ref(renderers[d]));
+  work(renderers.front());
   for (auto& worker : workers) worker.join();
   progress.finish();
   std::vector<std::string> failed;
@@ -461,12 +401,7 @@ void write_stand_in_photo(const std::string& path, ImageSize size) {
 // small and the large strokes). The programs, PoCL's kernels and the dart sequence land in the caches later
 // runs load them from.
 int warm_up_command(const std::string& device_spec) {
-  std::vector<compute::device> chosen;
-  try {
-    chosen = choose_devices(device_spec);
-  } catch (const Error& error) {
-    throw Error("--device '" + device_spec + "': " + error.what());
-  }
+  std::vector<Renderer> renderers = RendererAccess::one_per_device(RendererOptions{device_spec, {}, 0.0});
   std::error_code error;
   const auto folder = std::filesystem::temp_directory_path(error) / ("pastel-warm-up-" + std::to_string(::getpid()));
   std::filesystem::create_directories(folder, error);
@@ -483,10 +418,7 @@ int warm_up_command(const std::string& device_spec) {
     photos.push_back((folder / ("stand-in-" + std::to_string(size.width) + ".png")).string());
     write_stand_in_photo(photos.back(), size);
   }
-  for (const auto& device : chosen) {
-    Devices one;
-    one.runtimes.push_back(std::make_unique<Runtime>(device));
-    one.placement = std::make_unique<Placement>(*one.runtimes.back());
+  for (auto& renderer : renderers) {
     for (const auto& def : style_registry()) {
       const auto start = std::chrono::steady_clock::now();
       for (const auto& photo : photos) {
@@ -494,11 +426,11 @@ int warm_up_command(const std::string& device_spec) {
         args.style = def.name;
         args.input = photo;
         args.output = (folder / "picture.png").string();
-        render_photo(args, one);  // the picture is not written
+        render_photo(args, renderer);  // the picture is not written
       }
       const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      std::cerr << "pastel: warm-up: " << def.name << " on " << one_line(device.name()) << " in " << rounded(seconds, 3)
-                << " s\n";
+      std::cerr << "pastel: warm-up: " << def.name << " on " << one_line(renderer.device_name()) << " in "
+                << rounded(seconds, 3) << " s\n";
     }
   }
   return 0;
@@ -508,28 +440,11 @@ int render_command(RenderArguments& args) {
   if (args.inputs.size() > 1 && args.output_dir.empty()) {
     throw Error("several photos need --output-dir DIR (each becomes DIR/NAME.png); one photo takes -o");
   }
-  if (!(args.memory_limit_mib >= 0.0 && args.memory_limit_mib <= 1e9)) {
-    throw Error("--device-memory-limit must be in [0, 1e9] MiB (0: the device's own)");
-  }
-  Devices devices;
-  std::vector<Runtime*> placed;
-  try {
-    for (const auto& device : choose_devices(args.device)) {
-      devices.runtimes.push_back(std::make_unique<Runtime>(device));
-      placed.push_back(devices.runtimes.back().get());
-    }
-  } catch (const Error& error) {
-    throw Error("--device '" + args.device + "': " + error.what());
-  }
-  share_host_memory(placed);
-  for (auto& runtime : devices.runtimes) {
-    if (args.memory_limit_mib > 0.0) runtime->set_memory_limit(static_cast<std::size_t>(args.memory_limit_mib * 1048576.0));
-  }
-  devices.placement = std::make_unique<Placement>(placed);
-  apply_placement(args.place, *devices.placement);
+  const RendererOptions devices{args.device, args.place, args.memory_limit_mib};
   if (!args.output_dir.empty()) return render_batch(args, devices);
+  Renderer renderer(devices);
   args.input = args.inputs.front();
-  render_photo(args, devices)();
+  render_photo(args, renderer)();
   return 0;
 }
 

@@ -80,6 +80,20 @@ PASTEL_API std::vector<PresetInfo> available_presets();
 PASTEL_API std::vector<PaletteInfo> available_palettes();
 PASTEL_API std::vector<std::string> available_styles();
 
+// Where a Renderer draws. `device` as `pastel render --device` takes it: an index from available_devices(),
+// "cpu", "gpu" or a substring of a device's name, several separated by commas; empty: the first GPU, else
+// the first CPU device. With several devices the per-pixel stages run on the fastest and the host-heavy ones
+// beside the host; `place` moves stages, as "STAGE=DEVICE" entries (`pastel render --place`), DEVICE one of
+// `device`'s. `device_memory_limit_mib` pretends each device has only that much memory (0: its own), so that
+// photos too large for it are refused as they would be on a smaller device.
+struct RendererOptions {
+  std::string device;
+  std::vector<std::string> place;
+  double device_memory_limit_mib = 0.0;
+};
+
+struct RendererAccess;  // the command line's way in (not installed)
+
 // Renders photos on one device (or several, comma separated), keeping its context, compiled programs and
 // caches from one render to the next: the first render compiles (or reads compiled programs from the disk
 // cache), later ones of any size compile nothing. One render at a time per Renderer; calls from several
@@ -88,9 +102,8 @@ PASTEL_API std::vector<std::string> available_styles();
 // is set already: PoCL then compiles each kernel once, not once per work-group size (half a cold start).
 class PASTEL_API Renderer {
  public:
-  // `device` as `pastel render --device` takes it: an index from available_devices(), "cpu", "gpu" or a substring of
-  // a device's name; empty: the first GPU, else the first CPU device.
-  explicit Renderer(const std::string& device = {});
+  explicit Renderer(const std::string& device = {});  // RendererOptions::device
+  explicit Renderer(const RendererOptions& options);
   ~Renderer();
   Renderer(Renderer&&) noexcept;
   Renderer& operator=(Renderer&&) noexcept;
@@ -111,6 +124,7 @@ class PASTEL_API Renderer {
   std::size_t programs_built() const;
 
  private:
+  friend struct RendererAccess;
   struct State;
   std::unique_ptr<State> state_;
 };

@@ -13,6 +13,7 @@
 #include <pastel/pastel.hpp>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace {
@@ -262,6 +263,59 @@ TEST(RendererErrors, BadArgumentsAreOneLineInvalidArguments) {
   EXPECT_NO_THROW(shared_renderer().check(40, 30));
   // Still drawing after every refusal.
   EXPECT_EQ(shared_renderer().render(good).width, 40);
+}
+
+// RendererOptions: stages placed on a second device draw the same picture, and a pretended memory limit
+// refuses what would not fit; what the options cannot mean is refused in one line.
+TEST_F(Renderer, PlacesStagesOnDevicesAndTakesAMemoryLimit) {
+  setenv("POCL_DEVICES", "pthread pthread", 1);  // two devices; this test runs in a process of its own
+  const int width = 70 + static_cast<int>(seed % 40), height = 50 + static_cast<int>(seed % 30);
+  const auto rgb = photo_bytes(width, height, seed);
+  pastel::Renderer one(pastel::RendererOptions{"0", {}, 0.0});
+  // Pastel's automatic strokes analyse the photo first, in stages of their own.
+  const std::pair<const char*, std::vector<std::string>> placed[] = {{"pastel", {"etf=1", "auto-segment-regions=1"}},
+                                                                     {"pencil", {"etf=1"}}};
+  for (const auto& [style, place] : placed) {
+    pastel::Renderer two(pastel::RendererOptions{"0,1", place, 0.0});
+    pastel::Options options;
+    options.style = style;
+    options.seed = seed;
+    EXPECT_EQ(one.render(view_of(rgb, width, height), options).bytes,
+              two.render(view_of(rgb, width, height), options).bytes)
+        << style;
+    EXPECT_NE(two.last_profile().find("\"device_index\": 1"), std::string::npos) << style;
+    EXPECT_EQ(one.last_profile().find("\"device_index\": 1"), std::string::npos) << style;
+  }
+
+  // 64 KiB is far below what a 200x150 photo needs: refused from its size, before a photo exists.
+  pastel::Renderer small(pastel::RendererOptions{"0", {}, 1.0 / 16});
+  try {
+    small.check(200, 150);
+    ADD_FAILURE() << "a 200x150 photo passed a 64 KiB device";
+  } catch (const pastel::InvalidArgument& error) {
+    EXPECT_NE(std::string(error.what()).find("200x150 pixels would need about"), std::string::npos) << error.what();
+  }
+  EXPECT_NO_THROW(one.check(200, 150));
+
+  const auto refused = [](const pastel::RendererOptions& options, const std::string& says) {
+    try {
+      pastel::Renderer renderer(options);
+      renderer.check(40, 30);
+      ADD_FAILURE() << "accepted; expected a refusal saying '" << says << "'";
+    } catch (const pastel::InvalidArgument& error) {
+      EXPECT_NE(std::string(error.what()).find(says), std::string::npos) << error.what();
+      EXPECT_EQ(std::string(error.what()).find('\n'), std::string::npos) << error.what();
+    }
+  };
+  refused({"0", {}, -1.0}, "--device-memory-limit must be in");
+  refused({"0", {}, std::numeric_limits<double>::quiet_NaN()}, "--device-memory-limit must be in");
+  refused({"0,1", {"etf"}, 0.0}, "--place takes STAGE=DEVICE entries");
+  refused({"0,1", {"=1"}, 0.0}, "--place takes STAGE=DEVICE entries");
+  refused({"0,1", {"etf=0", "etf=1"}, 0.0}, "--place names stage 'etf' twice");
+  refused({"0", {"etf=1"}, 0.0}, "is not one of --device's");
+  refused({"0,1", {"etf=9"}, 0.0}, "--place 'etf=9': device index 9 is out of range");
+  refused({"0,1", {"no-such-stage=1"}, 0.0}, "style pastel has no stage 'no-such-stage'");
+  refused({"0,0", {}, 0.0}, "--device '0,0'");
 }
 
 TEST(Listings, NameThePresetsPalettesAndDevices) {
