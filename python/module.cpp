@@ -155,7 +155,13 @@ NB_MODULE(_pastel, module) {
   });
 
   nb::class_<pastel::Renderer>(module, "Renderer")
-      .def(nb::init<const std::string&>(), nb::arg("device") = "")
+      .def(
+          "__init__",
+          [](pastel::Renderer* renderer, const std::string& device, const std::vector<std::string>& place,
+             double device_memory_limit_mib) {
+            new (renderer) pastel::Renderer(pastel::RendererOptions{device, place, device_memory_limit_mib});
+          },
+          nb::arg("device"), nb::arg("place"), nb::arg("device_memory_limit_mib"))
       .def("render", &render, nb::arg("photo"), nb::arg("style"), nb::arg("preset"), nb::arg("seed"),
            nb::arg("settings"))
       .def(

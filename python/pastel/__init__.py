@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import operator
 import threading
-from typing import Any, Dict, Optional
+from typing import Any, Dict, Optional, Sequence
 
 import numpy as np
 
@@ -76,10 +76,14 @@ class Renderer:
     """One device (or several, comma separated) with its compiled kernels, reused from one render to the
     next: only the first render compiles. ``device`` as ``pastel render --device`` takes it: an index from
     ``devices()``, "cpu", "gpu" or part of a device's name; "" takes the first GPU, else the first CPU.
+    ``place`` moves stages to other devices of ``device`` ("STAGE=DEVICE", as ``--place``);
+    ``device_memory_limit_mib`` pretends each device has only that much memory (0: its own).
     Not for processes forked after pastel was used (multiprocessing's "fork"): use "spawn" there."""
 
-    def __init__(self, device: str = "") -> None:
-        self._renderer = _Renderer(str(device))
+    def __init__(self, device: str = "", place: Sequence[str] = (), device_memory_limit_mib: float = 0.0) -> None:
+        if isinstance(place, str):
+            raise InvalidArgument(f"place takes a list of STAGE=DEVICE entries, not the string {place!r}")
+        self._renderer = _Renderer(str(device), [str(entry) for entry in place], float(device_memory_limit_mib))
 
     @property
     def device_name(self) -> str:

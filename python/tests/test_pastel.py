@@ -241,3 +241,26 @@ def test_check_refuses_before_there_is_a_photo(renderer):
         renderer.check(1 << 20, 1 << 20)
     with pytest.raises(pastel.InvalidArgument, match="--tau"):
         renderer.check(64, 48, tau=-3)
+
+
+def test_renderer_places_stages_and_takes_a_memory_limit():
+    # Two devices in a process of its own: stages placed on the second draw the same picture.
+    code = (
+        "import numpy as np, pastel\n"
+        "photo = np.random.default_rng(3).integers(0, 256, (48, 64, 3), dtype=np.uint8)\n"
+        "one = pastel.Renderer('0').render(photo, style='pencil', seed=4)\n"
+        "placed = pastel.Renderer('0,1', place=['etf=1'])\n"
+        "two = placed.render(photo, style='pencil', seed=4)\n"
+        "print(np.array_equal(one, two), '\"device_index\": 1' in placed.last_profile())\n")
+    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300,
+                         env={**os.environ, "POCL_DEVICES": "pthread pthread"})
+    assert run.returncode == 0, run.stderr
+    assert run.stdout.split() == ["True", "True"]
+
+    with pytest.raises(pastel.InvalidArgument, match="200x150 pixels would need about"):
+        pastel.Renderer(DEVICE, device_memory_limit_mib=1 / 16).check(200, 150)
+    for place, says in ((["etf"], "--place takes STAGE=DEVICE"), ("etf=0", "list of STAGE=DEVICE entries")):
+        with pytest.raises(pastel.InvalidArgument, match=says):
+            pastel.Renderer(DEVICE, place=place)
+    with pytest.raises(pastel.InvalidArgument, match="--device-memory-limit must be in"):
+        pastel.Renderer(DEVICE, device_memory_limit_mib=-1)
