@@ -68,7 +68,9 @@ void write_flushed(const fs::path& path, const std::vector<unsigned char>& bytes
 // async-signal-safe calls only (rename, unlink) on names fixed before they are installed.
 struct CommitEntry {
   std::string target, temporary, backup;
-  // renaming: the rename may have happened (the temporary is gone once it has).
+  // Set before the step they name starts, so that an interrupting signal undoes a step under way (a write
+  // takes its fsync's time): written, the temporary may exist; backed_up, the backup may; renaming, the
+  // rename may have happened (the temporary is gone once it has). Their names are unique to this commit.
   volatile sig_atomic_t written = 0, backed_up = 0, renaming = 0;
 };
 std::vector<CommitEntry> commit_entries;
@@ -269,18 +271,18 @@ void OutputFiles::commit() {
       const fs::path folder = folder_of(entry.target);
       if (!fs::is_directory(folder, error)) throw Error(file.what + ": '" + folder.string() + "' is not a folder");
       try {
-        write_flushed(entry.temporary, file.bytes);
         entry.written = 1;
+        write_flushed(entry.temporary, file.bytes);
       } catch (const Error& reason) {
         throw Error("could not write " + file.what + " '" + file.path + "': " + reason.what());
       }
       // A file about to be replaced keeps a second name until the commit is over, so a failure restores it.
       if (fs::exists(entry.target, error)) {
+        entry.backed_up = 1;
         fs::create_hard_link(entry.target, entry.backup, error);
         if (error) fs::copy_file(entry.target, entry.backup, error);
         if (error)
           throw Error("could not keep the old " + file.what + " '" + file.path + "' until the new one is in place");
-        entry.backed_up = 1;
       }
     }
     for (std::size_t i = 0; i < pending_.size(); ++i) {

@@ -1,10 +1,12 @@
 // The command-line tool as a user meets it: good renders, listings, and every kind of bad input giving a
 // one-line error, a non-zero exit and no output file.
 #include <gtest/gtest.h>
+#include <spawn.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <csignal>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -313,6 +315,63 @@ TEST_F(Cli, RebuildsDamagedProgramAndPoclCaches) {
 
 // An image too large for the memory this run may use is refused from its header, before it is decoded: a
 // PNG that declares 30000 x 30000 pixels (its pixel data cut short, as nothing reads it).
+// SIGTERM while the outputs are written (caught the moment a temporary appears, so mostly during its write
+// and fsync): the output is the old file or the whole new one, and no hidden temporary or backup is left.
+TEST_F(Cli, AnInterruptedWriteLeavesTheOldOutputOrTheNewOneAndNothingElse) {
+  cv::Mat photo(900, 1200, CV_8UC3);
+  cv::randu(photo, cv::Scalar::all(0), cv::Scalar::all(255));
+  cv::imwrite(path("big.png"), photo);
+  const std::string output = path("out.tif"), old_bytes = "an earlier picture";
+  const std::string tool = PASTEL_CLI, input = path("big.png");
+  ASSERT_EQ(run("render " + input + " -o " + output + " --style pencil").status, 0);  // warm caches
+  int interrupted = 0;
+  for (int trial = 0; trial < 6; ++trial) {
+    const bool replacing = trial % 2 == 1;
+    fs::remove(output);
+    if (replacing) std::ofstream(output) << old_bytes;
+    std::vector<std::string> words{tool, "render", input, "-o", output, "--style", "pencil"};
+    std::vector<char*> argv;
+    for (auto& word : words) argv.push_back(word.data());
+    argv.push_back(nullptr);
+    pid_t pid = 0;
+    ASSERT_EQ(::posix_spawn(&pid, tool.c_str(), nullptr, nullptr, argv.data(), environ), 0);
+    const auto seen_temporary = [&] {
+      for (const auto& entry : fs::directory_iterator(dir_))
+        if (entry.path().filename().string().rfind(".pastel-new-", 0) == 0) return true;
+      return false;
+    };
+    int status = 0;
+    while (::waitpid(pid, &status, WNOHANG) == 0) {
+      if (!seen_temporary()) continue;
+      ::kill(pid, SIGTERM);
+      ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+      break;
+    }
+    if (WIFSIGNALED(status)) ++interrupted;
+    std::vector<fs::path> left;
+    for (const auto& entry : fs::directory_iterator(dir_))
+      if (entry.path().filename().string().rfind(".pastel-", 0) == 0) left.push_back(entry.path());
+    for (const auto& file : left) {
+      ADD_FAILURE() << "trial " << trial << " left " << file;
+      fs::remove(file);  // the next trial must not take it for its own
+    }
+    if (WIFSIGNALED(status) && replacing) {
+      // The old file, or (the signal came after the last rename) the whole new picture.
+      if (file_bytes(output) != old_bytes) {
+        EXPECT_EQ(cv::imread(output, cv::IMREAD_UNCHANGED).cols, 1200) << trial;
+      }
+    } else if (WIFSIGNALED(status)) {
+      if (fs::exists(output)) {
+        EXPECT_EQ(cv::imread(output, cv::IMREAD_UNCHANGED).cols, 1200) << trial;
+      }
+    } else {
+      EXPECT_EQ(WEXITSTATUS(status), 0) << trial;
+      EXPECT_EQ(cv::imread(output, cv::IMREAD_UNCHANGED).cols, 1200) << trial;
+    }
+  }
+  EXPECT_GE(interrupted, 3) << "the signal came after the tool had finished in most trials: nothing was tested";
+}
+
 TEST_F(Cli, RefusesAnImageTooLargeForMemoryFromItsHeader) {
   const auto be32 = [](std::uint32_t v) {
     return std::string{static_cast<char>(v >> 24), static_cast<char>(v >> 16), static_cast<char>(v >> 8), static_cast<char>(v)};
