@@ -284,7 +284,10 @@ Renderer::Renderer(const RendererOptions& options) : state_(std::make_unique<Sta
       for (Runtime* runtime : placed) runtime->set_memory_limit(static_cast<std::size_t>(limit * 1048576.0));
     }
     state_->placement = std::make_unique<Placement>(placed);
-    for (const auto& entry : options.place) place_stage(entry, *state_->placement);
+    for (const auto& entry : options.place) {
+      if (entry.find('\0') != std::string::npos) throw InvalidArgument("a --place entry holds a NUL character");
+      place_stage(entry, *state_->placement);
+    }
   });
 }
 
@@ -326,7 +329,8 @@ std::size_t RendererAccess::pixel_limit(const Renderer& renderer, Style style) {
 
 void RendererAccess::check_size(const Renderer& renderer, Style style, int width, int height) {
   const auto per_pixel = style_def(style).memory;
-  const double device_limit = static_cast<double>(state(renderer).main().memory_limit());
+  const Runtime& main = state(renderer).main();
+  const double device_limit = static_cast<double>(main.memory_limit());
   const double host_limit = static_cast<double>(available_memory());
   const double pixels = static_cast<double>(std::max(width, 0)) * static_cast<double>(std::max(height, 0));
   const double device = pixels * static_cast<double>(per_pixel.device),
@@ -335,8 +339,8 @@ void RendererAccess::check_size(const Renderer& renderer, Style style, int width
     const auto mib = [](double bytes) { return std::to_string(static_cast<long long>(bytes / 1048576.0)) + " MiB"; };
     throw InvalidArgument(std::to_string(width) + "x" + std::to_string(height) + " pixels would need about " +
                           mib(device) + " of device memory and " + mib(host) + " of host memory for " +
-                          style_def(style).name + ", more than this run may use (" + mib(device_limit) + " and " +
-                          mib(host_limit) + "); use a smaller image");
+                          style_def(style).name + ", more than this run may use (" + mib(device_limit) + " on " +
+                          main.device().name() + " and " + mib(host_limit) + "); use a smaller image");
   }
 }
 

@@ -11,9 +11,10 @@ the drawing is H x W x 3 of the same dtype. Any `pastel render` flag is a keywor
 
 from __future__ import annotations
 
+import numbers
 import operator
 import threading
-from typing import Any, Dict, Optional, Sequence
+from typing import Any, Dict, List, Optional, Sequence
 
 import numpy as np
 
@@ -62,6 +63,33 @@ def _settings(flags: Dict[str, Any]) -> Dict[str, str]:
     return settings
 
 
+def _text(value: Any, what: str) -> str:
+    """str(value), refused where the extension could not take it (a lone surrogate has no UTF-8)."""
+    text = str(value)
+    try:
+        text.encode("utf-8")
+    except UnicodeEncodeError:
+        raise InvalidArgument(f"{what} is not valid text (it holds a lone surrogate): {text!r}") from None
+    return text
+
+
+def _place(place: Any) -> List[str]:
+    if isinstance(place, (str, bytes)) or not isinstance(place, (list, tuple)):
+        raise InvalidArgument(f"place takes a list of STAGE=DEVICE strings, not {place!r}")
+    if not all(isinstance(entry, str) for entry in place):
+        raise InvalidArgument(f"place takes a list of STAGE=DEVICE strings, not {place!r}")
+    return [_text(entry, "a place entry") for entry in place]
+
+
+def _memory_limit(mib: Any) -> float:
+    if isinstance(mib, (bool, np.bool_)) or not isinstance(mib, numbers.Real):
+        raise InvalidArgument(f"device_memory_limit_mib takes a number of MiB, not {mib!r}")
+    try:
+        return float(mib)
+    except OverflowError:
+        return float("inf")  # refused by the library with the range it takes
+
+
 def _seed(seed: Any) -> int:
     try:
         value = operator.index(seed) if not isinstance(seed, (bool, np.bool_)) else None
@@ -81,9 +109,7 @@ class Renderer:
     Not for processes forked after pastel was used (multiprocessing's "fork"): use "spawn" there."""
 
     def __init__(self, device: str = "", place: Sequence[str] = (), device_memory_limit_mib: float = 0.0) -> None:
-        if isinstance(place, str):
-            raise InvalidArgument(f"place takes a list of STAGE=DEVICE entries, not the string {place!r}")
-        self._renderer = _Renderer(str(device), [str(entry) for entry in place], float(device_memory_limit_mib))
+        self._renderer = _Renderer(_text(device, "the device"), _place(place), _memory_limit(device_memory_limit_mib))
 
     @property
     def device_name(self) -> str:

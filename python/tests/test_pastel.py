@@ -259,8 +259,15 @@ def test_renderer_places_stages_and_takes_a_memory_limit():
 
     with pytest.raises(pastel.InvalidArgument, match="200x150 pixels would need about"):
         pastel.Renderer(DEVICE, device_memory_limit_mib=1 / 16).check(200, 150)
-    for place, says in ((["etf"], "--place takes STAGE=DEVICE"), ("etf=0", "list of STAGE=DEVICE entries")):
-        with pytest.raises(pastel.InvalidArgument, match=says):
+    for place, says in ((["etf"], "--place takes STAGE=DEVICE"), ("etf=0", "list of STAGE=DEVICE strings"),
+                        (None, "list of"), (5, "list of"), (b"etf=0", "list of"), ({"etf=0": 1}, "list of"),
+                        ([["etf=0"]], "list of"), (["etf\x00=0"], "NUL"), (["etf=\udc80"], "surrogate")):
+        with pytest.raises(pastel.InvalidArgument, match=says) as raised:
             pastel.Renderer(DEVICE, place=place)
-    with pytest.raises(pastel.InvalidArgument, match="--device-memory-limit must be in"):
-        pastel.Renderer(DEVICE, device_memory_limit_mib=-1)
+        assert "\n" not in str(raised.value)
+    for limit in (-1, float("nan"), float("inf"), 10**400):
+        with pytest.raises(pastel.InvalidArgument, match="--device-memory-limit must be in"):
+            pastel.Renderer(DEVICE, device_memory_limit_mib=limit)
+    for limit in (True, "100", None, 1j, [1]):
+        with pytest.raises(pastel.InvalidArgument, match="number of MiB"):
+            pastel.Renderer(DEVICE, device_memory_limit_mib=limit)
