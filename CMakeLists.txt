@@ -134,8 +134,11 @@ target_link_libraries(pastel_settings PUBLIC pastel_io CLI11::CLI11 nlohmann_jso
 
 # pastel::Renderer, compiled once for the public library and the tool (which draws through it, with the
 # private api/renderer_access.hpp besides).
-add_library(pastel_renderer OBJECT api/pastel.cpp)
+add_library(pastel_renderer OBJECT api/pastel.cpp api/program_helper.cpp)
 target_link_libraries(pastel_renderer PUBLIC pastel_settings)
+file(RELATIVE_PATH PASTEL_LIB_TO_BIN /${CMAKE_INSTALL_LIBDIR} /${CMAKE_INSTALL_BINDIR})
+target_compile_definitions(pastel_renderer PRIVATE PASTEL_LIB_TO_BIN="${PASTEL_LIB_TO_BIN}"
+                                                   PASTEL_BUILD_DIR="${CMAKE_CURRENT_BINARY_DIR}")
 set_target_properties(pastel_renderer PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 
 # The public library: include/pastel/*.hpp over everything above, which it keeps to itself (its symbols
@@ -152,7 +155,7 @@ set_target_properties(libpastel PROPERTIES OUTPUT_NAME pastel EXPORT_NAME pastel
                                            CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 add_library(Pastel::pastel ALIAS libpastel)
 
-add_executable(pastel apps/pastel.cpp apps/output_files.cpp apps/program_helper.cpp apps/stage_dump.cpp)
+add_executable(pastel apps/pastel.cpp apps/output_files.cpp apps/build_programs.cpp apps/stage_dump.cpp)
 target_link_libraries(pastel PRIVATE pastel_renderer pastel_settings)
 set_target_properties(pastel PROPERTIES INSTALL_RPATH "$ORIGIN/${PASTEL_BIN_TO_LIB}")
 

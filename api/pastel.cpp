@@ -13,6 +13,7 @@
 #include <opencv2/core.hpp>
 
 #include "api/profile.hpp"
+#include "api/program_helper.hpp"
 #include "api/render_settings.hpp"
 #include "api/renderer_access.hpp"
 #include "host/device.hpp"
@@ -221,6 +222,7 @@ struct Renderer::State {
   std::unique_ptr<Placement> placement;
   std::mutex rendering;
   std::string profile;
+  std::string helper_tool = installed_helper_tool();  // compiles beside a cold render (api/program_helper.hpp)
   // Where the per-pixel stages, and most of the memory, are.
   const Runtime& main() const { return *placement->devices()[placement->fastest()]; }
 };
@@ -410,7 +412,12 @@ Image Renderer::render(const ImageView& photo, const Options& options) {
     use_opencl();
     RenderSettings settings = parse_settings(options);
     check_settings(*this, settings, photo.width, photo.height);  // before the photo is copied
-    const ToolRendering drawn = RendererAccess::render(*this, raw_photo(photo), std::move(settings));
+    RenderHooks hooks;
+    hooks.before_building = [&tool = RendererAccess::state(*this).helper_tool](
+                                Runtime& runtime, const std::vector<ProgramKey>& programs) {
+      return std::make_shared<ProgramHelper>(runtime, programs, tool);
+    };
+    const ToolRendering drawn = RendererAccess::render(*this, raw_photo(photo), std::move(settings), hooks);
     return picture_of(drawn.rendering.picture, photo.type);
   });
 }

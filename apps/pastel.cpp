@@ -19,12 +19,13 @@
 #include <thread>
 
 #include "api/profile.hpp"
+#include "api/program_helper.hpp"
 #include "api/render_settings.hpp"
 #include "api/renderer_access.hpp"
+#include "apps/build_programs.hpp"
 #include "apps/image_header.hpp"
 #include "apps/image_io.hpp"
 #include "apps/output_files.hpp"
-#include "apps/program_helper.hpp"
 #include "apps/region_map.hpp"
 #include "apps/stage_dump.hpp"
 #include "host/binary_cache.hpp"
@@ -179,7 +180,7 @@ WriteOutputs render_photo(RenderArguments args, Renderer& renderer, RenderStep s
   auto image = std::make_shared<const RawImage>(read_photo(args.input, RendererAccess::pixel_limit(renderer, style)));
   RenderHooks hooks;
   hooks.before_building = [](Runtime& runtime, const std::vector<ProgramKey>& programs) {
-    return std::make_shared<ProgramHelper>(runtime, programs);
+    return std::make_shared<ProgramHelper>(runtime, programs, "/proc/self/exe");
   };
   hooks.before_rendering = [&args](const RenderEstimate& estimate, const RenderSettings& settings) {
     announce_long_render(estimate, settings, args.input);
@@ -513,11 +514,12 @@ int main(int argc, char** argv) {
   auto* warm_up = app.add_subcommand(
       "warm-up", "compile every style's kernels for a device now, so that the first render is as fast as the next");
   std::string warm_up_device;
-  // Started by a render whose caches are empty (apps/program_helper.hpp); not for users, so not in the help.
+  // Started by a render whose caches are empty (api/program_helper.hpp); not for users, so not in the help.
   auto* build_programs = app.add_subcommand("build-programs", "")->group("");
-  std::string build_device;
+  std::string build_device, build_version;
   std::vector<std::string> build_list;
   build_programs->add_option("--device", build_device)->required();
+  build_programs->add_option("--for-version", build_version)->required();
   build_programs->add_option("programs", build_list);
   warm_up->add_option("--device", warm_up_device,
                       "OpenCL device(s) to compile for: an index, cpu, gpu or a name substring; several separated "
@@ -584,7 +586,7 @@ int main(int argc, char** argv) {
     const PoclCacheGuard pocl_cache(BinaryCache().folder());
     const int status = *devices          ? list_devices_command()
                        : *warm_up        ? warm_up_command(warm_up_device)
-                       : *build_programs ? build_programs_command(build_device, build_list)
+                       : *build_programs ? build_programs_command(build_version, build_device, build_list)
                                          : render_command(args);
     if (status == 0) pocl_cache.record();
     return status;

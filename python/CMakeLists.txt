@@ -4,7 +4,10 @@ find_package(Python 3.9 COMPONENTS Interpreter Development.Module REQUIRED)
 execute_process(COMMAND "${Python_EXECUTABLE}" -m nanobind --cmake_dir OUTPUT_STRIP_TRAILING_WHITESPACE
                 OUTPUT_VARIABLE nanobind_ROOT)
 find_package(nanobind CONFIG REQUIRED)
-nanobind_add_module(_pastel NB_STATIC module.cpp ${PROJECT_SOURCE_DIR}/api/pastel.cpp)
+nanobind_add_module(_pastel NB_STATIC module.cpp ${PROJECT_SOURCE_DIR}/api/pastel.cpp
+                    ${PROJECT_SOURCE_DIR}/api/program_helper.cpp)
+# The wheel holds no `pastel` tool to compile beside a cold render (api/program_helper.hpp): none is found.
+target_compile_definitions(_pastel PRIVATE PASTEL_LIB_TO_BIN="." PASTEL_BUILD_DIR="${CMAKE_CURRENT_BINARY_DIR}")
 target_link_libraries(_pastel PRIVATE pastel_settings)
 # nanobind's headers and sources shadow names on purpose; the project's own code keeps -Wshadow.
 target_compile_options(_pastel PRIVATE -Wno-shadow)

@@ -18,6 +18,8 @@
 #include <sstream>
 #include <thread>
 
+#include "pastel/version.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -250,14 +252,31 @@ TEST_F(Cli, ColdRenderCompilesBesideAHelperProcess) {
 TEST_F(Cli, BuildProgramsRefusesOptionsNoStageBuildsWith) {
   const std::string environment = "-u POCL_CACHE_DIR PASTEL_CACHE_DIR=" + path("cache");
   for (const std::string program : {"etf.cl|-D", "etf.cl|-I", "etf.cl|-DX=1 -D", "etf.cl|-DX=$(touch x)", "etf.cl"}) {
-    const auto result = run("build-programs --device 0 -- '" + program + "'", environment);
+    const auto result =
+        run("build-programs --for-version " PASTEL_VERSION_STRING " --device 0 -- '" + program + "'", environment);
     EXPECT_EQ(result.status, 1) << program;
     EXPECT_EQ(std::count(result.err.begin(), result.err.end(), '\n'), 1) << result.err;
     EXPECT_EQ(result.err.rfind("pastel: error: build-programs", 0), 0u) << result.err;
   }
-  const auto empty = run("build-programs --device 0 -- 'nosuch.cl|'", environment);
+  const auto empty =
+      run("build-programs --for-version " PASTEL_VERSION_STRING " --device 0 -- 'nosuch.cl|'", environment);
   EXPECT_EQ(empty.status, 1);
   EXPECT_NE(empty.err.find("no embedded kernel file named 'nosuch.cl'"), std::string::npos) << empty.err;
+  // Started by a library of another version, whose kernels may differ: it builds nothing.
+  const std::string fresh = "-u POCL_CACHE_DIR PASTEL_CACHE_DIR=" + path("fresh-cache");
+  const auto binaries = [&] {
+    std::error_code error;
+    int count = 0;
+    for (const auto& entry : fs::recursive_directory_iterator(path("fresh-cache"), error))
+      count += entry.path().extension() == ".bin";
+    return count;
+  };
+  const auto other = run("build-programs --for-version 0.0.1 --device 0 -- 'etf.cl|'", fresh);
+  EXPECT_EQ(other.status, 0) << other.err;
+  EXPECT_EQ(binaries(), 0);
+  const auto same = run("build-programs --for-version " PASTEL_VERSION_STRING " --device 0 -- 'etf.cl|'", fresh);
+  EXPECT_EQ(same.status, 0) << same.err;
+  EXPECT_EQ(binaries(), 1);
 }
 
 TEST_F(Cli, RebuildsDamagedProgramAndPoclCaches) {

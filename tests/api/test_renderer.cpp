@@ -1,18 +1,21 @@
 // The public interface, as a program built against the installed library sees it: this suite includes
 // nothing but pastel/pastel.hpp (and OpenCV, to read the command line's pictures back).
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <limits>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <pastel/pastel.hpp>
 #include <random>
 #include <string>
+#include <thread>
 #include <utility>
 #include <vector>
 
@@ -180,6 +183,53 @@ TEST_F(Renderer, TheSeedDecidesThePicture) {
   const pastel::Image other = shared_renderer().render(view_of(rgb, 80, 60), options);
   EXPECT_EQ(first.bytes, again.bytes);
   EXPECT_GT(mean_difference(first, other), 1.0);
+}
+
+// The programs a profile says the render compiled itself and read from the disk cache.
+std::pair<int, int> compiled_and_loaded(const std::string& profile) {
+  const auto number_after = [&](const std::string& key) {
+    const auto at = profile.find("\"" + key + "\": ");
+    return at == std::string::npos ? -1 : std::atoi(profile.c_str() + at + key.size() + 4);
+  };
+  return {number_after("compiled"), number_after("loaded")};
+}
+
+// A cold render (empty caches: this test runs in a process of its own) through the library starts the tool
+// beside it to compile on the other core, as `pastel render` does: some programs are the helper's, read back
+// from the disk cache. With PASTEL_BUILD_HELPER=off, the render compiles every one itself.
+void cold_render(const char* helper, std::uint32_t seed, pastel::Image* picture, std::pair<int, int>* programs) {
+  if (std::thread::hardware_concurrency() < 2) GTEST_SKIP() << "one core: the render starts no helper";
+  const auto folder = std::filesystem::temp_directory_path() / ("pastel-api-cold-" + std::to_string(::getpid()));
+  std::filesystem::remove_all(folder);
+  setenv("PASTEL_CACHE_DIR", (folder / "pastel").c_str(), 1);
+  setenv("POCL_CACHE_DIR", (folder / "pocl").c_str(), 1);
+  setenv("PASTEL_BUILD_HELPER", helper, 1);
+  pastel::Renderer renderer(test_device());
+  const auto rgb = photo_bytes(64, 48, seed);
+  pastel::Options options;
+  options.style = "pencil";
+  options.seed = seed;
+  *picture = renderer.render(view_of(rgb, 64, 48), options);
+  *programs = compiled_and_loaded(renderer.last_profile());
+  // The same picture as a render that finds every program in the cache.
+  EXPECT_EQ(pastel::Renderer(test_device()).render(view_of(rgb, 64, 48), options).bytes, picture->bytes);
+  std::filesystem::remove_all(folder);
+}
+
+TEST_F(Renderer, AColdRenderCompilesBesideTheToolInstalledWithIt) {
+  pastel::Image picture;
+  std::pair<int, int> programs;
+  cold_render("on", seed, &picture, &programs);
+  EXPECT_GE(programs.first, 1) << "the render compiles the first programs it needs itself";
+  EXPECT_GE(programs.second, 1) << "the helper compiled none of the render's programs";
+}
+
+TEST_F(Renderer, AColdRenderWithTheHelperOffCompilesEveryProgramItself) {
+  pastel::Image picture;
+  std::pair<int, int> programs;
+  cold_render("off", seed, &picture, &programs);
+  EXPECT_GE(programs.first, 3);
+  EXPECT_EQ(programs.second, 0);
 }
 
 TEST_F(Renderer, ASecondRenderOfAnotherSizeBuildsNoProgram) {

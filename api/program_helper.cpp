@@ -1,5 +1,6 @@
-#include "apps/program_helper.hpp"
+#include "api/program_helper.hpp"
 
+#include <dlfcn.h>
 #include <fcntl.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -9,10 +10,11 @@
 #include <chrono>
 #include <csignal>
 #include <cstdlib>
-#include <regex>
+#include <filesystem>
 #include <thread>
 
 #include "host/error.hpp"
+#include "pastel/version.hpp"
 
 extern char** environ;
 
@@ -33,9 +35,10 @@ std::string device_index(const boost::compute::device& device) {
 
 }  // namespace
 
-ProgramHelper::ProgramHelper(Runtime& runtime, const std::vector<ProgramKey>& needed) {
+ProgramHelper::ProgramHelper(Runtime& runtime, const std::vector<ProgramKey>& needed, const std::string& tool) {
   const char* wanted = std::getenv("PASTEL_BUILD_HELPER");
-  if ((wanted && std::string(wanted) == "off") || std::thread::hardware_concurrency() < 2 || !BinaryCache().enabled()) {
+  if ((wanted && std::string(wanted) == "off") || tool.empty() || std::thread::hardware_concurrency() < 2 ||
+      !BinaryCache().enabled()) {
     return;
   }
   // Files built as one program are one entry, where the first of them is needed.
@@ -43,12 +46,14 @@ ProgramHelper::ProgramHelper(Runtime& runtime, const std::vector<ProgramKey>& ne
   for (const auto& program : needed) add_programs(programs, {program_holding(program)});
   std::vector<std::string> missing;
   for (const auto& program : programs) {
-    if (runtime.programs().missing(program)) missing.push_back(program.file + kSeparator + program.options);
+    if (runtime.programs().missing(program)) missing.push_back(program_word(program));
   }
   if (missing.size() < 2) return;
   const std::string index = device_index(runtime.device());
   if (index.empty()) return;
-  std::vector<std::string> words{"pastel", "build-programs", "--device", index, "--"};
+  // A tool of another version would compile other sources: it exits at once (--for-version).
+  std::vector<std::string> words{"pastel", "build-programs", "--for-version", PASTEL_VERSION_STRING, "--device", index,
+                                 "--"};
   words.insert(words.end(), missing.rbegin(), missing.rend());
   std::vector<char*> argv;
   for (auto& word : words) argv.push_back(word.data());
@@ -61,7 +66,7 @@ ProgramHelper::ProgramHelper(Runtime& runtime, const std::vector<ProgramKey>& ne
                                      descriptor == STDIN_FILENO ? O_RDONLY : O_WRONLY, 0);
   }
   pid_t pid = -1;
-  if (posix_spawn(&pid, "/proc/self/exe", &actions, nullptr, argv.data(), environ) == 0) pid_ = pid;
+  if (posix_spawn(&pid, tool.c_str(), &actions, nullptr, argv.data(), environ) == 0) pid_ = pid;
   posix_spawn_file_actions_destroy(&actions);
 }
 
@@ -81,21 +86,27 @@ ProgramHelper::~ProgramHelper() {
   }
 }
 
-int build_programs_command(const std::string& device_spec, const std::vector<std::string>& programs) {
-  // The options a stage builds with are -D words; nothing else reaches the driver (PoCL crashed on a bare -D).
-  static const std::regex kDefines(R"(^( *-D[A-Za-z_][A-Za-z0-9_]*(=[A-Za-z0-9_.]+)?)* *$)");
-  std::vector<ProgramKey> keys;
-  for (const auto& program : programs) {
-    const auto separator = program.find(kSeparator);
-    if (separator == std::string::npos) throw Error("build-programs takes FILE|OPTIONS, not '" + program + "'");
-    keys.push_back({program.substr(0, separator), program.substr(separator + 1)});
-    if (!std::regex_match(keys.back().options, kDefines)) {
-      throw Error("build-programs: options are -DNAME or -DNAME=VALUE words, not '" + keys.back().options + "'");
-    }
+std::string installed_helper_tool() {
+  std::vector<std::filesystem::path> candidates;
+  Dl_info info{};
+  if (::dladdr(reinterpret_cast<void*>(&installed_helper_tool), &info) != 0 && info.dli_fname != nullptr) {
+    candidates.push_back(std::filesystem::path(info.dli_fname).parent_path() / PASTEL_LIB_TO_BIN / "pastel");
   }
-  Runtime runtime(device_spec);
-  for (const auto& key : keys) runtime.programs().build_unless_claimed(key);
-  return 0;
+  candidates.push_back(std::filesystem::path(PASTEL_BUILD_DIR) / "pastel");
+  for (const auto& candidate : candidates) {
+    std::error_code error;
+    if (std::filesystem::is_regular_file(candidate, error) && ::access(candidate.c_str(), X_OK) == 0)
+      return candidate.lexically_normal().string();
+  }
+  return {};
+}
+
+std::string program_word(const ProgramKey& program) { return program.file + kSeparator + program.options; }
+
+ProgramKey parse_program_word(const std::string& word) {
+  const auto separator = word.find(kSeparator);
+  if (separator == std::string::npos) throw Error("build-programs takes FILE|OPTIONS, not '" + word + "'");
+  return {word.substr(0, separator), word.substr(separator + 1)};
 }
 
 }  // namespace pastel
