@@ -155,7 +155,7 @@ set_target_properties(libpastel PROPERTIES OUTPUT_NAME pastel EXPORT_NAME pastel
                                            CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 add_library(Pastel::pastel ALIAS libpastel)
 
-add_executable(pastel apps/pastel.cpp apps/output_files.cpp apps/build_programs.cpp apps/stage_dump.cpp)
+add_executable(pastel apps/pastel.cpp apps/output_files.cpp apps/stage_dump.cpp)
 target_link_libraries(pastel PRIVATE pastel_renderer pastel_settings)
 set_target_properties(pastel PROPERTIES INSTALL_RPATH "$ORIGIN/${PASTEL_BIN_TO_LIB}")
 

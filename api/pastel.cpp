@@ -222,7 +222,7 @@ struct Renderer::State {
   std::unique_ptr<Placement> placement;
   std::mutex rendering;
   std::string profile;
-  std::string helper_tool = installed_helper_tool();  // compiles beside a cold render (api/program_helper.hpp)
+  std::vector<std::string> helper = library_helper_command();  // compiles beside a cold render (api/program_helper.hpp)
   // Where the per-pixel stages, and most of the memory, are.
   const Runtime& main() const { return *placement->devices()[placement->fastest()]; }
 };
@@ -413,9 +413,9 @@ Image Renderer::render(const ImageView& photo, const Options& options) {
     RenderSettings settings = parse_settings(options);
     check_settings(*this, settings, photo.width, photo.height);  // before the photo is copied
     RenderHooks hooks;
-    hooks.before_building = [&tool = RendererAccess::state(*this).helper_tool](
-                                Runtime& runtime, const std::vector<ProgramKey>& programs) {
-      return std::make_shared<ProgramHelper>(runtime, programs, tool);
+    hooks.before_building = [&helper = RendererAccess::state(*this).helper](Runtime& runtime,
+                                                                            const std::vector<ProgramKey>& programs) {
+      return std::make_shared<ProgramHelper>(runtime, programs, helper);
     };
     const ToolRendering drawn = RendererAccess::render(*this, raw_photo(photo), std::move(settings), hooks);
     return picture_of(drawn.rendering.picture, photo.type);

@@ -11,6 +11,8 @@
 #include <csignal>
 #include <cstdlib>
 #include <filesystem>
+#include <mutex>
+#include <regex>
 #include <thread>
 
 #include "host/error.hpp"
@@ -33,11 +35,21 @@ std::string device_index(const boost::compute::device& device) {
   return {};
 }
 
+// How build-programs names a program: FILE|OPTIONS, and back.
+std::string program_word(const ProgramKey& program) { return program.file + kSeparator + program.options; }
+
+ProgramKey parse_program_word(const std::string& word) {
+  const auto separator = word.find(kSeparator);
+  if (separator == std::string::npos) throw Error("build-programs takes FILE|OPTIONS, not '" + word + "'");
+  return {word.substr(0, separator), word.substr(separator + 1)};
+}
+
 }  // namespace
 
-ProgramHelper::ProgramHelper(Runtime& runtime, const std::vector<ProgramKey>& needed, const std::string& tool) {
+ProgramHelper::ProgramHelper(Runtime& runtime, const std::vector<ProgramKey>& needed,
+                             const std::vector<std::string>& command) {
   const char* wanted = std::getenv("PASTEL_BUILD_HELPER");
-  if ((wanted && std::string(wanted) == "off") || tool.empty() || std::thread::hardware_concurrency() < 2 ||
+  if ((wanted && std::string(wanted) == "off") || command.empty() || std::thread::hardware_concurrency() < 2 ||
       !BinaryCache().enabled()) {
     return;
   }
@@ -51,9 +63,9 @@ ProgramHelper::ProgramHelper(Runtime& runtime, const std::vector<ProgramKey>& ne
   if (missing.size() < 2) return;
   const std::string index = device_index(runtime.device());
   if (index.empty()) return;
-  // A tool of another version would compile other sources: it exits at once (--for-version).
-  std::vector<std::string> words{"pastel", "build-programs", "--for-version", PASTEL_VERSION_STRING, "--device", index,
-                                 "--"};
+  // A helper of another version would compile other sources: it exits at once (--for-version).
+  std::vector<std::string> words = command;
+  words.insert(words.end(), {"--for-version", PASTEL_VERSION_STRING, "--device", index, "--"});
   words.insert(words.end(), missing.rbegin(), missing.rend());
   std::vector<char*> argv;
   for (auto& word : words) argv.push_back(word.data());
@@ -66,7 +78,7 @@ ProgramHelper::ProgramHelper(Runtime& runtime, const std::vector<ProgramKey>& ne
                                      descriptor == STDIN_FILENO ? O_RDONLY : O_WRONLY, 0);
   }
   pid_t pid = -1;
-  if (posix_spawn(&pid, tool.c_str(), &actions, nullptr, argv.data(), environ) == 0) pid_ = pid;
+  if (posix_spawn(&pid, command.front().c_str(), &actions, nullptr, argv.data(), environ) == 0) pid_ = pid;
   posix_spawn_file_actions_destroy(&actions);
 }
 
@@ -86,10 +98,15 @@ ProgramHelper::~ProgramHelper() {
   }
 }
 
-std::string installed_helper_tool() {
+namespace {
+
+std::mutex helper_command_mutex;
+std::vector<std::string> helper_command_set;
+
+std::string installed_tool() {
   std::vector<std::filesystem::path> candidates;
   Dl_info info{};
-  if (::dladdr(reinterpret_cast<void*>(&installed_helper_tool), &info) != 0 && info.dli_fname != nullptr) {
+  if (::dladdr(reinterpret_cast<void*>(&installed_tool), &info) != 0 && info.dli_fname != nullptr) {
     candidates.push_back(std::filesystem::path(info.dli_fname).parent_path() / PASTEL_LIB_TO_BIN / "pastel");
   }
   candidates.push_back(std::filesystem::path(PASTEL_BUILD_DIR) / "pastel");
@@ -101,12 +118,38 @@ std::string installed_helper_tool() {
   return {};
 }
 
-std::string program_word(const ProgramKey& program) { return program.file + kSeparator + program.options; }
+}  // namespace
 
-ProgramKey parse_program_word(const std::string& word) {
-  const auto separator = word.find(kSeparator);
-  if (separator == std::string::npos) throw Error("build-programs takes FILE|OPTIONS, not '" + word + "'");
-  return {word.substr(0, separator), word.substr(separator + 1)};
+std::vector<std::string> library_helper_command() {
+  {
+    const std::lock_guard<std::mutex> lock(helper_command_mutex);
+    if (!helper_command_set.empty()) return helper_command_set;
+  }
+  const std::string tool = installed_tool();
+  if (tool.empty()) return {};
+  return {tool, "build-programs"};
+}
+
+void set_library_helper_command(std::vector<std::string> command) {
+  const std::lock_guard<std::mutex> lock(helper_command_mutex);
+  helper_command_set = std::move(command);
+}
+
+int build_programs_command(const std::string& for_version, const std::string& device_spec,
+                           const std::vector<std::string>& programs) {
+  if (for_version != PASTEL_VERSION_STRING) return 0;
+  // The options a stage builds with are -D words; nothing else reaches the driver (PoCL crashed on a bare -D).
+  static const std::regex kDefines(R"(^( *-D[A-Za-z_][A-Za-z0-9_]*(=[A-Za-z0-9_.]+)?)* *$)");
+  std::vector<ProgramKey> keys;
+  for (const auto& program : programs) {
+    keys.push_back(parse_program_word(program));
+    if (!std::regex_match(keys.back().options, kDefines)) {
+      throw Error("build-programs: options are -DNAME or -DNAME=VALUE words, not '" + keys.back().options + "'");
+    }
+  }
+  Runtime runtime(device_spec);
+  for (const auto& key : keys) runtime.programs().build_unless_claimed(key);
+  return 0;
 }
 
 }  // namespace pastel

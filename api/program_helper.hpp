@@ -13,13 +13,12 @@ namespace pastel {
 // compiling and the other idle. The helper takes the programs from the last the render needs, the render
 // from the first; each claims a program in the disk cache before compiling it (BinaryCache::claim), so they
 // meet in the middle and neither compiles what the other has, and the render loads the helper's binaries.
-// The helper is the `pastel` tool's hidden `build-programs` command: the tool starts itself, the library the
-// tool installed beside it (or found in its build folder).
 class ProgramHelper {
  public:
-  // Starts `tool build-programs` when two or more of `needed` must be compiled for the runtime's device, the
-  // machine has a second core, the disk cache is on and PASTEL_BUILD_HELPER is not "off".
-  ProgramHelper(Runtime& runtime, const std::vector<ProgramKey>& needed, const std::string& tool);
+  // Starts `command` with --for-version V --device N -- PROGRAMS added (build_programs_command's arguments)
+  // when two or more of `needed` must be compiled for the runtime's device, the machine has a second core,
+  // the disk cache is on and PASTEL_BUILD_HELPER is not "off"; an empty command starts nothing.
+  ProgramHelper(Runtime& runtime, const std::vector<ProgramKey>& needed, const std::vector<std::string>& command);
   ~ProgramHelper();  // waits for it: by then it has stored what it built
   ProgramHelper(const ProgramHelper&) = delete;
   ProgramHelper& operator=(const ProgramHelper&) = delete;
@@ -28,13 +27,17 @@ class ProgramHelper {
   pid_t pid_ = -1;
 };
 
-// The tool the library starts as its helper: `pastel` in the install's bin folder beside the library's, or in
-// the build folder; empty where neither is an executable file.
-std::string installed_helper_tool();
+// The helper the library starts: what a front end set (the Python module: its interpreter, loading the
+// module again), else `pastel build-programs` with the tool installed beside the library (BIN/pastel for
+// LIB/libpastel.so) or in the build folder; empty where there is none.
+std::vector<std::string> library_helper_command();
+void set_library_helper_command(std::vector<std::string> command);
 
-// How `build-programs` names a program on its command line: FILE|OPTIONS (no file name or -D option holds
-// a '|'), and back; the second throws pastel::Error for a word of another form.
-std::string program_word(const ProgramKey& program);
-ProgramKey parse_program_word(const std::string& word);
+// `build-programs --for-version V --device N FILE|OPTIONS...`: builds the programs in the order given into
+// the disk cache, skipping those already there or claimed by another process; prints nothing. A library of
+// another version than this one (V) asked for other sources: it builds nothing. Throws pastel::Error for a
+// program word of another form or options other than -D words.
+int build_programs_command(const std::string& for_version, const std::string& device_spec,
+                           const std::vector<std::string>& programs);
 
 }  // namespace pastel

@@ -22,7 +22,6 @@
 #include "api/program_helper.hpp"
 #include "api/render_settings.hpp"
 #include "api/renderer_access.hpp"
-#include "apps/build_programs.hpp"
 #include "apps/image_header.hpp"
 #include "apps/image_io.hpp"
 #include "apps/output_files.hpp"
@@ -180,7 +179,8 @@ WriteOutputs render_photo(RenderArguments args, Renderer& renderer, RenderStep s
   auto image = std::make_shared<const RawImage>(read_photo(args.input, RendererAccess::pixel_limit(renderer, style)));
   RenderHooks hooks;
   hooks.before_building = [](Runtime& runtime, const std::vector<ProgramKey>& programs) {
-    return std::make_shared<ProgramHelper>(runtime, programs, "/proc/self/exe");
+    return std::make_shared<ProgramHelper>(runtime, programs,
+                                           std::vector<std::string>{"/proc/self/exe", "build-programs"});
   };
   hooks.before_rendering = [&args](const RenderEstimate& estimate, const RenderSettings& settings) {
     announce_long_render(estimate, settings, args.input);

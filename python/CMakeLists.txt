@@ -6,7 +6,8 @@ execute_process(COMMAND "${Python_EXECUTABLE}" -m nanobind --cmake_dir OUTPUT_ST
 find_package(nanobind CONFIG REQUIRED)
 nanobind_add_module(_pastel NB_STATIC module.cpp ${PROJECT_SOURCE_DIR}/api/pastel.cpp
                     ${PROJECT_SOURCE_DIR}/api/program_helper.cpp)
-# The wheel holds no `pastel` tool to compile beside a cold render (api/program_helper.hpp): none is found.
+# The wheel holds no `pastel` tool to compile beside a cold render: the module makes its interpreter the
+# helper instead (module.cpp), and the tool's search paths lead nowhere.
 target_compile_definitions(_pastel PRIVATE PASTEL_LIB_TO_BIN="." PASTEL_BUILD_DIR="${CMAKE_CURRENT_BINARY_DIR}")
 target_link_libraries(_pastel PRIVATE pastel_settings)
 # nanobind's headers and sources shadow names on purpose; the project's own code keeps -Wshadow.

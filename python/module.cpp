@@ -1,6 +1,7 @@
 // pastel._pastel: the public C++ interface for Python. Arrays come in as NumPy hands them over (read where
 // each row's pixels are packed, copied otherwise), the render runs without the GIL, the picture goes back
 // as an array that owns the library's buffer.
+#include <dlfcn.h>
 #include <nanobind/nanobind.h>
 #include <nanobind/ndarray.h>
 #include <nanobind/stl/map.h>
@@ -10,6 +11,8 @@
 #include <cstring>
 #include <new>
 #include <pastel/pastel.hpp>
+
+#include "api/program_helper.hpp"
 
 namespace nb = nanobind;
 
@@ -99,6 +102,24 @@ nb::object render(pastel::Renderer& renderer, const Photo& photo, const std::str
   return nb::cast(nb::ndarray<nb::numpy>(drawing->bytes.data(), 3, shape, owner, nullptr, dtype));
 }
 
+// A cold render compiles beside a helper process (api/program_helper.hpp). The wheel holds no `pastel`
+// tool, so the helper is this interpreter, isolated and without site packages, loading this module again.
+constexpr const char* kHelperScript =
+    "import sys, importlib.util as u\n"
+    "spec = u.spec_from_file_location('pastel._pastel', sys.argv[1])\n"
+    "module = u.module_from_spec(spec)\n"
+    "spec.loader.exec_module(module)\n"
+    "sys.exit(module._build_programs(sys.argv[2:]))\n";
+
+void use_this_interpreter_as_helper() {
+  Dl_info info{};
+  if (::dladdr(reinterpret_cast<void*>(&use_this_interpreter_as_helper), &info) == 0 || info.dli_fname == nullptr)
+    return;
+  const auto executable = nb::cast<std::string>(nb::module_::import_("sys").attr("executable"));
+  if (!executable.empty())
+    pastel::set_library_helper_command({executable, "-I", "-S", "-c", kHelperScript, info.dli_fname});
+}
+
 }  // namespace
 
 NB_MODULE(_pastel, module) {
@@ -119,6 +140,13 @@ NB_MODULE(_pastel, module) {
     }
   });
 
+  module.def("_build_programs", [](const std::vector<std::string>& arguments) {
+    if (arguments.size() < 5 || arguments[0] != "--for-version" || arguments[2] != "--device" || arguments[4] != "--")
+      throw pastel::InvalidArgument("_build_programs takes --for-version V --device N -- PROGRAMS");
+    const nb::gil_scoped_release unlocked;
+    return pastel::build_programs_command(arguments[1], arguments[3], {arguments.begin() + 5, arguments.end()});
+  });
+  use_this_interpreter_as_helper();
   module.def("version", [] { return std::string(pastel::version()); });
   module.def("styles", &pastel::available_styles);
   module.def("devices", [] {

@@ -271,3 +271,30 @@ def test_renderer_places_stages_and_takes_a_memory_limit():
     for limit in (True, "100", None, 1j, [1]):
         with pytest.raises(pastel.InvalidArgument, match="number of MiB"):
             pastel.Renderer(DEVICE, device_memory_limit_mib=limit)
+
+
+def test_a_cold_render_compiles_beside_a_helper_interpreter(tmp_path):
+    # Empty caches, in processes of their own: with the helper some programs are read back from the disk
+    # cache (the helper compiled them), without it every one is compiled by the render; the same picture.
+    if (os.cpu_count() or 1) < 2:
+        pytest.skip("one core: the render starts no helper")
+    code = (
+        "import json, numpy as np, pastel\n"
+        "renderer = pastel.Renderer(%r)\n"
+        "photo = np.random.default_rng(5).integers(0, 256, (48, 64, 3), dtype=np.uint8)\n"
+        "np.save(%r, renderer.render(photo, style='pencil', seed=2))\n"
+        "programs = json.loads(renderer.last_profile())['programs']\n"
+        "print(programs['compiled'], programs['loaded'])\n")
+    found = {}
+    for helper in ("on", "off"):
+        picture = str(tmp_path / f"{helper}.npy")
+        environment = {**os.environ, "PASTEL_CACHE_DIR": str(tmp_path / helper / "pastel"),
+                       "POCL_CACHE_DIR": str(tmp_path / helper / "pocl"), "PASTEL_BUILD_HELPER": helper}
+        run = subprocess.run([sys.executable, "-c", code % (DEVICE, picture)], capture_output=True, text=True,
+                             timeout=600, env=environment)
+        assert run.returncode == 0, run.stderr
+        found[helper] = [int(word) for word in run.stdout.split()]
+    compiled, loaded = found["on"]
+    assert compiled >= 1 and loaded >= 1, found
+    assert found["off"][1] == 0 and found["off"][0] == compiled + loaded, found
+    assert np.array_equal(np.load(tmp_path / "on.npy"), np.load(tmp_path / "off.npy"))
