@@ -2,17 +2,18 @@
 
 #include <dlfcn.h>
 #include <fcntl.h>
+#include <sched.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <csignal>
 #include <cstdlib>
 #include <filesystem>
 #include <mutex>
-#include <regex>
 #include <thread>
 
 #include "host/error.hpp"
@@ -35,6 +36,15 @@ std::string device_index(const boost::compute::device& device) {
   return {};
 }
 
+// The cores this process may run on (taskset, a container's cpuset), not the machine's.
+int usable_cores() {
+  cpu_set_t allowed;
+  CPU_ZERO(&allowed);
+  if (::sched_getaffinity(0, sizeof(allowed), &allowed) != 0)
+    return static_cast<int>(std::thread::hardware_concurrency());
+  return CPU_COUNT(&allowed);
+}
+
 // How build-programs names a program: FILE|OPTIONS, and back.
 std::string program_word(const ProgramKey& program) { return program.file + kSeparator + program.options; }
 
@@ -49,8 +59,7 @@ ProgramKey parse_program_word(const std::string& word) {
 ProgramHelper::ProgramHelper(Runtime& runtime, const std::vector<ProgramKey>& needed,
                              const std::vector<std::string>& command) {
   const char* wanted = std::getenv("PASTEL_BUILD_HELPER");
-  if ((wanted && std::string(wanted) == "off") || command.empty() || std::thread::hardware_concurrency() < 2 ||
-      !BinaryCache().enabled()) {
+  if ((wanted && std::string(wanted) == "off") || command.empty() || usable_cores() < 2 || !BinaryCache().enabled()) {
     return;
   }
   // Files built as one program are one entry, where the first of them is needed.
@@ -135,15 +144,44 @@ void set_library_helper_command(std::vector<std::string> command) {
   helper_command_set = std::move(command);
 }
 
+namespace {
+
+// Whether `options` are -DNAME or -DNAME=VALUE words, as every stage builds with (PoCL crashed on a bare -D).
+// A loop, not std::regex, whose matcher recursed out of its stack on options of 40 KB.
+bool only_defines(const std::string& options) {
+  const auto name_start = [](char c) { return std::isalpha(static_cast<unsigned char>(c)) || c == '_'; };
+  const auto name_char = [&](char c) { return name_start(c) || std::isdigit(static_cast<unsigned char>(c)); };
+  std::size_t i = 0;
+  while (i < options.size()) {
+    if (options[i] == ' ') {
+      ++i;
+      continue;
+    }
+    if (options.compare(i, 2, "-D") != 0 || i + 2 >= options.size() || !name_start(options[i + 2])) return false;
+    for (i += 3; i < options.size() && name_char(options[i]); ++i) {
+    }
+    if (i < options.size() && options[i] == '=') {
+      const std::size_t value = ++i;
+      for (; i < options.size() && (name_char(options[i]) || options[i] == '.'); ++i) {
+      }
+      if (i == value) return false;
+    }
+    if (i < options.size() && options[i] != ' ') return false;
+  }
+  return true;
+}
+
+}  // namespace
+
 int build_programs_command(const std::string& for_version, const std::string& device_spec,
                            const std::vector<std::string>& programs) {
   if (for_version != PASTEL_VERSION_STRING) return 0;
-  // The options a stage builds with are -D words; nothing else reaches the driver (PoCL crashed on a bare -D).
-  static const std::regex kDefines(R"(^( *-D[A-Za-z_][A-Za-z0-9_]*(=[A-Za-z0-9_.]+)?)* *$)");
+  if (device_spec.find('\0') != std::string::npos) throw Error("build-programs: the device holds a NUL character");
   std::vector<ProgramKey> keys;
   for (const auto& program : programs) {
+    if (program.find('\0') != std::string::npos) throw Error("build-programs: a program holds a NUL character");
     keys.push_back(parse_program_word(program));
-    if (!std::regex_match(keys.back().options, kDefines)) {
+    if (!only_defines(keys.back().options)) {
       throw Error("build-programs: options are -DNAME or -DNAME=VALUE words, not '" + keys.back().options + "'");
     }
   }

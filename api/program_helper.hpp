@@ -16,7 +16,7 @@ namespace pastel {
 class ProgramHelper {
  public:
   // Starts `command` with --for-version V --device N -- PROGRAMS added (build_programs_command's arguments)
-  // when two or more of `needed` must be compiled for the runtime's device, the machine has a second core,
+  // when two or more of `needed` must be compiled for the runtime's device, the process may run on a second core,
   // the disk cache is on and PASTEL_BUILD_HELPER is not "off"; an empty command starts nothing.
   ProgramHelper(Runtime& runtime, const std::vector<ProgramKey>& needed, const std::vector<std::string>& command);
   ~ProgramHelper();  // waits for it: by then it has stored what it built

@@ -111,13 +111,17 @@ constexpr const char* kHelperScript =
     "spec.loader.exec_module(module)\n"
     "sys.exit(module._build_programs(sys.argv[2:]))\n";
 
+// Only where sys.executable is a Python: an embedding program (uWSGI, say) names itself there, and would be
+// started with the interpreter's arguments.
 void use_this_interpreter_as_helper() {
   Dl_info info{};
   if (::dladdr(reinterpret_cast<void*>(&use_this_interpreter_as_helper), &info) == 0 || info.dli_fname == nullptr)
     return;
   const auto executable = nb::cast<std::string>(nb::module_::import_("sys").attr("executable"));
-  if (!executable.empty())
-    pastel::set_library_helper_command({executable, "-I", "-S", "-c", kHelperScript, info.dli_fname});
+  const std::string name = executable.substr(executable.find_last_of('/') + 1), prefix = "python";
+  const bool python =
+      name.rfind(prefix, 0) == 0 && name.find_first_not_of("0123456789.", prefix.size()) == std::string::npos;
+  if (python) pastel::set_library_helper_command({executable, "-I", "-S", "-c", kHelperScript, info.dli_fname});
 }
 
 }  // namespace

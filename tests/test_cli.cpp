@@ -258,8 +258,17 @@ TEST_F(Cli, BuildProgramsRefusesOptionsNoStageBuildsWith) {
     EXPECT_EQ(std::count(result.err.begin(), result.err.end(), '\n'), 1) << result.err;
     EXPECT_EQ(result.err.rfind("pastel: error: build-programs", 0), 0u) << result.err;
   }
-  const auto empty =
-      run("build-programs --for-version " PASTEL_VERSION_STRING " --device 0 -- 'nosuch.cl|'", environment);
+  // Options of 40 KB (std::regex's matcher had recursed out of its stack on them): checked, then refused or taken.
+  std::string many;
+  for (int i = 0; i < 10000; ++i) many += " -DA";
+  const std::string build = "build-programs --for-version " PASTEL_VERSION_STRING " --device 0 -- ";
+  const auto long_bad = run(build + "'etf.cl|" + many + " -D'", environment);
+  EXPECT_EQ(long_bad.status, 1) << long_bad.err.substr(0, 200);
+  const auto long_good = run(build + "'nosuch.cl|" + many + "'", environment);
+  EXPECT_EQ(long_good.status, 1);
+  EXPECT_NE(long_good.err.find("no embedded kernel file named 'nosuch.cl'"), std::string::npos)
+      << long_good.err.substr(0, 200);
+  const auto empty = run(build + "'nosuch.cl|'", environment);
   EXPECT_EQ(empty.status, 1);
   EXPECT_NE(empty.err.find("no embedded kernel file named 'nosuch.cl'"), std::string::npos) << empty.err;
   // Started by a library of another version, whose kernels may differ: it builds nothing.

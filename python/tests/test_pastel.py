@@ -298,3 +298,19 @@ def test_a_cold_render_compiles_beside_a_helper_interpreter(tmp_path):
     assert compiled >= 1 and loaded >= 1, found
     assert found["off"][1] == 0 and found["off"][0] == compiled + loaded, found
     assert np.array_equal(np.load(tmp_path / "on.npy"), np.load(tmp_path / "off.npy"))
+
+
+def test_the_helpers_entry_refuses_bad_arguments_in_one_line():
+    from pastel import _pastel
+
+    version, device = pastel.__version__, DEVICE or "0"
+    for arguments, says in ((["--for-version"], "takes --for-version"),
+                            (["--for-version", version, "--device", device, "-", "etf.cl|"], "takes --for-version"),
+                            (["--for-version", version, "--device", "0\x00", "--", "etf.cl|"], "NUL"),
+                            (["--for-version", version, "--device", device, "--", "etf.cl\x00|"], "NUL"),
+                            (["--for-version", version, "--device", device, "--", "etf.cl|" + " -DA" * 10000 + " -D"],
+                             "-DNAME or -DNAME=VALUE")):
+        with pytest.raises(pastel.Error, match=says) as raised:
+            _pastel._build_programs(arguments)
+        assert "\n" not in str(raised.value)
+    assert _pastel._build_programs(["--for-version", "0.0.1", "--device", "0", "--", "etf.cl|"]) == 0
