@@ -305,8 +305,9 @@ Renderer& Renderer::operator=(Renderer&&) noexcept = default;
 std::vector<Renderer> RendererAccess::one_per_device(const RendererOptions& options) {
   std::vector<Renderer> renderers;
   std::vector<Runtime*> runtimes;
+  const auto listed = list_devices();
   for (const auto& device : chosen_devices(options.device)) {
-    for (const auto& entry : list_devices()) {
+    for (const auto& entry : listed) {
       if (entry.device.id() != device.id()) continue;
       renderers.emplace_back(RendererOptions{std::to_string(entry.index), {}, options.device_memory_limit_mib});
       runtimes.push_back(renderers.back().state_->runtimes.front().get());
@@ -400,7 +401,7 @@ void check_settings(const Renderer& renderer, RenderSettings settings, int width
 
 void Renderer::check(int width, int height, const Options& options) const {
   one_line_errors([&] {
-    RendererAccess::state(*this);
+    RendererAccess::state(*this);  // pastel::Error for a Renderer moved from
     use_opencl();
     check_settings(*this, parse_settings(options), width, height);
   });
@@ -408,7 +409,7 @@ void Renderer::check(int width, int height, const Options& options) const {
 
 Image Renderer::render(const ImageView& photo, const Options& options) {
   return one_line_errors([&] {
-    RendererAccess::state(*this);
+    RendererAccess::state(*this);  // pastel::Error for a Renderer moved from
     use_opencl();
     RenderSettings settings = parse_settings(options);
     check_settings(*this, settings, photo.width, photo.height);  // before the photo is copied

@@ -95,7 +95,7 @@ compute::program ProgramCache::build_from_source(const Source& source) const {
 compute::program& ProgramCache::program(const std::string& file, const std::string& options) {
   const ProgramKey asked{file, options};
   if (std::find(requested_.begin(), requested_.end(), asked) == requested_.end()) requested_.push_back(asked);
-  const auto key = std::make_pair(program_holding(asked).file, options);
+  const ProgramKey key = program_holding(asked);
   if (auto found = programs_.find(key); found != programs_.end()) return found->second;
   const auto source = source_of(asked);
   if (auto cached = load_from_disk(source)) return programs_.emplace(key, *cached).first->second;
@@ -116,8 +116,7 @@ void ProgramCache::build_unless_claimed(const ProgramKey& program) {
 }
 
 bool ProgramCache::missing(const ProgramKey& program) const {
-  return programs_.count(std::make_pair(program_holding(program).file, program.options)) == 0 &&
-         !disk_.contains(source_of(program).disk_key);
+  return programs_.count(program_holding(program)) == 0 && !disk_.contains(source_of(program).disk_key);
 }
 
 compute::kernel ProgramCache::kernel(const std::string& file, const std::string& name, const std::string& options) {

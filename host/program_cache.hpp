@@ -81,7 +81,7 @@ class ProgramCache {
 
   boost::compute::context context_;
   BinaryCache disk_;
-  std::map<std::pair<std::string, std::string>, boost::compute::program> programs_;
+  std::map<ProgramKey, boost::compute::program> programs_;  // by program_holding
   std::vector<ProgramKey> requested_;
   std::size_t compiled_ = 0;
 };

@@ -235,7 +235,7 @@ std::shared_future<std::vector<Point>> longest_sequence(int tile, std::uint32_t 
   auto found = sequences.find({tile, seed});
   if (found == sequences.end()) {
     auto building = std::async(std::launch::async, [tile, seed] {
-      // Built only with empty caches, while the render's programs compile on every core (apps/
+      // Built only with empty caches, while the render's programs compile on every core (api/
       // program_helper.hpp): at the lowest priority it takes what the compilers leave, not their time. The
       // thread is this task's own, so nothing else runs at that priority.
       ::setpriority(PRIO_PROCESS, static_cast<id_t>(::syscall(SYS_gettid)), 19);
