@@ -160,9 +160,11 @@ PASTEL_HOT_FN void pastel_duotone_densities(pastel_duotone g, float y, float s, 
   if (fabs(q2) < 1e-9f) {
     roots[0] = fabs(q1) > 1e-12f ? -q0 / q1 : 0.0f;
   } else {
+    /* The form that never subtracts nearly equal numbers: the textbook one loses the small root. */
     const float root = sqrt(fmax(q1 * q1 - 4.0f * q2 * q0, 0.0f));
-    roots[0] = (-q1 + root) / (2.0f * q2);
-    roots[1] = (-q1 - root) / (2.0f * q2);
+    const float q = -0.5f * (q1 + (q1 < 0.0f ? -root : root));
+    roots[0] = q / q2;
+    roots[1] = fabs(q) > 1e-30f ? q0 / q : roots[0];
     count = 2;
   }
   /* Of the candidate solutions, the one whose (a1, a2) lies nearest the unit square. */
