@@ -35,6 +35,8 @@ class DisjointSets {
   }
   std::uint32_t size(std::uint32_t root) const { return nodes_[root].size; }
   void prefetch(std::uint32_t x) const { __builtin_prefetch(&nodes_[x]); }
+  // Once x's own record has arrived: its parent's, where most finds end.
+  void prefetch_parent(std::uint32_t x) const { __builtin_prefetch(&nodes_[nodes_[x].parent]); }
   float threshold(std::uint32_t root) const { return nodes_[root].threshold; }
 
  private:
@@ -48,8 +50,10 @@ class DisjointSets {
 
 constexpr std::uint32_t kNoEdge = 0xffffffu;
 // Edges come in weight order, so their pixels are all over the image: asking for the records of the edge
-// this many ahead hides most of the memory latency once the image outgrows the caches.
+// this many ahead, and for their parents' half as far ahead, hides most of the memory latency once the
+// image outgrows the caches.
 constexpr std::size_t kPrefetchAhead = 32;
+constexpr std::size_t kPrefetchParentsAhead = kPrefetchAhead / 2;
 
 }  // namespace
 
@@ -75,6 +79,11 @@ std::vector<std::uint32_t> felzenszwalb_from_sorted_edges(const std::vector<std:
       const auto [p_ahead, q_ahead] = endpoints(edge_ids[e + kPrefetchAhead]);
       sets.prefetch(p_ahead);
       sets.prefetch(q_ahead);
+    }
+    if (e + kPrefetchParentsAhead < valid) {
+      const auto [p_ahead, q_ahead] = endpoints(edge_ids[e + kPrefetchParentsAhead]);
+      sets.prefetch_parent(p_ahead);
+      sets.prefetch_parent(q_ahead);
     }
     const auto [p, q] = endpoints(edge_ids[e]);
     const auto a = sets.find(p);
