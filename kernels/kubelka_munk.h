@@ -251,7 +251,18 @@ PASTEL_HOT_FN void pastel_map_to_gamut(pastel_duotone g, pastel_ranges source, p
 }
 
 /* CIELAB of an XYZ colour, against the white of pastel_linear_to_xyz (D65: 0.9505, 1, 1.089). */
-PASTEL_FN float pastel_lab_f(float t) { return t > 0.008856452f ? native_exp2(native_log2(t) * (1.0f / 3.0f)) : 7.787037f * t + 16.0f / 116.0f; }
+/* The cube root of t > 0: a third of its exponent bits as the first guess (within 4%), then three Newton
+ * steps (each squares the relative error: float precision). Arithmetic only: the colour search takes three
+ * for every colour it scores, and by exp2(log2(t) / 3) its kernel took half as long again. */
+PASTEL_HOT_FN float pastel_cube_root(float t) {
+  float y = as_float(as_int(t) / 3 + 709921077);
+  y = y - (y * y * y - t) / (3.0f * y * y);
+  y = y - (y * y * y - t) / (3.0f * y * y);
+  return y - (y * y * y - t) / (3.0f * y * y);
+}
+PASTEL_FN float pastel_lab_f(float t) {
+  return t > 0.008856452f ? pastel_cube_root(t) : 7.787037f * t + 16.0f / 116.0f;
+}
 PASTEL_FN pastel_vec3 pastel_xyz_to_lab(pastel_vec3 c) {
   const float fx = pastel_lab_f(c.x / 0.9505f), fy = pastel_lab_f(c.y), fz = pastel_lab_f(c.z / 1.089f);
   return pastel_vec3_make(116.0f * fy - 16.0f, 500.0f * (fx - fy), 200.0f * (fy - fz));

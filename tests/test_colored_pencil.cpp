@@ -95,6 +95,16 @@ TEST(Duotone, MappingInvertsInsideTheGamut) {
   EXPECT_GE(same_densities, trials * 9 / 10);
 }
 
+TEST(Cielab, CubeRootHasFloatPrecision) {
+  Fresh fresh;
+  for (int trial = 0; trial < 100000; ++trial) {
+    // CIELAB takes it from 0.0089 up; XYZ over its white reaches about 1.1, and a little more out of gamut.
+    const float t = std::exp2(fresh.uniform(-7.0f, 10.0f));
+    const double exact = std::cbrt(static_cast<double>(t));
+    ASSERT_NEAR(km::pastel_cube_root(t) / exact, 1.0, 2e-7) << "t " << t;
+  }
+}
+
 TEST(Cielab, MatchesPublishedValues) {
   const auto lab = [](float r, float g, float b) { return km::pastel_xyz_to_lab(km::pastel_srgb_to_xyz(km::pastel_vec3_make(r, g, b))); };
   const auto white = lab(1, 1, 1);
