@@ -250,16 +250,17 @@ PASTEL_HOT_FN void pastel_map_to_gamut(pastel_duotone g, pastel_ranges source, p
   pastel_duotone_densities(g, y, s, a1, a2);
 }
 
-/* CIELAB of an XYZ colour, against the white of pastel_linear_to_xyz (D65: 0.9505, 1, 1.089). */
-/* The cube root of t > 0: a third of its exponent bits as the first guess (within 4%), then three Newton
- * steps (each squares the relative error: float precision). Arithmetic only: the colour search takes three
- * for every colour it scores, and by exp2(log2(t) / 3) its kernel took half as long again. */
+/* The cube root of t > 0: a third of its bits as the first guess (within 3.5%), then three Newton steps
+ * (each squares the relative error: float precision). Arithmetic only: the colour search takes three for
+ * every colour it scores, and with exp2(log2(t) / 3) its kernel took 1.47 times as long. */
 PASTEL_HOT_FN float pastel_cube_root(float t) {
   float y = as_float(as_int(t) / 3 + 709921077);
   y = y - (y * y * y - t) / (3.0f * y * y);
   y = y - (y * y * y - t) / (3.0f * y * y);
   return y - (y * y * y - t) / (3.0f * y * y);
 }
+
+/* CIELAB of an XYZ colour, against the white of pastel_linear_to_xyz (D65: 0.9505, 1, 1.089). */
 PASTEL_FN float pastel_lab_f(float t) {
   return t > 0.008856452f ? pastel_cube_root(t) : 7.787037f * t + 16.0f / 116.0f;
 }
