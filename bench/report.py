@@ -280,9 +280,10 @@ KERNEL_COSTS = {
     },
 }
 
-# The colored-pencil search's work per candidate: its region's summarized colours, each about this many flops.
+# The colored-pencil search's work per candidate: its region's summarized colours, each about this many flops
+# (CIELAB's three cube roots 18 each: three Newton steps).
 SEARCH_COLOURS = 12
-SEARCH_FLOPS_PER_COLOUR = 180
+SEARCH_FLOPS_PER_COLOUR = 225
 
 # The benchmark each style's rows come from, at 1024x678.
 ROOFLINE_BENCHMARKS = {"pastel": "building preset", "pencil": "Sun & Huang's values",
@@ -321,10 +322,12 @@ def roofline_section(r, gbps, gflops):
         search_line = (f"The colored-pencil search's pair_errors (BM_ColorSearch, 1024x678, k 100): "
                        f"{search['candidates']:.0f} candidates left of every region's 1152 after the hue-prior cut, "
                        f"{ms(search['pair_errors_ms'])} ms, {SEARCH_COLOURS} colours x ~{SEARCH_FLOPS_PER_COLOUR} flops a "
-                       f"candidate (the mapping, the densities' quadratic, Neugebauer, CIELAB by exp2 and log2, "
+                       f"candidate (the mapping, the densities' quadratic, Neugebauer, CIELAB by Newton cube roots, "
                        f"CIE94, the variance): {flops / seconds / 1e9:.1f} GFLOP/s ({100 * flops / seconds / 1e9 / gflops:.0f}% "
-                       "of the limit); 8 bytes a candidate must move. Scalar code: the loop over colours holds the "
-                       "quadratic's root choice, branches PoCL does not vectorize across work-items.")
+                       "of the limit); 8 bytes a candidate must move. Scalar code: PoCL's SLP pass packs pairs of its "
+                       "colour maths into 2-lane vectors before it builds the loop over work-items, and the loop "
+                       "vectorizer refuses a loop that holds them (POCL_VECTORIZER_REMARKS=1: \"instruction return "
+                       "type cannot be vectorized\").")
     return "\n".join(["## How near the limits (1024x678)", "",
                       f"The hot kernels of each style's render ({benchmarks}). Per kernel: launches and time in one "
                       "render; bytes it must move and operations it must do per pixel and pass over the image "
