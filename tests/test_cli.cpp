@@ -1,6 +1,7 @@
 // The command-line tool as a user meets it: good renders, listings, and every kind of bad input giving a
 // one-line error, a non-zero exit and no output file.
 #include <gtest/gtest.h>
+#include <sched.h>
 #include <spawn.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -16,13 +17,20 @@
 #include <opencv2/imgcodecs.hpp>
 #include <set>
 #include <sstream>
-#include <thread>
 
 #include "pastel/version.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
+
+// The cores this process may run on (taskset, a container's cpuset), as the tool counts them before it starts
+// a helper.
+int usable_cores() {
+  cpu_set_t allowed;
+  CPU_ZERO(&allowed);
+  return ::sched_getaffinity(0, sizeof(allowed), &allowed) == 0 ? CPU_COUNT(&allowed) : 1;
+}
 
 struct Result {
   int status;
@@ -214,7 +222,7 @@ TEST_F(Cli, RendersEveryStyleAndDumpsItsStages) {
 // the render needs while the render compiles from the first: each program is compiled once, the render
 // loads what the helper stored, and the picture is the one a render alone draws.
 TEST_F(Cli, ColdRenderCompilesBesideAHelperProcess) {
-  if (std::thread::hardware_concurrency() < 2) GTEST_SKIP() << "one core: the render starts no helper";
+  if (usable_cores() < 2) GTEST_SKIP() << "one core this process may run on: the render starts no helper";
   std::map<std::string, nlohmann::json> programs;
   std::map<std::string, std::string> pictures;
   std::map<std::string, std::set<std::string>> stored;

@@ -28,8 +28,7 @@ km::pastel_vec3 vec(const std::array<float, 3>& c) { return km::pastel_vec3_make
 // The search's work: each candidate (region, ordered pair, transparency) the device scores costs its region's
 // summary colours there and about two more in the host's choice among them; each region's known score costs
 // its colours for each ordered pair of its kNearPencils nearest pencils at each transparency. About 25 s at
-// the 2.4e7 a second of a 2-core x86 CPU (PoCL; 1.75e7 measured before CIELAB's cube root took arithmetic,
-// which took the search from 280 to 201 ms at 1024x678).
+// the 2.4e7 a second of a 2-core x86 CPU (PoCL).
 constexpr double kMaxSearchWork = 6e8;
 constexpr double kMeasuredSearchWorkPerSecond = 2.4e7;
 constexpr double kHostWorkPerCandidate = 2.0;

@@ -276,8 +276,8 @@ def test_renderer_places_stages_and_takes_a_memory_limit():
 def test_a_cold_render_compiles_beside_a_helper_interpreter(tmp_path):
     # Empty caches, in processes of their own: with the helper some programs are read back from the disk
     # cache (the helper compiled them), without it every one is compiled by the render; the same picture.
-    if (os.cpu_count() or 1) < 2:
-        pytest.skip("one core: the render starts no helper")
+    if len(os.sched_getaffinity(0)) < 2:  # as the library counts them before it starts a helper
+        pytest.skip("one core this process may run on: the render starts no helper")
     code = (
         "import json, numpy as np, pastel\n"
         "renderer = pastel.Renderer(%r)\n"

@@ -1,6 +1,7 @@
 // The public interface, as a program built against the installed library sees it: this suite includes
 // nothing but pastel/pastel.hpp (and OpenCV, to read the command line's pictures back).
 #include <gtest/gtest.h>
+#include <sched.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -15,7 +16,6 @@
 #include <pastel/pastel.hpp>
 #include <random>
 #include <string>
-#include <thread>
 #include <utility>
 #include <vector>
 
@@ -198,7 +198,6 @@ std::pair<int, int> compiled_and_loaded(const std::string& profile) {
 // beside it to compile on the other core, as `pastel render` does: some programs are the helper's, read back
 // from the disk cache. With PASTEL_BUILD_HELPER=off, the render compiles every one itself.
 void cold_render(const char* helper, std::uint32_t seed, pastel::Image* picture, std::pair<int, int>* programs) {
-  if (std::thread::hardware_concurrency() < 2) GTEST_SKIP() << "one core: the render starts no helper";
   const auto folder = std::filesystem::temp_directory_path() / ("pastel-api-cold-" + std::to_string(::getpid()));
   std::filesystem::remove_all(folder);
   setenv("PASTEL_CACHE_DIR", (folder / "pastel").c_str(), 1);
@@ -216,7 +215,16 @@ void cold_render(const char* helper, std::uint32_t seed, pastel::Image* picture,
   std::filesystem::remove_all(folder);
 }
 
+// The cores this process may run on (taskset, a container's cpuset), as the library counts them before it
+// starts a helper.
+int usable_cores() {
+  cpu_set_t allowed;
+  CPU_ZERO(&allowed);
+  return ::sched_getaffinity(0, sizeof(allowed), &allowed) == 0 ? CPU_COUNT(&allowed) : 1;
+}
+
 TEST_F(Renderer, AColdRenderCompilesBesideTheToolInstalledWithIt) {
+  if (usable_cores() < 2) GTEST_SKIP() << "one core this process may run on: the render starts no helper";
   pastel::Image picture;
   std::pair<int, int> programs;
   cold_render("on", seed, &picture, &programs);
