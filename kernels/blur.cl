@@ -7,26 +7,53 @@ inline int reflect_index(int i, int n) {
   return i;
 }
 
-/* One pass of the separable blur along x (axis 0) or y (axis 1). */
-__kernel void blur_pass(__global const PIXEL* src, __global PIXEL* dst, int width, int height,
+#define PIXEL_FLOATS ((int)(sizeof(PIXEL) / sizeof(float)))
+
+/* One pass of the separable blur along x (axis 0) or y (axis 1). A work-item blurs 8 consecutive floats of
+ * a row (8 / PIXEL_FLOATS pixels) as one float8, each tap one vector load and multiply-add: PoCL left the
+ * one-pixel-a-work-item form scalar (the pencil ETF's two passes at 1024x678: 10.3 ms against 1.2, medians
+ * of 5). The taps are added in the same order as there, so the results are the same to the bit. */
+__kernel void blur_pass(__global const float* src, __global float* dst, int width, int height,
                         __constant float* weights, int radius, int axis) {
-  const int x = get_global_id(0);
+  const int row_floats = width * PIXEL_FLOATS;
+  const int first = 8 * (int)get_global_id(0);
   const int y = get_global_id(1);
-  if (x >= width || y >= height) return;
-  PIXEL sum = (PIXEL)(0.0f);
-  const int along = axis == 0 ? x : y, extent = axis == 0 ? width : height;
-  if (along >= radius && along + radius < extent) {
-    /* Away from the border no tap reflects: a plain strided loop the compiler vectorizes. */
-    const int stride = axis == 0 ? 1 : width;
-    int j = y * width + x - radius * stride;
-    for (int k = 0; k <= 2 * radius; ++k, j += stride) sum += weights[k] * src[j];
+  if (first >= row_floats || y >= height) return;
+  __global float* out = dst + y * row_floats + first;
+  if (axis == 0) {
+    __global const float* row = src + y * row_floats;
+    const int reach = radius * PIXEL_FLOATS;
+    if (first >= reach && first + 8 + reach <= row_floats) {
+      float8 sum = (float8)(0.0f);
+      for (int k = 0; k <= 2 * radius; ++k) sum += weights[k] * vload8(0, row + first - reach + k * PIXEL_FLOATS);
+      vstore8(sum, 0, out);
+    } else {
+      for (int f = first; f < min(first + 8, row_floats); ++f) {
+        const int x = f / PIXEL_FLOATS, channel = f % PIXEL_FLOATS;
+        float sum = 0.0f;
+        for (int k = -radius; k <= radius; ++k)
+          sum += weights[k + radius] * row[reflect_index(x + k, width) * PIXEL_FLOATS + channel];
+        out[f - first] = sum;
+      }
+    }
+  } else if (first + 8 <= row_floats) {
+    float8 sum = (float8)(0.0f);
+    if (y >= radius && y + radius < height) {
+      __global const float* tap = src + (y - radius) * row_floats + first;
+      for (int k = 0; k <= 2 * radius; ++k, tap += row_floats) sum += weights[k] * vload8(0, tap);
+    } else {
+      for (int k = -radius; k <= radius; ++k)
+        sum += weights[k + radius] * vload8(0, src + reflect_index(y + k, height) * row_floats + first);
+    }
+    vstore8(sum, 0, out);
   } else {
-    for (int k = -radius; k <= radius; ++k) {
-      const int j = axis == 0 ? y * width + reflect_index(x + k, width) : reflect_index(y + k, height) * width + x;
-      sum += weights[k + radius] * src[j];
+    for (int f = first; f < row_floats; ++f) {
+      float sum = 0.0f;
+      for (int k = -radius; k <= radius; ++k)
+        sum += weights[k + radius] * src[reflect_index(y + k, height) * row_floats + f];
+      out[f - first] = sum;
     }
   }
-  dst[y * width + x] = sum;
 }
 
 /* The mean of each factor x factor box of `image` (the boxes at the right and bottom edges cut short). */

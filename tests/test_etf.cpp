@@ -33,7 +33,9 @@ EtfRun run_etf(const std::vector<float>& luma, ImageSize size, EtfOptions option
 
 TEST(Etf, BlurAndSobelMatchTheOracle) {
   Fresh fresh;
-  for (ImageSize size : {ImageSize{1, 1}, ImageSize{5, 2}, ImageSize{37, 23}}) {
+  // A random width too, so that rows end anywhere in the blur's 8-float strips.
+  const ImageSize random_size{fresh.integer(9, 90), fresh.integer(9, 40)};
+  for (ImageSize size : {ImageSize{1, 1}, ImageSize{5, 2}, ImageSize{37, 23}, random_size}) {
     const auto luma = random_luma(fresh, size);
     const auto run = run_etf(luma, size, {});
     const std::vector<double> luma_d(luma.begin(), luma.end());
