@@ -275,8 +275,12 @@ void build_pencil_graph(Graph& graph, std::shared_ptr<const RawImage> image, con
   sobel.iterations = 0;
   const auto source = options.pencil.outline_source;
   const auto& lines = options.pencil.lines;
+  // The regions steer only the hatching (its directions and noise levels), so from a quarter megapixel up they
+  // are found at half size, as pastel's are.
+  SegmentOptions segment = options.segment;
+  if (segment.reduction == 1 && size.pixels() >= kHalfSizeSegmentationPixels) segment.reduction = 2;
   // The lines need no regions: the device draws them while the host merges regions.
-  add_segmentation(graph, size, options.segment, [&] {
+  add_segmentation(graph, size, segment, [&] {
     graph.emplace<EtfStage>(size, sobel);
     graph.emplace<PaperStage>(size, options.seed);
     if (source != OutlineSource::Regions) add_flow_lines(graph, size, lines);

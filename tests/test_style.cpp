@@ -202,8 +202,8 @@ TEST(PastelStyle, EveryStyleRendersAtAPowerOfTwoSize) {
   }
 }
 
-// From a quarter megapixel up, pastel and charcoal find their regions on the photo at half size (the
-// segmentation reduced, its labels carried back); below it, and for the pencils, at full size.
+// From a quarter megapixel up, pastel, charcoal and the pencils at full-size presets find their regions on
+// the photo at half size (the segmentation reduced, its labels carried back); below it at full size.
 TEST(PastelStyle, SegmentsPhotosFromAQuarterMegapixelAtHalfSize) {
   Fresh fresh;
   const auto halves = [&](Style style, ImageSize size) {
@@ -217,14 +217,13 @@ TEST(PastelStyle, SegmentsPhotosFromAQuarterMegapixelAtHalfSize) {
     EXPECT_EQ(reduced, expanded);
     return reduced;
   };
-  for (const Style style : {Style::Pastel, Style::Charcoal}) {
+  for (const Style style : {Style::Pastel, Style::Charcoal, Style::PencilClassic}) {
     SCOPED_TRACE(style_name(style));
     EXPECT_TRUE(halves(style, {512, 512}));
     EXPECT_TRUE(halves(style, {1024, 678}));
     EXPECT_FALSE(halves(style, {511, 512}));
     EXPECT_FALSE(halves(style, {600, 400}));
   }
-  EXPECT_FALSE(halves(Style::PencilClassic, {1024, 678}));
 }
 
 TEST(PastelStyle, PigmentFollowsThePhotograph) {
