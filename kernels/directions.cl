@@ -9,14 +9,15 @@
  * flat_threshold: there its own direction is noise, and LIC along noise draws fingerprint swirls), the
  * pixel's own elsewhere (§4.3, generalised to flat parts of textured regions).
  * 2, classic (Mao et al.'s LIC filter): one direction per region, its dominant one where it is
- * coherent, a seeded random one where it is not.
+ * coherent, a seeded random one where it is not (region_angle, from the host: per pixel, PoCL's cos and sin
+ * took 90% of the kernel's time).
  * The result is then turned by the rotation (cos, sin). A render runs one rule over every pixel, so the
  * branch costs nothing, and the rules share one program. */
 
 __kernel void stroke_directions(__global const float2* own_field, __global const float* magnitude,
-                                __global const uint* labels, __global const float4* region_flow, int count,
-                                int rule, float flat_threshold, uint seed, float rotate_cos, float rotate_sin,
-                                __global float2* direction) {
+                                __global const uint* labels, __global const float4* region_flow,
+                                __global const float2* region_angle, int count, int rule, float flat_threshold,
+                                float rotate_cos, float rotate_sin, __global float2* direction) {
   const int i = get_global_id(0);
   if (i >= count) return;
   const float4 region = region_flow[labels[i]];
@@ -25,8 +26,7 @@ __kernel void stroke_directions(__global const float2* own_field, __global const
   const bool coherent = (((int)region.w) & 1) != 0;
   float2 d;
   if (rule == 2) {
-    const float angle = 3.14159265f * pastel_uniform(seed, PASTEL_STREAM_REGION_ANGLE, labels[i]);
-    d = coherent ? region.xy : (float2)(cos(angle), sin(angle));
+    d = coherent ? region.xy : region_angle[labels[i]];
   } else {
     const bool flat = magnitude[i] < flat_threshold;
     const bool use_region = !defined || (rule == 0 ? flat && coherent : coherent || flat);

@@ -1,13 +1,14 @@
 // The per-pixel stroke direction rule against a direct reading of it.
 #include <cmath>
 
+#include "pipeline/rng.hpp"
 #include "pipeline/stages/directions_stage.hpp"
 #include "tests/support.hpp"
 
 namespace pastel::test {
 namespace {
 
-TEST(Directions, FollowTheRegionRuleForBothStyles) {
+TEST(Directions, FollowEachStylesRegionRule) {
   Fresh fresh;
   const ImageSize size{31, 19};
   const std::uint32_t regions = 5;
@@ -29,24 +30,35 @@ TEST(Directions, FollowTheRegionRuleForBothStyles) {
     flow[4 * r + 3] = r % 2 == 0 ? 1.0f : 0.0f;
   }
   const float flat = 0.3f;
-  for (const auto rule : {DirectionRule::Pastel, DirectionRule::Pencil}) {
+  const auto seed = static_cast<std::uint32_t>(fresh.integer(1, 1 << 30));
+  for (const auto rule : {DirectionRule::Pastel, DirectionRule::Pencil, DirectionRule::Classic}) {
     Graph graph;
     graph.emplace<HostBuffers>()
         .add(buffers::kEtf, field)
         .add("magnitude", magnitude)
         .add("labels", labels)
-        .add("region-flow", flow);
-    graph.emplace<DirectionsStage>(size, rule, buffers::kEtf, flat);
+        .add("region-flow", flow)
+        .put(board::kRegionCount, regions);
+    graph.emplace<DirectionsStage>(size, rule, buffers::kEtf, flat, seed);
     auto executor = run_all(graph);
     const auto direction = read<float>(executor, "direction");
     for (std::size_t i = 0; i < size.pixels(); ++i) {
       const bool defined = field[2 * i] != 0.0f || field[2 * i + 1] != 0.0f;
       const bool coherent = flow[4 * labels[i] + 3] != 0.0f;
-      const bool use_region = rule == DirectionRule::Pastel ? (!defined || (magnitude[i] < flat && coherent))
-                                                            : (!defined || coherent || magnitude[i] < flat);
-      const float* want = use_region ? &flow[4 * labels[i]] : &field[2 * i];
-      ASSERT_EQ(direction[2 * i], want[0]) << i;
-      ASSERT_EQ(direction[2 * i + 1], want[1]) << i;
+      float want[2];
+      if (rule == DirectionRule::Classic) {
+        // Mao et al.'s: the region's dominant direction where it has one, else the region's seeded one.
+        const float angle = 3.14159265f * rng::pastel_uniform(seed, PASTEL_STREAM_REGION_ANGLE, labels[i]);
+        want[0] = coherent ? flow[4 * labels[i]] : std::cos(angle);
+        want[1] = coherent ? flow[4 * labels[i] + 1] : std::sin(angle);
+      } else {
+        const bool use_region = rule == DirectionRule::Pastel ? (!defined || (magnitude[i] < flat && coherent))
+                                                              : (!defined || coherent || magnitude[i] < flat);
+        want[0] = use_region ? flow[4 * labels[i]] : field[2 * i];
+        want[1] = use_region ? flow[4 * labels[i] + 1] : field[2 * i + 1];
+      }
+      ASSERT_NEAR(direction[2 * i], want[0], 1e-6f) << i;
+      ASSERT_NEAR(direction[2 * i + 1], want[1], 1e-6f) << i;
       ASSERT_NEAR(std::hypot(direction[2 * i], direction[2 * i + 1]), 1.0, 1e-6);
     }
   }

@@ -296,8 +296,7 @@ TEST(PencilStyle, OrientationRulePicksTheRegionMeanExactlyBelowTheThreshold) {
     const auto labels = read<std::uint32_t>(executor, "labels");
     const auto direction = read<float>(executor, "direction");
     const auto own = read<float>(executor, "etf");
-    std::size_t coherent_pixels = 0;
-    std::map<std::uint32_t, std::pair<float, float>> seen;
+    std::size_t coherent_pixels = 0, incoherent_pixels = 0;
     for (std::size_t i = 0; i < size.pixels(); ++i) {
       const auto& region = table.regions[labels[i]];
       ASSERT_EQ(region.coherent, region.spread <= options.segment.variation_threshold);
@@ -313,13 +312,17 @@ TEST(PencilStyle, OrientationRulePicksTheRegionMeanExactlyBelowTheThreshold) {
           ASSERT_EQ(dy, own[2 * i + 1]);
         }
       } else {
-        // Classic: one direction for the whole incoherent region.
-        const auto found = seen.emplace(labels[i], std::make_pair(dx, dy)).first->second;
-        ASSERT_EQ(found.first, dx);
-        ASSERT_EQ(found.second, dy);
+        // Classic: the region's own seeded direction, one for the whole incoherent region.
+        const float angle = 3.14159265f * rng::pastel_uniform(options.seed, PASTEL_STREAM_REGION_ANGLE, labels[i]);
+        ASSERT_NEAR(dx, std::cos(angle), 1e-6f);
+        ASSERT_NEAR(dy, std::sin(angle), 1e-6f);
+        ++incoherent_pixels;
       }
     }
     EXPECT_GT(coherent_pixels, size.pixels() / 3) << "the striped halves are coherent";
+    if (style == Style::PencilClassic) {
+      EXPECT_GT(incoherent_pixels, size.pixels() / 6) << "the noise is not";
+    }
   }
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 #include <cstdint>
 
+#include "pipeline/board_keys.hpp"
 #include "pipeline/buffer_keys.hpp"
 #include "pipeline/graph.hpp"
 #include "pipeline/image.hpp"
@@ -28,7 +29,9 @@ class DirectionsStage : public Stage {
         flat_threshold_(flat_threshold),
         seed_(seed),
         output_(with_layout_of(output, buffers::kDirection)),
-        rotation_(rotation_radians) {}
+        rotation_(rotation_radians) {
+    reads(board::kRegionCount);
+  }
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
   std::vector<ProgramKey> programs() const override;
   void run(StageContext& context) override;
