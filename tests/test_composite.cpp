@@ -116,7 +116,8 @@ double paper_oracle(std::uint32_t seed, int x, int y) {
 
 TEST(Composite, PaperHeightIsSeededAndCentred) {
   Fresh fresh;
-  const ImageSize size{128, 96};
+  // Any width: the kernel takes 8 pixels of a row at a time.
+  const ImageSize size{fresh.integer(121, 136), 96};
   const auto height = [&](std::uint32_t seed) {
     Graph graph;
     graph.emplace<PaperStage>(size, seed);

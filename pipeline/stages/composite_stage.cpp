@@ -46,7 +46,7 @@ void PaperStage::run(StageContext& context) {
   kernel.set_args(size_.width, size_.height, context.buffer(scratch::kPaperFineLattice), octaves[0].second.width,
                   context.buffer(scratch::kPaperCoarseLattice), octaves[1].second.width,
                   context.buffer(buffers::kPaper));
-  context.launch(kernel, static_cast<std::size_t>(size_.width), static_cast<std::size_t>(size_.height), 64, 1);
+  context.launch(kernel, static_cast<std::size_t>(size_.width + 7) / 8, static_cast<std::size_t>(size_.height), 64, 1);
 }
 
 std::vector<BufferSpec> CompositeStage::specs(const Blackboard&) const { return {target_.spec(size_)}; }
