@@ -40,7 +40,8 @@ __kernel void maximum_of(__global float* values, int count) {
  * `etf`, the result when there are no iterations); ĝ, the magnitude over its maximum (written back to
  * `magnitude`); and e = exp(-2 η ĝ), which turns the magnitude weight into a ratio (see etf_iterate). The
  * padding of both tangent buffers is cleared here, once. Without `iterating` only `etf` and `magnitude` are
- * written (nothing reads the planes), over the image alone (pad 0). */
+ * written (nothing reads the planes), over the image alone (pad 0), and e is not computed (its exp took half
+ * the kernel's time). */
 __kernel void etf_initialize(__global const float2* gradient, __global float* magnitude,
                              __global const float* maxima, int max_index, int width, int height, int pad,
                              int row_width, int rows, float eta, int iterating, __global float* tangent,
@@ -62,7 +63,7 @@ __kernel void etf_initialize(__global const float2* gradient, __global float* ma
     const float m = maxima[max_index];
     const float normalized = m > 0.0f ? magnitude[i] / m : 0.0f;
     magnitude[i] = normalized;
-    e = exp(-2.0f * eta * normalized);
+    if (iterating) e = exp(-2.0f * eta * normalized);
     etf[i] = t;
   }
   if (!iterating) return;
