@@ -20,7 +20,7 @@ namespace {
 // and compiles every kernel of a program to hand out its binary, so a group holds no file a style skips
 // for long. Every style runs the first group; pastel and charcoal the second.
 const std::vector<std::vector<std::string>> kFilesBuiltTogether = {
-    {"load.cl", "etf.cl", "segment.cl", "scan.cl", "paper.cl", "directions.cl", "lic.cl"},
+    {"load.cl", "blur.cl", "etf.cl", "segment.cl", "scan.cl", "paper.cl", "directions.cl", "lic.cl"},
     {"auto_regions.cl", "detail.cl"},
 };
 

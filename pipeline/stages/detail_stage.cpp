@@ -28,7 +28,7 @@ ParameterList DetailMaskStage::parameters() const {
           {"sigma", std::to_string(options_.blur_sigma)}};
 }
 
-std::vector<ProgramKey> DetailMaskStage::programs() const { return {kDetailProgram, blur_program("float4")}; }
+std::vector<ProgramKey> DetailMaskStage::programs() const { return {kDetailProgram, blur_program()}; }
 
 void DetailMaskStage::run(StageContext& context) {
   const int count = static_cast<int>(size_.pixels());
@@ -37,7 +37,7 @@ void DetailMaskStage::run(StageContext& context) {
                       count, context.buffer(scratch::kDetailDifference));
   context.launch(difference, static_cast<std::size_t>(count), 0, 64);
   gaussian_blur(context, context.buffer(scratch::kDetailDifference), context.buffer(scratch::kDetailScratch),
-                context.buffer(scratch::kDetailBlurred), size_, options_.blur_sigma, "float4");
+                context.buffer(scratch::kDetailBlurred), size_, options_.blur_sigma, 4);
   auto mask = context.kernel(kDetailProgram, "detail_mask");
   mask.set_args(context.buffer(scratch::kDetailBlurred), count, options_.threshold, options_.strength, seed_,
                 options_.seed_share, context.buffer(buffers::kDetailMask), context.buffer(buffers::kDetailSeeds));

@@ -51,7 +51,7 @@ ParameterList EtfStage::parameters() const {
           {"eta", std::to_string(options_.eta)}};
 }
 
-std::vector<ProgramKey> EtfStage::programs() const { return {blur_program("float"), kEtfProgram}; }
+std::vector<ProgramKey> EtfStage::programs() const { return {blur_program(), kEtfProgram}; }
 
 void EtfStage::run(StageContext& context) {
   const auto w = static_cast<std::size_t>(size_.width);
@@ -60,7 +60,7 @@ void EtfStage::run(StageContext& context) {
   auto& magnitude = context.buffer(buffers::kMagnitude);
   auto& row_max = context.buffer(scratch::kEtfRowMax);
   gaussian_blur(context, context.buffer(buffers::kLuma), context.buffer(scratch::kEtfScratch), blurred, size_,
-                options_.blur_sigma, "float");
+                options_.blur_sigma, 1);
 
   auto sobel = context.kernel(kEtfProgram, "sobel");
   sobel.set_args(blurred, size_.width, size_.height, context.buffer(buffers::kGradient), magnitude);

@@ -84,7 +84,7 @@ std::vector<BufferSpec> PencilToneStage::specs(const Blackboard&) const {
           scratch::kToneScratch.spec(small)};
 }
 
-std::vector<ProgramKey> PencilToneStage::programs() const { return {blur_program("float"), kPencilProgram}; }
+std::vector<ProgramKey> PencilToneStage::programs() const { return {blur_program(), kPencilProgram}; }
 
 void PencilToneStage::run(StageContext& context) {
   const int factor = tone_reduction(options_.sigma);
@@ -92,15 +92,15 @@ void PencilToneStage::run(StageContext& context) {
   // The box of the reduction has variance (factor^2 - 1) / 12 in full-size pixels; the small blur adds the rest.
   const float box_variance = static_cast<float>(factor * factor - 1) / 12.0f;
   const float small_sigma = std::sqrt(std::max(options_.sigma * options_.sigma - box_variance, 0.0f)) / static_cast<float>(factor);
-  auto reduce = context.kernel(blur_program("float"), "reduce_box");
+  auto reduce = context.kernel(blur_program(), "reduce_box");
   auto& between = context.buffer(scratch::kToneScratch);
   for (const auto& [source, target] :
        {std::pair<ImageBufferKey, ImageBufferKey>{buffers::kLic, scratch::kToneLicBlurred},
         {buffers::kLuma, scratch::kToneLumaBlurred}}) {
     auto& blurred = context.buffer(target);
-    reduce.set_args(context.buffer(source), size_.width, size_.height, factor, small.width, small.height, blurred);
+    reduce.set_args(context.buffer(source), size_.width, size_.height, 1, factor, small.width, small.height, blurred);
     context.launch(reduce, static_cast<std::size_t>(small.width), static_cast<std::size_t>(small.height));
-    gaussian_blur(context, blurred, between, blurred, small, small_sigma, "float");
+    gaussian_blur(context, blurred, between, blurred, small, small_sigma, 1);
   }
   auto kernel = context.kernel(kPencilProgram, "follow_tone");
   kernel.set_args(context.buffer(buffers::kLic), context.buffer(scratch::kToneLicBlurred),

@@ -10,14 +10,15 @@ ImageSize ReduceStage::reduced(ImageSize size, int factor) {
 
 std::vector<BufferSpec> ReduceStage::specs(const Blackboard&) const { return {output_.spec(small_size())}; }
 
-std::vector<ProgramKey> ReduceStage::programs() const { return {blur_program("float4")}; }
+std::vector<ProgramKey> ReduceStage::programs() const { return {blur_program()}; }
 
 void ReduceStage::run(StageContext& context) {
   const ImageSize small = small_size();
-  auto kernel = context.kernel(blur_program("float4"), "reduce_box");
-  kernel.set_args(context.buffer(input_), size_.width, size_.height, factor_, small.width, small.height,
+  auto kernel = context.kernel(blur_program(), "reduce_box");
+  // A work-item per channel of a reduced pixel (float4 pixels).
+  kernel.set_args(context.buffer(input_), size_.width, size_.height, 4, factor_, small.width, small.height,
                   context.buffer(output_));
-  context.launch(kernel, static_cast<std::size_t>(small.width), static_cast<std::size_t>(small.height), 16, 4);
+  context.launch(kernel, 4 * static_cast<std::size_t>(small.width), static_cast<std::size_t>(small.height), 16, 4);
 }
 
 }  // namespace pastel

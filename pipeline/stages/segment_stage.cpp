@@ -26,12 +26,12 @@ std::vector<BufferSpec> SegmentBlurStage::specs(const Blackboard&) const {
   return {buffers::kSegmentBlurred.spec(size_), scratch::kSegmentBlurScratch.spec(size_)};
 }
 
-std::vector<ProgramKey> SegmentBlurStage::programs() const { return {blur_program("float4")}; }
+std::vector<ProgramKey> SegmentBlurStage::programs() const { return {blur_program()}; }
 
 void SegmentBlurStage::run(StageContext& context) {
   // The blur runs on the 0..1 colour; the edge kernel scales differences to 0..255 units.
   gaussian_blur(context, context.buffer(input_), context.buffer(scratch::kSegmentBlurScratch),
-                context.buffer(buffers::kSegmentBlurred), size_, options_.sigma, "float4");
+                context.buffer(buffers::kSegmentBlurred), size_, options_.sigma, 4);
 }
 
 std::vector<BufferSpec> SegmentEdgesStage::specs(const Blackboard&) const {

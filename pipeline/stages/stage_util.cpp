@@ -43,18 +43,17 @@ void exclusive_scan(StageContext& context, compute::buffer& values, compute::buf
 }
 
 void gaussian_blur(StageContext& context, compute::buffer& source, compute::buffer& scratch, compute::buffer& target,
-                   ImageSize size, float sigma, const std::string& pixel_type) {
+                   ImageSize size, float sigma, int channels) {
   const auto weights = gaussian_weights(sigma);
   const auto weight_buffer = context.table(weights.data(), weights.size() * sizeof(float));
   const int radius = gaussian_radius(sigma);
-  auto pass = context.kernel(blur_program(pixel_type), "blur_pass");
+  auto pass = context.kernel(blur_program(), "blur_pass");
   // A work-item takes 8 floats of a row.
-  const std::size_t pixel_floats = pixel_type == "float4" ? 4 : 1;
-  const std::size_t strips = (static_cast<std::size_t>(size.width) * pixel_floats + 7) / 8;
-  pass.set_args(source, scratch, size.width, size.height, weight_buffer, radius, 0);
+  const std::size_t strips = (static_cast<std::size_t>(size.width) * static_cast<std::size_t>(channels) + 7) / 8;
+  pass.set_args(source, scratch, size.width, size.height, channels, weight_buffer, radius, 0);
   context.launch(pass, strips, static_cast<std::size_t>(size.height), 64, 1);
   // Arguments are captured at enqueue, so the same kernel object serves the second pass.
-  pass.set_args(scratch, target, size.width, size.height, weight_buffer, radius, 1);
+  pass.set_args(scratch, target, size.width, size.height, channels, weight_buffer, radius, 1);
   context.launch(pass, strips, static_cast<std::size_t>(size.height), 64, 1);
 }
 

@@ -44,9 +44,9 @@ inline ProgramKey scan_program() { return {"scan.cl", ""}; }
 void exclusive_scan(StageContext& context, compute::buffer& values, compute::buffer& sums, compute::buffer& totals,
                     std::size_t count);
 
-// Separable Gaussian of `source` into `target`, through `scratch`; pixel_type is "float" or "float4".
-inline ProgramKey blur_program(const std::string& pixel_type) { return {"blur.cl", "-DPIXEL=" + pixel_type}; }
+// Separable Gaussian of `source` into `target`, through `scratch`, of `channels` floats a pixel (1 or 4).
+inline ProgramKey blur_program() { return {"blur.cl", ""}; }
 void gaussian_blur(StageContext& context, compute::buffer& source, compute::buffer& scratch, compute::buffer& target,
-                   ImageSize size, float sigma, const std::string& pixel_type);
+                   ImageSize size, float sigma, int channels);
 
 }  // namespace pastel
