@@ -30,7 +30,11 @@ std::vector<float> dog_weights(float sigma_c, float rho, int* reach) {
   return f;
 }
 
-int flow_steps(float sigma_m) { return std::max(1, static_cast<int>(std::lround(sigma_m * std::sqrt(3.0)))); }
+LicOptions flow_box(float sigma_m) {
+  const float half_length = sigma_m * std::sqrt(3.0f);
+  const int steps = std::max(1, static_cast<int>(std::ceil(half_length / kMaxFlowStep)));
+  return {steps, half_length / static_cast<float>(steps), false};
+}
 
 std::vector<BufferSpec> LinesStage::specs(const Blackboard&) const { return {buffers::kLinesAcross.spec(size_)}; }
 
