@@ -37,9 +37,12 @@ const std::vector<Preset>& presets() {
 const std::vector<PencilPreset>& pencil_presets() {
   static const std::vector<PencilPreset> table = {
       {"pencil", "Sun & Huang defaults: λ1 0.7, λ2 0.3, max 255, min R_i, T 0.7", 0.7f, 0.3f, -1.0f, 0.7f, 15, 0.5f},
-      {"pencil-classic", "Mao et al.'s LIC filter (noise white with p = I/255)", 0.7f, 0.3f, -1.0f, 0.7f, 15, 0.5f},
+      // Mao et al.'s 15 px streak in 10 steps of 1.5 px, as pencil-drawn's (below).
+      {"pencil-classic", "Mao et al.'s LIC filter (noise white with p = I/255)", 0.7f, 0.3f, -1.0f, 0.7f, 10, 0.5f,
+       0.0f, 1, 1.5f},
       {"pencil-long", "Sun & Huang, long strokes", 0.7f, 0.3f, -1.0f, 0.7f, 30, 0.4f},
-      {"pencil-dark", "Sun & Huang with min 0 and λ1 0.9, λ2 0.5: the photo's contrast", 0.9f, 0.5f, 0.0f, 0.7f, 15, 0.6f},
+      {"pencil-dark", "Sun & Huang with min 0 and λ1 0.9, λ2 0.5: the photo's contrast", 0.9f, 0.5f, 0.0f, 0.7f, 15,
+       0.6f},
       // The tool's default for --style pencil: Sun & Huang's values, the hatching brought most of the way to
       // the photo's tone (further darkens the drawing but drowns fainter lines), and full-strength lines to
       // carry the contours over that tone: on seven photos ssim2 0.71, edge recall 0.93 at tone 0.6 and
