@@ -606,7 +606,14 @@ def python_section(build):
 
 def replace_section(text, title, section, before):
     """`text` with the section headed `title` replaced by `section` (put before the one headed `before` when
-    absent)."""
+    absent), the section saying when and on which device it was measured: the report's header names another
+    run's."""
+    device = subprocess.run([os.path.join(ROOT, "build", "pastel"), "devices"], capture_output=True,
+                            text=True).stdout.strip().splitlines()
+    lines = section.split("\n")
+    lines[2:2] = [f"Re-measured alone (`bench/report.py --only`) on {time.strftime('%Y-%m-%d %H:%M')}, "
+                  f"{platform.node()}, device {device[0] if device else '?'}.", ""]
+    section = "\n".join(lines)
     start = text.find(title)
     if start < 0:
         at = text.find(before)
