@@ -266,7 +266,7 @@ KERNEL_COSTS = {
                                           "the cell, the noise's 4 corners, the field's 4 sign-aligned corners "
                                           "(12 scalar loads a lane), normalize; each step waits on the last"),
         "lines.dog_across": (4 + 8 + 4, 10 * 14 + 10, "10 bilinear samples across the flow (40 scalar loads)"),
-        "lines-along.line_integral_convolution": (4 + 8 + 4, 2 * 3 * 75, "as lic, 3 steps each way"),
+        "lines-along.line_integral_convolution": (4 + 8 + 4, 2 * 5 * 75, "as lic, 5 steps each way"),
         "segment-sort.radix_scatter": (4 * 16, 4 * 6, "4 edges, key and index read and written, a pass"),
         "segment-blur.blur_pass": (16 + 16, 8 * 7, "float4 pixels, 7 taps"),
     },

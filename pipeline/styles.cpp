@@ -164,7 +164,8 @@ namespace {
 // Kang's flow-based DoG into "lines-along": across the flow on the device, then along it by the LIC kernel.
 void add_flow_lines(Graph& graph, ImageSize size, const LineOptions& lines) {
   graph.emplace<LinesStage>(size, lines);
-  graph.emplace<LicStage>(size, flow_box(lines.sigma_m), buffers::kLinesAcross, buffers::kEtf, buffers::kLinesAlong);
+  graph.emplace<LicStage>(size, LicOptions{flow_steps(lines.sigma_m), 1.0f, false}, buffers::kLinesAcross,
+                          buffers::kEtf, buffers::kLinesAlong);
 }
 }  // namespace
 

@@ -34,12 +34,7 @@ TEST(Lines, DogWeightsSumToOneMinusRho) {
     EXPECT_GT(f[0], 0.0f) << "a positive centre";
     EXPECT_LT(f[reach], 0.0f) << "a negative surround";
   }
-  // A box of half-length 5.196 has G_3's variance: 3 steps of 1.732.
-  const LicOptions box = flow_box(3.0f);
-  EXPECT_EQ(box.steps, 3);
-  EXPECT_NEAR(box.steps * box.step, 3.0 * std::sqrt(3.0), 1e-5);
-  EXPECT_LE(box.step, kMaxFlowStep);
-  EXPECT_EQ(flow_box(0.5f).steps, 1);
+  EXPECT_EQ(flow_steps(3.0f), 5) << "a box of half-length 5.2 has G_3's variance";
 }
 
 TEST(Lines, AcrossTheFlowMatchesItsOracle) {
@@ -147,7 +142,8 @@ TEST(Lines, FindADarkLineAlongItsLengthAndNothingOnFlatGround) {
       .add("etf", etf)
       .add("labels", std::vector<std::uint32_t>(size.pixels()));
   graph.emplace<LinesStage>(size, options);
-  graph.emplace<LicStage>(size, flow_box(options.sigma_m), buffers::kLinesAcross, buffers::kEtf, buffers::kLinesAlong);
+  graph.emplace<LicStage>(size, LicOptions{flow_steps(options.sigma_m), 1.0f, false}, buffers::kLinesAcross,
+                          buffers::kEtf, buffers::kLinesAlong);
   auto executor = run_all(graph);
   const auto along = read<float>(executor, "lines-along");
   for (int y = 12; y < 36; ++y)

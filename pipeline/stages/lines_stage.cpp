@@ -30,11 +30,7 @@ std::vector<float> dog_weights(float sigma_c, float rho, int* reach) {
   return f;
 }
 
-LicOptions flow_box(float sigma_m) {
-  const float half_length = sigma_m * std::sqrt(3.0f);
-  const int steps = std::max(1, static_cast<int>(std::ceil(half_length / kMaxFlowStep)));
-  return {steps, half_length / static_cast<float>(steps), false};
-}
+int flow_steps(float sigma_m) { return std::max(1, static_cast<int>(std::lround(sigma_m * std::sqrt(3.0)))); }
 
 std::vector<BufferSpec> LinesStage::specs(const Blackboard&) const { return {buffers::kLinesAcross.spec(size_)}; }
 

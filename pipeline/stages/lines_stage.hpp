@@ -5,7 +5,6 @@
 #include "pipeline/buffer_keys.hpp"
 #include "pipeline/graph.hpp"
 #include "pipeline/image.hpp"
-#include "pipeline/stages/pencil_stage.hpp"
 
 namespace pastel {
 
@@ -22,10 +21,8 @@ struct LineOptions {
 
 // f(s) = G_σc(s) - ρ G_σs(s) at s = 0..reach, each Gaussian normalized over [-reach, reach].
 std::vector<float> dog_weights(float sigma_c, float rho, int* reach);
-// The LIC along the flow for Kang's G_σm: a box of half-length σm √3 has its variance, walked in the
-// fewest steps of at most kMaxFlowStep pixels (the response it smooths varies slowly along the flow).
-constexpr float kMaxFlowStep = 2.0f;
-LicOptions flow_box(float sigma_m);
+// The LIC steps each way along the flow for Kang's G_σm: a box of half-length σm √3 has its variance.
+int flow_steps(float sigma_m);
 
 // "lines-across": step 1 of the flow-based DoG, from "luma" across "etf". A LicStage smooths it along the
 // flow into "lines-along", and LinesCompositeStage thresholds and lays it.
