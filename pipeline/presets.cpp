@@ -45,7 +45,7 @@ const std::vector<PencilPreset>& pencil_presets() {
        0.6f},
       // The tool's default for --style pencil: Sun & Huang's values, the hatching brought most of the way to
       // the photo's tone (further darkens the drawing but drowns fainter lines), and full-strength lines to
-      // carry the contours over that tone: on seven photos ssim2 0.71, edge recall 0.92 at tone 0.6 and
+      // carry the contours over that tone: on seven photos ssim2 0.71, edge recall 0.93 at tone 0.6 and
       // outline 1 with pencil_lines(); 0.73 and 0.86 at tone 0.4 and outline 0.8, with weaker lines. Its
       // regions only steer the hatching (directions, noise levels), so they are found at half size; its LIC
       // takes 10 steps of 1.5 px, the paper's 15 px streak in two thirds of the samples (no visible change).

@@ -275,10 +275,13 @@ void build_pencil_graph(Graph& graph, std::shared_ptr<const RawImage> image, con
   sobel.iterations = 0;
   const auto source = options.pencil.outline_source;
   const auto& lines = options.pencil.lines;
-  // The regions steer only the hatching (its directions and noise levels), so from a quarter megapixel up they
-  // are found at half size, as pastel's are.
+  // Where the outlines are the lines, the regions steer only the hatching (its directions and noise levels), so
+  // from a quarter megapixel up they are found at half size, as pastel's are; region outlines keep full size
+  // (at half size Sun & Huang's own outlines lost edge recall on seven photos, 0.77 -> 0.73).
   SegmentOptions segment = options.segment;
-  if (segment.reduction == 1 && size.pixels() >= kHalfSizeSegmentationPixels) segment.reduction = 2;
+  if (segment.reduction == 1 && source == OutlineSource::Lines && size.pixels() >= kHalfSizeSegmentationPixels) {
+    segment.reduction = 2;
+  }
   // The lines need no regions: the device draws them while the host merges regions.
   add_segmentation(graph, size, segment, [&] {
     graph.emplace<EtfStage>(size, sobel);

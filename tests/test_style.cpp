@@ -203,12 +203,13 @@ TEST(PastelStyle, EveryStyleRendersAtAPowerOfTwoSize) {
 }
 
 // From a quarter megapixel up, pastel, charcoal and the pencils at full-size presets find their regions on
-// the photo at half size (the segmentation reduced, its labels carried back); below it at full size.
+// the photo at half size (the segmentation reduced, its labels carried back); below it at full size, and the
+// pencils whose outlines are the regions' at any size.
 TEST(PastelStyle, SegmentsPhotosFromAQuarterMegapixelAtHalfSize) {
   Fresh fresh;
-  const auto halves = [&](Style style, ImageSize size) {
+  const auto halves = [&](Style style, ImageSize size, const StyleOptions& options = {}) {
     Graph graph;
-    build_graph(graph, style, synthetic_photo(fresh, size, 3, 1), StyleOptions{});
+    build_graph(graph, style, synthetic_photo(fresh, size, 3, 1), options);
     bool reduced = false, expanded = false;
     for (const auto& stage : graph.stages()) {
       reduced |= stage->name() == "reduce-segment-rgb";
@@ -223,6 +224,11 @@ TEST(PastelStyle, SegmentsPhotosFromAQuarterMegapixelAtHalfSize) {
     EXPECT_TRUE(halves(style, {1024, 678}));
     EXPECT_FALSE(halves(style, {511, 512}));
     EXPECT_FALSE(halves(style, {600, 400}));
+  }
+  for (const auto source : {OutlineSource::Regions, OutlineSource::Both}) {
+    StyleOptions region_outlines;
+    region_outlines.pencil.outline_source = source;
+    EXPECT_FALSE(halves(Style::PencilClassic, {1024, 678}, region_outlines));
   }
 }
 
