@@ -604,15 +604,22 @@ def python_section(build):
                       table(["style", "C++ ms", "Python ms", "Python / C++"], rows)])
 
 
-def replace_section(text, title, section, before):
+def first_device(cli):
+    """`pastel devices`' first line (the benchmarks' device), or '?'."""
+    try:
+        out = subprocess.run([cli, "devices"], capture_output=True, text=True, timeout=60).stdout.strip()
+    except (OSError, subprocess.TimeoutExpired):
+        return "?"
+    return out.splitlines()[0] if out else "?"
+
+
+def replace_section(text, title, section, before, cli):
     """`text` with the section headed `title` replaced by `section` (put before the one headed `before` when
     absent), the section saying when and on which device it was measured: the report's header names another
     run's."""
-    device = subprocess.run([os.path.join(ROOT, "build", "pastel"), "devices"], capture_output=True,
-                            text=True).stdout.strip().splitlines()
     lines = section.split("\n")
     lines[2:2] = [f"Re-measured alone (`bench/report.py --only`) on {time.strftime('%Y-%m-%d %H:%M')}, "
-                  f"{platform.node()}, device {device[0] if device else '?'}.", ""]
+                  f"{platform.node()}, device {first_device(cli)}.", ""]
     section = "\n".join(lines)
     start = text.find(title)
     if start < 0:
@@ -647,42 +654,47 @@ def main():
     if args.only == "gmic":
         with open(args.out) as file:
             text = replace_section(file.read(), "## G'MIC, same run", gmic_section(cli, 3),
-                                   "## Every Table 1 preset")
+                                   "## Every Table 1 preset", cli)
         write_atomically(args.out, text)
         return
     if args.only == "batch":
         with open(args.out) as file:
-            text = replace_section(file.read(), "## Batches", batch_section(cli, args.photos, 3), "## Cold and warm start")
+            text = replace_section(file.read(), "## Batches", batch_section(cli, args.photos, 3),
+                                   "## Cold and warm start", cli)
         write_atomically(args.out, text)
         return
     if args.only == "cold":
         with open(args.out) as file:
             text = replace_section(file.read(), "## Cold and warm start", cold_start_section(cli),
-                                   "## Fast thick filter accuracy")
+                                   "## Fast thick filter accuracy", cli)
         write_atomically(args.out, text)
         return
     if args.only == "python":
         with open(args.out) as file:
-            text = replace_section(file.read(), "## Python package", python_section(args.build), "## Cold and warm start")
+            text = replace_section(file.read(), "## Python package", python_section(args.build),
+                                   "## Cold and warm start", cli)
         write_atomically(args.out, text)
         return
     if args.only == "devices":
         with open(args.out) as file:
-            text = replace_section(file.read(), "## Devices", devices_section(cli, args.photos, 3), "## Cold and warm start")
+            text = replace_section(file.read(), "## Devices", devices_section(cli, args.photos, 3),
+                                   "## Cold and warm start", cli)
         write_atomically(args.out, text)
         return
     if args.only == "defaults":
         _, results = run_benchmarks(os.path.join(args.build, "bench", "pastel_bench"), args.repetitions,
                                     "BM_Default|BM_Style/|BM_OpenCV(PencilSketch|Stylization)")
         with open(args.out) as file:
-            text = replace_section(file.read(), "## Whole styles", styles_section(Results(results)), "## Default renders")
-            text = replace_section(text, "## Default renders", defaults_section(Results(results)), "## Picture fidelity")
+            text = replace_section(file.read(), "## Whole styles", styles_section(Results(results)),
+                                   "## Default renders", cli)
+            text = replace_section(text, "## Default renders", defaults_section(Results(results)),
+                                   "## Picture fidelity", cli)
         write_atomically(args.out, text)
         return
     if args.only == "fidelity":
         with open(args.out) as file:
             text = replace_section(file.read(), "## Picture fidelity", fidelity_section(cli, args.photos),
-                                   "## G'MIC, same run")
+                                   "## G'MIC, same run", cli)
         write_atomically(args.out, text)
         return
     bench = os.path.join(args.build, "bench", "pastel_bench")

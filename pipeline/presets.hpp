@@ -37,7 +37,9 @@ struct PencilPreset {
   int lic_steps = 15;
   float outline = 0.5f;
   float tone = 0.0f;  // how far the hatching follows the photo's tone (0: Sun & Huang's own)
-  int segment_reduction = 1;  // SegmentOptions::reduction (1: the paper's full-size segmentation)
+  // SegmentOptions::reduction. 1: full size, as the paper has it, except that with line outlines a photo of a
+  // quarter megapixel or more is segmented at half size (pipeline/styles.cpp).
+  int segment_reduction = 1;
   float lic_step = 1.0f;      // pixels per LIC step: the streak is lic_steps x lic_step long each way
 };
 

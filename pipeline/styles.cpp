@@ -276,8 +276,9 @@ void build_pencil_graph(Graph& graph, std::shared_ptr<const RawImage> image, con
   const auto source = options.pencil.outline_source;
   const auto& lines = options.pencil.lines;
   // Where the outlines are the lines, the regions steer only the hatching (its directions and noise levels), so
-  // from a quarter megapixel up they are found at half size, as pastel's are; region outlines keep full size
-  // (at half size Sun & Huang's own outlines lost edge recall on seven photos, 0.77 -> 0.73).
+  // a full-size preset's are found at half size from a quarter megapixel up, as pastel's are; with region
+  // outlines they keep the preset's size (at half size Sun & Huang's own outlines lost edge recall on seven
+  // photos, 0.77 -> 0.73).
   SegmentOptions segment = options.segment;
   if (segment.reduction == 1 && source == OutlineSource::Lines && size.pixels() >= kHalfSizeSegmentationPixels) {
     segment.reduction = 2;

@@ -116,19 +116,25 @@ double paper_oracle(std::uint32_t seed, int x, int y) {
 
 TEST(Composite, PaperHeightIsSeededAndCentred) {
   Fresh fresh;
-  // Any width: the kernel takes 8 pixels of a row at a time.
-  const ImageSize size{fresh.integer(121, 136), 96};
-  const auto height = [&](std::uint32_t seed) {
+  const auto height = [&](ImageSize size, std::uint32_t seed) {
     Graph graph;
     graph.emplace<PaperStage>(size, seed);
     auto executor = run_all(graph);
     return read<float>(executor, "paper");
   };
-  const auto a = height(fresh.seed());
+  // Widths that end anywhere in the kernel's 8-pixel strips, one narrower than a strip.
+  for (const ImageSize narrow : {ImageSize{5, 3}, ImageSize{fresh.integer(9, 23), 4}}) {
+    const auto paper = height(narrow, fresh.seed());
+    for (int y = 0; y < narrow.height; ++y)
+      for (int x = 0; x < narrow.width; ++x)
+        ASSERT_NEAR(paper[y * narrow.width + x], paper_oracle(fresh.seed(), x, y), 1e-5) << narrow.width;
+  }
+  const ImageSize size{fresh.integer(121, 136), 96};
+  const auto a = height(size, fresh.seed());
   for (int y = 0; y < size.height; ++y)
     for (int x = 0; x < size.width; ++x) ASSERT_NEAR(a[y * size.width + x], paper_oracle(fresh.seed(), x, y), 1e-5);
-  EXPECT_EQ(a, height(fresh.seed()));
-  EXPECT_NE(a, height(fresh.seed() + 1));
+  EXPECT_EQ(a, height(size, fresh.seed()));
+  EXPECT_NE(a, height(size, fresh.seed() + 1));
   double mean = 0;
   for (float v : a) {
     ASSERT_GE(v, 0.0f);

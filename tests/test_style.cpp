@@ -203,8 +203,8 @@ TEST(PastelStyle, EveryStyleRendersAtAPowerOfTwoSize) {
 }
 
 // From a quarter megapixel up, pastel, charcoal and the pencils at full-size presets find their regions on
-// the photo at half size (the segmentation reduced, its labels carried back); below it at full size, and the
-// pencils whose outlines are the regions' at any size.
+// the photo at half size (the segmentation reduced, its labels carried back); below it at full size, and so
+// do such pencils whose outlines are the regions' at any size.
 TEST(PastelStyle, SegmentsPhotosFromAQuarterMegapixelAtHalfSize) {
   Fresh fresh;
   const auto halves = [&](Style style, ImageSize size, const StyleOptions& options = {}) {
