@@ -197,7 +197,14 @@ void add_segmentation(Graph& graph, ImageSize size, const SegmentOptions& option
   graph.emplace<SegmentRegionsStage>(size, options);
 }
 
-constexpr std::size_t kHalfSizeSegmentationPixels = 512 * 512;
+namespace {
+// Where the regions only steer strokes, a full-size segmentation (reduction 1) of a photo of a quarter
+// megapixel or more is done at half size instead.
+SegmentOptions at_half_size_from_a_quarter_megapixel(SegmentOptions segment, ImageSize size) {
+  if (segment.reduction == 1 && size.pixels() >= 512 * 512) segment.reduction = 2;
+  return segment;
+}
+}  // namespace
 
 void build_pastel_graph(Graph& graph, std::shared_ptr<const RawImage> image, const StyleOptions& options) {
   const ImageSize size = image->size;
@@ -209,7 +216,7 @@ void build_pastel_graph(Graph& graph, std::shared_ptr<const RawImage> image, con
   // The regions steer the strokes only where the flow is flat, so from a quarter megapixel up they are found
   // on the photo at half size: a third of the segmentation's time, and pictures that differ in at most 1.3%
   // of their pixels by more than 8 of 255 (the seven sample photos, building preset).
-  if (segment.reduction == 1 && size.pixels() >= kHalfSizeSegmentationPixels) segment.reduction = 2;
+  segment = at_half_size_from_a_quarter_megapixel(segment, size);
   graph.emplace<LoadStage>(image, options.composite.paper_color);
   add_segmentation(graph, size, segment, [&] {
     graph.emplace<EtfStage>(size, options.etf);
@@ -279,10 +286,8 @@ void build_pencil_graph(Graph& graph, std::shared_ptr<const RawImage> image, con
   // a full-size preset's are found at half size from a quarter megapixel up, as pastel's are; with region
   // outlines they keep the preset's size (at half size Sun & Huang's own outlines lost edge recall on seven
   // photos, 0.77 -> 0.73).
-  SegmentOptions segment = options.segment;
-  if (segment.reduction == 1 && source == OutlineSource::Lines && size.pixels() >= kHalfSizeSegmentationPixels) {
-    segment.reduction = 2;
-  }
+  const SegmentOptions segment =
+      source == OutlineSource::Lines ? at_half_size_from_a_quarter_megapixel(options.segment, size) : options.segment;
   // The lines need no regions: the device draws them while the host merges regions.
   add_segmentation(graph, size, segment, [&] {
     graph.emplace<EtfStage>(size, sobel);
