@@ -103,12 +103,25 @@ float8 strip_rectangle_overlap(float8 corner_x, float corner_y, float2 c, float 
   return clamp(area, 0.0f, 1.0f);
 }
 
+/* reaches[c]: the largest reach of the darts centred in cell c (0 for none), so that a strip skips the cells
+ * none of whose darts reach it without reading their darts. */
+__kernel void cell_reaches(__global const uint2* cell_ranges, __global const float4* size, int cells,
+                           __global float* reaches) {
+  const int c = get_global_id(0);
+  if (c >= cells) return;
+  const uint2 range = cell_ranges[c];
+  float largest = 0.0f;
+  for (uint k = range.x; k < range.y; ++k) largest = fmax(largest, size[k].z);
+  reaches[c] = largest;
+}
+
 /* noise[layer * pixels + i] = (d c, d): d = min(1, Σδ), c = Σδc / Σδ, premultiplied for the thick filter.
  * A work-item takes 8 neighbouring pixels of a row as float8 lanes: a dart is tested once against the strip
  * (its centre against the largest reach, then its own) and then for all 8 pixels at once; only the lanes on a
  * dart's edge take the exact overlap. Each lane sums the darts in the order a single pixel's gather would. */
 __kernel void deposit_bold_noise(__global const float4* shape, __global const float4* size,
-                                 __global const float4* color, __global const uint2* cell_ranges, int cell,
+                                 __global const float4* color, __global const uint2* cell_ranges,
+                                 __global const float* cell_reaches, int cell,
                                  int neighbours, float max_reach, int cells_x, int cells_y, int width, int height,
                                  __global float4* noise) {
   const int x = 8 * (int)get_global_id(0);
@@ -121,11 +134,19 @@ __kernel void deposit_bold_noise(__global const float4* shape, __global const fl
   const int last = min(x + 7, width - 1);
   const float first_centre = (float)x + 0.5f;
   const float last_centre = (float)last + 0.5f;
-  /* Only the cells within `neighbours` of the strip's can hold a dart that reaches it. */
+  /* Only the cells within `neighbours` of the strip's can hold a dart that reaches it, and of those only the
+   * cells nearer the strip than their largest reach: every dart centred in a cell is at least as far from the
+   * strip as the cell's square is (the margin covers rounding). Where small darts lie beside large ones, most
+   * cells are skipped whole; a skipped dart would have been culled below, so the sums are the same. */
   const float max_reach_squared = max_reach * max_reach;
   const int cy = y / cell;
   for (int ny = max(cy - neighbours, 0); ny <= min(cy + neighbours, cells_y - 1); ++ny) {
+    const float gap_y = fmax(0.0f, fmax((float)(ny * cell) - centre_y, centre_y - (float)((ny + 1) * cell)));
     for (int nx = max(x / cell - neighbours, 0); nx <= min(last / cell + neighbours, cells_x - 1); ++nx) {
+      const float gap_x =
+          fmax(0.0f, fmax((float)(nx * cell) - last_centre, first_centre - (float)((nx + 1) * cell)));
+      const float reach = cell_reaches[ny * cells_x + nx] + 0.01f;
+      if (gap_x * gap_x + gap_y * gap_y > reach * reach) continue;
       const uint2 range = cell_ranges[ny * cells_x + nx];
       for (uint k = range.x; k < range.y; ++k) {
         const float4 s = shape[k];

@@ -156,6 +156,8 @@ inline constexpr TableBufferKey kDartCellFirst{"dart-cell-first", sizeof(std::ui
 inline constexpr TableBufferKey kDartKeep{"dart-keep", sizeof(std::uint32_t)};
 inline constexpr TableBufferKey kDartSlots{"dart-slots", sizeof(std::uint32_t)};
 inline constexpr TableBufferKey kDartScanTotals{"dart-scan-totals", sizeof(std::uint32_t)};
+// bold-noise: the largest reach of the darts centred in each cell.
+inline constexpr TableBufferKey kCellReaches{"cell-reaches", sizeof(float)};
 // detail-mask: the picture's difference from the photo, blurred, and the blur's pass between.
 inline constexpr ImageBufferKey kDetailDifference{"detail-difference", 4 * sizeof(float)};
 inline constexpr ImageBufferKey kDetailBlurred{"detail-blurred", 4 * sizeof(float)};

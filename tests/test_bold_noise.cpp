@@ -81,16 +81,19 @@ TEST(BoldNoise, CoverageOfOneRectangleMatchesExactClipping) {
   }
 }
 
-TEST(BoldNoise, OverlapsAccumulatePremultipliedPerLayer) {
+// The deposit of 120 random darts against a brute-force sum of their exact overlaps, per layer.
+void expect_premultiplied_sums(int cell, float longest, int long_darts) {
   Fresh fresh;
   const ImageSize size{45, 33};
   const int layers = 3;
   std::vector<Dart> darts;
   for (int i = 0; i < 120; ++i) {
-    darts.push_back({fresh.uniform(0, 45), fresh.uniform(0, 33), fresh.uniform(-3.2f, 3.2f), fresh.uniform(0.5f, 7.0f),
-                     fresh.uniform(0.3f, 2.0f), fresh.uniform(), fresh.uniform(), fresh.uniform(), fresh.integer(0, layers - 1)});
+    const float half_length = i < long_darts ? fresh.uniform(0.5f, longest) : fresh.uniform(0.5f, 2.0f);
+    darts.push_back({fresh.uniform(0, 45), fresh.uniform(0, 33), fresh.uniform(-3.2f, 3.2f), half_length,
+                     fresh.uniform(0.3f, 2.0f), fresh.uniform(), fresh.uniform(), fresh.uniform(),
+                     fresh.integer(0, layers - 1)});
   }
-  const auto noise = deposit(darts, size, layers, 8);
+  const auto noise = deposit(darts, size, layers, cell);
   for (int y = 0; y < size.height; ++y)
     for (int x = 0; x < size.width; ++x) {
       for (int l = 0; l < layers; ++l) {
@@ -113,6 +116,20 @@ TEST(BoldNoise, OverlapsAccumulatePremultipliedPerLayer) {
         }
       }
     }
+}
+
+// Darts of all sizes up to 7 px half length, and small darts among a few long ones in small cells, where most
+// cells a strip looks at hold only darts that cannot reach it and are skipped whole.
+TEST(BoldNoise, OverlapsAccumulatePremultipliedPerLayer) {
+  struct Mix {
+    int cell;
+    float longest;   // half length of the long darts
+    int long_darts;  // of 120
+  };
+  for (const Mix mix : {Mix{8, 7.0f, 120}, Mix{4, 12.0f, 6}}) {
+    SCOPED_TRACE("cell " + std::to_string(mix.cell));
+    expect_premultiplied_sums(mix.cell, mix.longest, mix.long_darts);
+  }
 }
 
 // Counts of filled pixels under every horizontal window of n pixels.

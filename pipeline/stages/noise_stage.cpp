@@ -66,17 +66,24 @@ void ColorCoordinationStage::run(StageContext& context) {
 }
 
 std::vector<BufferSpec> BoldNoiseStage::specs(const Blackboard&) const {
-  return {buffers::kNoise.spec(size_, layers_)};
+  return {buffers::kNoise.spec(size_, layers_),
+          scratch::kCellReaches.spec(static_cast<std::size_t>(grid_.cells_x) * grid_.cells_y)};
 }
 
 std::vector<ProgramKey> BoldNoiseStage::programs() const { return {noise_program(layers_)}; }
 
 void BoldNoiseStage::run(StageContext& context) {
+  const int cells = grid_.cells_x * grid_.cells_y;
+  auto reaches = context.kernel(noise_program(layers_), "cell_reaches");
+  reaches.set_args(context.buffer(buffers::kCellRanges), context.buffer(buffers::kDartSize), cells,
+                   context.buffer(scratch::kCellReaches));
+  context.launch(reaches, static_cast<std::size_t>(cells));
   auto kernel = context.kernel(noise_program(layers_), "deposit_bold_noise");
   kernel.set_args(context.buffer(buffers::kDartShape), context.buffer(buffers::kDartSize),
-                  context.buffer(buffers::kDartColor), context.buffer(buffers::kCellRanges), grid_.layout.cell,
-                  grid_.layout.neighbour_cells(), grid_.layout.reach, grid_.cells_x, grid_.cells_y, size_.width,
-                  size_.height, context.buffer(buffers::kNoise));
+                  context.buffer(buffers::kDartColor), context.buffer(buffers::kCellRanges),
+                  context.buffer(scratch::kCellReaches), grid_.layout.cell, grid_.layout.neighbour_cells(),
+                  grid_.layout.reach, grid_.cells_x, grid_.cells_y, size_.width, size_.height,
+                  context.buffer(buffers::kNoise));
   context.launch(kernel, static_cast<std::size_t>(size_.width + 7) / 8, static_cast<std::size_t>(size_.height));
 }
 

@@ -69,7 +69,7 @@ class BoldNoiseStage : public Stage {
  public:
   BoldNoiseStage(ImageSize size, int layers, DartGrid grid)
       : Stage("bold-noise", {buffers::kDartShape, buffers::kDartSize, buffers::kDartColor, buffers::kCellRanges},
-              {buffers::kNoise}),
+              {buffers::kNoise, buffers::scratch::kCellReaches}),
         size_(size),
         layers_(layers),
         grid_(grid) {}
