@@ -118,8 +118,10 @@ __kernel void column_box(__global const half* weighted, int width, int height, i
  * filter's samples θ_j (evenly spaced over [-τ, τ], weight G_σ1(θ_j)) at θx + θ_j, each split linearly
  * between the two nearest directions; directions are axial (φ and φ + π are the same box). angles[row *
  * MAX_ANGLES + j] = (θ_j, G_σ1(θ_j)) for the pixel's stroke row, from the host. Zero outside the (S, T)
- * group. A work-item takes 8 consecutive pixels, so that the atan2 and each plane's stores are vector
- * instructions (PoCL calls a scalar atan2 and converts a scalar half in software: 70 -> 43 ms, measured). */
+ * group. A work-item takes 8 consecutive pixels as float8 lanes, so that the atan2, the splits and each
+ * plane's stores are vector instructions: a lane outside the group, past its row's samples or past the
+ * image adds weight 0. (PoCL calls a scalar atan2 and converts a scalar half in software; per lane, the
+ * splits' stores to a lane-chosen plane kept them scalar too.) */
 __kernel void direction_shares(__global const float2* direction, __global const uchar* param_labels,
                                __global const float8* strokes, int pixels, int group_along, int group_across,
                                int orientations, __constant float2* angles, __constant int* angle_counts,
@@ -127,36 +129,52 @@ __kernel void direction_shares(__global const float2* direction, __global const 
   const int first = 8 * (int)get_global_id(0);
   if (first >= pixels) return;
   const int lanes = min(8, pixels - first);
-  float share[8 * MAX_ORIENTATIONS];
-  for (int j = 0; j < 8 * orientations; ++j) share[j] = 0.0f;
   float dx[8], dy[8];
+  int rows[8], counts[8];
+  int most = 0;
   for (int lane = 0; lane < 8; ++lane) {
-    const float2 dir = direction[first + min(lane, lanes - 1)];
+    const int i = first + min(lane, lanes - 1);
+    const float2 dir = direction[i];
     dx[lane] = dir.x;
     dy[lane] = dir.y;
+    rows[lane] = param_labels[i];
+    const float8 stroke = strokes[rows[lane]];
+    const bool in_group = lane < lanes && (int)stroke.s2 == group_along && (int)stroke.s3 == group_across;
+    counts[lane] = in_group ? angle_counts[rows[lane]] : 0;
+    most = max(most, counts[lane]);
   }
   const float per_radian = (float)orientations / M_PI_F;
-  float bases[8];
-  vstore8(atan2(vload8(0, dy), vload8(0, dx)) * per_radian, 0, bases);
-  for (int lane = 0; lane < lanes; ++lane) {
-    const int row = param_labels[first + lane];
-    const float8 stroke = strokes[row];
-    if ((int)stroke.s2 != group_along || (int)stroke.s3 != group_across) continue;
-    for (int a = 0; a < angle_counts[row]; ++a) {
-      const float2 angle = angles[row * MAX_ANGLES + a];
-      float u = bases[lane] + angle.x * per_radian;
-      u -= (float)orientations * floor(u / (float)orientations);
-      const int lower = min((int)u, orientations - 1);
-      const float f = u - (float)lower;
-      share[8 * lower + lane] += (1.0f - f) * angle.y;
-      share[8 * ((lower + 1) % orientations) + lane] += f * angle.y;
+  const float8 base = atan2(vload8(0, dy), vload8(0, dx)) * per_radian;
+  float8 share[MAX_ORIENTATIONS];
+  for (int k = 0; k < orientations; ++k) share[k] = (float8)(0.0f);
+  for (int a = 0; a < most; ++a) {
+    float theta[8], weight[8];
+    for (int lane = 0; lane < 8; ++lane) {
+      const float2 angle = a < counts[lane] ? angles[rows[lane] * MAX_ANGLES + a] : (float2)(0.0f);
+      theta[lane] = angle.x;
+      weight[lane] = angle.y;
+    }
+    float8 u = base + vload8(0, theta) * per_radian;
+    u -= (float)orientations * floor(u / (float)orientations);
+    const int8 lower = min(convert_int8(u), orientations - 1);
+    const int8 upper = select(lower + 1, (int8)(0), lower + 1 == orientations);
+    const float8 f = u - convert_float8(lower);
+    const float8 w = vload8(0, weight);
+    const float8 below = (1.0f - f) * w;
+    const float8 above = f * w;
+    for (int k = 0; k < orientations; ++k) {
+      share[k] += select((float8)(0.0f), below, lower == k);
+      share[k] += select((float8)(0.0f), above, upper == k);
     }
   }
   if (lanes == 8) {
-    for (int k = 0; k < orientations; ++k) vstore_half8(vload8(k, share), 0, shares + k * pixels + first);
+    for (int k = 0; k < orientations; ++k) vstore_half8(share[k], 0, shares + k * pixels + first);
   } else {
-    for (int k = 0; k < orientations; ++k)
-      for (int lane = 0; lane < lanes; ++lane) vstore_half(share[8 * k + lane], k * pixels + first + lane, shares);
+    for (int k = 0; k < orientations; ++k) {
+      float values[8];
+      vstore8(share[k], 0, values);
+      for (int lane = 0; lane < lanes; ++lane) vstore_half(values[lane], k * pixels + first + lane, shares);
+    }
   }
 }
 
