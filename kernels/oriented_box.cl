@@ -234,13 +234,17 @@ __kernel void oriented_accumulate(__global const half* boxed, __global const flo
   }
   /* Most pixels have no share of a given direction: the line is walked in chunks, a chunk without one
    * is skipped, and the window is rebuilt where a needed chunk follows a skipped one. */
+  /* A share is never negative, so it is nonzero exactly where its half's bits are: a walk tests every pixel
+   * it passes without converting the half (PoCL converts a scalar half in software), and converts only the
+   * shares it uses. */
+  __global const ushort* share_bits = (__global const ushort*)shares;
   bool window_valid = false;
   for (int start = lo; start <= hi; start += CHUNK) {
     const int end = min(start + CHUNK - 1, hi);
     bool needed = false;
     for (int m = start; m <= end && !needed; ++m) {
       const int n = MINOR_AT(m);
-      needed = n >= 0 && n < minors && vload_half(k * pixels + PIXEL_AT(m, n), shares) > 0.0f;
+      needed = n >= 0 && n < minors && share_bits[k * pixels + PIXEL_AT(m, n)] != 0;
     }
     if (!needed) {
       window_valid = false;
@@ -261,8 +265,8 @@ __kernel void oriented_accumulate(__global const half* boxed, __global const flo
       const int n = MINOR_AT(m);
       if (n >= 0 && n < minors) {
         const int i = PIXEL_AT(m, n);
-        const float share = count_scale * vload_half(k * pixels + i, shares);
-        if (share > 0.0f) {
+        if (share_bits[k * pixels + i] != 0) {
+          const float share = count_scale * vload_half(k * pixels + i, shares);
           /* A copy, so that `sum` itself never has its address taken and stays in registers. */
           float values[8 * VECTORS];
 #pragma unroll
