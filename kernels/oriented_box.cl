@@ -30,33 +30,42 @@
 #define PREFETCH_STEPS 16
 
 /* Every pixel's CHANNELS values, zero-padded to VECTORS float8, once: the cross boxes of all directions
- * read them. The level weights G(b h - I) follow a geometric recurrence: two exps instead of BINS. The
- * LAYERS layers are those from noise[first] on, `layer_stride` apart. */
+ * read them. The level weights G(b h - I) follow a geometric recurrence: two exps instead of BINS, taken for
+ * the work-item's 8 pixels at once as float8 (PoCL's scalar exp took most of the kernel's time). The LAYERS
+ * layers are those from noise[first] on, `layer_stride` apart. */
 __kernel void weighted_samples(__global const float4* noise, int first, __global const float* luma, int pixels,
                                int layer_stride, float inverse_two_sigma_squared, __global half* weighted) {
-  const int i = get_global_id(0);
-  if (i >= pixels) return;
-  float values[8 * VECTORS];
+  const int first_pixel = 8 * (int)get_global_id(0);
+  if (first_pixel >= pixels) return;
   const float h = 1.0f / (float)(BINS - 1);
-  const float intensity = luma[i];
-  float w = exp(-intensity * intensity * inverse_two_sigma_squared);
-  float ratio = exp((2.0f * intensity * h - h * h) * inverse_two_sigma_squared);
+  float intensity[8];
+  for (int lane = 0; lane < 8; ++lane) intensity[lane] = luma[min(first_pixel + lane, pixels - 1)];
+  const float8 lane_intensity = vload8(0, intensity);
+  float first_weight[8], first_ratio[8];
+  vstore8(exp(-lane_intensity * lane_intensity * inverse_two_sigma_squared), 0, first_weight);
+  vstore8(exp((2.0f * lane_intensity * h - h * h) * inverse_two_sigma_squared), 0, first_ratio);
   const float ratio_step = exp(-2.0f * h * h * inverse_two_sigma_squared);
-  for (int b = 0; b < BINS; ++b) {
-    for (int l = 0; l < LAYERS; ++l) {
-      const float4 weighted = w * noise[first + l * layer_stride + i];
+  for (int lane = 0; lane < min(8, pixels - first_pixel); ++lane) {
+    const int i = first_pixel + lane;
+    float values[8 * VECTORS];
+    float w = first_weight[lane];
+    float ratio = first_ratio[lane];
+    for (int b = 0; b < BINS; ++b) {
+      for (int l = 0; l < LAYERS; ++l) {
+        const float4 weighted = w * noise[first + l * layer_stride + i];
 #ifdef MONOCHROME
-      vstore2(weighted.xw, 0, values + b * PLANE + 2 * l);
+        vstore2(weighted.xw, 0, values + b * PLANE + 2 * l);
 #else
-      vstore4(weighted, 0, values + b * PLANE + 4 * l);
+        vstore4(weighted, 0, values + b * PLANE + 4 * l);
 #endif
+      }
+      values[b * PLANE + LAYER_VALUES * LAYERS] = w;
+      w *= ratio;
+      ratio *= ratio_step;
     }
-    values[b * PLANE + LAYER_VALUES * LAYERS] = w;
-    w *= ratio;
-    ratio *= ratio_step;
+    for (int c = CHANNELS; c < 8 * VECTORS; ++c) values[c] = 0.0f;
+    for (int v = 0; v < VECTORS; ++v) vstore_half8(vload8(v, values), i * VECTORS + v, weighted);
   }
-  for (int c = CHANNELS; c < 8 * VECTORS; ++c) values[c] = 0.0f;
-  for (int v = 0; v < VECTORS; ++v) vstore_half8(vload8(v, values), i * VECTORS + v, weighted);
 }
 
 /* Box of radius `radius` along each row of the weighted samples, one work-item per row. The loops over a

@@ -363,7 +363,7 @@ void ThickFilterStage::run_fast(StageContext& context) {
                    inverse_two_sigma_squared, context.buffer(own(scratch::kOrientedWeighted)));
     // Work-items hold CHANNELS floats each: a fixed group keeps PoCL from putting thousands of them on one
     // thread's stack (8 layers at 16 levels overflowed it), as for the shares below.
-    context.launch(weigh, static_cast<std::size_t>(band_pixels), 0, 16);
+    context.launch(weigh, static_cast<std::size_t>(band_pixels + 7) / 8, 0, 16);
     for (const auto& group : groups) {
       const auto& passes = group.passes;
       shares.set_args(direction, param_labels, context.buffer(buffers::kStrokes), band_pixels, group.along,
