@@ -46,26 +46,38 @@ __kernel void cell_ranges(__global const uint* slots, __global const uint* tile_
 }
 
 /* shape[k] = (cx, cy, cos α, sin α), size[k] = (half length, half width, reach, 0). The angle is the stroke
- * direction at the centre plus a Gaussian perturbation of `jitter` radians. */
+ * direction at the centre plus a Gaussian perturbation of `jitter` radians. A work-item shapes 8 darts, so
+ * that the five transcendental functions are vector calls (PoCL calls scalar ones one at a time). */
 __kernel void dart_shapes(__global const uint* dart_ids, uint count, __global const float2* tile_positions,
                           uint per_tile, int tiles_x, int width, __global const uchar* param_labels,
                           __global const float8* strokes, __global const float2* direction, uint seed, float jitter,
                           __global float4* shape, __global float4* size) {
-  const uint k = get_global_id(0);
-  if (k >= count) return;
-  const uint id = dart_ids[k];
-  const uint tile = id / per_tile;
-  const float2 origin = (float2)((float)((int)tile % tiles_x), (float)((int)tile / tiles_x)) * (float)TILE;
-  const float2 p = origin + tile_positions[id - tile * per_tile];
-  const int pixel = (int)p.y * width + (int)p.x;
-  const float8 stroke = strokes[param_labels[pixel]];
-  const float2 dir = direction[pixel];
-  /* Box-Muller from two uniforms of this dart. */
-  const float u1 = pastel_uniform(seed, PASTEL_STREAM_DART_ANGLE, 2u * id);
-  const float u2 = pastel_uniform(seed, PASTEL_STREAM_DART_ANGLE, 2u * id + 1u);
-  const float gauss = sqrt(-2.0f * log(u1)) * cos(6.28318530718f * u2);
-  const float angle = atan2(dir.y, dir.x) + jitter * gauss;
-  shape[k] = (float4)(p, cos(angle), sin(angle));
-  size[k] = (float4)(0.5f * stroke.s0, 0.5f * stroke.s1, stroke.s7, 0.0f);
+  const uint first = 8u * (uint)get_global_id(0);
+  if (first >= count) return;
+  const uint lanes = min(8u, count - first);
+  float x[8], y[8], dx[8], dy[8], u1[8], u2[8];
+  for (uint lane = 0; lane < 8u; ++lane) {
+    const uint k = first + min(lane, lanes - 1u);
+    const uint id = dart_ids[k];
+    const uint tile = id / per_tile;
+    const float2 origin = (float2)((float)((int)tile % tiles_x), (float)((int)tile / tiles_x)) * (float)TILE;
+    const float2 p = origin + tile_positions[id - tile * per_tile];
+    const int pixel = (int)p.y * width + (int)p.x;
+    const float8 stroke = strokes[param_labels[pixel]];
+    const float2 dir = direction[pixel];
+    x[lane] = p.x;
+    y[lane] = p.y;
+    dx[lane] = dir.x;
+    dy[lane] = dir.y;
+    u1[lane] = pastel_uniform(seed, PASTEL_STREAM_DART_ANGLE, 2u * id);
+    u2[lane] = pastel_uniform(seed, PASTEL_STREAM_DART_ANGLE, 2u * id + 1u);
+    if (lane < lanes) size[k] = (float4)(0.5f * stroke.s0, 0.5f * stroke.s1, stroke.s7, 0.0f);
+  }
+  /* Box-Muller from two uniforms of each dart. */
+  const float8 gauss = sqrt(-2.0f * log(vload8(0, u1))) * cos(6.28318530718f * vload8(0, u2));
+  const float8 angle = atan2(vload8(0, dy), vload8(0, dx)) + jitter * gauss;
+  float c[8], s[8];
+  vstore8(cos(angle), 0, c);
+  vstore8(sin(angle), 0, s);
+  for (uint lane = 0; lane < lanes; ++lane) shape[first + lane] = (float4)(x[lane], y[lane], c[lane], s[lane]);
 }
-

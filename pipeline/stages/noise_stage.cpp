@@ -38,7 +38,7 @@ void DartShapesStage::run(StageContext& context) {
                   context.buffer(buffers::kParamLabels), context.buffer(buffers::kStrokes),
                   context.buffer(buffers::kDirection), seed_, jitter_, context.buffer(buffers::kDartShape),
                   context.buffer(buffers::kDartSize));
-  context.launch(kernel, count);
+  context.launch(kernel, (static_cast<std::size_t>(count) + 7) / 8);
 }
 
 std::vector<BufferSpec> ColorCoordinationStage::specs(const Blackboard& board) const {
