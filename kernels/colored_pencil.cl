@@ -47,11 +47,10 @@ inline gamut_record gamut_at(__global const float4* table, uint index) {
 
 /* errors[i] = for candidate i, candidates[i] = (region, gamut) with gamut = (first * colours + second)
  * * transparencies + t (the search's list: the pairs its hue costs leave in the running), the weighted mean
- * over the region's colours (samples[COLORS * region + k] = X, Y, Z, weight, L, a, b, 0) of the error of the
- * low-passed drawing (pastel_lowpass_error). Built with -D COLORS=n only: the other kernels of this file do
- * not need it. */
-#ifdef COLORS
-__kernel void pair_errors(__global const float8* samples, __global const uint2* candidates, int count,
+ * over the region's `colors` colours (samples[colors * region + k] = X, Y, Z, weight, L, a, b, 0) of the error
+ * of the low-passed drawing (pastel_lowpass_error). The count is an argument, not a define: it follows from
+ * the photo, and as a define it built a program of its own, which no cold start could build ahead. */
+__kernel void pair_errors(__global const float8* samples, int colors, __global const uint2* candidates, int count,
                           __global const float4* pair_gamuts, float variance_weight, __global float* errors) {
   const int id = get_global_id(0);
   if (id >= count) return;
@@ -59,8 +58,8 @@ __kernel void pair_errors(__global const float8* samples, __global const uint2* 
   /* Gamuts depend only on (first, second, transparency): the host computes each once. */
   const gamut_record gamut = gamut_at(pair_gamuts, candidates[id].y);
   float error = 0.0f, weight = 0.0f;
-  for (int k = 0; k < COLORS; ++k) {
-    const float8 sample = samples[COLORS * region + k];
+  for (int k = 0; k < colors; ++k) {
+    const float8 sample = samples[colors * region + k];
     float a1, a2;
     pastel_map_to_gamut(gamut.g, gamut.source, gamut.target, pastel_vec3_make(sample.s0, sample.s1, sample.s2), &a1, &a2);
     error += sample.s3 * pastel_lowpass_error(gamut.g, gamut.lab, a1, a2, pastel_vec3_make(sample.s4, sample.s5, sample.s6),
@@ -69,7 +68,6 @@ __kernel void pair_errors(__global const float8* samples, __global const uint2* 
   }
   errors[id] = weight > 0.0f ? error / weight : 0.0f;
 }
-#endif
 
 /* gamuts[5 r ..] = the region's winning gamut (g0, g1, g2, g12, separation) in the search's order and
  * pairs[r].w = 1 when its bottom pencil is the gamut's second colour. tone = 1 - density per layer, what the

@@ -73,8 +73,8 @@ class Stage {
   virtual std::vector<BufferSpec> specs(const Blackboard& board) const = 0;
   virtual ParameterList parameters() const { return {}; }
   // The programs the stage's kernels come from, as far as they are known before it runs (one whose options
-  // follow from the data, as the colour search's palette width, is left out): a start with empty caches
-  // builds them ahead, in another process (`pastel build-programs`).
+  // followed from the data would be left out: what the data decides is a kernel argument instead): a start
+  // with empty caches builds them ahead, in another process (`pastel build-programs`).
   virtual std::vector<ProgramKey> programs() const { return {}; }
   virtual void run(StageContext& context) = 0;
   // Seconds the stage takes on the reference device (PoCL on 2 x86 cores), from its measured cost per

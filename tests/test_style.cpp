@@ -93,8 +93,8 @@ std::set<std::string> pocl_cache_entries() {
 
 // What a render declares it will build (render_programs: a start with empty caches builds it ahead in a
 // second process) is what it asks the program cache for, in every style and with the options that change a
-// program: the detail pass and the lines, the exact filter, sharp boundaries, the thickness mixing. Only
-// the colour search's program is left out, whose -DCOLORS (its palette's width) the photo decides.
+// program: the detail pass and the lines, the exact filter, sharp boundaries, the thickness mixing; the
+// colour search's too, whose palette width (the photo decides it) is an argument, not a define.
 TEST(PastelStyle, DeclaresTheProgramsItBuilds) {
   Fresh fresh;
   const auto photo = synthetic_photo(fresh, {fresh.integer(120, 160), fresh.integer(90, 120)}, 3, 1);
@@ -119,10 +119,7 @@ TEST(PastelStyle, DeclaresTheProgramsItBuilds) {
     change(options);
     Runtime alone(runtime().device());
     render(alone, style, photo, options);
-    std::vector<ProgramKey> asked;
-    for (const auto& program : alone.programs().requested()) {
-      if (program.options.rfind("-DCOLORS=", 0) != 0) asked.push_back(program);
-    }
+    const auto& asked = alone.programs().requested();
     const auto listed = render_programs(style, photo, options);
     EXPECT_EQ(program_names(listed), program_names(asked));
     EXPECT_EQ(listed.size(), program_names(listed).size()) << "a program listed twice";

@@ -241,14 +241,15 @@ void ColorSearchStage::run(StageContext& context) {
   // Scored in chunks of candidates; each region's winner, the first minimum in (first, second, transparency)
   // order, updated as its chunks come back.
   const std::size_t chunk = std::max<std::size_t>(1, options_.candidates_per_launch);
-  auto kernel = context.kernel("colored_pencil.cl", "pair_errors", "-DCOLORS=" + std::to_string(width));
+  auto kernel = context.kernel(kColoredPencilProgram, "pair_errors");
   std::vector<std::array<int, 3>> winner(regions, std::array<int, 3>{0, 1, 0});
   std::vector<float> winner_score(regions, std::numeric_limits<float>::infinity());
   for (std::size_t begin = 0; begin < candidates.size(); begin += chunk) {
     const std::size_t count = std::min(chunk, candidates.size() - begin);
     context.write(context.buffer(scratch::kPencilCandidates), 0, count * sizeof(cl_uint2), candidates.data() + begin);
-    kernel.set_args(context.buffer(scratch::kPencilSamples), context.buffer(scratch::kPencilCandidates),
-                    static_cast<int>(count), context.buffer(scratch::kPencilPairGamuts), options_.variance_weight,
+    kernel.set_args(context.buffer(scratch::kPencilSamples), static_cast<int>(width),
+                    context.buffer(scratch::kPencilCandidates), static_cast<int>(count),
+                    context.buffer(scratch::kPencilPairGamuts), options_.variance_weight,
                     context.buffer(scratch::kPencilErrors));
     context.launch(kernel, count);
     const auto errors = download<float>(context, scratch::kPencilErrors, count);
@@ -309,6 +310,8 @@ void ColorSearchStage::run(StageContext& context) {
 std::vector<BufferSpec> PencilDensitiesStage::specs(const Blackboard&) const {
   return {buffers::kToneBottom.spec(size_), buffers::kToneTop.spec(size_)};
 }
+
+std::vector<ProgramKey> ColorSearchStage::programs() const { return {kColoredPencilProgram}; }
 
 std::vector<ProgramKey> PencilDensitiesStage::programs() const { return {kColoredPencilProgram}; }
 

@@ -61,6 +61,7 @@ class ColorSearchStage : public Stage {
   }
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
   ParameterList parameters() const override;
+  std::vector<ProgramKey> programs() const override;
   void run(StageContext& context) override;
 
  private:
