@@ -34,5 +34,32 @@ TEST(DeviceMemory, LargeCpuBuffersAreHugePageHostMemoryUsedInPlace) {
   EXPECT_EQ(small.get_memory_flags() & CL_MEM_USE_HOST_PTR, 0u);
 }
 
+// A released large buffer's memory goes to the next large buffer of about its size (at most twice it), as
+// the last one left it; a buffer far smaller gets memory of its own. (Sizes no other test's buffers have:
+// memory other tests of the process released is kept too.)
+TEST(DeviceMemory, ReleasedLargeBuffersMemoryServesTheNextOfItsSize) {
+  Runtime& device = runtime();
+  Fresh fresh;
+  const std::size_t bytes =
+      (static_cast<std::size_t>(fresh.integer(101, 120)) << 20) + static_cast<std::size_t>(fresh.integer(1, 4096));
+  const std::uint32_t mark = static_cast<std::uint32_t>(fresh.integer(1, 1 << 30));
+  std::uintptr_t first_address = 0;
+  {
+    const auto first = create_device_buffer(device.context(), device.device(), bytes);
+    first_address = reinterpret_cast<std::uintptr_t>(first.get_info<void*>(CL_MEM_HOST_PTR));
+    device.queue().enqueue_write_buffer(first, 0, sizeof(mark), &mark);
+    device.queue().finish();
+  }
+  {
+    const auto next = create_device_buffer(device.context(), device.device(), bytes - 4096);
+    EXPECT_EQ(reinterpret_cast<std::uintptr_t>(next.get_info<void*>(CL_MEM_HOST_PTR)), first_address);
+    std::uint32_t left = 0;
+    device.queue().enqueue_read_buffer(next, 0, sizeof(left), &left);
+    EXPECT_EQ(left, mark) << "the memory as the last buffer left it";
+  }
+  const auto much_smaller = create_device_buffer(device.context(), device.device(), bytes / 2 - (std::size_t{4} << 20));
+  EXPECT_NE(reinterpret_cast<std::uintptr_t>(much_smaller.get_info<void*>(CL_MEM_HOST_PTR)), first_address);
+}
+
 }  // namespace
 }  // namespace pastel::test

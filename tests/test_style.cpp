@@ -366,6 +366,27 @@ TEST(PastelStyle, EveryStyleDrawsTheSamePictureOnAnOutOfOrderQueue) {
   }
 }
 
+// A large buffer's memory is kept from one render for the next (host/device_memory.cpp), as the last one
+// left it, where the system would hand out zeroed memory: every style, with the detail pass and the lines,
+// draws a photo the same, bit for bit, after drawing another photo of its size in the same process.
+TEST(PastelStyle, EveryStyleDrawsTheSamePictureInMemoryAnotherRenderUsed) {
+  Fresh fresh;
+  const ImageSize size{fresh.integer(500, 560), fresh.integer(400, 440)};  // images of 2 MiB and more
+  const auto photo = synthetic_photo(fresh, size, 3, 1);
+  const auto other = synthetic_photo(fresh, size, 3, 1);
+  auto options = small_options();
+  options.seed = fresh.seed();
+  options.detail.strength = 0.5f;
+  options.lines.strength = 0.5f;
+  for (const auto& def : style_registry()) {
+    SCOPED_TRACE(def.name);
+    const auto first = render(runtime(), def.style, photo, options).picture;
+    render(runtime(), def.style, other, options);
+    const auto again = render(runtime(), def.style, photo, options).picture;
+    ASSERT_EQ(again.data, first.data);
+  }
+}
+
 }  // namespace
 }  // namespace pastel::test
 
