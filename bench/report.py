@@ -613,13 +613,15 @@ def first_device(cli):
     return out.splitlines()[0] if out else "?"
 
 
-def replace_section(text, title, section, before, cli):
+def replace_section(text, title, section, before, cli, repetitions=None):
     """`text` with the section headed `title` replaced by `section` (put before the one headed `before` when
-    absent), the section saying when and on which device it was measured: the report's header names another
+    absent), the section saying when and on which device it was measured, and of how many repetitions its
+    benchmarks' medians are when they came from the benchmark client: the report's header names another
     run's."""
     lines = section.split("\n")
+    medians = f", medians of {repetitions} (`--repetitions {repetitions}`)" if repetitions else ""
     lines[2:2] = [f"Re-measured alone (`bench/report.py --only`) on {time.strftime('%Y-%m-%d %H:%M')}, "
-                  f"{platform.node()}, device {first_device(cli)}.", ""]
+                  f"{platform.node()}, device {first_device(cli)}{medians}.", ""]
     section = "\n".join(lines)
     start = text.find(title)
     if start < 0:
@@ -686,9 +688,9 @@ def main():
                                     "BM_Default|BM_Style/|BM_OpenCV(PencilSketch|Stylization)")
         with open(args.out) as file:
             text = replace_section(file.read(), "## Whole styles", styles_section(Results(results)),
-                                   "## Default renders", cli)
+                                   "## Default renders", cli, args.repetitions)
             text = replace_section(text, "## Default renders", defaults_section(Results(results)),
-                                   "## Picture fidelity", cli)
+                                   "## Picture fidelity", cli, args.repetitions)
         write_atomically(args.out, text)
         return
     if args.only == "fidelity":
