@@ -249,8 +249,10 @@ KERNEL_COSTS = {
         "segment-edges.edge_keys": (16 + 4 * 8, 4 * 12, "4 edges a pixel: colour distance, 24-bit key"),
         "segment-sort.radix_scatter": (4 * 16, 4 * 6, "4 edges, key and index read and written, a pass"),
         "segment-sort.radix_histogram": (4 * 4, 4 * 2, "4 keys read, a pass"),
-        "bold-noise.deposit_bold_noise": (2 * 16, 500, "per 8-pixel strip: ~50 darts culled (8 flops), ~35 tested "
-                                                      "on 8 lanes (12 flops a lane), exact overlap on edge lanes (~250)"),
+        "bold-noise.deposit_bold_noise": (2 * 16, 500, "per 8-pixel strip: the cells its darts can reach (a cell "
+                                                      "is skipped whole when its largest dart cannot), their darts "
+                                                      "culled (8 flops), ~35 tested on 8 lanes (12 flops a lane), "
+                                                      "exact overlap on edge lanes (~250)"),
         "thick-filter.weighted_samples": (36 + 112, 6 * 10 + 10, "6 levels x 9 channels"),
         "thick-filter.column_box": (112 + 112, 2 * 56, "running sum of 56 values down 8 columns at once"),
         "thick-filter.row_box": (112 + 112, 2 * 56, "running sum of 56 values along a row"),

@@ -2,9 +2,11 @@
 
 #include <sys/mman.h>
 
+#include <cstdint>
 #include <cstdlib>
 #include <map>
 #include <mutex>
+#include <vector>
 
 namespace pastel {
 
@@ -25,28 +27,58 @@ class KeptBlocks {
     std::lock_guard<std::mutex> lock(mutex_);
     const auto found = blocks_.lower_bound(bytes);
     if (found == blocks_.end() || found->first > 2 * bytes) return nullptr;
-    void* memory = found->second;
+    void* memory = found->second.memory;
     *taken_bytes = found->first;
     kept_bytes_ -= found->first;
     blocks_.erase(found);
     return memory;
   }
+  // Keeps `memory`, giving the oldest kept blocks back to the system while the total would pass the bound:
+  // a process that goes on to photos of another size keeps blocks of that size.
   void give(void* memory, std::size_t bytes) {
+    std::vector<void*> released;
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      if (kept_bytes_ + bytes <= kMostKeptBytes) {
-        blocks_.emplace(bytes, memory);
+      if (bytes > kMostKeptBytes) {
+        released.push_back(memory);
+      } else {
+        while (kept_bytes_ + bytes > kMostKeptBytes) {
+          auto oldest = blocks_.begin();
+          for (auto it = blocks_.begin(); it != blocks_.end(); ++it)
+            if (it->second.order < oldest->second.order) oldest = it;
+          released.push_back(oldest->second.memory);
+          kept_bytes_ -= oldest->first;
+          blocks_.erase(oldest);
+        }
+        blocks_.emplace(bytes, Kept{memory, next_order_++});
         kept_bytes_ += bytes;
-        return;
       }
     }
-    std::free(memory);
+    for (void* block : released) std::free(block);
+  }
+  void release_all() {
+    std::multimap<std::size_t, Kept> released;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      released.swap(blocks_);
+      kept_bytes_ = 0;
+    }
+    for (const auto& [bytes, kept] : released) std::free(kept.memory);
+  }
+  std::size_t kept_bytes() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return kept_bytes_;
   }
 
  private:
+  struct Kept {
+    void* memory;
+    std::uint64_t order;  // when it was kept
+  };
   std::mutex mutex_;
-  std::multimap<std::size_t, void*> blocks_;
+  std::multimap<std::size_t, Kept> blocks_;
   std::size_t kept_bytes_ = 0;
+  std::uint64_t next_order_ = 0;
 };
 
 // Never destroyed: OpenCL may release a buffer, and call back, while the process exits.
@@ -67,6 +99,10 @@ void CL_CALLBACK keep_host_memory(cl_mem, void* block) {
 }
 
 }  // namespace
+
+void release_kept_memory() { kept_blocks().release_all(); }
+
+std::size_t kept_memory_bytes() { return kept_blocks().kept_bytes(); }
 
 boost::compute::buffer create_device_buffer(const boost::compute::context& context,
                                             const boost::compute::device& device, std::size_t bytes) {

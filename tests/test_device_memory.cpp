@@ -35,11 +35,13 @@ TEST(DeviceMemory, LargeCpuBuffersAreHugePageHostMemoryUsedInPlace) {
 }
 
 // A released large buffer's memory goes to the next large buffer of about its size (at most twice it), as
-// the last one left it; a buffer far smaller gets memory of its own. (Sizes no other test's buffers have:
-// memory other tests of the process released is kept too.)
+// the last one left it; a buffer far smaller gets memory of its own; what is kept stays under 1 GiB, the
+// oldest given back first, and all of it can be given back.
 TEST(DeviceMemory, ReleasedLargeBuffersMemoryServesTheNextOfItsSize) {
   Runtime& device = runtime();
   Fresh fresh;
+  release_kept_memory();  // what other tests of the process left
+  EXPECT_EQ(kept_memory_bytes(), 0u);
   const std::size_t bytes =
       (static_cast<std::size_t>(fresh.integer(101, 120)) << 20) + static_cast<std::size_t>(fresh.integer(1, 4096));
   const std::uint32_t mark = static_cast<std::uint32_t>(fresh.integer(1, 1 << 30));
@@ -59,6 +61,20 @@ TEST(DeviceMemory, ReleasedLargeBuffersMemoryServesTheNextOfItsSize) {
   }
   const auto much_smaller = create_device_buffer(device.context(), device.device(), bytes / 2 - (std::size_t{4} << 20));
   EXPECT_NE(reinterpret_cast<std::uintptr_t>(much_smaller.get_info<void*>(CL_MEM_HOST_PTR)), first_address);
+  EXPECT_GE(kept_memory_bytes(), bytes);
+  // Buffers of 600 and 900 MiB, released in turn (neither can take a kept block): the kept bytes never pass
+  // 1 GiB, the oldest block given back first, so a buffer of the first one's size gets memory the system
+  // zeroed.
+  for (const std::size_t mib : {600, 900}) {
+    create_device_buffer(device.context(), device.device(), mib << 20);
+    EXPECT_LE(kept_memory_bytes(), std::size_t{1} << 30);
+  }
+  const auto after = create_device_buffer(device.context(), device.device(), bytes);
+  std::uint32_t found = 1;
+  device.queue().enqueue_read_buffer(after, 0, sizeof(found), &found);
+  EXPECT_EQ(found, 0u) << "the oldest block was given back";
+  release_kept_memory();
+  EXPECT_EQ(kept_memory_bytes(), 0u);
 }
 
 }  // namespace

@@ -13,7 +13,8 @@ namespace scratch = buffers::scratch;
 namespace {
 std::size_t dart_count(const Blackboard& board) { return board.get(board::kDartCount); }
 
-// Per dart a pixel looks at, candidates counted (--density 8 at 1.5 MP: 2.2e9, 0.41 s).
+// Per dart a pixel looks at, candidates counted (--density 8 at 1.5 MP: 2.2e9, 0.41 s): an upper bound, as
+// the strips skip the cells whose darts cannot reach them.
 constexpr double kSecondsPerVisitedDart = 1.9e-10;
 }  // namespace
 
