@@ -63,16 +63,16 @@ TEST(DeviceMemory, ReleasedLargeBuffersMemoryServesTheNextOfItsSize) {
   EXPECT_NE(reinterpret_cast<std::uintptr_t>(much_smaller.get_info<void*>(CL_MEM_HOST_PTR)), first_address);
   EXPECT_GE(kept_memory_bytes(), bytes);
   // Buffers of 600 and 900 MiB, released in turn (neither can take a kept block): the kept bytes never pass
-  // 1 GiB, the oldest block given back first, so a buffer of the first one's size gets memory the system
-  // zeroed.
+  // 1 GiB, the oldest block given back first, so a buffer of the first one's size gets memory anew (zeroed
+  // by the system, or filled by a sanitizer's allocator), not the first one's.
   for (const std::size_t mib : {600, 900}) {
     create_device_buffer(device.context(), device.device(), mib << 20);
     EXPECT_LE(kept_memory_bytes(), std::size_t{1} << 30);
   }
   const auto after = create_device_buffer(device.context(), device.device(), bytes);
-  std::uint32_t found = 1;
+  std::uint32_t found = mark;
   device.queue().enqueue_read_buffer(after, 0, sizeof(found), &found);
-  EXPECT_EQ(found, 0u) << "the oldest block was given back";
+  EXPECT_NE(found, mark) << "the oldest block was given back";
   release_kept_memory();
   EXPECT_EQ(kept_memory_bytes(), 0u);
 }
