@@ -117,12 +117,12 @@ __kernel void cell_reaches(__global const uint2* cell_ranges, __global const flo
 
 /* noise[layer * pixels + i] = (d c, d): d = min(1, Σδ), c = Σδc / Σδ, premultiplied for the thick filter.
  * A work-item takes 8 neighbouring pixels of a row as float8 lanes: a dart is tested once against the strip
- * (its centre against the largest reach, then its own) and then for all 8 pixels at once; only the lanes on a
+ * (its centre against its cell's largest reach, then its own) and then for all 8 pixels at once; only the lanes on a
  * dart's edge take the exact overlap. Each lane sums the darts in the order a single pixel's gather would. */
 __kernel void deposit_bold_noise(__global const float4* shape, __global const float4* size,
                                  __global const float4* color, __global const uint2* cell_ranges,
                                  __global const float* cell_reaches, int cell,
-                                 int neighbours, float max_reach, int cells_x, int cells_y, int width, int height,
+                                 int neighbours, int cells_x, int cells_y, int width, int height,
                                  __global float4* noise) {
   const int x = 8 * (int)get_global_id(0);
   const int y = get_global_id(1);
@@ -138,22 +138,23 @@ __kernel void deposit_bold_noise(__global const float4* shape, __global const fl
    * cells nearer the strip than their largest reach: every dart centred in a cell is at least as far from the
    * strip as the cell's square is (the margin covers rounding). Where small darts lie beside large ones, most
    * cells are skipped whole; a skipped dart would have been culled below, so the sums are the same. */
-  const float max_reach_squared = max_reach * max_reach;
   const int cy = y / cell;
   for (int ny = max(cy - neighbours, 0); ny <= min(cy + neighbours, cells_y - 1); ++ny) {
     const float gap_y = fmax(0.0f, fmax((float)(ny * cell) - centre_y, centre_y - (float)((ny + 1) * cell)));
     for (int nx = max(x / cell - neighbours, 0); nx <= min(last / cell + neighbours, cells_x - 1); ++nx) {
       const float gap_x =
           fmax(0.0f, fmax((float)(nx * cell) - last_centre, first_centre - (float)((nx + 1) * cell)));
-      const float reach = cell_reaches[ny * cells_x + nx] + 0.01f;
-      if (gap_x * gap_x + gap_y * gap_y > reach * reach) continue;
+      const float cell_reach = cell_reaches[ny * cells_x + nx];
+      const float margin_reach = cell_reach + 0.01f;
+      if (gap_x * gap_x + gap_y * gap_y > margin_reach * margin_reach) continue;
+      const float cell_reach_squared = cell_reach * cell_reach;
       const uint2 range = cell_ranges[ny * cells_x + nx];
       for (uint k = range.x; k < range.y; ++k) {
         const float4 s = shape[k];
         const float qy = centre_y - s.y;
         const float nearest_x = s.x - clamp(s.x, first_centre, last_centre);
         const float distance_squared = nearest_x * nearest_x + qy * qy;
-        if (distance_squared > max_reach_squared) continue;
+        if (distance_squared > cell_reach_squared) continue;
         const float4 z = size[k];
         if (distance_squared > z.z * z.z) continue;
         const float cs = s.z;

@@ -83,8 +83,7 @@ void BoldNoiseStage::run(StageContext& context) {
   kernel.set_args(context.buffer(buffers::kDartShape), context.buffer(buffers::kDartSize),
                   context.buffer(buffers::kDartColor), context.buffer(buffers::kCellRanges),
                   context.buffer(scratch::kCellReaches), grid_.layout.cell, grid_.layout.neighbour_cells(),
-                  grid_.layout.reach, grid_.cells_x, grid_.cells_y, size_.width, size_.height,
-                  context.buffer(buffers::kNoise));
+                  grid_.cells_x, grid_.cells_y, size_.width, size_.height, context.buffer(buffers::kNoise));
   context.launch(kernel, static_cast<std::size_t>(size_.width + 7) / 8, static_cast<std::size_t>(size_.height));
 }
 
