@@ -1,4 +1,6 @@
 // The stage graph: ordering, validation, buffer reuse by lifetime, per-stage timing.
+#include <algorithm>
+
 #include "host/error.hpp"
 #include "pipeline/buffer_keys.hpp"
 #include "pipeline/stages/directions_stage.hpp"
@@ -36,6 +38,19 @@ TEST(Graph, StagesRefuseBufferKeysOfAnotherLayout) {
                std::logic_error);
   EXPECT_EQ(buffers::kLabels.spec(size).bytes, size.pixels() * 4);
   EXPECT_EQ(buffers::kNoise.spec(size, 3).bytes, size.pixels() * 16 * 3);
+}
+
+// A LIC without sharp boundaries reads no labels, so it does not wait for the segmentation: the flow lines'
+// LIC runs on the device while the host merges the regions.
+TEST(Graph, ALicWaitsForTheLabelsOnlyWithSharpBoundaries) {
+  const ImageSize size{8, 8};
+  const auto reads_labels = [](const Stage& stage) {
+    const auto& inputs = stage.inputs();
+    return std::find(inputs.begin(), inputs.end(), std::string(buffers::kLabels)) != inputs.end();
+  };
+  EXPECT_FALSE(reads_labels(
+      LicStage(size, LicOptions{10, 1.0f, false}, buffers::kLinesAcross, buffers::kEtf, buffers::kLinesAlong)));
+  EXPECT_TRUE(reads_labels(LicStage(size, LicOptions{10, 1.0f, true})));
 }
 
 TEST(Graph, RunsStagesInDependencyOrderWhateverTheInsertionOrder) {

@@ -57,8 +57,10 @@ std::vector<ProgramKey> LicStage::programs() const { return {program()}; }
 
 void LicStage::run(StageContext& context) {
   auto kernel = context.kernel(program(), "line_integral_convolution");
-  kernel.set_args(context.buffer(noise_), context.buffer(field_), context.buffer(buffers::kLabels), size_.width,
-                  size_.height, options_.steps, options_.step, context.buffer(output_));
+  // Without sharp boundaries the kernel reads no labels: the noise stands in for the argument.
+  auto& labels = context.buffer(options_.sharp_boundaries ? buffers::kLabels : noise_);
+  kernel.set_args(context.buffer(noise_), context.buffer(field_), labels, size_.width, size_.height, options_.steps,
+                  options_.step, context.buffer(output_));
   context.launch(kernel, static_cast<std::size_t>(size_.width + 7) / 8, static_cast<std::size_t>(size_.height));
 }
 

@@ -58,7 +58,7 @@ class LicStage : public Stage {
   // `noise` and `output`: of the pencil noise's layout; `field`: of the direction's (the ETF's is the same).
   LicStage(ImageSize size, LicOptions options, const ImageBufferKey& noise = buffers::kPencilNoise,
            const ImageBufferKey& field = buffers::kDirection, const ImageBufferKey& output = buffers::kLic)
-      : Stage(output, {noise, field, buffers::kLabels}, {output}),
+      : Stage(output, lic_inputs(noise, field, options.sharp_boundaries), {output}),
         size_(size),
         options_(options),
         noise_(with_layout_of(noise, buffers::kPencilNoise)),
@@ -71,6 +71,13 @@ class LicStage : public Stage {
   double reference_seconds() const override;
 
  private:
+  // The labels only with sharp boundaries: a LIC that does not read them need not wait for the segmentation
+  // (the flow lines' LIC ran after it, its device idle while the host merged regions).
+  static std::vector<std::string> lic_inputs(const ImageBufferKey& noise, const ImageBufferKey& field, bool sharp) {
+    std::vector<std::string> inputs{noise, field};
+    if (sharp) inputs.push_back(buffers::kLabels);
+    return inputs;
+  }
   ProgramKey program() const;
   ImageSize size_;
   LicOptions options_;
