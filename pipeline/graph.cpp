@@ -151,6 +151,37 @@ void StageContext::copy(compute::buffer& from, compute::buffer& to, std::size_t 
   });
 }
 
+const void* StageContext::map_read(compute::buffer& buffer, std::size_t offset, std::size_t bytes) {
+  const auto waits = next_waits();
+  cl_int status = CL_SUCCESS;
+  cl_event raw = nullptr;
+  void* mapped = clEnqueueMapBuffer(runtime_.queue().get(), buffer.get(), CL_TRUE, CL_MAP_READ, offset, bytes,
+                                    static_cast<cl_uint>(waits.size()), waits.get_event_ptr(), &raw, &status);
+  if (status != CL_SUCCESS) throw_opencl_error(stage_, "clEnqueueMapBuffer", status);
+  record(compute::event(raw, false), "transfers");
+  mapped_.emplace_back(buffer, mapped);
+  return mapped;
+}
+
+void StageContext::unmap_all() {
+  while (!mapped_.empty()) {
+    const auto [buffer, mapped] = mapped_.back();
+    mapped_.pop_back();
+    const auto waits = next_waits();
+    cl_event raw = nullptr;
+    const cl_int status = clEnqueueUnmapMemObject(runtime_.queue().get(), buffer.get(), mapped,
+                                                  static_cast<cl_uint>(waits.size()), waits.get_event_ptr(), &raw);
+    if (status != CL_SUCCESS) throw_opencl_error(stage_, "clEnqueueUnmapMemObject", status);
+    record(compute::event(raw, false), "transfers");
+  }
+}
+
+// Only where the stage failed: the render is abandoned, so an unmap that fails too is not reported.
+StageContext::~StageContext() {
+  for (const auto& [buffer, mapped] : mapped_)
+    clEnqueueUnmapMemObject(runtime_.queue().get(), buffer.get(), mapped, 0, nullptr, nullptr);
+}
+
 void StageContext::host_work(const std::function<void()>& work) {
   const auto start = std::chrono::steady_clock::now();
   work();
@@ -350,6 +381,7 @@ RunReport Executor::run(Graph& graph) {
     StageContext context(*devices[device], board_, stage, std::move(buffers), std::move(wait_for));
     try {
       stage.run(context);
+      context.unmap_all();
       devices[device]->queue().flush();
     } catch (const compute::opencl_error& error) {
       throw_opencl_error(placement_.stage_name(stage), "an OpenCL call", error.error_code());

@@ -160,6 +160,15 @@ class StageContext {
   compute::event read_async(compute::buffer& buffer, std::size_t offset, std::size_t bytes, void* data);
   void fill(compute::buffer& buffer, const void* pattern, std::size_t pattern_bytes, std::size_t offset, std::size_t bytes);
   void copy(compute::buffer& from, compute::buffer& to, std::size_t from_offset, std::size_t to_offset, std::size_t bytes);
+  // The buffer's bytes for the host to read, once what the stage enqueued before is done, until the stage
+  // ends: on a CPU device the buffer's own memory (the 20 MB the region statistics read were copied into
+  // fresh host pages, 10 ms of an idle device a render).
+  const void* map_read(compute::buffer& buffer, std::size_t offset, std::size_t bytes);
+  // Gives back every mapping; the executor calls it when the stage has run.
+  void unmap_all();
+  ~StageContext();
+  StageContext(const StageContext&) = delete;
+  StageContext& operator=(const StageContext&) = delete;
   // Times work the stage does on the host (union-find, the dart set), counted in the stage's time.
   void host_work(const std::function<void()>& work);
 
@@ -188,6 +197,7 @@ class StageContext {
   std::vector<std::string> labels_;
   double host_ms_ = 0.0;
   std::vector<HostSpan> host_spans_;
+  std::vector<std::pair<compute::buffer, void*>> mapped_;
 };
 
 class Graph {

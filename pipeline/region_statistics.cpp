@@ -6,8 +6,8 @@
 namespace pastel {
 
 RegionTable region_statistics(const std::vector<std::uint32_t>& labels, std::uint32_t region_count, ImageSize size,
-                              const std::vector<float>& rgb, const std::vector<float>& luma,
-                              const std::vector<float>& gradient, const SegmentOptions& options) {
+                              const float* rgb, const float* luma, const float* gradient,
+                              const SegmentOptions& options) {
   struct Sums {
     double rgb[3] = {0, 0, 0};
     double luma = 0, gx = 0, gy = 0, g2 = 0, cos2 = 0, sin2 = 0;

@@ -212,7 +212,7 @@ TEST(RegionDirections, StripesGiveACoherentRegionAlongThem) {
     gradient[2 * i + 1] = static_cast<float>(sign * std::sin(angle));
   }
   SegmentOptions options;
-  const auto table = region_statistics(labels, 1, size, rgb, luma, gradient, options);
+  const auto table = region_statistics(labels, 1, size, rgb.data(), luma.data(), gradient.data(), options);
   const auto& region = table.regions[0];
   EXPECT_TRUE(region.coherent);
   EXPECT_NEAR(region.spread, 0.0, 1e-6);
@@ -233,7 +233,7 @@ TEST(RegionDirections, RandomDirectionsAreIncoherent) {
     gradient[2 * i] = std::cos(a);
     gradient[2 * i + 1] = std::sin(a);
   }
-  const auto table = region_statistics(labels, 1, size, rgb, luma, gradient, SegmentOptions{});
+  const auto table = region_statistics(labels, 1, size, rgb.data(), luma.data(), gradient.data(), SegmentOptions{});
   EXPECT_FALSE(table.regions[0].coherent);
   EXPECT_GT(table.regions[0].spread, 0.9);
 }

@@ -104,7 +104,7 @@ void ColorSearchStage::refuse_work_beyond_bound(std::size_t regions, std::size_t
 void ColorSearchStage::run(StageContext& context) {
   const auto regions = context.get(board::kRegionCount);
   const auto& labels = *context.get(board::kLabels);
-  const auto rgb = download<float>(context, buffers::kRgb, 4 * size_.pixels());
+  const float* rgb = host_view<float>(context, buffers::kRgb, 4 * size_.pixels());
   const int colours = static_cast<int>(palette_.pencils.size());
   const int transparencies = static_cast<int>(options_.transparencies.size());
 

@@ -135,15 +135,16 @@ std::vector<BufferSpec> SegmentRegionsStage::specs(const Blackboard& board) cons
 std::vector<ProgramKey> SegmentRegionsStage::programs() const { return {kSegmentProgram}; }
 
 void SegmentRegionsStage::run(StageContext& context) {
+  const float* rgb = host_view<float>(context, buffers::kRgb, 4 * size_.pixels());
+  const float* luma = host_view<float>(context, buffers::kLuma, size_.pixels());
+  const float* gradient = host_view<float>(context, buffers::kGradient, 2 * size_.pixels());
+  // The device draws the boundaries while the host sums the regions.
   auto boundary = context.kernel(kSegmentProgram, "region_boundaries");
   boundary.set_args(context.buffer(buffers::kLabels), size_.width, size_.height, context.buffer(buffers::kBoundaries));
   context.launch(boundary, static_cast<std::size_t>(size_.width), static_cast<std::size_t>(size_.height));
 
   const auto region_count = context.get(board::kRegionCount);
   const auto& labels = *context.get(board::kLabels);
-  const auto rgb = download<float>(context, buffers::kRgb, 4 * size_.pixels());
-  const auto luma = download<float>(context, buffers::kLuma, size_.pixels());
-  const auto gradient = download<float>(context, buffers::kGradient, 2 * size_.pixels());
   auto table = std::make_shared<RegionTable>();
   std::vector<float> color(4 * static_cast<std::size_t>(region_count));
   std::vector<float> flow(4 * static_cast<std::size_t>(region_count));

@@ -29,6 +29,13 @@ std::vector<T> download(StageContext& context, const std::string& buffer, std::s
   return values;
 }
 
+// `count` values of the buffer to read on the host until the stage ends, in place where the device can
+// (map_read): where a copy into a new vector would do as well, but the values are many.
+template <class T>
+const T* host_view(StageContext& context, const std::string& buffer, std::size_t count) {
+  return static_cast<const T*>(context.map_read(context.buffer(buffer), 0, count * sizeof(T)));
+}
+
 // `value` to `digits` significant digits, for messages ("1.3e+11", "0.063").
 std::string rounded(double value, int digits);
 
