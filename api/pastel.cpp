@@ -355,10 +355,10 @@ ToolRendering RendererAccess::render(Renderer& renderer, std::shared_ptr<const R
   const ResolvedSettings resolved = resolve(renderer, settings);
   check_size(renderer, resolved.style, photo->size.width, photo->size.height);
   std::shared_ptr<void> building;
-  if (hooks.before_building) {
-    Runtime& main = *placement.devices()[placement.fastest()];
-    building = hooks.before_building(main, programs_to_render(settings, resolved, photo));
-  }
+  Runtime& main = *placement.devices()[placement.fastest()];
+  const auto programs = programs_to_render(settings, resolved, photo);
+  if (hooks.before_building) building = hooks.before_building(main, programs);
+  main.programs().preload(programs);
   AutoRegions analysis;
   try {
     analysis = fit_settings_to_photo(settings, resolved, placement, photo);

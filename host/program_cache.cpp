@@ -92,11 +92,43 @@ compute::program ProgramCache::build_from_source(const Source& source) const {
   return program;
 }
 
+ProgramCache::~ProgramCache() {
+  if (preloading_.valid()) preloading_.wait();
+}
+
+void ProgramCache::preload(const std::vector<ProgramKey>& programs) {
+  if (preloading_.valid()) preloading_.wait();
+  std::vector<std::pair<Source, std::promise<std::optional<compute::program>>>> loads;
+  for (const auto& program : programs) {
+    const ProgramKey key = program_holding(program);
+    if (programs_.count(key) || preloaded_.count(key)) continue;
+    auto source = source_of(program);
+    if (!disk_.contains(source.disk_key)) continue;
+    loads.emplace_back(std::move(source), std::promise<std::optional<compute::program>>());
+    preloaded_.emplace(key, loads.back().second.get_future().share());
+  }
+  if (loads.empty()) return;
+  preloading_ = std::async(std::launch::async, [this, loads = std::move(loads)]() mutable {
+    for (auto& [source, loaded] : loads) {
+      try {
+        loaded.set_value(load_from_disk(source));
+      } catch (...) {
+        loaded.set_exception(std::current_exception());
+      }
+    }
+  });
+}
+
 compute::program& ProgramCache::program(const std::string& file, const std::string& options) {
   const ProgramKey asked{file, options};
   if (std::find(requested_.begin(), requested_.end(), asked) == requested_.end()) requested_.push_back(asked);
   const ProgramKey key = program_holding(asked);
   if (auto found = programs_.find(key); found != programs_.end()) return found->second;
+  if (const auto preloaded = preloaded_.find(key); preloaded != preloaded_.end()) {
+    const auto loaded = preloaded->second.get();
+    preloaded_.erase(preloaded);
+    if (loaded) return programs_.emplace(key, *loaded).first->second;
+  }
   const auto source = source_of(asked);
   if (auto cached = load_from_disk(source)) return programs_.emplace(key, *cached).first->second;
   const auto claim = disk_.claim(source.disk_key, BinaryCache::Wait::Yes);

@@ -3,6 +3,7 @@
 #include <boost/compute/context.hpp>
 #include <boost/compute/kernel.hpp>
 #include <boost/compute/program.hpp>
+#include <future>
 #include <map>
 #include <optional>
 #include <string>
@@ -44,6 +45,15 @@ class ProgramCache {
  public:
   explicit ProgramCache(const boost::compute::context& context, BinaryCache disk = {})
       : context_(context), disk_(std::move(disk)) {}
+  ~ProgramCache();  // waits for a preload in progress
+  ProgramCache(const ProgramCache&) = delete;
+  ProgramCache& operator=(const ProgramCache&) = delete;
+
+  // Loads those of `programs` that are on disk and not in memory, in their order, on a thread of its own:
+  // a render's first use of each would wait for its load (5-9 ms each on PoCL, the device idle), where the
+  // thread has it ready. program() takes a preloaded one, waiting for it if need be; a second preload waits
+  // for the first to end.
+  void preload(const std::vector<ProgramKey>& programs);
 
   // From memory, else from a binary on disk, else from source (stored on disk). A program missing from the
   // disk is claimed there first (BinaryCache::claim): a process that needs one another process is building
@@ -82,6 +92,9 @@ class ProgramCache {
   boost::compute::context context_;
   BinaryCache disk_;
   std::map<ProgramKey, boost::compute::program> programs_;  // by program_holding
+  // Loads in progress or done (by program_holding), none where the binary was refused; the thread's future.
+  std::map<ProgramKey, std::shared_future<std::optional<boost::compute::program>>> preloaded_;
+  std::future<void> preloading_;
   std::vector<ProgramKey> requested_;
   std::size_t compiled_ = 0;
 };

@@ -146,6 +146,40 @@ TEST(ProgramCache, BuildsAheadUnlessAnotherProcessClaimedTheProgram) {
   EXPECT_EQ(programs.compiled(), 0u) << "loaded from what was built ahead";
 }
 
+// preload() loads, on a thread of its own, the programs that are on disk: program() then takes them from it
+// (loaded, not compiled, and their kernels run, though the files are gone by then); one not on disk is
+// compiled when asked, as without a preload. A cache may go while a preload is in progress.
+TEST(ProgramCache, PreloadsWhatIsOnDiskAndCompilesTheRestWhenAsked) {
+  TemporaryFolder folder;
+  compute::context context(runtime().device());
+  const ProgramKey load{"load.cl", kOptions};
+  const ProgramKey sharp_lic{"lic.cl", "-DSHARP_BOUNDARIES"};
+  const ProgramKey not_on_disk{"etf.cl", kOptions};
+  {
+    ProgramCache ahead(context, BinaryCache(folder.path.string()));
+    ahead.build_unless_claimed(load);
+    ahead.build_unless_claimed(sharp_lic);
+  }
+  {
+    ProgramCache gone_at_once(context, BinaryCache(folder.path.string()));
+    gone_at_once.preload({load, sharp_lic});
+  }
+  ProgramCache programs(context, BinaryCache(folder.path.string()));
+  programs.preload({sharp_lic, not_on_disk, load});
+  programs.preload({});  // waits for the first
+  EXPECT_EQ(programs.builds(), 0u) << "nothing is taken before it is asked for";
+  fs::remove_all(folder.path);
+  EXPECT_NO_THROW(programs.kernel(load, "decode_image"));
+  EXPECT_NO_THROW(programs.kernel(sharp_lic, "line_integral_convolution"));
+  EXPECT_EQ(programs.loaded(), 2u);
+  EXPECT_EQ(programs.compiled(), 0u);
+  EXPECT_TRUE(programs.program(load.file, load.options).source().empty()) << "built from the binary";
+  EXPECT_NO_THROW(programs.kernel(not_on_disk, "sobel"));
+  EXPECT_EQ(programs.compiled(), 1u);
+  programs.preload({load, not_on_disk});  // all in memory: nothing to load
+  EXPECT_EQ(programs.builds(), 3u);
+}
+
 // Files the renders run together and build without options are one program; any options make a file a
 // program of its own.
 TEST(ProgramCache, FilesTheRendersRunTogetherShareOneProgram) {
