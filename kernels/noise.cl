@@ -103,6 +103,26 @@ float8 strip_rectangle_overlap(float8 corner_x, float corner_y, float2 c, float 
   return clamp(area, 0.0f, 1.0f);
 }
 
+/* The area of each unit pixel square whose centre is at distance `distance` (>= 0) from the mid-line of a slab of
+ * half width `half_width`, the slab's normal having components a >= b >= 0 (|cs|, |sn| in some order). The
+ * square's projection on the normal, X, is the sum of two uniform variables of widths a and b: its CDF F is
+ * linear on |t| <= (a - b) / 2, quadratic out to (a + b) / 2, and the slab holds F(hw - d) - F(-hw - d) =
+ * F(hw - d) + F(hw + d) - 1 of the square, exactly. */
+inline float8 slab_coverage(float8 distance, float half_width, float a, float b) {
+  const float inner = 0.5f * (a - b), outer = 0.5f * (a + b);
+  const float inverse_a = 1.0f / a, inverse_two_ab = 0.5f / (a * b);  /* b = 0 leaves no quadratic part */
+  float8 cdf[2];
+  const float8 t[2] = {half_width - distance, half_width + distance};
+  for (int e = 0; e < 2; ++e) {
+    const float8 s = fabs(t[e]);
+    const float8 tail = outer - s;
+    const float8 from_middle = select(select(0.5f - tail * tail * inverse_two_ab, (float8)(0.5f), s >= outer),
+                               s * inverse_a, s <= inner);
+    cdf[e] = 0.5f + copysign(from_middle, t[e]);
+  }
+  return cdf[0] + cdf[1] - 1.0f;
+}
+
 /* reaches[c]: the largest reach of the darts centred in cell c (0 for none), so that a strip skips the cells
  * none of whose darts reach it without reading their darts. */
 __kernel void cell_reaches(__global const uint2* cell_ranges, __global const float4* size, int cells,
@@ -169,8 +189,19 @@ __kernel void deposit_bold_noise(__global const float4* shape, __global const fl
         const int8 inside = (u <= z.x - margin) & (v <= z.y - margin);
         float8 delta = select((float8)(0.0f), (float8)(1.0f), inside);
         const int8 partial = touches & ~inside;
-        if (any(partial))
-          delta = select(delta, strip_rectangle_overlap(centre_x - 0.5f, (float)y, s.xy, cs, sn, z.x, z.y), partial);
+        if (any(partial)) {
+          /* The rectangle is the intersection of two slabs, along and across: a lane that only one of them cuts
+           * (along its sides or its ends, not at a corner) is covered by the product of the two slabs'
+           * coverages, exactly; a corner lane takes the exact clip (a quarter of the partial strips; the clip
+           * took 58% of the kernel's time). */
+          const float a = fmax(fabs(cs), fabs(sn)), b = fmin(fabs(cs), fabs(sn));
+          const float8 along = slab_coverage(u, z.x, a, b);
+          const float8 across = slab_coverage(v, z.y, a, b);
+          const int8 corner = partial & (along > 0.0f) & (along < 1.0f) & (across > 0.0f) & (across < 1.0f);
+          delta = select(delta, along * across, partial);
+          if (any(corner))
+            delta = select(delta, strip_rectangle_overlap(centre_x - 0.5f, (float)y, s.xy, cs, sn, z.x, z.y), corner);
+        }
         const float4 c = color[k];
         const int layer = (int)c.w;
         density[layer] += delta;
