@@ -50,24 +50,6 @@ inline void gather_pairs(__global const float* values, int8 index, int paired, f
   *right = (float8)(p0.y, p1.y, p2.y, p3.y, p4.y, p5.y, p6.y, p7.y);
 }
 
-/* As gather_pairs for a field of two values a pixel (x at 2 i, y at 2 i + 1): one four-value load a lane. */
-inline void gather_vector_pairs(__global const float* field, int8 index, int paired, float8* left_x, float8* left_y,
-                                float8* right_x, float8* right_y) {
-  if (!paired) {
-    *left_x = *right_x = gather(field, 2 * index);
-    *left_y = *right_y = gather(field, 2 * index + 1);
-    return;
-  }
-  const float4 p0 = vload4(0, field + 2 * index.s0), p1 = vload4(0, field + 2 * index.s1);
-  const float4 p2 = vload4(0, field + 2 * index.s2), p3 = vload4(0, field + 2 * index.s3);
-  const float4 p4 = vload4(0, field + 2 * index.s4), p5 = vload4(0, field + 2 * index.s5);
-  const float4 p6 = vload4(0, field + 2 * index.s6), p7 = vload4(0, field + 2 * index.s7);
-  *left_x = (float8)(p0.x, p1.x, p2.x, p3.x, p4.x, p5.x, p6.x, p7.x);
-  *left_y = (float8)(p0.y, p1.y, p2.y, p3.y, p4.y, p5.y, p6.y, p7.y);
-  *right_x = (float8)(p0.z, p1.z, p2.z, p3.z, p4.z, p5.z, p6.z, p7.z);
-  *right_y = (float8)(p0.w, p1.w, p2.w, p3.w, p4.w, p5.w, p6.w, p7.w);
-}
-
 /* The image bilinear at the cells' points. */
 inline float8 sample_scalar(__global const float* image, bilinear_cells c) {
   float8 v00, v10, v01, v11;

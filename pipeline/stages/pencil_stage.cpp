@@ -47,7 +47,9 @@ double LicStage::reference_seconds() const {
   return kSecondsPerLicSample * (2.0 * options_.steps + 1) * static_cast<double>(size_.pixels());
 }
 
-std::vector<BufferSpec> LicStage::specs(const Blackboard&) const { return {output_.spec(size_)}; }
+std::vector<BufferSpec> LicStage::specs(const Blackboard&) const {
+  return {output_.spec(size_), image_buffer(samples_of(output_), size_, 4 * sizeof(float))};
+}
 
 ParameterList LicStage::parameters() const {
   return {{"steps", std::to_string(options_.steps)}, {"step", std::to_string(options_.step)}};
@@ -56,11 +58,14 @@ ParameterList LicStage::parameters() const {
 std::vector<ProgramKey> LicStage::programs() const { return {program()}; }
 
 void LicStage::run(StageContext& context) {
-  auto kernel = context.kernel(program(), "line_integral_convolution");
+  auto& samples = context.buffer(samples_of(output_));
+  auto pack = context.kernel(program(), "lic_samples");
   // Without sharp boundaries the kernel reads no labels: the noise stands in for the argument.
   auto& labels = context.buffer(options_.sharp_boundaries ? buffers::kLabels : noise_);
-  kernel.set_args(context.buffer(noise_), context.buffer(field_), labels, size_.width, size_.height, options_.steps,
-                  options_.step, context.buffer(output_));
+  pack.set_args(context.buffer(noise_), context.buffer(field_), labels, static_cast<int>(size_.pixels()), samples);
+  context.launch(pack, size_.pixels());
+  auto kernel = context.kernel(program(), "line_integral_convolution");
+  kernel.set_args(samples, size_.width, size_.height, options_.steps, options_.step, context.buffer(output_));
   context.launch(kernel, static_cast<std::size_t>(size_.width + 7) / 8, static_cast<std::size_t>(size_.height));
 }
 

@@ -58,7 +58,7 @@ class LicStage : public Stage {
   // `noise` and `output`: of the pencil noise's layout; `field`: of the direction's (the ETF's is the same).
   LicStage(ImageSize size, LicOptions options, const ImageBufferKey& noise = buffers::kPencilNoise,
            const ImageBufferKey& field = buffers::kDirection, const ImageBufferKey& output = buffers::kLic)
-      : Stage(output, lic_inputs(noise, field, options.sharp_boundaries), {output}),
+      : Stage(output, lic_inputs(noise, field, options.sharp_boundaries), {output, samples_of(output)}),
         size_(size),
         options_(options),
         noise_(with_layout_of(noise, buffers::kPencilNoise)),
@@ -78,6 +78,8 @@ class LicStage : public Stage {
     if (sharp) inputs.push_back(buffers::kLabels);
     return inputs;
   }
+  // Scratch: each pixel's direction, noise and label together (lic_samples), one name per LIC of a graph.
+  static std::string samples_of(const ImageBufferKey& output) { return std::string(output) + "-samples"; }
   ProgramKey program() const;
   ImageSize size_;
   LicOptions options_;
