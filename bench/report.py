@@ -252,9 +252,10 @@ KERNEL_COSTS = {
         "bold-noise.deposit_bold_noise": (2 * 16, 500, "per 8-pixel strip: the cells its darts can reach (a cell "
                                                       "is skipped whole when its largest dart cannot), their darts "
                                                       "culled (8 flops), ~35 tested on 8 lanes (12 flops a lane), "
-                                                      "exact overlap on edge lanes (~250)"),
+                                                      "edge lanes by the slabs' closed form (~40), corner lanes "
+                                                      "by the exact clip (~250)"),
         "thick-filter.weighted_samples": (36 + 112, 6 * 10 + 10, "6 levels x 9 channels"),
-        "thick-filter.column_box": (112 + 112, 2 * 56, "running sum of 56 values down 8 columns at once"),
+        "thick-filter.column_box": (112 + 112, 2 * 56, "running sum of 56 values down 8 columns at once, unrolled"),
         "thick-filter.row_box": (112 + 112, 2 * 56, "running sum of 56 values along a row"),
         "thick-filter.oriented_accumulate": (112 + 2 + 4 + 2 * 36, 2 * 56 + 2 * 54 + 18,
                                              "running sum of 56 values, 6 x 9 level mix, 9 accumulated; loads "
@@ -264,17 +265,17 @@ KERNEL_COSTS = {
         "composite.composite_layers": (2 * 16 + 4 + 16, 60, "two media layers over paper"),
     },
     "pencil": {
-        "lic.line_integral_convolution": (4 + 8 + 4, 2 * 15 * 75, "8 pixels a work-item as float8 lanes; a step: "
-                                          "the cell, the noise's 4 corners, the field's 4 sign-aligned corners "
-                                          "(12 scalar loads a lane), normalize; each step waits on the last"),
+        "lic.line_integral_convolution": (16 + 4, 2 * 15 * 75, "8 pixels a work-item as float8 lanes; a step: "
+                                          "the cell, its 4 corners' noise and sign-aligned direction (packed by "
+                                          "lic_samples: 2 loads a lane), normalize; each step waits on the last"),
         "lines.dog_across": (4 + 8 + 4, 10 * 14 + 10, "10 bilinear samples across the flow (40 scalar loads)"),
-        "lines-along.line_integral_convolution": (4 + 8 + 4, 2 * 5 * 75, "as lic, 5 steps each way"),
+        "lines-along.line_integral_convolution": (16 + 4, 2 * 5 * 75, "as lic, 5 steps each way"),
         "segment-sort.radix_scatter": (4 * 16, 4 * 6, "4 edges, key and index read and written, a pass"),
         "segment-blur.blur_pass": (16 + 16, 8 * 7, "float4 pixels, 7 taps"),
     },
     "colored-pencil": {
-        "lic-top.line_integral_convolution": (4 + 8 + 4, 2 * 12 * 75, "as pencil's lic, 12 steps each way"),
-        "lic-bottom.line_integral_convolution": (4 + 8 + 4, 2 * 12 * 75, "as pencil's lic, 12 steps each way"),
+        "lic-top.line_integral_convolution": (16 + 4, 2 * 12 * 75, "as pencil's lic, 12 steps each way"),
+        "lic-bottom.line_integral_convolution": (16 + 4, 2 * 12 * 75, "as pencil's lic, 12 steps each way"),
         "km-composite.km_composite": (2 * 4 + 4 + 4 + 16, 25 * 32 + 70, "the 5x5 neighbours' regions' 4 primaries "
                                       "mixed binomially (100 float4 reads, cached), Neugebauer, sRGB out"),
         "pencil-densities.pencil_densities": (16 + 4 + 8, 100, "sRGB to XYZ, the gamut's ranges, the densities' "
