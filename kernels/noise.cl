@@ -192,8 +192,8 @@ __kernel void deposit_bold_noise(__global const float4* shape, __global const fl
         if (any(partial)) {
           /* The rectangle is the intersection of two slabs, along and across: a lane that only one of them cuts
            * (along its sides or its ends, not at a corner) is covered by the product of the two slabs'
-           * coverages, exactly; a corner lane takes the exact clip (a quarter of the partial strips; the clip
-           * took 58% of the kernel's time). */
+           * coverages, exactly; a corner lane takes the exact clip (which took 58% of the kernel's time: long
+           * darts have few corner lanes, the smallest mostly corners). */
           const float a = fmax(fabs(cs), fabs(sn)), b = fmin(fabs(cs), fabs(sn));
           const float8 along = slab_coverage(u, z.x, a, b);
           const float8 across = slab_coverage(v, z.y, a, b);
