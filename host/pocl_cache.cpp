@@ -99,7 +99,7 @@ Manifest survey(const fs::path& folder, const Manifest& known) {
   for (auto it = fs::recursive_directory_iterator(folder, error); !error && it != fs::recursive_directory_iterator();
        it.increment(error)) {
     if (!it->is_regular_file(error) || skipped(it->path().filename().string())) continue;
-    const std::string path = fs::relative(it->path(), folder, error).string();
+    const std::string path = it->path().lexically_relative(folder).string();
     FileRecord record{it->file_size(error), modification_time(*it, error), 0};
     const auto entry = known.find(path);
     if (entry != known.end() && entry->second.size == record.size && entry->second.modified == record.modified) {
@@ -126,7 +126,7 @@ bool holds(const fs::path& folder, const Manifest& recorded, bool exactly) {
     if (fs::is_directory(status)) continue;
     if (!fs::is_regular_file(status)) return false;
     if (skipped(it->path().filename().string())) continue;
-    const auto entry = recorded.find(fs::relative(it->path(), folder, error).string());
+    const auto entry = recorded.find(it->path().lexically_relative(folder).string());
     if (entry == recorded.end()) {
       if (exactly) return false;
       continue;
