@@ -267,7 +267,8 @@ KERNEL_COSTS = {
     "pencil": {
         "lic.line_integral_convolution": (16 + 4, 2 * 15 * 75, "8 pixels a work-item as float8 lanes; a step: "
                                           "the cell, its 4 corners' noise and sign-aligned direction (packed by "
-                                          "lic_samples: 2 loads a lane), normalize; each step waits on the last"),
+                                          "lic_samples: 4 float4 loads a lane), normalize; each step waits on "
+                                          "the last"),
         "lines.dog_across": (4 + 8 + 4, 10 * 14 + 10, "10 bilinear samples across the flow (40 scalar loads)"),
         "lines-along.line_integral_convolution": (16 + 4, 2 * 5 * 75, "as lic, 5 steps each way"),
         "segment-sort.radix_scatter": (4 * 16, 4 * 6, "4 edges, key and index read and written, a pass"),

@@ -14,7 +14,7 @@ __kernel void lic_samples(__global const float* noise, __global const float2* fi
   samples[i] = (float4)(field[i], noise[i], label);
 }
 
-/* The samples of a cell row's two corners (`index` and the pixel right of it), one 8-value load a lane (a
+/* The samples of a cell row's two corners (`index` and the pixel right of it), side by side in memory (a
  * one-pixel-wide image has the same pixel for both). */
 typedef struct {
   float8 x, y, noise, label;
@@ -70,9 +70,10 @@ inline void sample_direction(corner_samples a, corner_samples b, corner_samples 
  * the field vanishes, and (-D SHARP_BOUNDARIES) where it would leave its region; noise is sampled
  * bilinearly, with sharp boundaries from the region's own corners only. A work-item traces the
  * streamlines of 8 pixels of a row in lockstep as float8 lanes, each lane stopping on its own, so the
- * tracing is vector arithmetic (PoCL runs a work-item's loop as scalar code). A step reads a cell row's two
- * corners, direction, noise and label, in one load a lane from `samples` (lic_samples): 16 loads a step where
- * separate noise and field took 32 (the pencil's LIC 18% faster). */
+ * tracing is vector arithmetic (PoCL runs a work-item's loop as scalar code). A step reads its cell's four
+ * corners, direction, noise and label, from one buffer, `samples` (lic_samples): four 4-value loads a lane,
+ * each corner's values in one cache line, where the noise and the field were two buffers (as many loads, two
+ * lines a corner) and the labels a third (4 more loads); the pencil's LIC is 18% faster. */
 __kernel void line_integral_convolution(__global const float4* samples, int width, int height, int steps,
                                         float step, __global float* lic) {
   const int x = 8 * (int)get_global_id(0);
