@@ -44,6 +44,7 @@ add_compile_definitions(CL_TARGET_OPENCL_VERSION=120 BOOST_COMPUTE_USE_CPP11)
 
 pastel_embed_kernels(pastel_kernels
   kernels/rng.h
+  kernels/duotone_error.h
   kernels/kubelka_munk.h
   kernels/prefetch.h
   kernels/lanes.h

@@ -328,10 +328,12 @@ def roofline_section(r, gbps, gflops):
                        f"{ms(search['pair_errors_ms'])} ms, {SEARCH_COLOURS} colours x ~{SEARCH_FLOPS_PER_COLOUR} flops a "
                        f"candidate (the mapping, the densities' quadratic, Neugebauer, CIELAB by Newton cube roots, "
                        f"CIE94, the variance): {flops / seconds / 1e9:.1f} GFLOP/s ({100 * flops / seconds / 1e9 / gflops:.0f}% "
-                       "of the limit); 8 bytes a candidate must move. Scalar code: PoCL's SLP pass packs pairs of its "
-                       "colour maths into 2-lane vectors before it builds the loop over work-items, and the loop "
-                       "vectorizer refuses a loop that holds them (POCL_VECTORIZER_REMARKS=1: \"instruction return "
-                       "type cannot be vectorized\").")
+                       "of the limit); 8 bytes a candidate must move. A work-item scores 8 candidates as float8 lanes "
+                       "(both of the quadratic's roots in every lane, the nearer kept): the scalar kernel ran 4.7 "
+                       "times as long, since PoCL's SLP pass packed pairs of its colour maths into 2-lane vectors "
+                       "and the loop vectorizer then refused the loop over work-items (POCL_VECTORIZER_REMARKS=1: "
+                       "\"instruction return type cannot be vectorized\"); the lanes' gamuts and samples are "
+                       "gathered a float at a time.")
     return "\n".join(["## How near the limits (1024x678)", "",
                       f"The hot kernels of each style's render ({benchmarks}). Per kernel: launches and time in one "
                       "render; bytes it must move and operations it must do per pixel and pass over the image "

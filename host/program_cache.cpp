@@ -50,8 +50,10 @@ ProgramCache::Source ProgramCache::source_of(const ProgramKey& program) const {
   Source source;
   source.files = files_built_with(program.file, program.options);
   // The headers shared with the host go before every program.
-  source.text = std::string(kernel_source("rng.h")) + "\n" + kernel_source("kubelka_munk.h") + "\n" +
-                kernel_source("prefetch.h") + "\n" + kernel_source("lanes.h");
+  // duotone_error.h twice: scalar for kubelka_munk.h and the kernels, then in float8 lanes.
+  source.text = std::string(kernel_source("rng.h")) + "\n" + kernel_source("duotone_error.h") + "\n" +
+                kernel_source("kubelka_munk.h") + "\n" + kernel_source("prefetch.h") + "\n" + kernel_source("lanes.h") +
+                "\n#define PASTEL_LANES 8\n" + kernel_source("duotone_error.h") + "\n#undef PASTEL_LANES";
   for (const auto& part : source.files) source.text += std::string("\n") + kernel_source(part);
   const compute::device device = context_.get_device();
   const bool cpu = (device.type() & CL_DEVICE_TYPE_CPU) != 0;

@@ -45,28 +45,73 @@ inline gamut_record gamut_at(__global const float4* table, uint index) {
   return record;
 }
 
+/* The 8 lanes' vectors of three consecutive floats from lane-chosen places. */
+inline pastel_vec3_x8 gather_vec3(__global const float* values, int8 index) {
+  return pastel_vec3_make_x8(gather(values, index), gather(values, index + 1), gather(values, index + 2));
+}
+
+inline pastel_ranges_x8 gather_ranges(__global const float* values, int8 index) {
+  pastel_ranges_x8 ranges;
+  ranges.y_lo = gather(values, index);
+  ranges.y_hi = gather(values, index + 1);
+  ranges.s_lo = gather(values, index + 2);
+  ranges.s_hi = gather(values, index + 3);
+  return ranges;
+}
+
 /* errors[i] = for candidate i, candidates[i] = (region, gamut) with gamut = (first * colours + second)
  * * transparencies + t (the search's list: the pairs its hue costs leave in the running), the weighted mean
- * over the region's `colors` colours (samples[colors * region + k] = X, Y, Z, weight, L, a, b, 0) of the error
- * of the low-passed drawing (pastel_lowpass_error). The count is an argument, not a define: it follows from
- * the photo, and as a define it built a program of its own, which no cold start could build ahead. */
-__kernel void pair_errors(__global const float8* samples, int colors, __global const uint2* candidates, int count,
-                          __global const float4* pair_gamuts, float variance_weight, __global float* errors) {
-  const int id = get_global_id(0);
-  if (id >= count) return;
-  const uint region = candidates[id].x;
-  /* Gamuts depend only on (first, second, transparency): the host computes each once. */
-  const gamut_record gamut = gamut_at(pair_gamuts, candidates[id].y);
-  float error = 0.0f, weight = 0.0f;
-  for (int k = 0; k < colors; ++k) {
-    const float8 sample = samples[colors * region + k];
-    float a1, a2;
-    pastel_map_to_gamut(gamut.g, gamut.source, gamut.target, pastel_vec3_make(sample.s0, sample.s1, sample.s2), &a1, &a2);
-    error += sample.s3 * pastel_lowpass_error(gamut.g, gamut.lab, a1, a2, pastel_vec3_make(sample.s4, sample.s5, sample.s6),
-                                              variance_weight);
-    weight += sample.s3;
+ * over the region's `colors` colours (samples[8 (colors * region + k) ..] = X, Y, Z, weight, L, a, b, 0) of
+ * the error of the low-passed drawing (pastel_lowpass_error). A work-item scores 8 candidates as float8
+ * lanes, each with its own gamut and region (PoCL vectorized none of the scalar kernel's colour maths, which
+ * took 4.7 times as long); a lane past the count repeats the last candidate and stores nothing. The count is an argument,
+ * not a define: it follows from the photo, and as a define it built a program of its own, which no cold
+ * start could build ahead. */
+__kernel void pair_errors(__global const float* samples, int colors, __global const uint2* candidates, int count,
+                          __global const float* pair_gamuts, float variance_weight, __global float* errors) {
+  const int first = 8 * (int)get_global_id(0);
+  if (first >= count) return;
+  const int lanes = min(8, count - first);
+  int region[8], gamut[8];
+  for (int lane = 0; lane < 8; ++lane) {
+    const uint2 candidate = candidates[first + min(lane, lanes - 1)];
+    region[lane] = (int)candidate.x;
+    gamut[lane] = (int)candidate.y;
   }
-  errors[id] = weight > 0.0f ? error / weight : 0.0f;
+  /* gamut_at's layout: 11 float4 a gamut. */
+  const int8 record = 44 * vload8(0, gamut);
+  pastel_duotone_x8 g;
+  g.g0 = gather_vec3(pair_gamuts, record);
+  g.g1 = gather_vec3(pair_gamuts, record + 4);
+  g.g2 = gather_vec3(pair_gamuts, record + 8);
+  g.g12 = gather_vec3(pair_gamuts, record + 12);
+  g.separation = gather_vec3(pair_gamuts, record + 16);
+  const pastel_ranges_x8 source = gather_ranges(pair_gamuts, record + 20);
+  const pastel_ranges_x8 target = gather_ranges(pair_gamuts, record + 24);
+  pastel_duotone_lab_x8 lab;
+  lab.l0 = gather_vec3(pair_gamuts, record + 28);
+  lab.l1 = gather_vec3(pair_gamuts, record + 32);
+  lab.l2 = gather_vec3(pair_gamuts, record + 36);
+  lab.l12 = gather_vec3(pair_gamuts, record + 40);
+  const int8 region_samples = 8 * colors * vload8(0, region);
+  float8 error = 0.0f, weight = 0.0f;
+  for (int k = 0; k < colors; ++k) {
+    const int8 sample = region_samples + 8 * k;
+    const float8 sample_weight = gather(samples, sample + 3);
+    float8 a1, a2;
+    pastel_map_to_gamut_x8(g, source, target, gather_vec3(samples, sample), &a1, &a2);
+    error += sample_weight *
+             pastel_lowpass_error_x8(g, lab, a1, a2, gather_vec3(samples, sample + 4), variance_weight);
+    weight += sample_weight;
+  }
+  const float8 mean = weight > 0.0f ? error / weight : 0.0f;
+  if (lanes == 8) {
+    vstore8(mean, 0, errors + first);
+  } else {
+    float values[8];
+    vstore8(mean, 0, values);
+    for (int lane = 0; lane < lanes; ++lane) errors[first + lane] = values[lane];
+  }
 }
 
 /* gamuts[5 r ..] = the region's winning gamut (g0, g1, g2, g12, separation) in the search's order and

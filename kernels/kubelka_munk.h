@@ -1,27 +1,8 @@
 /* Colour maths shared word for word by kernels and host (pipeline/kubelka_munk.hpp): sRGB to CIE XYZ,
  * Kubelka-Munk layers (a layer's reflectance and transmittance over a ground), and the duotone gamut of the
  * colored-pencil paper (Neugebauer primaries, mapping a colour to two densities), CIELAB and its differences.
- * Scalar code over a small struct, so it compiles as both OpenCL C and C++. */
-
-/* For the functions a kernel calls once per sample of a loop: PoCL kept these calls (they take the gamut by
- * value), and inlining them made the colored-pencil search 1.5x faster. */
-#define PASTEL_HOT_FN PASTEL_FN __attribute__((always_inline))
-
-typedef struct {
-  float x, y, z;
-} pastel_vec3;
-
-PASTEL_FN pastel_vec3 pastel_vec3_make(float x, float y, float z) {
-  pastel_vec3 v;
-  v.x = x;
-  v.y = y;
-  v.z = z;
-  return v;
-}
-PASTEL_FN pastel_vec3 pastel_add(pastel_vec3 a, pastel_vec3 b) { return pastel_vec3_make(a.x + b.x, a.y + b.y, a.z + b.z); }
-PASTEL_FN pastel_vec3 pastel_sub(pastel_vec3 a, pastel_vec3 b) { return pastel_vec3_make(a.x - b.x, a.y - b.y, a.z - b.z); }
-PASTEL_FN pastel_vec3 pastel_scale(pastel_vec3 a, float s) { return pastel_vec3_make(a.x * s, a.y * s, a.z * s); }
-PASTEL_FN float pastel_dot(pastel_vec3 a, pastel_vec3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+ * Scalar code over a small struct, so it compiles as both OpenCL C and C++. The vector type, the gamut's
+ * structs and the search's hot path come before it, from duotone_error.h. */
 
 /* The transfer curves' powers as exp2 of a scaled log2: PoCL's pow took most of the per-pixel colored-pencil
  * kernels' time (three per pixel each way), and the two differ by a few ulps, far under a step of 8 bits. */
@@ -116,18 +97,7 @@ PASTEL_FN pastel_vec3 pastel_km_two_layers(pastel_km_pigment top, float d_top, p
   return pastel_vec3_make(out[0], out[1], out[2]);
 }
 
-/* The duotone gamut: Neugebauer primaries in XYZ (paper, colour 1, colour 2, both), the luminance axis
- * (XYZ's Y) and the separation axis (g2 - g1 with its Y part removed, normalized). */
-typedef struct {
-  pastel_vec3 g0, g1, g2, g12;
-  pastel_vec3 separation;
-} pastel_duotone;
-
-PASTEL_FN pastel_vec3 pastel_neugebauer(pastel_duotone g, float a1, float a2) {
-  return pastel_add(pastel_add(pastel_scale(g.g0, (1.0f - a1) * (1.0f - a2)), pastel_scale(g.g1, a1 * (1.0f - a2))),
-                    pastel_add(pastel_scale(g.g2, (1.0f - a1) * a2), pastel_scale(g.g12, a1 * a2)));
-}
-
+/* A gamut from its four primaries, the separation axis following from the two pencils. */
 PASTEL_FN pastel_duotone pastel_duotone_make(pastel_vec3 g0, pastel_vec3 g1, pastel_vec3 g2, pastel_vec3 g12) {
   pastel_duotone g;
   g.g0 = g0;
@@ -141,49 +111,6 @@ PASTEL_FN pastel_duotone pastel_duotone_make(pastel_vec3 g0, pastel_vec3 g1, pas
   return g;
 }
 
-/* Densities (a1, a2) of the gamut point whose luminance is `y` and separation `s`: the projection along
- * the third axis Y x S onto the bilinear surface. Both coordinates of P(a1, a2) are bilinear in a1, a2;
- * eliminating a1 leaves a quadratic in a2, whose root in [0, 1] (or nearest to it) is taken. */
-PASTEL_HOT_FN void pastel_duotone_densities(pastel_duotone g, float y, float s, float* a1, float* a2) {
-  /* y(a1, a2) = y0 + ya a1 + yb a2 + yc a1 a2, the same for s. */
-  const float y0 = g.g0.y, ya = g.g1.y - g.g0.y, yb = g.g2.y - g.g0.y, yc = g.g12.y - g.g1.y - g.g2.y + g.g0.y;
-  const float s00 = pastel_dot(g.g0, g.separation), s10 = pastel_dot(g.g1, g.separation);
-  const float s01 = pastel_dot(g.g2, g.separation), s11 = pastel_dot(g.g12, g.separation);
-  const float sa = s10 - s00, sb = s01 - s00, sc = s11 - s10 - s01 + s00;
-  /* a1 = (y - y0 - yb a2) / (ya + yc a2); substituting into the s equation gives q2 a2^2 + q1 a2 + q0 = 0. */
-  const float dy = y - y0, ds = s - s00;
-  const float q2 = sb * yc - sc * yb;
-  const float q1 = sb * ya + sa * (-yb) + sc * dy - ds * yc;
-  const float q0 = sa * dy - ds * ya;
-  float roots[2];
-  int count = 1;
-  if (fabs(q2) < 1e-9f) {
-    roots[0] = fabs(q1) > 1e-12f ? -q0 / q1 : 0.0f;
-  } else {
-    /* The form that never subtracts nearly equal numbers: the textbook one loses the small root. */
-    const float root = sqrt(fmax(q1 * q1 - 4.0f * q2 * q0, 0.0f));
-    const float q = -0.5f * (q1 + (q1 < 0.0f ? -root : root));
-    roots[0] = q / q2;
-    roots[1] = fabs(q) > 1e-30f ? q0 / q : roots[0];
-    count = 2;
-  }
-  /* Of the candidate solutions, the one whose (a1, a2) lies nearest the unit square. */
-  float best_violation = 1e30f;
-  *a1 = 0.0f;
-  *a2 = 0.0f;
-  for (int i = 0; i < count; ++i) {
-    const float c2 = roots[i];
-    const float denominator = ya + yc * c2;
-    const float c1 = fabs(denominator) > 1e-9f ? (dy - yb * c2) / denominator : 0.0f;
-    const float violation = fmax(0.0f, fmax(-c1, c1 - 1.0f)) + fmax(0.0f, fmax(-c2, c2 - 1.0f));
-    if (violation < best_violation) {
-      best_violation = violation;
-      *a1 = fmin(fmax(c1, 0.0f), 1.0f);
-      *a2 = fmin(fmax(c2, 0.0f), 1.0f);
-    }
-  }
-}
-
 /* The gamut of a pair of pencils (sRGB) at one transparency: white paper, each pencil over it (itself, as
  * the paper assumes), and the second laid over the first, unit thickness each, by Kubelka-Munk. */
 PASTEL_FN pastel_duotone pastel_pair_gamut(pastel_vec3 first, pastel_vec3 second, float transparency) {
@@ -193,11 +120,6 @@ PASTEL_FN pastel_duotone pastel_pair_gamut(pastel_vec3 first, pastel_vec3 second
   return pastel_duotone_make(pastel_linear_to_xyz(white), pastel_srgb_to_xyz(first), pastel_srgb_to_xyz(second),
                              pastel_linear_to_xyz(pastel_km_two_layers(p2, 1.0f, p1, 1.0f, white)));
 }
-
-/* Luminance and separation ranges, of a gamut's primaries or of a region's colours. */
-typedef struct {
-  float y_lo, y_hi, s_lo, s_hi;
-} pastel_ranges;
 
 PASTEL_FN pastel_ranges pastel_empty_ranges(void) {
   pastel_ranges r;
@@ -236,51 +158,6 @@ PASTEL_FN pastel_ranges pastel_display_ranges(pastel_duotone g) {
   return r;
 }
 
-/* Linear map of v from [lo, hi] into [to_lo, to_hi]; a degenerate source maps to the target's middle. */
-PASTEL_FN float pastel_remap(float v, float lo, float hi, float to_lo, float to_hi) {
-  return hi - lo > 1e-6f ? to_lo + (v - lo) / (hi - lo) * (to_hi - to_lo) : 0.5f * (to_lo + to_hi);
-}
-
-/* The colored-pencil paper's three steps: the colour's luminance and separation moved linearly from the
- * region's ranges into the gamut's, then projected onto the gamut along Y x S. */
-PASTEL_HOT_FN void pastel_map_to_gamut(pastel_duotone g, pastel_ranges source, pastel_ranges target, pastel_vec3 c,
-                                       float* a1, float* a2) {
-  const float y = pastel_remap(c.y, source.y_lo, source.y_hi, target.y_lo, target.y_hi);
-  const float s = pastel_remap(pastel_dot(c, g.separation), source.s_lo, source.s_hi, target.s_lo, target.s_hi);
-  pastel_duotone_densities(g, y, s, a1, a2);
-}
-
-/* The cube root of t > 0: a third of its bits as the first guess (within 3.5%), then three Newton steps
- * (each squares the relative error: float precision). Arithmetic only: the colour search takes three for
- * every colour it scores, and with exp2(log2(t) / 3) its kernel took 1.47 times as long. */
-PASTEL_HOT_FN float pastel_cube_root(float t) {
-  float y = as_float(as_int(t) / 3 + 709921077);
-  y = y - (y * y * y - t) / (3.0f * y * y);
-  y = y - (y * y * y - t) / (3.0f * y * y);
-  return y - (y * y * y - t) / (3.0f * y * y);
-}
-
-/* CIELAB of an XYZ colour, against the white of pastel_linear_to_xyz (D65: 0.9505, 1, 1.089). */
-PASTEL_FN float pastel_lab_f(float t) {
-  return t > 0.008856452f ? pastel_cube_root(t) : 7.787037f * t + 16.0f / 116.0f;
-}
-PASTEL_FN pastel_vec3 pastel_xyz_to_lab(pastel_vec3 c) {
-  const float fx = pastel_lab_f(c.x / 0.9505f), fy = pastel_lab_f(c.y), fz = pastel_lab_f(c.z / 1.089f);
-  return pastel_vec3_make(116.0f * fy - 16.0f, 500.0f * (fx - fy), 200.0f * (fy - fz));
-}
-
-/* The squared CIE94 difference (graphic-arts weights) of `lab` from the reference colour `reference`: lightness,
- * chroma and hue differences, the last two divided by 1 + 0.045 C and 1 + 0.015 C of the reference, so a
- * given shift counts less in a saturated colour, as the eye weighs it (CIEDE2000's main terms, without trig). */
-PASTEL_FN float pastel_delta_e94_squared(pastel_vec3 reference, pastel_vec3 lab) {
-  const float c_ref = sqrt(reference.y * reference.y + reference.z * reference.z);
-  const float c = sqrt(lab.y * lab.y + lab.z * lab.z);
-  const float dl = reference.x - lab.x, dc = c_ref - c, da = reference.y - lab.y, db = reference.z - lab.z;
-  const float dh_squared = fmax(da * da + db * db - dc * dc, 0.0f);
-  const float sc = 1.0f + 0.045f * c_ref, sh = 1.0f + 0.015f * c_ref;
-  return dl * dl + dc * dc / (sc * sc) + dh_squared / (sh * sh);
-}
-
 /* How far a pencil's hue strays from a region's (both CIELAB), in units of chroma: for a region of clear hue
  * (chroma 8 and more) half the part of the pencil's chroma that does not point the region's way,
  * C_p (1 - cos dh) / 2: 0 for the same hue or a neutral pencil, C_p for the opposite hue; for a grey region
@@ -293,11 +170,6 @@ PASTEL_FN float pastel_hue_mismatch(pastel_vec3 region, pastel_vec3 pencil) {
   return c_pencil - hue_weight * 0.5f * (c_pencil + along);
 }
 
-/* A gamut's primaries in CIELAB, for the error below. */
-typedef struct {
-  pastel_vec3 l0, l1, l2, l12;
-} pastel_duotone_lab;
-
 PASTEL_FN pastel_duotone_lab pastel_gamut_lab(pastel_duotone g) {
   pastel_duotone_lab l;
   l.l0 = pastel_xyz_to_lab(g.g0);
@@ -305,22 +177,4 @@ PASTEL_FN pastel_duotone_lab pastel_gamut_lab(pastel_duotone g) {
   l.l2 = pastel_xyz_to_lab(g.g2);
   l.l12 = pastel_xyz_to_lab(g.g12);
   return l;
-}
-
-/* How far, against a colour `reference` (CIELAB), a drawing of the gamut's primaries at densities (a1, a2)
- * looks when seen low-passed over 1 / variance_weight pixels: the root of the squared CIE94 difference of its
- * Neugebauer colour plus the weight times the CIELAB variance of strokes that cover a pixel or not. Weight 0
- * judges the low-passed drawing only; a positive one penalizes pairs that match a colour only on average. */
-PASTEL_HOT_FN float pastel_lowpass_error(pastel_duotone g, pastel_duotone_lab lab, float a1, float a2, pastel_vec3 reference,
-                                         float variance_weight) {
-  const pastel_vec3 p = pastel_xyz_to_lab(pastel_neugebauer(g, a1, a2));
-  float squared = pastel_delta_e94_squared(reference, p);
-  if (variance_weight > 0.0f) {
-    const pastel_vec3 d0 = pastel_sub(lab.l0, p), d1 = pastel_sub(lab.l1, p), d2 = pastel_sub(lab.l2, p),
-                      d12 = pastel_sub(lab.l12, p);
-    const float variance = (1.0f - a1) * (1.0f - a2) * pastel_dot(d0, d0) + a1 * (1.0f - a2) * pastel_dot(d1, d1) +
-                           (1.0f - a1) * a2 * pastel_dot(d2, d2) + a1 * a2 * pastel_dot(d12, d12);
-    squared += variance_weight * variance;
-  }
-  return sqrt(squared);
 }

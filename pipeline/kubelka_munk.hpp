@@ -24,5 +24,6 @@ using std::fmin;
 using std::log;
 using std::pow;
 using std::sqrt;
+#include "kernels/duotone_error.h"
 #include "kernels/kubelka_munk.h"
 }  // namespace pastel::km

@@ -218,15 +218,20 @@ PencilPair oracle_search(const std::vector<WeightedColor>& colors, const Palette
   return best;
 }
 
-// Runs the search stage alone on an image and its labels.
-std::vector<PencilPair> search(const ImageSize& size, const std::vector<float>& rgb, const std::vector<std::uint32_t>& labels,
-                               int regions, const Palette& palette, const ColorSearchOptions& options) {
+// Runs the search stage alone on an image and its labels, keeping its buffers.
+Executor run_search(const ImageSize& size, const std::vector<float>& rgb, const std::vector<std::uint32_t>& labels,
+                    int regions, const Palette& palette, const ColorSearchOptions& options) {
   Graph graph;
   graph.emplace<HostBuffers>().add("rgb", rgb).add("labels", labels).put(board::kRegionCount, static_cast<std::uint32_t>(regions))
       .put(board::kLabels, HostLabels(std::make_shared<std::vector<std::uint32_t>>(labels)));
   graph.emplace<ColorSearchStage>(size, palette, options);
-  auto executor = run_all(graph);
-  return *executor.board().get(board::kPencilPairs);
+  return run_all(graph);
+}
+
+std::vector<PencilPair> search(const ImageSize& size, const std::vector<float>& rgb,
+                               const std::vector<std::uint32_t>& labels, int regions, const Palette& palette,
+                               const ColorSearchOptions& options) {
+  return *run_search(size, rgb, labels, regions, palette, options).board().get(board::kPencilPairs);
 }
 
 km::pastel_vec3 xyz_of_pixel(const std::vector<float>& rgb, std::size_t i) {
@@ -365,6 +370,49 @@ TEST(ColorSearch, ScoresEveryPairAsTheBruteForceOracle) {
     EXPECT_EQ(second, want.top) << "region " << r;
     EXPECT_EQ(got.transparency, want.transparency) << "region " << r;
   }
+}
+
+// Every candidate's error as the scalar colour maths gives it, from the samples and gamuts the device read: the
+// kernel scores 8 candidates a work-item, so lanes of one item belong to two regions where a region's candidates
+// end, and the last launch here (3 candidates) leaves 5 lanes that must store nothing. The buffers hold the last
+// launch's candidates and errors first, then the first launch's beyond them.
+TEST(ColorSearch, EachLaneScoresItsOwnCandidateAsTheScalarMaths) {
+  Fresh fresh;
+  const Palette palette = find_palette("artist-24");
+  const auto photo = random_photo_regions(fresh, 29);
+  ColorSearchOptions options;
+  const auto whole = run_search(photo.size, photo.rgb, photo.labels, photo.regions, palette, options);
+  const std::uint64_t total = whole.board().get(board::kSearchCandidates);
+  ASSERT_GT(total, 64u);
+  options.candidates_per_launch = total - 3;
+  auto executor = run_search(photo.size, photo.rgb, photo.labels, photo.regions, palette, options);
+  const auto samples = read<float>(executor, "pencil-samples");
+  const auto gamuts = read<float>(executor, "pencil-pair-gamuts");
+  const auto candidates = read<std::uint32_t>(executor, "pencil-candidates");
+  const auto errors = read<float>(executor, "pencil-errors");
+  ASSERT_EQ(errors.size(), total - 3);
+  const std::size_t colors = samples.size() / (8 * static_cast<std::size_t>(photo.regions));
+  const auto vec = [](const float* v) { return km::pastel_vec3_make(v[0], v[1], v[2]); };
+  const auto ranges = [](const float* v) { return km::pastel_ranges{v[0], v[1], v[2], v[3]}; };
+  std::set<std::uint32_t> regions_seen;
+  for (std::size_t i = 0; i < errors.size(); ++i) {
+    const std::uint32_t region = candidates[2 * i];
+    const float* record = &gamuts[44 * static_cast<std::size_t>(candidates[2 * i + 1])];
+    const km::pastel_duotone g{vec(record), vec(record + 4), vec(record + 8), vec(record + 12), vec(record + 16)};
+    const km::pastel_duotone_lab lab{vec(record + 28), vec(record + 32), vec(record + 36), vec(record + 40)};
+    float error = 0.0f, weight = 0.0f;
+    for (std::size_t k = 0; k < colors; ++k) {
+      const float* sample = &samples[8 * (colors * region + k)];
+      float a1, a2;
+      km::pastel_map_to_gamut(g, ranges(record + 20), ranges(record + 24), vec(sample), &a1, &a2);
+      error += sample[3] * km::pastel_lowpass_error(g, lab, a1, a2, vec(sample + 4), options.variance_weight);
+      weight += sample[3];
+    }
+    const float want = weight > 0.0f ? error / weight : 0.0f;
+    ASSERT_NEAR(errors[i], want, 1e-5f * std::max(1.0f, want)) << "candidate " << i << " of region " << region;
+    regions_seen.insert(region);
+  }
+  EXPECT_EQ(regions_seen.size(), static_cast<std::size_t>(photo.regions));
 }
 
 // Scored a few regions per launch, the search chooses exactly what it chooses in one launch.

@@ -251,7 +251,9 @@ void ColorSearchStage::run(StageContext& context) {
                     context.buffer(scratch::kPencilCandidates), static_cast<int>(count),
                     context.buffer(scratch::kPencilPairGamuts), options_.variance_weight,
                     context.buffer(scratch::kPencilErrors));
-    context.launch(kernel, count);
+    // Private arrays of 8 lanes a work-item: a fixed group keeps PoCL from putting thousands of them on one
+    // thread's stack.
+    context.launch(kernel, (count + 7) / 8, 0, 16);
     const auto errors = download<float>(context, scratch::kPencilErrors, count);
     context.host_work([&] {
       for (std::size_t i = 0; i < count; ++i) {
