@@ -259,28 +259,31 @@ const DartSet& dart_set(int count, int tile, int cell, std::uint32_t seed) {
 
   if (count < 1 || count > longest_count(tile))
     throw std::logic_error("dart_set: more darts than the longest sequence holds");
-  const std::vector<Point>& full = longest_sequence(tile, seed).get();
-  const std::vector<Point> sequence(full.begin(), full.begin() + count);
+  const std::vector<Point>& sequence = longest_sequence(tile, seed).get();
   const int side = tile / cell;
-  const auto cell_of = [&](const Point& p) {
+  std::vector<std::uint32_t> cell_of(static_cast<std::size_t>(count));
+  for (std::size_t rank = 0; rank < cell_of.size(); ++rank) {
+    const Point& p = sequence[rank];
     const int cx = std::min(side - 1, static_cast<int>(p[0]) / cell);
     const int cy = std::min(side - 1, static_cast<int>(p[1]) / cell);
-    return cy * side + cx;
-  };
-  std::vector<std::uint32_t> order(sequence.size());
-  std::iota(order.begin(), order.end(), 0u);
-  std::stable_sort(order.begin(), order.end(),
-                   [&](std::uint32_t a, std::uint32_t b) { return cell_of(sequence[a]) < cell_of(sequence[b]); });
+    cell_of[rank] = static_cast<std::uint32_t>(cy * side + cx);
+  }
   DartSet set;
   set.tile = tile;
   set.cell = cell;
   set.cell_first.assign(static_cast<std::size_t>(side) * side + 1, 0);
-  for (std::uint32_t rank : order) {
-    set.positions.push_back(sequence[rank]);
-    set.ranks.push_back(rank);
-    set.cell_first[static_cast<std::size_t>(cell_of(sequence[rank])) + 1]++;
-  }
+  for (const std::uint32_t c : cell_of) set.cell_first[c + 1]++;
   std::partial_sum(set.cell_first.begin(), set.cell_first.end(), set.cell_first.begin());
+  // A counting sort: each cell's darts in the sequence's order, as a stable sort by cell leaves them, in one
+  // pass (the sort took most of a first render's host time for the darts).
+  std::vector<std::uint32_t> next(set.cell_first.begin(), set.cell_first.end() - 1);
+  set.positions.resize(cell_of.size());
+  set.ranks.resize(cell_of.size());
+  for (std::uint32_t rank = 0; rank < cell_of.size(); ++rank) {
+    const std::uint32_t slot = next[cell_of[rank]]++;
+    set.positions[slot] = sequence[rank];
+    set.ranks[slot] = rank;
+  }
   return cache.emplace(key, std::move(set)).first->second;
 }
 
