@@ -14,6 +14,8 @@ usage: bench/report.py [--build build] [--repetitions 5] [--out bench/README.md]
        bench/report.py --only devices [PHOTO]  (one render on one device and on two, into the existing report)
        bench/report.py --only cold      (cold, first-size, warm and after-warm-up renders per style, likewise)
        bench/report.py --only python    (the Python package against the C++ interface, likewise)
+       bench/report.py --only roofline  (the device's limits, how near them the hot kernels run, per stage)
+       bench/report.py --only scaling   (every style from 256x256 to 4096x4096, likewise)
 Extra photos are added to the accuracy table (at 320 pixels wide) and to the gallery's fidelity table (contact
 sheets in out/gallery/; Debian's python3-opencv and python3-skimage). G'MIC (Debian's `gmic`) is timed and
 shown when installed."""
@@ -654,7 +656,8 @@ def main():
     parser.add_argument("--repetitions", type=int, default=5)
     parser.add_argument("--out", default=os.path.join(ROOT, "bench", "README.md"))
     parser.add_argument("--filter", default="", help="only benchmarks matching this regex")
-    parser.add_argument("--only", choices=["gmic", "fidelity", "defaults", "batch", "devices", "cold", "python"],
+    parser.add_argument("--only", choices=["gmic", "fidelity", "defaults", "batch", "devices", "cold", "python",
+                                           "roofline", "scaling"],
                         help="re-measure one section into the existing report")
     parser.add_argument("photos", nargs="*")
     args = parser.parse_args()
@@ -697,6 +700,25 @@ def main():
                                    "## Default renders", cli, args.repetitions)
             text = replace_section(text, "## Default renders", defaults_section(Results(results)),
                                    "## Picture fidelity", cli, args.repetitions)
+        write_atomically(args.out, text)
+        return
+    if args.only == "roofline":
+        _, results = run_benchmarks(os.path.join(args.build, "bench", "pastel_bench"), args.repetitions,
+                                    "BM_Device|BM_Style/|BM_ColorSearch")
+        r = Results(results)
+        limits, gbps, gflops = limits_section(r)
+        with open(args.out) as file:
+            text = replace_section(file.read(), "## The device's limits", limits, "## Whole styles", cli,
+                                   args.repetitions)
+            text = replace_section(text, "## How near the limits", roofline_section(r, gbps, gflops), "## Per stage",
+                                   cli, args.repetitions)
+            text = replace_section(text, "## Per stage", stages_section(r), "## Scaling", cli, args.repetitions)
+        write_atomically(args.out, text)
+        return
+    if args.only == "scaling":
+        _, results = run_benchmarks(os.path.join(args.build, "bench", "pastel_bench"), 1, "BM_Scaling")
+        with open(args.out) as file:
+            text = replace_section(file.read(), "## Scaling", scaling_section(Results(results)), "## Batches", cli)
         write_atomically(args.out, text)
         return
     if args.only == "fidelity":
