@@ -27,10 +27,11 @@ km::pastel_vec3 vec(const std::array<float, 3>& c) { return km::pastel_vec3_make
 
 // The search's work: each candidate (region, ordered pair, transparency) the device scores costs its region's
 // summary colours there and about two more in the host's choice among them; each region's known score costs
-// its colours for each ordered pair of its kNearPencils nearest pencils at each transparency. About 25 s at
-// the 2.4e7 a second of a 2-core x86 CPU (PoCL).
+// its colours for each ordered pair of its kNearPencils nearest pencils at each transparency. About 4 s at
+// the 1.6e8 a second measured on a 2-core x86 CPU (PoCL; 25 356 672 candidates of 5742 regions, 3.6e8 steps,
+// in 2.2 s), and a list of at most 4.3e7 candidates (340 MB) on the host.
 constexpr double kMaxSearchWork = 6e8;
-constexpr double kMeasuredSearchWorkPerSecond = 2.4e7;
+constexpr double kMeasuredSearchWorkPerSecond = 1.6e8;
 constexpr double kHostWorkPerCandidate = 2.0;
 constexpr std::size_t kNearPencils = 3;
 
