@@ -1035,7 +1035,7 @@ TEST_F(Cli, RefusesBadInputsCleanly) {
   expect_refused("render " + path("noise.png") + out +
                      " --style colored-pencil --seg-k 0.0001 --seg-min-size 1 --palette " + path("many.gpl") +
                      " --transparency 0.1,0.2,0.3,0.4,0.5,0.6,0.7,0.8 --hue-prior 0",
-                 "min on a 2-core CPU); it takes at most");
+                 " s on a 2-core CPU); it takes at most");
   expect_refused("render " + photo + out + " -l 0", "stroke length");
   expect_refused("render " + photo + out + " --tau 400", "angular spread");
   expect_refused("render " + photo + out + " --layers 99", "--layers");

@@ -97,8 +97,8 @@ void ColorSearchStage::refuse_work_beyond_bound(std::size_t regions, std::size_t
   throw Error(
       "the colored-pencil search would take " + rounded(work, 2) + " steps (" + std::to_string(regions) + " regions, " +
       std::to_string(candidates) + " pairs and transparencies to score over " + std::to_string(width) +
-      " colours each; about " + rounded(work / kMeasuredSearchWorkPerSecond / 60.0, 2) +
-      " min on a 2-core CPU); it takes at most " + rounded(kMaxSearchWork, 2) +
+      " colours each; about " + duration_words(work / kMeasuredSearchWorkPerSecond) +
+      " on a 2-core CPU); it takes at most " + rounded(kMaxSearchWork, 2) +
       ": use fewer regions (a larger --seg-k or --seg-min-size), a smaller --palette or fewer --transparency values");
 }
 

@@ -11,6 +11,10 @@ std::string rounded(double value, int digits) {
   return text;
 }
 
+std::string duration_words(double seconds) {
+  return seconds < 90.0 ? rounded(seconds, 2) + " s" : rounded(seconds / 60.0, 2) + " min";
+}
+
 int gaussian_radius(float sigma) { return static_cast<int>(4.0f * sigma + 0.5f); }
 
 std::vector<float> gaussian_weights(float sigma) {

@@ -38,6 +38,8 @@ const T* host_view(StageContext& context, const std::string& buffer, std::size_t
 
 // `value` to `digits` significant digits, for messages ("1.3e+11", "0.063").
 std::string rounded(double value, int digits);
+// A duration for a person: "40 s", "12 min" (two significant digits).
+std::string duration_words(double seconds);
 
 // scipy.ndimage's default truncation (4 sigma), so the segmentation blur matches scikit-image.
 int gaussian_radius(float sigma);

@@ -166,11 +166,11 @@ void ThickFilterStage::refuse_exact_work_beyond_bound() const {
   const auto [total, heaviest] = exact_samples();
   if (total <= kMaxExactFilterSamples) return;
   const auto& v = heaviest->values;
-  throw Error("the exact thick filter would take " + rounded(total, 2) + " samples at S " + rounded(v[2], 4) +
-              ", T " + rounded(v[3], 4) + ", tau " + rounded(v[4] * 180.0 / M_PI, 3) + " on " +
-              std::to_string(size_.width) + "x" + std::to_string(size_.height) + " (about " +
-              rounded(total / kMeasuredExactSamplesPerSecond / 60.0, 2) + " min on a 2-core CPU); it takes at most " +
-              rounded(kMaxExactFilterSamples, 2) + ": use --filter fast or a smaller -S, -T or --tau");
+  throw Error("the exact thick filter would take " + rounded(total, 2) + " samples at S " + rounded(v[2], 4) + ", T " +
+              rounded(v[3], 4) + ", tau " + rounded(v[4] * 180.0 / M_PI, 3) + " on " + std::to_string(size_.width) +
+              "x" + std::to_string(size_.height) + " (about " + duration_words(total / kMeasuredExactSamplesPerSecond) +
+              " on a 2-core CPU); it takes at most " + rounded(kMaxExactFilterSamples, 2) +
+              ": use --filter fast or a smaller -S, -T or --tau");
 }
 
 void ThickFilterStage::refuse_unresolved_intensity_sigma() const {
