@@ -7,47 +7,27 @@
  * host fits the gamut, after the sRGB cube's luminance and separation ranges are moved linearly into the
  * gamut's: the mapping's source and target ranges come with the gamut. */
 
-inline pastel_vec3 xyz_of(float4 srgb) { return pastel_srgb_to_xyz(pastel_vec3_make(srgb.x, srgb.y, srgb.z)); }
 inline pastel_vec3 rgb_of(float4 c) { return pastel_vec3_make(c.x, c.y, c.z); }
 
 /* A gamut as the host lays it out, 11 float4: the primaries g0, g1, g2, g12 (XYZ) and the separation axis;
  * the mapping's source and target ranges (y_lo, y_hi, s_lo, s_hi); the primaries in CIELAB. What depends
  * on the gamut alone is computed once on the host, not per candidate or per pixel. */
-typedef struct {
-  pastel_duotone g;
-  pastel_ranges source, target;
-  pastel_duotone_lab lab;
-} gamut_record;
-
-inline pastel_ranges ranges_of(float4 r) {
-  pastel_ranges ranges;
-  ranges.y_lo = r.x;
-  ranges.y_hi = r.y;
-  ranges.s_lo = r.z;
-  ranges.s_hi = r.w;
-  return ranges;
-}
-
-inline gamut_record gamut_at(__global const float4* table, uint index) {
-  __global const float4* g = table + 11 * index;
-  gamut_record record;
-  record.g.g0 = rgb_of(g[0]);
-  record.g.g1 = rgb_of(g[1]);
-  record.g.g2 = rgb_of(g[2]);
-  record.g.g12 = rgb_of(g[3]);
-  record.g.separation = rgb_of(g[4]);
-  record.source = ranges_of(g[5]);
-  record.target = ranges_of(g[6]);
-  record.lab.l0 = rgb_of(g[7]);
-  record.lab.l1 = rgb_of(g[8]);
-  record.lab.l2 = rgb_of(g[9]);
-  record.lab.l12 = rgb_of(g[10]);
-  return record;
-}
+#define GAMUT_FLOATS 44
 
 /* The 8 lanes' vectors of three consecutive floats from lane-chosen places. */
 inline pastel_vec3_x8 gather_vec3(__global const float* values, int8 index) {
   return pastel_vec3_make_x8(gather(values, index), gather(values, index + 1), gather(values, index + 2));
+}
+
+/* The lanes' gamuts from their records' first float (GAMUT_FLOATS apart). */
+inline pastel_duotone_x8 gather_duotone(__global const float* gamuts, int8 record) {
+  pastel_duotone_x8 g;
+  g.g0 = gather_vec3(gamuts, record);
+  g.g1 = gather_vec3(gamuts, record + 4);
+  g.g2 = gather_vec3(gamuts, record + 8);
+  g.g12 = gather_vec3(gamuts, record + 12);
+  g.separation = gather_vec3(gamuts, record + 16);
+  return g;
 }
 
 inline pastel_ranges_x8 gather_ranges(__global const float* values, int8 index) {
@@ -78,14 +58,8 @@ __kernel void pair_errors(__global const float* samples, int colors, __global co
     region[lane] = (int)candidate.x;
     gamut[lane] = (int)candidate.y;
   }
-  /* gamut_at's layout: 11 float4 a gamut. */
-  const int8 record = 44 * vload8(0, gamut);
-  pastel_duotone_x8 g;
-  g.g0 = gather_vec3(pair_gamuts, record);
-  g.g1 = gather_vec3(pair_gamuts, record + 4);
-  g.g2 = gather_vec3(pair_gamuts, record + 8);
-  g.g12 = gather_vec3(pair_gamuts, record + 12);
-  g.separation = gather_vec3(pair_gamuts, record + 16);
+  const int8 record = GAMUT_FLOATS * vload8(0, gamut);
+  const pastel_duotone_x8 g = gather_duotone(pair_gamuts, record);
   const pastel_ranges_x8 source = gather_ranges(pair_gamuts, record + 20);
   const pastel_ranges_x8 target = gather_ranges(pair_gamuts, record + 24);
   pastel_duotone_lab_x8 lab;
@@ -114,21 +88,49 @@ __kernel void pair_errors(__global const float* samples, int colors, __global co
   }
 }
 
-/* gamuts[5 r ..] = the region's winning gamut (g0, g1, g2, g12, separation) in the search's order and
- * pairs[r].w = 1 when its bottom pencil is the gamut's second colour. tone = 1 - density per layer, what the
- * white-noise stage reads: white where no pigment goes. */
+/* gamuts[GAMUT_FLOATS r ..] = the region's winning gamut in the search's order and pairs[r].w = 1 when its
+ * bottom pencil is the gamut's second colour. tone = 1 - density per layer, what the white-noise stage
+ * reads: white where no pigment goes. 8 pixels a work-item as float8 lanes, each with its region's gamut
+ * (the scalar kernel ran its colour maths unvectorized, as the search's had). */
 __kernel void pencil_densities(__global const float4* rgb, __global const uint* labels, int count,
-                               __global const float4* gamuts, __global const float4* pairs,
+                               __global const float* gamuts, __global const float4* pairs,
                                __global float* tone_bottom, __global float* tone_top) {
-  const int i = get_global_id(0);
-  if (i >= count) return;
-  const uint region = labels[i];
-  const gamut_record gamut = gamut_at(gamuts, region);
-  float a1, a2;
-  pastel_map_to_gamut(gamut.g, gamut.source, gamut.target, xyz_of(rgb[i]), &a1, &a2);
-  const bool swapped = pairs[region].w != 0.0f;
-  tone_bottom[i] = 1.0f - (swapped ? a2 : a1);
-  tone_top[i] = 1.0f - (swapped ? a1 : a2);
+  const int first = 8 * (int)get_global_id(0);
+  if (first >= count) return;
+  const int lanes = min(8, count - first);
+  float red[8], green[8], blue[8], swapped[8];
+  int record[8];
+  for (int lane = 0; lane < 8; ++lane) {
+    const int i = first + min(lane, lanes - 1);
+    const float4 c = rgb[i];
+    red[lane] = c.x;
+    green[lane] = c.y;
+    blue[lane] = c.z;
+    const uint region = labels[i];
+    record[lane] = GAMUT_FLOATS * (int)region;
+    swapped[lane] = pairs[region].w;
+  }
+  const int8 at = vload8(0, record);
+  const pastel_duotone_x8 g = gather_duotone(gamuts, at);
+  const pastel_vec3_x8 xyz =
+      pastel_srgb_to_xyz_x8(pastel_vec3_make_x8(vload8(0, red), vload8(0, green), vload8(0, blue)));
+  float8 a1, a2;
+  pastel_map_to_gamut_x8(g, gather_ranges(gamuts, at + 20), gather_ranges(gamuts, at + 24), xyz, &a1, &a2);
+  const int8 second_below = vload8(0, swapped) != 0.0f;
+  const float8 bottom = 1.0f - (second_below ? a2 : a1);
+  const float8 top = 1.0f - (second_below ? a1 : a2);
+  if (lanes == 8) {
+    vstore8(bottom, 0, tone_bottom + first);
+    vstore8(top, 0, tone_top + first);
+  } else {
+    float values[16];
+    vstore8(bottom, 0, values);
+    vstore8(top, 1, values);
+    for (int lane = 0; lane < lanes; ++lane) {
+      tone_bottom[first + lane] = values[lane];
+      tone_top[first + lane] = values[8 + lane];
+    }
+  }
 }
 
 /* The two stroke layers, density d = 1 - LIC tone, with more pigment on the paper's peaks.

@@ -1,9 +1,9 @@
-/* The colour search's hot path, shared word for word by kernels and host: a colour mapped onto a duotone
- * gamut (two densities) and the error of the low-passed drawing, with the small structs and CIELAB maths
- * they use. Written once over PASTEL_LANES lanes: 1 (scalar float; for the host, pipeline/kubelka_munk.hpp,
- * and every kernel) or 8 (float8, names ending in _x8; the search scores 8 candidates a work-item, since
- * PoCL left its scalar code unvectorized). Every choice is a ?: on values, which OpenCL C takes lane by lane
- * for vectors, so both forms compute the same floats in the same order. */
+/* The colour search's and the densities' hot path, shared word for word by kernels and host: sRGB to XYZ, a
+ * colour mapped onto a duotone gamut (two densities) and the error of the low-passed drawing, with the small
+ * structs and CIELAB maths they use. Written once over PASTEL_LANES lanes: 1 (scalar float; for the host,
+ * pipeline/kubelka_munk.hpp, and every kernel) or 8 (float8, names ending in _x8; the search scores 8 candidates a
+ * work-item, since PoCL left its scalar code unvectorized). Every choice is a ?: on values, which OpenCL C takes lane
+ * by lane for vectors, so both forms compute the same floats in the same order. */
 
 #ifndef PASTEL_HOT_FN
 /* For the functions a kernel calls once per sample of a loop: PoCL kept these calls (they take the gamut by
@@ -51,6 +51,25 @@ PASTEL_FN pastel_vec3_T PASTEL_NAMED(pastel_scale)(pastel_vec3_T a, PASTEL_REAL 
 }
 PASTEL_FN PASTEL_REAL PASTEL_NAMED(pastel_dot)(pastel_vec3_T a, pastel_vec3_T b) {
   return a.x * b.x + a.y * b.y + a.z * b.z;
+}
+
+/* The transfer curves' powers as exp2 of a scaled log2: PoCL's pow took most of the per-pixel colored-pencil
+ * kernels' time (three per pixel each way), and the two differ by a few ulps, far under a step of 8 bits. */
+PASTEL_FN PASTEL_REAL PASTEL_NAMED(pastel_srgb_to_linear)(PASTEL_REAL c) {
+  return c <= 0.04045f ? c / 12.92f : native_exp2(2.4f * native_log2((c + 0.055f) / 1.055f));
+}
+
+/* Linear RGB (D65) to XYZ. */
+PASTEL_FN pastel_vec3_T PASTEL_NAMED(pastel_linear_to_xyz)(pastel_vec3_T c) {
+  return PASTEL_NAMED(pastel_vec3_make)(0.4124f * c.x + 0.3576f * c.y + 0.1805f * c.z,
+                                        0.2126f * c.x + 0.7152f * c.y + 0.0722f * c.z,
+                                        0.0193f * c.x + 0.1192f * c.y + 0.9505f * c.z);
+}
+
+PASTEL_FN pastel_vec3_T PASTEL_NAMED(pastel_srgb_to_xyz)(pastel_vec3_T c) {
+  return PASTEL_NAMED(pastel_linear_to_xyz)(PASTEL_NAMED(pastel_vec3_make)(PASTEL_NAMED(pastel_srgb_to_linear)(c.x),
+                                                                           PASTEL_NAMED(pastel_srgb_to_linear)(c.y),
+                                                                           PASTEL_NAMED(pastel_srgb_to_linear)(c.z)));
 }
 
 /* The duotone gamut: Neugebauer primaries in XYZ (paper, colour 1, colour 2, both), the luminance axis

@@ -4,25 +4,10 @@
  * Scalar code over a small struct, so it compiles as both OpenCL C and C++. The vector type, the gamut's
  * structs and the search's hot path come before it, from duotone_error.h. */
 
-/* The transfer curves' powers as exp2 of a scaled log2: PoCL's pow took most of the per-pixel colored-pencil
- * kernels' time (three per pixel each way), and the two differ by a few ulps, far under a step of 8 bits. */
-PASTEL_FN float pastel_srgb_to_linear(float c) {
-  return c <= 0.04045f ? c / 12.92f : native_exp2(2.4f * native_log2((c + 0.055f) / 1.055f));
-}
+/* The transfer curve's power as exp2 of a scaled log2, as pastel_srgb_to_linear's. */
 PASTEL_FN float pastel_linear_to_srgb(float c) {
   c = fmin(fmax(c, 0.0f), 1.0f);
   return c <= 0.0031308f ? 12.92f * c : 1.055f * native_exp2(native_log2(c) * (1.0f / 2.4f)) - 0.055f;
-}
-
-/* Linear RGB (D65) to XYZ. */
-PASTEL_FN pastel_vec3 pastel_linear_to_xyz(pastel_vec3 c) {
-  return pastel_vec3_make(0.4124f * c.x + 0.3576f * c.y + 0.1805f * c.z, 0.2126f * c.x + 0.7152f * c.y + 0.0722f * c.z,
-                          0.0193f * c.x + 0.1192f * c.y + 0.9505f * c.z);
-}
-
-PASTEL_FN pastel_vec3 pastel_srgb_to_xyz(pastel_vec3 c) {
-  return pastel_linear_to_xyz(
-      pastel_vec3_make(pastel_srgb_to_linear(c.x), pastel_srgb_to_linear(c.y), pastel_srgb_to_linear(c.z)));
 }
 
 /* Reflectances are kept inside (0, 1): the KM inversion needs 0 < R_b < R_w < 1. */

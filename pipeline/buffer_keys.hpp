@@ -117,7 +117,7 @@ inline constexpr ImageBufferKey kOutlines{"outlines", sizeof(float), View::Gray}
 inline constexpr ImageBufferKey kRegionOutlines{"region-outlines", sizeof(float), View::Gray};
 inline constexpr ImageBufferKey kPencilLayer{"pencil-layer", 4 * sizeof(float), View::Layers};
 // Colored pencil: per region its pair (bottom, top, transparency, swapped) and the pair's gamut (a gamut
-// record: 11 float4, colored_pencil.cl's gamut_at), the two layers' tone, noise and LIC.
+// record: 11 float4, colored_pencil.cl's GAMUT_FLOATS), the two layers' tone, noise and LIC.
 inline constexpr TableBufferKey kPencilPairs{"pencil-pairs", 4 * sizeof(float)};
 inline constexpr TableBufferKey kPencilGamuts{"pencil-gamuts", 11 * 4 * sizeof(float)};
 inline constexpr ImageBufferKey kToneBottom{"tone-bottom", sizeof(float), View::Gray};

@@ -415,6 +415,66 @@ TEST(ColorSearch, EachLaneScoresItsOwnCandidateAsTheScalarMaths) {
   EXPECT_EQ(regions_seen.size(), static_cast<std::size_t>(photo.regions));
 }
 
+// Each pixel's two tones as the scalar maths gives them from its region's winning gamut: the kernel takes 8
+// pixels a work-item, here of 24 random regions (every item's lanes hold several) on an image whose last item
+// is partial (851 pixels).
+TEST(PencilDensities, EachLaneMapsItsPixelOntoItsRegionsGamut) {
+  Fresh fresh;
+  const ImageSize size{37, 23};
+  const std::uint32_t regions = 24;
+  // A colour of its own per region, with noise, in 8-bit steps as a decoded photo's: the regions win different
+  // pairs, in both layer orders.
+  std::vector<std::array<float, 3>> bases(regions);
+  for (auto& base : bases) base = {fresh.uniform(), fresh.uniform(), fresh.uniform()};
+  std::vector<float> rgb(4 * size.pixels(), 1.0f);
+  std::vector<std::uint32_t> labels(size.pixels());
+  for (std::size_t i = 0; i < size.pixels(); ++i) {
+    labels[i] = static_cast<std::uint32_t>(fresh.integer(0, static_cast<int>(regions) - 1));
+    for (int c = 0; c < 3; ++c)
+      rgb[4 * i + c] =
+          std::round(255.0f * std::clamp(bases[labels[i]][c] + fresh.uniform(-0.1f, 0.1f), 0.0f, 1.0f)) / 255.0f;
+  }
+  Graph graph;
+  graph.emplace<HostBuffers>()
+      .add("rgb", rgb)
+      .add("labels", labels)
+      .put(board::kRegionCount, regions)
+      .put(board::kLabels, HostLabels(std::make_shared<std::vector<std::uint32_t>>(labels)));
+  graph.emplace<ColorSearchStage>(size, find_palette("artist-24"), ColorSearchOptions{});
+  graph.emplace<PencilDensitiesStage>(size);
+  auto executor = run_all(graph);
+  const auto gamuts = read<float>(executor, "pencil-gamuts");
+  const auto pairs = read<float>(executor, "pencil-pairs");
+  const auto bottom = read<float>(executor, "tone-bottom");
+  const auto top = read<float>(executor, "tone-top");
+  ASSERT_EQ(bottom.size(), size.pixels());
+  const auto vec = [](const float* v) { return km::pastel_vec3_make(v[0], v[1], v[2]); };
+  const auto ranges = [](const float* v) { return km::pastel_ranges{v[0], v[1], v[2], v[3]}; };
+  int swapped_pixels = 0;
+  std::size_t off = 0;  // pixels more than 1e-4 from the oracle
+  double worst = 0.0;
+  for (std::size_t i = 0; i < size.pixels(); ++i) {
+    const float* record = &gamuts[44 * static_cast<std::size_t>(labels[i])];
+    const km::pastel_duotone g{vec(record), vec(record + 4), vec(record + 8), vec(record + 12), vec(record + 16)};
+    float a1, a2;
+    km::pastel_map_to_gamut(g, ranges(record + 20), ranges(record + 24), km::pastel_srgb_to_xyz(vec(&rgb[4 * i])), &a1,
+                            &a2);
+    const bool swapped = pairs[4 * static_cast<std::size_t>(labels[i]) + 3] != 0.0f;
+    swapped_pixels += swapped;
+    const double miss =
+        std::max(std::fabs(bottom[i] - (1.0f - (swapped ? a2 : a1))), std::fabs(top[i] - (1.0f - (swapped ? a1 : a2))));
+    worst = std::max(worst, miss);
+    off += miss > 1e-4;
+  }
+  // The device's vector exp2 and log2 in the sRGB curve differ from the host's by ulps, which the mapping's
+  // quadratic magnifies near a fold of the gamut (up to 4e-4 on a pixel or two of some seeds, 300 seeds
+  // tried); a lane given another pixel's region or place misses on most pixels.
+  EXPECT_LE(off, size.pixels() / 100) << "worst " << worst;
+  // Both orders of the layers occur.
+  EXPECT_GT(swapped_pixels, 0);
+  EXPECT_LT(swapped_pixels, static_cast<int>(size.pixels()));
+}
+
 // Scored a few regions per launch, the search chooses exactly what it chooses in one launch.
 TEST(ColorSearch, ChunksOfRegionsChooseAsOneLaunch) {
   Fresh fresh;

@@ -35,7 +35,7 @@ constexpr double kMeasuredSearchWorkPerSecond = 1.6e8;
 constexpr double kHostWorkPerCandidate = 2.0;
 constexpr std::size_t kNearPencils = 3;
 
-// A gamut as the kernels read it (colored_pencil.cl: gamut_at): the primaries and separation axis, the
+// A gamut as the kernels read it (colored_pencil.cl: GAMUT_FLOATS a gamut): the primaries and separation axis, the
 // mapping's source and target ranges, the primaries in CIELAB; a float4 each.
 void append_gamut_record(std::vector<float>& table, const km::pastel_duotone& g, bool fit_gamut) {
   const auto target = km::pastel_gamut_ranges(g);
@@ -323,7 +323,8 @@ void PencilDensitiesStage::run(StageContext& context) {
   kernel.set_args(context.buffer(buffers::kRgb), context.buffer(buffers::kLabels), static_cast<int>(size_.pixels()),
                   context.buffer(buffers::kPencilGamuts), context.buffer(buffers::kPencilPairs),
                   context.buffer(buffers::kToneBottom), context.buffer(buffers::kToneTop));
-  context.launch(kernel, size_.pixels());
+  // 8 pixels a work-item, as the search's launch.
+  context.launch(kernel, (size_.pixels() + 7) / 8, 0, 16);
 }
 
 std::vector<BufferSpec> KmCompositeStage::specs(const Blackboard& board) const {
