@@ -280,9 +280,10 @@ KERNEL_COSTS = {
         "lic-top.line_integral_convolution": (16 + 4, 2 * 12 * 75, "as pencil's lic, 12 steps each way"),
         "lic-bottom.line_integral_convolution": (16 + 4, 2 * 12 * 75, "as pencil's lic, 12 steps each way"),
         "km-composite.km_composite": (2 * 4 + 4 + 4 + 16, 25 * 32 + 70, "the 5x5 neighbours' regions' 4 primaries "
-                                      "mixed binomially (100 float4 reads, cached), Neugebauer, sRGB out"),
-        "pencil-densities.pencil_densities": (16 + 4 + 8, 100, "sRGB to XYZ, the gamut's ranges, the densities' "
-                                              "quadratic"),
+                                      "mixed binomially (100 float4 reads, cached; once for 8 pixels whose "
+                                      "neighbourhoods lie in one region), Neugebauer, sRGB out"),
+        "pencil-densities.pencil_densities": (16 + 4 + 8, 100, "8 pixels a work-item as float8 lanes: sRGB to "
+                                              "XYZ, the gamut's ranges, the densities' quadratic"),
     },
 }
 

@@ -133,6 +133,25 @@ __kernel void pencil_densities(__global const float4* rgb, __global const uint* 
   }
 }
 
+/* The binomial 5x5 mix of the primaries (or pigments) of the regions around (x, y) into p, by `region` for
+ * every neighbour when it is one (>= 0), else by each neighbour's label; returns the weights' total. */
+inline float mix_around(__global const float4* table, __global const uint* labels, int width, int height, int x,
+                        int y, int region, float4 p[4]) {
+  const float binomial[5] = {1.0f, 4.0f, 6.0f, 4.0f, 1.0f};
+  for (int k = 0; k < 4; ++k) p[k] = (float4)(0.0f);
+  float total = 0.0f;
+  for (int dy = -2; dy <= 2; ++dy)
+    for (int dx = -2; dx <= 2; ++dx) {
+      const int xx = x + dx, yy = y + dy;
+      if (xx < 0 || yy < 0 || xx >= width || yy >= height) continue;
+      const float w = binomial[dx + 2] * binomial[dy + 2];
+      __global const float4* entry = table + 4 * (region >= 0 ? (uint)region : labels[yy * width + xx]);
+      for (int k = 0; k < 4; ++k) p[k] += w * entry[k];
+      total += w;
+    }
+  return total;
+}
+
 /* The two stroke layers, density d = 1 - LIC tone, with more pigment on the paper's peaks.
  * Coverage (default): d is the share of the pixel a layer's strokes cover, as in the search's model: the
  * Neugebauer mix of bare paper, each pencil over it and both (primaries[4 r ..], linear RGB, computed with
@@ -145,46 +164,52 @@ __kernel void km_composite(__global const float* lic_bottom, __global const floa
                            __global const uint* labels, int width, int height, __global const float4* primaries,
                            __global const float4* pigments, float paper_texture, float grain, float thickness,
                            __global float4* out) {
-  const int x = get_global_id(0);
+  const int x0 = 8 * (int)get_global_id(0);
   const int y = get_global_id(1);
-  if (x >= width || y >= height) return;
-  const int i = y * width + x;
-  const float h = paper[i];
-  const float catch_ = 1.0f + grain * (2.0f * h - 1.0f);
-  const float d_bottom = clamp((1.0f - lic_bottom[i]) * catch_, 0.0f, 1.0f);
-  const float d_top = clamp((1.0f - lic_top[i]) * catch_, 0.0f, 1.0f);
-  const float shade = 1.0f - paper_texture * (1.0f - h);
+  if (x0 >= width || y >= height) return;
+  const int last = min(x0 + 7, width - 1);
 #ifdef KM_THICKNESS
   __global const float4* table = pigments;
 #else
   __global const float4* table = primaries;
 #endif
-  const float binomial[5] = {1.0f, 4.0f, 6.0f, 4.0f, 1.0f};
-  float4 p[4] = {(float4)(0.0f), (float4)(0.0f), (float4)(0.0f), (float4)(0.0f)};
-  float total = 0.0f;
-  for (int dy = -2; dy <= 2; ++dy)
-    for (int dx = -2; dx <= 2; ++dx) {
-      const int xx = x + dx, yy = y + dy;
-      if (xx < 0 || yy < 0 || xx >= width || yy >= height) continue;
-      const float w = binomial[dx + 2] * binomial[dy + 2];
-      __global const float4* entry = table + 4 * labels[yy * width + xx];
-      for (int k = 0; k < 4; ++k) p[k] += w * entry[k];
-      total += w;
+  /* A work-item takes 8 pixels of a row. Where their neighbourhoods lie in the image and in one region (most
+   * of a picture), the strip mixes once: the same sums, in the same order, as each pixel's own mix. */
+  const int region = (int)labels[y * width + x0];
+  bool one_region = x0 >= 2 && last + 2 < width && y >= 2 && y + 2 < height;
+  for (int yy = y - 2; yy <= y + 2 && one_region; ++yy)
+    for (int xx = x0 - 2; xx <= last + 2 && one_region; ++xx) one_region = (int)labels[yy * width + xx] == region;
+  float4 shared[4];
+  const float shared_total = one_region ? mix_around(table, labels, width, height, x0, y, region, shared) : 0.0f;
+  for (int x = x0; x <= last; ++x) {
+    const int i = y * width + x;
+    float4 p[4];
+    float total = shared_total;
+    if (one_region) {
+      for (int k = 0; k < 4; ++k) p[k] = shared[k];
+    } else {
+      total = mix_around(table, labels, width, height, x, y, -1, p);
     }
-  for (int k = 0; k < 4; ++k) p[k] /= total;
+    for (int k = 0; k < 4; ++k) p[k] /= total;
+    const float h = paper[i];
+    const float catch_ = 1.0f + grain * (2.0f * h - 1.0f);
+    const float d_bottom = clamp((1.0f - lic_bottom[i]) * catch_, 0.0f, 1.0f);
+    const float d_top = clamp((1.0f - lic_top[i]) * catch_, 0.0f, 1.0f);
+    const float shade = 1.0f - paper_texture * (1.0f - h);
 #ifdef KM_THICKNESS
-  pastel_km_pigment bottom, top;
-  bottom.k = rgb_of(p[0]);
-  bottom.s = rgb_of(p[1]);
-  top.k = rgb_of(p[2]);
-  top.s = rgb_of(p[3]);
-  const pastel_vec3 ground = pastel_scale(rgb_of(primaries[4 * labels[i]]), shade);
-  const pastel_vec3 r = pastel_km_two_layers(top, thickness * d_top, bottom, thickness * d_bottom, ground);
+    pastel_km_pigment bottom, top;
+    bottom.k = rgb_of(p[0]);
+    bottom.s = rgb_of(p[1]);
+    top.k = rgb_of(p[2]);
+    top.s = rgb_of(p[3]);
+    const pastel_vec3 ground = pastel_scale(rgb_of(primaries[4 * labels[i]]), shade);
+    const pastel_vec3 r = pastel_km_two_layers(top, thickness * d_top, bottom, thickness * d_bottom, ground);
 #else
-  const pastel_vec3 r = pastel_add(
-      pastel_add(pastel_scale(rgb_of(p[0]), shade * (1.0f - d_bottom) * (1.0f - d_top)),
-                 pastel_scale(rgb_of(p[1]), d_bottom * (1.0f - d_top))),
-      pastel_add(pastel_scale(rgb_of(p[2]), (1.0f - d_bottom) * d_top), pastel_scale(rgb_of(p[3]), d_bottom * d_top)));
+    const pastel_vec3 r = pastel_add(
+        pastel_add(pastel_scale(rgb_of(p[0]), shade * (1.0f - d_bottom) * (1.0f - d_top)),
+                   pastel_scale(rgb_of(p[1]), d_bottom * (1.0f - d_top))),
+        pastel_add(pastel_scale(rgb_of(p[2]), (1.0f - d_bottom) * d_top), pastel_scale(rgb_of(p[3]), d_bottom * d_top)));
 #endif
-  out[i] = (float4)(pastel_linear_to_srgb(r.x), pastel_linear_to_srgb(r.y), pastel_linear_to_srgb(r.z), 1.0f);
+    out[i] = (float4)(pastel_linear_to_srgb(r.x), pastel_linear_to_srgb(r.y), pastel_linear_to_srgb(r.z), 1.0f);
+  }
 }

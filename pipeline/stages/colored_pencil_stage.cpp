@@ -363,7 +363,8 @@ void KmCompositeStage::run(StageContext& context) {
                   context.buffer(buffers::kPaper), context.buffer(buffers::kLabels), size_.width, size_.height,
                   context.buffer(scratch::kPencilPrimaries), context.buffer(scratch::kPencilPigments),
                   options_.paper_texture, options_.grain, options_.thickness, context.buffer(target_));
-  context.launch(kernel, static_cast<std::size_t>(size_.width), static_cast<std::size_t>(size_.height), 64, 1);
+  // 8 pixels of a row a work-item.
+  context.launch(kernel, static_cast<std::size_t>(size_.width + 7) / 8, static_cast<std::size_t>(size_.height), 16, 1);
 }
 
 }  // namespace pastel
