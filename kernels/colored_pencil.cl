@@ -44,9 +44,9 @@ inline pastel_ranges_x8 gather_ranges(__global const float* values, int8 index) 
  * over the region's `colors` colours (samples[8 (colors * region + k) ..] = X, Y, Z, weight, L, a, b, 0) of
  * the error of the low-passed drawing (pastel_lowpass_error). A work-item scores 8 candidates as float8
  * lanes, each with its own gamut and region (PoCL vectorized none of the scalar kernel's colour maths, which
- * took 4.7 times as long); a lane past the count repeats the last candidate and stores nothing. The count is an argument,
- * not a define: it follows from the photo, and as a define it built a program of its own, which no cold
- * start could build ahead. */
+ * took 4.7 times as long); a lane past the count repeats the last candidate and stores nothing. The count is
+ * an argument, not a define: it follows from the photo, and as a define it built a program of its own, which
+ * no cold start could build ahead. */
 __kernel void pair_errors(__global const float* samples, int colors, __global const uint2* candidates, int count,
                           __global const float* pair_gamuts, float variance_weight, __global float* errors) {
   const int first = 8 * (int)get_global_id(0);
@@ -208,7 +208,8 @@ __kernel void km_composite(__global const float* lic_bottom, __global const floa
     const pastel_vec3 r = pastel_add(
         pastel_add(pastel_scale(rgb_of(p[0]), shade * (1.0f - d_bottom) * (1.0f - d_top)),
                    pastel_scale(rgb_of(p[1]), d_bottom * (1.0f - d_top))),
-        pastel_add(pastel_scale(rgb_of(p[2]), (1.0f - d_bottom) * d_top), pastel_scale(rgb_of(p[3]), d_bottom * d_top)));
+        pastel_add(pastel_scale(rgb_of(p[2]), (1.0f - d_bottom) * d_top),
+                   pastel_scale(rgb_of(p[3]), d_bottom * d_top)));
 #endif
     out[i] = (float4)(pastel_linear_to_srgb(r.x), pastel_linear_to_srgb(r.y), pastel_linear_to_srgb(r.z), 1.0f);
   }
