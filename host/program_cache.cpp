@@ -49,12 +49,16 @@ const char* kernel_source(const std::string& file) {
 ProgramCache::Source ProgramCache::source_of(const ProgramKey& program) const {
   Source source;
   source.files = files_built_with(program.file, program.options);
-  // The headers shared with the host go before every program.
-  // duotone_error.h twice: scalar for kubelka_munk.h and the kernels, then in float8 lanes.
+  // The headers shared with the host go before every program; duotone_error.h again in float8 lanes before
+  // the colored-pencil kernels, the one file that scores and maps 8 at a time.
   source.text = std::string(kernel_source("rng.h")) + "\n" + kernel_source("duotone_error.h") + "\n" +
-                kernel_source("kubelka_munk.h") + "\n" + kernel_source("prefetch.h") + "\n" + kernel_source("lanes.h") +
-                "\n#define PASTEL_LANES 8\n" + kernel_source("duotone_error.h") + "\n#undef PASTEL_LANES";
-  for (const auto& part : source.files) source.text += std::string("\n") + kernel_source(part);
+                kernel_source("kubelka_munk.h") + "\n" + kernel_source("prefetch.h") + "\n" + kernel_source("lanes.h");
+  for (const auto& part : source.files) {
+    if (part == "colored_pencil.cl")
+      source.text +=
+          std::string("\n#define PASTEL_LANES 8\n") + kernel_source("duotone_error.h") + "\n#undef PASTEL_LANES";
+    source.text += std::string("\n") + kernel_source(part);
+  }
   const compute::device device = context_.get_device();
   const bool cpu = (device.type() & CL_DEVICE_TYPE_CPU) != 0;
   source.build_options = std::string("-cl-std=CL1.2 ") + (cpu ? "-DCPU_DEVICE " : "") + program.options;

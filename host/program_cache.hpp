@@ -39,8 +39,8 @@ inline void add_programs(std::vector<ProgramKey>& list, const std::vector<Progra
 // that the renders run together and build without options share one program (kFilesBuiltTogether).
 // Every program is prefixed with the headers the host shares with the kernels, rng.h (the counter-based
 // generator), duotone_error.h and kubelka_munk.h (colour maths), with prefetch.h (cache hints, which CPU devices
-// get through -DCPU_DEVICE), lanes.h (loads and bilinear samples for kernels that work in float8 lanes) and
-// duotone_error.h again in float8 lanes (names ending in _x8). Binaries are
+// get through -DCPU_DEVICE) and lanes.h (loads and bilinear samples for kernels that work in float8 lanes);
+// colored_pencil.cl gets duotone_error.h again in float8 lanes (names ending in _x8). Binaries are
 // kept on disk (BinaryCache) so later processes skip the compiler.
 class ProgramCache {
  public:

@@ -1,9 +1,11 @@
 /* The colour search's and the densities' hot path, shared word for word by kernels and host: sRGB to XYZ, a
  * colour mapped onto a duotone gamut (two densities) and the error of the low-passed drawing, with the small
  * structs and CIELAB maths they use. Written once over PASTEL_LANES lanes: 1 (scalar float; for the host,
- * pipeline/kubelka_munk.hpp, and every kernel) or 8 (float8, names ending in _x8; the search scores 8 candidates a
- * work-item, since PoCL left its scalar code unvectorized). Every choice is a ?: on values, which OpenCL C takes lane
- * by lane for vectors, so both forms compute the same floats in the same order. */
+ * pipeline/kubelka_munk.hpp, and every kernel) or 8 (float8, names ending in _x8, for colored_pencil.cl: the
+ * search scores 8 candidates a work-item, since PoCL left its scalar code unvectorized). Every choice is a ?: on
+ * values, which OpenCL C takes lane by lane for vectors, so both forms do the same operations in the same order;
+ * only native_exp2 and native_log2 (the sRGB curve) may round a vector's lanes otherwise than a scalar's, in the
+ * last bits. */
 
 #ifndef PASTEL_HOT_FN
 /* For the functions a kernel calls once per sample of a loop: PoCL kept these calls (they take the gamut by

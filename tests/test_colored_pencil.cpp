@@ -372,6 +372,23 @@ TEST(ColorSearch, ScoresEveryPairAsTheBruteForceOracle) {
   }
 }
 
+// A gamut record as the host lays it out for the kernels (append_gamut_record: 11 float4), read back.
+struct GamutRecord {
+  km::pastel_duotone g;
+  km::pastel_ranges source, target;
+  km::pastel_duotone_lab lab;
+};
+
+GamutRecord gamut_record(const std::vector<float>& table, std::size_t index) {
+  const float* r = &table[buffers::kPencilGamuts.bytes_per_entry / sizeof(float) * index];
+  const auto vec = [](const float* v) { return km::pastel_vec3_make(v[0], v[1], v[2]); };
+  const auto ranges = [](const float* v) { return km::pastel_ranges{v[0], v[1], v[2], v[3]}; };
+  return {{vec(r), vec(r + 4), vec(r + 8), vec(r + 12), vec(r + 16)},
+          ranges(r + 20),
+          ranges(r + 24),
+          {vec(r + 28), vec(r + 32), vec(r + 36), vec(r + 40)}};
+}
+
 // Every candidate's error as the scalar colour maths gives it, from the samples and gamuts the device read: the
 // kernel scores 8 candidates a work-item, so lanes of one item belong to two regions where a region's candidates
 // end, and the last launch here (3 candidates) leaves 5 lanes that must store nothing. The buffers hold the last
@@ -393,19 +410,17 @@ TEST(ColorSearch, EachLaneScoresItsOwnCandidateAsTheScalarMaths) {
   ASSERT_EQ(errors.size(), total - 3);
   const std::size_t colors = samples.size() / (8 * static_cast<std::size_t>(photo.regions));
   const auto vec = [](const float* v) { return km::pastel_vec3_make(v[0], v[1], v[2]); };
-  const auto ranges = [](const float* v) { return km::pastel_ranges{v[0], v[1], v[2], v[3]}; };
   std::set<std::uint32_t> regions_seen;
   for (std::size_t i = 0; i < errors.size(); ++i) {
     const std::uint32_t region = candidates[2 * i];
-    const float* record = &gamuts[44 * static_cast<std::size_t>(candidates[2 * i + 1])];
-    const km::pastel_duotone g{vec(record), vec(record + 4), vec(record + 8), vec(record + 12), vec(record + 16)};
-    const km::pastel_duotone_lab lab{vec(record + 28), vec(record + 32), vec(record + 36), vec(record + 40)};
+    const GamutRecord record = gamut_record(gamuts, candidates[2 * i + 1]);
     float error = 0.0f, weight = 0.0f;
     for (std::size_t k = 0; k < colors; ++k) {
       const float* sample = &samples[8 * (colors * region + k)];
       float a1, a2;
-      km::pastel_map_to_gamut(g, ranges(record + 20), ranges(record + 24), vec(sample), &a1, &a2);
-      error += sample[3] * km::pastel_lowpass_error(g, lab, a1, a2, vec(sample + 4), options.variance_weight);
+      km::pastel_map_to_gamut(record.g, record.source, record.target, vec(sample), &a1, &a2);
+      error +=
+          sample[3] * km::pastel_lowpass_error(record.g, record.lab, a1, a2, vec(sample + 4), options.variance_weight);
       weight += sample[3];
     }
     const float want = weight > 0.0f ? error / weight : 0.0f;
@@ -448,17 +463,15 @@ TEST(PencilDensities, EachLaneMapsItsPixelOntoItsRegionsGamut) {
   const auto bottom = read<float>(executor, "tone-bottom");
   const auto top = read<float>(executor, "tone-top");
   ASSERT_EQ(bottom.size(), size.pixels());
-  const auto vec = [](const float* v) { return km::pastel_vec3_make(v[0], v[1], v[2]); };
-  const auto ranges = [](const float* v) { return km::pastel_ranges{v[0], v[1], v[2], v[3]}; };
   int swapped_pixels = 0;
   std::size_t off = 0;  // pixels more than 1e-4 from the oracle
   double worst = 0.0;
   for (std::size_t i = 0; i < size.pixels(); ++i) {
-    const float* record = &gamuts[44 * static_cast<std::size_t>(labels[i])];
-    const km::pastel_duotone g{vec(record), vec(record + 4), vec(record + 8), vec(record + 12), vec(record + 16)};
+    const GamutRecord record = gamut_record(gamuts, labels[i]);
     float a1, a2;
-    km::pastel_map_to_gamut(g, ranges(record + 20), ranges(record + 24), km::pastel_srgb_to_xyz(vec(&rgb[4 * i])), &a1,
-                            &a2);
+    km::pastel_map_to_gamut(record.g, record.source, record.target,
+                            km::pastel_srgb_to_xyz(km::pastel_vec3_make(rgb[4 * i], rgb[4 * i + 1], rgb[4 * i + 2])),
+                            &a1, &a2);
     const bool swapped = pairs[4 * static_cast<std::size_t>(labels[i]) + 3] != 0.0f;
     swapped_pixels += swapped;
     const double miss =
