@@ -198,37 +198,55 @@ bool same_partition(const std::vector<std::uint32_t>& a, const std::vector<std::
   return true;
 }
 
-double pixel_rectangle_overlap(int px, int py, Vec2 c, double angle, double hl, double hw) {
-  // The rectangle as a polygon, clipped by x >= px, x <= px+1, y >= py, y <= py+1.
-  const Vec2 u{std::cos(angle), std::sin(angle)}, v{-std::sin(angle), std::cos(angle)};
-  std::vector<Vec2> poly;
-  for (auto [a, b] : {std::pair{-1, -1}, std::pair{1, -1}, std::pair{1, 1}, std::pair{-1, 1}}) {
-    poly.push_back({c[0] + a * hl * u[0] + b * hw * v[0], c[1] + a * hl * u[1] + b * hw * v[1]});
-  }
-  const auto clip = [](const std::vector<Vec2>& in, int axis, double bound, bool keep_above) {
-    std::vector<Vec2> out;
-    for (std::size_t i = 0; i < in.size(); ++i) {
-      const Vec2 p = in[i], q = in[(i + 1) % in.size()];
-      const bool p_in = keep_above ? p[axis] >= bound : p[axis] <= bound;
-      const bool q_in = keep_above ? q[axis] >= bound : q[axis] <= bound;
-      if (p_in) out.push_back(p);
-      if (p_in != q_in) {
-        const double t = (bound - p[axis]) / (q[axis] - p[axis]);
-        out.push_back({p[0] + t * (q[0] - p[0]), p[1] + t * (q[1] - p[1])});
-      }
+namespace {
+
+// The unit pixel [px, px+1] x [py, py+1] as a polygon.
+std::vector<Vec2> pixel_square(int px, int py) {
+  const double x = px, y = py;
+  return {{x, y}, {x + 1, y}, {x + 1, y + 1}, {x, y + 1}};
+}
+
+// The part of the convex polygon `in` where n . p <= bound (Sutherland-Hodgman, one edge).
+std::vector<Vec2> clip_half_plane(const std::vector<Vec2>& in, Vec2 n, double bound) {
+  std::vector<Vec2> out;
+  for (std::size_t i = 0; i < in.size(); ++i) {
+    const Vec2 p = in[i], q = in[(i + 1) % in.size()];
+    const double fp = n[0] * p[0] + n[1] * p[1] - bound, fq = n[0] * q[0] + n[1] * q[1] - bound;
+    if (fp <= 0) out.push_back(p);
+    if ((fp < 0 && fq > 0) || (fp > 0 && fq < 0)) {
+      const double t = fp / (fp - fq);
+      out.push_back({p[0] + t * (q[0] - p[0]), p[1] + t * (q[1] - p[1])});
     }
-    return out;
-  };
-  poly = clip(poly, 0, px, true);
-  poly = clip(poly, 0, px + 1.0, false);
-  poly = clip(poly, 1, py, true);
-  poly = clip(poly, 1, py + 1.0, false);
+  }
+  return out;
+}
+
+// The part of `in` where |n . (p - c)| <= half_width, n a unit vector.
+std::vector<Vec2> clip_slab(const std::vector<Vec2>& in, Vec2 c, Vec2 n, double half_width) {
+  const double middle = n[0] * c[0] + n[1] * c[1];
+  return clip_half_plane(clip_half_plane(in, n, middle + half_width), {-n[0], -n[1]}, half_width - middle);
+}
+
+double polygon_area(const std::vector<Vec2>& poly) {
   double area = 0;
   for (std::size_t i = 0; i < poly.size(); ++i) {
     const Vec2 p = poly[i], q = poly[(i + 1) % poly.size()];
     area += p[0] * q[1] - q[0] * p[1];
   }
   return 0.5 * std::fabs(area);
+}
+
+}  // namespace
+
+double pixel_rectangle_overlap(int px, int py, Vec2 c, double angle, double hl, double hw) {
+  const Vec2 along{std::cos(angle), std::sin(angle)}, across{-std::sin(angle), std::cos(angle)};
+  return polygon_area(clip_slab(clip_slab(pixel_square(px, py), c, along, hl), c, across, hw));
+}
+
+double pixel_dart_coverage(int px, int py, Vec2 c, double angle, double hl, double hw) {
+  const Vec2 along{std::cos(angle), std::sin(angle)}, across{-std::sin(angle), std::cos(angle)};
+  return polygon_area(clip_slab(pixel_square(px, py), c, along, hl)) *
+         polygon_area(clip_slab(pixel_square(px, py), c, across, hw));
 }
 
 std::vector<double> thick_filter(const std::vector<float>& noise, int planes, const std::vector<float>& luma,

@@ -42,8 +42,11 @@ Segmentation felzenszwalb(const std::vector<float>& blurred_rgba, ImageSize size
 bool same_partition(const std::vector<std::uint32_t>& a, const std::vector<std::uint32_t>& b);
 
 // Area of the unit pixel [px, px+1] x [py, py+1] inside the rectangle centred at c, axis angle `angle`,
-// half length hl, half width hw: the rectangle clipped by the pixel's four sides.
+// half length hl, half width hw: the pixel clipped by the rectangle's four sides.
 double pixel_rectangle_overlap(int px, int py, Vec2 c, double angle, double hl, double hw);
+// The bold noise's coverage of that pixel by that rectangle: the product of the pixel's areas inside the
+// rectangle's two slabs, along (|u| <= hl) and across (|v| <= hw), each exact.
+double pixel_dart_coverage(int px, int py, Vec2 c, double angle, double hl, double hw);
 
 // The exact thick filter with nearest sampling, in double: planes of premultiplied (dc, d) float4 noise.
 struct StrokeRow {

@@ -1,5 +1,6 @@
-// Bold noise: anti-aliased coverage of oriented rectangles against an exact polygon-clipping oracle, the
-// premultiplied accumulation against a brute-force sum, and the pastel paper's Fig. 7 experiment.
+// Bold noise: anti-aliased coverage of oriented rectangles against a polygon-clipping oracle of its slab model and
+// the exact clip, the premultiplied accumulation against a brute-force sum, and the pastel paper's Fig. 7
+// experiment.
 #include <algorithm>
 #include <cmath>
 #include <numeric>
@@ -22,6 +23,14 @@ struct Dart {
 
 // Half the rectangle's diagonal plus half the pixel's: past it no pixel is touched.
 float dart_reach(const Dart& d) { return static_cast<float>(std::hypot(d.half_length, d.half_width) + 0.7072); }
+
+// The deposit's model of a pixel's coverage: the product of its slabs' (oracle::pixel_dart_coverage), where its
+// centre is within the dart's reach; beyond it a pixel overlaps the rectangle nowhere, and one diagonally past a
+// corner, inside both slabs' reach, gets none of their product's small remainder.
+double dart_coverage(int x, int y, const Dart& d) {
+  if (std::hypot(x + 0.5 - d.x, y + 0.5 - d.y) > static_cast<double>(dart_reach(d))) return 0.0;
+  return oracle::pixel_dart_coverage(x, y, {d.x, d.y}, d.angle, d.half_length, d.half_width);
+}
 
 // Deposits `darts` with the bold-noise stage, binning them by cell as the dart stage would.
 std::vector<float> deposit(std::vector<Dart> darts, ImageSize size, int layers, int cell) {
@@ -54,14 +63,25 @@ std::vector<float> deposit(std::vector<Dart> darts, ImageSize size, int layers, 
   return read<float>(executor, "noise");
 }
 
-TEST(BoldNoise, CoverageOfOneRectangleMatchesExactClipping) {
+// A pixel's coverage is the product of its areas inside the dart's two slabs: the exact clip wherever at most
+// one slab's edge crosses the pixel (and everywhere for axis-parallel darts), within 0.025 of it at the corners.
+TEST(BoldNoise, CoverageOfOneRectangleIsItsSlabsProductWithinACornerBoundOfExactClipping) {
   Fresh fresh;
   const ImageSize size{48, 40};
   for (int trial = 0; trial < 24; ++trial) {
-    Dart d{fresh.uniform(12, 36), fresh.uniform(12, 28), fresh.uniform(-3.2f, 3.2f), fresh.uniform(0.3f, 9.0f),
-           fresh.uniform(0.2f, 3.0f), 0.2f, 0.4f, 0.6f, 0};
+    // At least 1 px long and wide, as every stroke is.
+    Dart d{fresh.uniform(12, 36),
+           fresh.uniform(12, 28),
+           fresh.uniform(-3.2f, 3.2f),
+           fresh.uniform(0.5f, 9.0f),
+           fresh.uniform(0.5f, 3.0f),
+           0.2f,
+           0.4f,
+           0.6f,
+           0};
     // Axis-parallel darts on the pixel lattice: edges along pixel edges, direction components exactly zero.
-    if (trial < 4) {
+    const bool axis_parallel = trial < 4;
+    if (axis_parallel) {
       d.x = std::round(d.x) + 0.5f * static_cast<float>(trial % 2);
       d.y = std::round(d.y);
       d.angle = trial < 2 ? 0.0f : 3.14159265f;
@@ -69,19 +89,29 @@ TEST(BoldNoise, CoverageOfOneRectangleMatchesExactClipping) {
     }
     const auto noise = deposit({d}, size, 1, 16);
     double mass = 0;
+    int corners = 0;
     for (int y = 0; y < size.height; ++y)
       for (int x = 0; x < size.width; ++x) {
-        const double want = oracle::pixel_rectangle_overlap(x, y, {d.x, d.y}, d.angle, d.half_length, d.half_width);
+        const double model = dart_coverage(x, y, d);
+        const double exact = oracle::pixel_rectangle_overlap(x, y, {d.x, d.y}, d.angle, d.half_length, d.half_width);
         const float got = noise[4 * (y * size.width + x) + 3];
-        ASSERT_NEAR(got, want, 2e-5) << "pixel " << x << "," << y << " trial " << trial;
+        ASSERT_NEAR(got, model, 2e-5) << "pixel " << x << "," << y << " trial " << trial;
+        const bool corner = std::fabs(model - exact) > 1e-9;
+        corners += corner;
+        ASSERT_NEAR(got, exact, corner && !axis_parallel ? 0.025 : 2e-5)
+            << "pixel " << x << "," << y << " trial " << trial;
         mass += got;
       }
-    // The coverages of a rectangle inside the image add up to its area.
-    EXPECT_NEAR(mass, 4 * d.half_length * d.half_width, 1e-3 * (1 + 4 * d.half_length * d.half_width));
+    if (!axis_parallel) {
+      EXPECT_GT(corners, 0) << "trial " << trial;
+    }
+    // The coverages of a rectangle inside the image add up to its area, but for its corner pixels' errors.
+    EXPECT_NEAR(mass, 4 * d.half_length * d.half_width,
+                0.025 * corners + 1e-3 * (1 + 4 * d.half_length * d.half_width));
   }
 }
 
-// The deposit of 120 random darts against a brute-force sum of their exact overlaps, per layer.
+// The deposit of 120 random darts against a brute-force sum of their coverages, per layer.
 void expect_premultiplied_sums(int cell, float longest, int long_darts) {
   Fresh fresh;
   const ImageSize size{45, 33};
@@ -90,7 +120,7 @@ void expect_premultiplied_sums(int cell, float longest, int long_darts) {
   for (int i = 0; i < 120; ++i) {
     const float half_length = i < long_darts ? fresh.uniform(0.5f, longest) : fresh.uniform(0.5f, 2.0f);
     darts.push_back({fresh.uniform(0, 45), fresh.uniform(0, 33), fresh.uniform(-3.2f, 3.2f), half_length,
-                     fresh.uniform(0.3f, 2.0f), fresh.uniform(), fresh.uniform(), fresh.uniform(),
+                     fresh.uniform(0.5f, 2.0f), fresh.uniform(), fresh.uniform(), fresh.uniform(),
                      fresh.integer(0, layers - 1)});
   }
   const auto noise = deposit(darts, size, layers, cell);
@@ -100,7 +130,7 @@ void expect_premultiplied_sums(int cell, float longest, int long_darts) {
         double sum = 0, r = 0, g = 0, b = 0;
         for (const auto& d : darts) {
           if (d.layer != l) continue;
-          const double delta = oracle::pixel_rectangle_overlap(x, y, {d.x, d.y}, d.angle, d.half_length, d.half_width);
+          const double delta = dart_coverage(x, y, d);
           sum += delta;
           r += delta * d.r;
           g += delta * d.g;
