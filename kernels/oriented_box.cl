@@ -28,6 +28,7 @@
 #define VECTORS ((CHANNELS + 7) / 8)
 #define CHUNK 32
 #define PREFETCH_STEPS 16
+#define COLUMN_PREFETCH_ROWS 4
 
 /* Every pixel's CHANNELS values, zero-padded to VECTORS float8, once: the cross boxes of all directions
  * read them. The level weights G(b h - I) follow a geometric recurrence: two exps instead of BINS, taken for
@@ -64,7 +65,7 @@ __kernel void weighted_samples(__global const float4* noise, int first, __global
       ratio *= ratio_step;
     }
     for (int c = CHANNELS; c < 8 * VECTORS; ++c) values[c] = 0.0f;
-    for (int v = 0; v < VECTORS; ++v) vstore_half8(vload8(v, values), i * VECTORS + v, weighted);
+    for (int v = 0; v < VECTORS; ++v) STREAM_HALF8(vload8(v, values), i * VECTORS + v, weighted);
   }
 }
 
@@ -88,7 +89,7 @@ __kernel void row_box(__global const half* weighted, int width, int height, int 
       for (int v = 0; v < VECTORS; ++v) sum[v] += vload_half8((first + x + radius) * VECTORS + v, weighted);
     }
 #pragma unroll
-    for (int v = 0; v < VECTORS; ++v) vstore_half8(sum[v], (first + x) * VECTORS + v, boxed);
+    for (int v = 0; v < VECTORS; ++v) STREAM_HALF8(sum[v], (first + x) * VECTORS + v, boxed);
     if (x - radius >= 0) {
 #pragma unroll
       for (int v = 0; v < VECTORS; ++v) sum[v] -= vload_half8((first + x - radius) * VECTORS + v, weighted);
@@ -119,6 +120,11 @@ __kernel void column_box(__global const half* weighted, int width, int height, i
   }
   for (int y = 0; y < height; ++y) {
     const bool enters = y + radius < height, leaves = y - radius >= 0;
+    /* A step down jumps a whole row, which the hardware prefetcher does not follow: the strip's entering row
+     * is asked for COLUMN_PREFETCH_ROWS rows early (with the streaming stores, 23 -> 12 ms at 1024x678). */
+    const int ahead = min(y + radius + COLUMN_PREFETCH_ROWS, height - 1);
+    __global const uchar* entering = (__global const uchar*)(weighted + (ahead * width + x0) * VECTORS * 8);
+    for (int b = 0; b < columns * VECTORS * 16; b += 64) PREFETCH_READ(entering + b);
 #pragma unroll
     for (int c = 0; c < COLUMN_STRIP; ++c) {
       if (c < columns) {
@@ -129,7 +135,7 @@ __kernel void column_box(__global const half* weighted, int width, int height, i
           for (int v = 0; v < VECTORS; ++v) sum[c * VECTORS + v] += vload_half8(below * VECTORS + v, weighted);
         }
 #pragma unroll
-        for (int v = 0; v < VECTORS; ++v) vstore_half8(sum[c * VECTORS + v], (y * width + x0 + c) * VECTORS + v, boxed);
+        for (int v = 0; v < VECTORS; ++v) STREAM_HALF8(sum[c * VECTORS + v], (y * width + x0 + c) * VECTORS + v, boxed);
         if (leaves) {
 #pragma unroll
           for (int v = 0; v < VECTORS; ++v) sum[c * VECTORS + v] -= vload_half8(above * VECTORS + v, weighted);
