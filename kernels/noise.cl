@@ -65,31 +65,37 @@ __kernel void cell_reaches(__global const uint2* cell_ranges, __global const flo
 }
 
 /* noise[layer * pixels + i] = (d c, d): d = min(1, Σδ), c = Σδc / Σδ, premultiplied for the thick filter.
- * A work-item takes 8 neighbouring pixels of a row as float8 lanes: a dart is tested once against the strip
- * (its centre against its cell's largest reach, then its own) and then for all 8 pixels at once; only the lanes on a
- * dart's edge take a partial coverage. Each lane sums the darts in the order a single pixel's gather would. */
+ * A work-item takes a block of 8 neighbouring pixels in each of STRIP_ROWS rows, each row's as float8 lanes: a
+ * dart is tested once against the block (its centre against its cell's largest reach, then its own), then
+ * against each row, and then for the row's 8 pixels at once; only the lanes on a dart's edge take a partial
+ * coverage. Each lane sums the darts in the order a single pixel's gather would. The rows share each cell's
+ * and each dart's tests, which took over a third of the kernel's time with one row a work-item (8 rows:
+ * 40 -> 26 ms at 1024x678; 16 spill their sums). */
 __kernel void deposit_bold_noise(__global const float4* shape, __global const float4* size,
                                  __global const float4* color, __global const uint2* cell_ranges,
                                  __global const float* cell_reaches, int cell,
                                  int neighbours, int cells_x, int cells_y, int width, int height,
                                  __global float4* noise) {
   const int x = 8 * (int)get_global_id(0);
-  const int y = get_global_id(1);
+  const int y = STRIP_ROWS * (int)get_global_id(1);
   if (x >= width || y >= height) return;
-  float8 density[LAYERS], red[LAYERS], green[LAYERS], blue[LAYERS];
-  for (int l = 0; l < LAYERS; ++l) density[l] = red[l] = green[l] = blue[l] = (float8)(0.0f);
+  const int rows = min(STRIP_ROWS, height - y);
+  float8 density[STRIP_ROWS][LAYERS], red[STRIP_ROWS][LAYERS], green[STRIP_ROWS][LAYERS], blue[STRIP_ROWS][LAYERS];
+  for (int r = 0; r < STRIP_ROWS; ++r)
+    for (int l = 0; l < LAYERS; ++l) density[r][l] = red[r][l] = green[r][l] = blue[r][l] = (float8)(0.0f);
   const float8 centre_x = (float8)((float)x) + (float8)(0.5f, 1.5f, 2.5f, 3.5f, 4.5f, 5.5f, 6.5f, 7.5f);
-  const float centre_y = (float)y + 0.5f;
   const int last = min(x + 7, width - 1);
   const float first_centre = (float)x + 0.5f;
   const float last_centre = (float)last + 0.5f;
-  /* Only the cells within `neighbours` of the strip's can hold a dart that reaches it, and of those only the
-   * cells nearer the strip than their largest reach: every dart centred in a cell is at least as far from the
-   * strip as the cell's square is (the margin covers rounding). Where small darts lie beside large ones, most
+  const float top_centre = (float)y + 0.5f;
+  const float bottom_centre = (float)(y + rows - 1) + 0.5f;
+  /* Only the cells within `neighbours` of the block's can hold a dart that reaches it, and of those only the
+   * cells nearer the block than their largest reach: every dart centred in a cell is at least as far from the
+   * block as the cell's square is (the margin covers rounding). Where small darts lie beside large ones, most
    * cells are skipped whole; a skipped dart would have been culled below, so the sums are the same. */
-  const int cy = y / cell;
-  for (int ny = max(cy - neighbours, 0); ny <= min(cy + neighbours, cells_y - 1); ++ny) {
-    const float gap_y = fmax(0.0f, fmax((float)(ny * cell) - centre_y, centre_y - (float)((ny + 1) * cell)));
+  for (int ny = max(y / cell - neighbours, 0); ny <= min((y + rows - 1) / cell + neighbours, cells_y - 1); ++ny) {
+    const float gap_y =
+        fmax(0.0f, fmax((float)(ny * cell) - bottom_centre, top_centre - (float)((ny + 1) * cell)));
     for (int nx = max(x / cell - neighbours, 0); nx <= min(last / cell + neighbours, cells_x - 1); ++nx) {
       const float gap_x =
           fmax(0.0f, fmax((float)(nx * cell) - last_centre, first_centre - (float)((nx + 1) * cell)));
@@ -100,55 +106,64 @@ __kernel void deposit_bold_noise(__global const float4* shape, __global const fl
       const uint2 range = cell_ranges[ny * cells_x + nx];
       for (uint k = range.x; k < range.y; ++k) {
         const float4 s = shape[k];
-        const float qy = centre_y - s.y;
         const float nearest_x = s.x - clamp(s.x, first_centre, last_centre);
-        const float distance_squared = nearest_x * nearest_x + qy * qy;
+        const float nearest_y = s.y - clamp(s.y, top_centre, bottom_centre);
+        const float distance_squared = nearest_x * nearest_x + nearest_y * nearest_y;
         if (distance_squared > cell_reach_squared) continue;
         const float4 z = size[k];
-        if (distance_squared > z.z * z.z) continue;
+        const float reach_squared = z.z * z.z;
+        if (distance_squared > reach_squared) continue;
         const float cs = s.z;
         const float sn = s.w;
+        const float a = fmax(fabs(cs), fabs(sn)), b = fmin(fabs(cs), fabs(sn));
         const float8 qx = centre_x - s.x;
-        const float8 u = fabs(qx * cs + qy * sn);
-        const float8 v = fabs(-qx * sn + qy * cs);
-        /* Half the pixel diagonal decides between "all in", "all out" and a partial coverage. A lane beyond the
-         * dart's reach overlaps it nowhere; diagonally past a corner it is still inside both slabs' margins, and
-         * the reach keeps their product's remainder off it. */
-        const float margin = 0.70710678f;
-        const int8 touches = (u < z.x + margin) & (v < z.y + margin) & (qx * qx + qy * qy <= z.z * z.z);
-        if (!any(touches)) continue;
-        const int8 inside = (u <= z.x - margin) & (v <= z.y - margin);
-        float8 delta = select((float8)(0.0f), (float8)(1.0f), inside);
-        const int8 partial = touches & ~inside;
-        if (any(partial)) {
-          /* The rectangle is the intersection of two slabs, along and across, and a partial lane is covered by the
-           * product of the two slabs' coverages: exact where one slab cuts the pixel (along the dart's sides or
-           * its ends), and at a corner, where both do, off by at most 0.025 of the pixel for a dart at least 1 px
-           * long and wide (every stroke is), unbiased. The exact clip of the corner lanes took 43% of the kernel's
-           * time, for an error that the thick filter's box then averages over hundreds of pixels. */
-          const float a = fmax(fabs(cs), fabs(sn)), b = fmin(fabs(cs), fabs(sn));
-          delta = select(delta, slab_coverage(u, z.x, a, b) * slab_coverage(v, z.y, a, b), partial);
-        }
         const float4 c = color[k];
         const int layer = (int)c.w;
-        density[layer] += delta;
-        red[layer] += delta * c.x;
-        green[layer] += delta * c.y;
-        blue[layer] += delta * c.z;
+#pragma unroll
+        for (int r = 0; r < STRIP_ROWS; ++r) {
+          const float qy = top_centre + (float)r - s.y;
+          if (r >= rows || nearest_x * nearest_x + qy * qy > reach_squared) continue;
+          const float8 u = fabs(qx * cs + qy * sn);
+          const float8 v = fabs(-qx * sn + qy * cs);
+          /* Half the pixel diagonal decides between "all in", "all out" and a partial coverage. A lane beyond
+           * the dart's reach overlaps it nowhere; diagonally past a corner it is still inside both slabs'
+           * margins, and the reach keeps their product's remainder off it. */
+          const float margin = 0.70710678f;
+          const int8 touches = (u < z.x + margin) & (v < z.y + margin) & (qx * qx + qy * qy <= reach_squared);
+          if (!any(touches)) continue;
+          const int8 inside = (u <= z.x - margin) & (v <= z.y - margin);
+          float8 delta = select((float8)(0.0f), (float8)(1.0f), inside);
+          const int8 partial = touches & ~inside;
+          if (any(partial)) {
+            /* The rectangle is the intersection of two slabs, along and across, and a partial lane is covered
+             * by the product of the two slabs' coverages: exact where one slab cuts the pixel (along the
+             * dart's sides or its ends), and at a corner, where both do, off by at most 0.025 of the pixel for
+             * a dart at least 1 px long and wide (every stroke is), unbiased. The exact clip of the corner
+             * lanes took 43% of the kernel's time, for an error that the thick filter's box then averages
+             * over hundreds of pixels. */
+            delta = select(delta, slab_coverage(u, z.x, a, b) * slab_coverage(v, z.y, a, b), partial);
+          }
+          density[r][layer] += delta;
+          red[r][layer] += delta * c.x;
+          green[r][layer] += delta * c.y;
+          blue[r][layer] += delta * c.z;
+        }
       }
     }
   }
   const int pixels = width * height;
-  for (int l = 0; l < LAYERS; ++l) {
-    float d[8], r[8], g[8], b[8];
-    vstore8(density[l], 0, d);
-    vstore8(red[l], 0, r);
-    vstore8(green[l], 0, g);
-    vstore8(blue[l], 0, b);
-    for (int lane = 0; lane <= last - x; ++lane) {
-      const float covered = fmin(1.0f, d[lane]);
-      const float3 c = d[lane] > 0.0f ? (float3)(r[lane], g[lane], b[lane]) / d[lane] : (float3)(0.0f);
-      noise[l * pixels + y * width + x + lane] = (float4)(covered * c, covered);
+  for (int r = 0; r < rows; ++r) {
+    for (int l = 0; l < LAYERS; ++l) {
+      float d[8], cr[8], cg[8], cb[8];
+      vstore8(density[r][l], 0, d);
+      vstore8(red[r][l], 0, cr);
+      vstore8(green[r][l], 0, cg);
+      vstore8(blue[r][l], 0, cb);
+      for (int lane = 0; lane <= last - x; ++lane) {
+        const float covered = fmin(1.0f, d[lane]);
+        const float3 colour = d[lane] > 0.0f ? (float3)(cr[lane], cg[lane], cb[lane]) / d[lane] : (float3)(0.0f);
+        noise[l * pixels + (y + r) * width + x + lane] = (float4)(covered * colour, covered);
+      }
     }
   }
 }

@@ -5,7 +5,12 @@
 namespace pastel {
 
 namespace {
-ProgramKey noise_program(int layers) { return {"noise.cl", "-DLAYERS=" + std::to_string(layers)}; }
+// Rows of pixels a work-item of the deposit takes (kernels/noise.cl: 8 measured fastest).
+constexpr int kDepositStripRows = 8;
+
+ProgramKey noise_program(int layers) {
+  return {"noise.cl", "-DLAYERS=" + std::to_string(layers) + " -DSTRIP_ROWS=" + std::to_string(kDepositStripRows)};
+}
 }  // namespace
 
 namespace scratch = buffers::scratch;
@@ -84,7 +89,8 @@ void BoldNoiseStage::run(StageContext& context) {
                   context.buffer(buffers::kDartColor), context.buffer(buffers::kCellRanges),
                   context.buffer(scratch::kCellReaches), grid_.layout.cell, grid_.layout.neighbour_cells(),
                   grid_.cells_x, grid_.cells_y, size_.width, size_.height, context.buffer(buffers::kNoise));
-  context.launch(kernel, static_cast<std::size_t>(size_.width + 7) / 8, static_cast<std::size_t>(size_.height));
+  context.launch(kernel, static_cast<std::size_t>(size_.width + 7) / 8,
+                 static_cast<std::size_t>((size_.height + kDepositStripRows - 1) / kDepositStripRows));
 }
 
 }  // namespace pastel
