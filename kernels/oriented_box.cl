@@ -211,13 +211,15 @@ __kernel void direction_shares(__global const float2* direction, __global const 
 
 /* Running sum of `boxed` over 2·half_length + 1 steps of the digital lines minor = line + round((major +
  * major_origin) · slope), one work-item per line; major is x when x_major, else y, and major_origin puts a
- * band's rows at their place in the image, so every band draws the same lines. At each pixel with a share
+ * band's rows at their place in the image, so every band draws the same lines (steps from first_step on:
+ * the direction's line_steps, below, for its majors). At each pixel with a share
  * of direction k the sum is sliced at the pixel's intensity and added to acc (PLANE values a pixel),
  * weighted by the share and by count_scale (the exact box's sample count over this box's). */
 __kernel void oriented_accumulate(__global const half* boxed, __global const float* luma,
                                   __global const half* shares, int width, int height, int x_major, float slope,
-                                  int major_origin, int first_line, int half_length, int k, float count_scale,
-                                  __constant float* coefficients, __global float* acc) {
+                                  int major_origin, __global const int2* steps, int first_step, int first_line,
+                                  int half_length, int k, float count_scale, __constant float* coefficients,
+                                  __global float* acc) {
   const int line = first_line + (int)get_global_id(0);
   const int majors = x_major ? width : height;
   const int minors = x_major ? height : width;
@@ -232,34 +234,41 @@ __kernel void oriented_accumulate(__global const half* boxed, __global const flo
     hi = min(hi, (int)clamp(ceil(fmax(a, b)), -2.0f, (float)majors) + 1);
   }
   if (lo > hi) return;
-  const int slope_fixed = (int)round(slope * 65536.0f);
   /* Every loop over a pixel's vectors is unrolled, so that the sums stay in registers. */
   float8 sum[VECTORS];
-#define PIXEL_AT(m, n) (x_major ? (n) * width + (m) : (m) * width + (n))
-#define MINOR_AT(m) (line + ((((m) + major_origin) * slope_fixed + 32768) >> 16))
+  /* Every line of a direction takes the same steps: line_steps[m] = (the pixel at major m less the line's
+   * first, the minor offset round((m + major_origin) slope)), from the host, so that a position costs a load
+   * and an add where its rounding and pixel index took a dozen instructions, five times a step. */
+  __global const int2* line_steps = steps + first_step;
+  const int line_start = x_major ? line * width : line;
+#define PIXEL_AT(m) (line_start + line_steps[m].x)
+#define MINOR_AT(m) (line + line_steps[m].y)
 /* A sloped or vertical line leaves its row every few steps, which the hardware prefetcher does not follow,
  * and a step is too long for out-of-order execution to reach the next miss by itself: the sample entering
  * the window and the pixel's own values are asked for PREFETCH_STEPS steps early (2-3x faster a direction
- * on PoCL, measured). A pixel's samples span VECTORS half8, up to three cache lines. */
-#define PREFETCH_STEP(m)                                                                      \
-  {                                                                                           \
-    const int entering_ = min((m) + half_length + PREFETCH_STEPS, hi);                        \
-    const int sample_ = PIXEL_AT(entering_, clamp(MINOR_AT(entering_), 0, minors - 1));       \
-    __global const uchar* bytes_ = (__global const uchar*)(boxed + sample_ * VECTORS * 8);    \
-    for (int b_ = 0; b_ < VECTORS * 16; b_ += 64) PREFETCH_READ(bytes_ + b_);                 \
-    PREFETCH_READ(bytes_ + VECTORS * 16 - 1);                                                 \
-    const int own_ = min((m) + PREFETCH_STEPS, hi);                                           \
-    const int pixel_ = PIXEL_AT(own_, clamp(MINOR_AT(own_), 0, minors - 1));                  \
-    PREFETCH_WRITE(acc + pixel_ * PLANE);                                                     \
-    PREFETCH_WRITE(acc + pixel_ * PLANE + PLANE - 1);                                         \
-    PREFETCH_READ(luma + pixel_);                                                             \
-    PREFETCH_READ(shares + k * pixels + pixel_);                                              \
+ * on PoCL, measured), and so are the samples of a window being rebuilt (a further 7%). A pixel's samples span
+ * VECTORS half8, up to three cache lines. */
+#define PREFETCH_SAMPLE(m)                                                                                 \
+  {                                                                                                        \
+    __global const uchar* bytes_ =                                                                         \
+        (__global const uchar*)(boxed + clamp(PIXEL_AT(m), 0, pixels - 1) * VECTORS * 8);                \
+    for (int b_ = 0; b_ < VECTORS * 16; b_ += 64) PREFETCH_READ(bytes_ + b_);                              \
+    PREFETCH_READ(bytes_ + VECTORS * 16 - 1);                                                              \
+  }
+#define PREFETCH_STEP(m)                                                                                   \
+  {                                                                                                        \
+    PREFETCH_SAMPLE(min((m) + half_length + PREFETCH_STEPS, hi))                                           \
+    const int pixel_ = clamp(PIXEL_AT(min((m) + PREFETCH_STEPS, hi)), 0, pixels - 1);                     \
+    PREFETCH_WRITE(acc + pixel_ * PLANE);                                                                  \
+    PREFETCH_WRITE(acc + pixel_ * PLANE + PLANE - 1);                                                      \
+    PREFETCH_READ(luma + pixel_);                                                                          \
+    PREFETCH_READ(shares + k * pixels + pixel_);                                                           \
   }
 #define ADD_SAMPLE(m, op)                                                                     \
   {                                                                                           \
     const int n_ = MINOR_AT(m);                                                               \
     if (n_ >= 0 && n_ < minors) {                                                             \
-      const int i_ = PIXEL_AT(m, n_);                                                         \
+      const int i_ = PIXEL_AT(m);                                                             \
       _Pragma("unroll") for (int v = 0; v < VECTORS; ++v) sum[v] op vload_half8(i_ * VECTORS + v, boxed); \
     }                                                                                         \
   }
@@ -275,7 +284,7 @@ __kernel void oriented_accumulate(__global const half* boxed, __global const flo
     bool needed = false;
     for (int m = start; m <= end && !needed; ++m) {
       const int n = MINOR_AT(m);
-      needed = n >= 0 && n < minors && share_bits[k * pixels + PIXEL_AT(m, n)] != 0;
+      needed = n >= 0 && n < minors && share_bits[k * pixels + PIXEL_AT(m)] != 0;
     }
     if (!needed) {
       window_valid = false;
@@ -284,7 +293,12 @@ __kernel void oriented_accumulate(__global const half* boxed, __global const flo
     if (!window_valid) {
 #pragma unroll
       for (int v = 0; v < VECTORS; ++v) sum[v] = (float8)(0.0f);
-      for (int m = max(lo, start - half_length); m < min(start + half_length, hi + 1); ++m) ADD_SAMPLE(m, +=)
+      for (int m = max(lo, start - half_length); m < min(start + half_length, hi + 1); ++m) {
+        PREFETCH_SAMPLE(min(m + PREFETCH_STEPS, hi))
+        ADD_SAMPLE(m, +=)
+      }
+      /* The walk's own prefetches for its first PREFETCH_STEPS steps. */
+      for (int m = start - PREFETCH_STEPS; m < start; ++m) PREFETCH_STEP(max(m, lo))
       window_valid = true;
     }
     float pending[CHUNK * PLANE];
@@ -295,7 +309,7 @@ __kernel void oriented_accumulate(__global const half* boxed, __global const flo
       if (m + half_length <= hi) ADD_SAMPLE(m + half_length, +=)
       const int n = MINOR_AT(m);
       if (n >= 0 && n < minors) {
-        const int i = PIXEL_AT(m, n);
+        const int i = PIXEL_AT(m);
         if (share_bits[k * pixels + i] != 0) {
           const float share = count_scale * vload_half(k * pixels + i, shares);
           /* A copy, so that `sum` itself never has its address taken and stays in registers. */
@@ -324,6 +338,7 @@ __kernel void oriented_accumulate(__global const half* boxed, __global const flo
   }
 #undef ADD_SAMPLE
 #undef PREFETCH_STEP
+#undef PREFETCH_SAMPLE
 #undef PIXEL_AT
 #undef MINOR_AT
 }

@@ -178,6 +178,7 @@ inline constexpr TableBufferKey kOrientedAngles{"oriented-angles", 2 * sizeof(fl
 inline constexpr TableBufferKey kOrientedAngleCounts{"oriented-angle-counts", sizeof(std::int32_t)};
 inline constexpr TableBufferKey kOrientedCoefficients{"oriented-coefficients", sizeof(float)};
 inline constexpr TableBufferKey kOrientedSums{"oriented-sums", sizeof(float)};
+inline constexpr TableBufferKey kOrientedLineSteps{"oriented-line-steps", 2 * sizeof(std::int32_t)};
 // color-search: every pair's gamut (a gamut record per pair and transparency), each region's summarized
 // colours (2 float4 each), the candidates it scores and their errors.
 inline constexpr TableBufferKey kPencilPairGamuts{"pencil-pair-gamuts", 11 * 4 * sizeof(float)};

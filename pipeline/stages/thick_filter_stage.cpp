@@ -74,6 +74,17 @@ struct DirectionGroup {
   std::vector<DirectionPass> passes;
 };
 
+// Appends the steps every line of `pass` takes across a band of `majors` major positions from `origin` on:
+// (pixel at major m less the line's first, minor offset round((m + origin) slope)), in 16.16 fixed point so
+// that every band and device rounds alike.
+void append_line_steps(std::vector<cl_int2>& steps, const DirectionPass& pass, int width, int majors, int origin) {
+  const int slope_fixed = static_cast<int>(std::round(pass.slope * 65536.0f));
+  for (int m = 0; m < majors; ++m) {
+    const int minor = ((m + origin) * slope_fixed + 32768) >> 16;
+    steps.push_back(cl_int2{{pass.x_major ? minor * width + m : m * width + minor, minor}});
+  }
+}
+
 std::vector<DirectionGroup> direction_groups(const std::vector<StrokeRow>& rows, int fixed_orientations) {
   std::set<std::pair<int, int>> distinct;
   for (const auto& row : rows) distinct.insert({static_cast<int>(row.values[2]), static_cast<int>(row.values[3])});
@@ -197,6 +208,14 @@ std::size_t ThickFilterStage::fast_bytes_per_pixel() const {
          sizeof(cl_half) * static_cast<std::size_t>(largest_orientations()) + sizeof(float) * plane();
 }
 
+std::size_t ThickFilterStage::line_steps() const {
+  const int rows = std::min(size_.height, band_rows() + 2 * halo_rows());
+  std::size_t steps = 0;
+  for (const auto& group : direction_groups(rows_, options_.orientations))
+    for (const auto& pass : group.passes) steps += static_cast<std::size_t>(pass.x_major ? size_.width : rows);
+  return steps;
+}
+
 int ThickFilterStage::halo_rows() const {
   int halo = 0;
   for (const auto& row : rows_) {
@@ -231,7 +250,8 @@ std::vector<BufferSpec> ThickFilterStage::specs(const Blackboard&) const {
       scratch::kOrientedAngles.spec(kMaxAngles * rows_.size()),
       scratch::kOrientedAngleCounts.spec(rows_.size()),
       scratch::kOrientedCoefficients.spec((kCoefficientSteps + 1) * static_cast<std::size_t>(levels())),
-      scratch::kOrientedSums.spec(band.pixels() * plane())};
+      scratch::kOrientedSums.spec(band.pixels() * plane()),
+      scratch::kOrientedLineSteps.spec(exact() ? 1 : line_steps())};
   for (std::size_t k = 1; k < specs.size(); ++k) specs[k].name += scratch_suffix_;
   return specs;
 }
@@ -364,6 +384,13 @@ void ThickFilterStage::run_fast(StageContext& context) {
     // Work-items hold CHANNELS floats each: a fixed group keeps PoCL from putting thousands of them on one
     // thread's stack (8 layers at 16 levels overflowed it), as for the shares below.
     context.launch(weigh, static_cast<std::size_t>(band_pixels + 7) / 8, 0, 16);
+    std::vector<cl_int2> steps;
+    for (const auto& group : groups) {
+      for (const auto& pass : group.passes)
+        append_line_steps(steps, pass, size_.width, pass.x_major ? size_.width : rows, pass.x_major ? 0 : top);
+    }
+    upload(context, own(scratch::kOrientedLineSteps), steps);
+    std::size_t first_step = 0;
     for (const auto& group : groups) {
       const auto& passes = group.passes;
       shares.set_args(direction, param_labels, context.buffer(buffers::kStrokes), band_pixels, group.along,
@@ -391,9 +418,11 @@ void ThickFilterStage::run_fast(StageContext& context) {
         const int low = static_cast<int>(std::min(ends[0], ends[1])),
                   high = static_cast<int>(std::max(ends[0], ends[1]));
         accumulate.set_args(boxed, luma, context.buffer(own(scratch::kOrientedShares)), size_.width, rows,
-                            pass.x_major ? 1 : 0, pass.slope, origin, -high - 1, pass.half_length, pass.k,
-                            pass.count_scale, context.buffer(own(scratch::kOrientedCoefficients)), sums);
+                            pass.x_major ? 1 : 0, pass.slope, origin, context.buffer(own(scratch::kOrientedLineSteps)),
+                            static_cast<int>(first_step), -high - 1, pass.half_length, pass.k, pass.count_scale,
+                            context.buffer(own(scratch::kOrientedCoefficients)), sums);
         context.launch(accumulate, static_cast<std::size_t>(minors + high - low + 2), 0, 4);
+        first_step += static_cast<std::size_t>(majors);
       }
     }
     const int interior = (last - first) * size_.width;
