@@ -152,11 +152,13 @@ __kernel void column_box(__global const half* weighted, int width, int height, i
  * group. A work-item takes 8 consecutive pixels as float8 lanes, so that the atan2, the splits and each
  * plane's stores are vector instructions: a lane outside the group, past its row's samples or past the
  * image adds weight 0. (PoCL calls a scalar atan2 and converts a scalar half in software; per lane, the
- * splits' stores to a lane-chosen plane kept them scalar too.) */
+ * splits' stores to a lane-chosen plane kept them scalar too.) share_masks holds a bit a pixel a direction
+ * (byte first / 8 of each plane of (pixels + 7) / 8 for the work-item's lanes): set where the share's half is
+ * nonzero. */
 __kernel void direction_shares(__global const float2* direction, __global const uchar* param_labels,
                                __global const float8* strokes, int pixels, int group_along, int group_across,
                                int orientations, __constant float2* angles, __constant int* angle_counts,
-                               __global half* shares) {
+                               __global half* shares, __global uchar* share_masks) {
   const int first = 8 * (int)get_global_id(0);
   if (first >= pixels) return;
   const int lanes = min(8, pixels - first);
@@ -198,6 +200,15 @@ __kernel void direction_shares(__global const float2* direction, __global const 
       share[k] += select((float8)(0.0f), above, upper == k);
     }
   }
+  /* A share rounds to a nonzero half (to nearest, ties to even) exactly where it exceeds 2^-25. */
+  const int mask_plane = (pixels + 7) / 8;
+  const uint8 lane_bits = (uint8)(1, 2, 4, 8, 16, 32, 64, 128) & (uint8)((1u << lanes) - 1u);
+  for (int k = 0; k < orientations; ++k) {
+    const uint8 set = as_uint8(share[k] > 0x1p-25f) & lane_bits;
+    const uint4 a = set.lo | set.hi;
+    const uint2 b = a.lo | a.hi;
+    share_masks[k * mask_plane + first / 8] = (uchar)(b.x | b.y);
+  }
   if (lanes == 8) {
     for (int k = 0; k < orientations; ++k) vstore_half8(share[k], 0, shares + k * pixels + first);
   } else {
@@ -219,7 +230,7 @@ __kernel void oriented_accumulate(__global const half* boxed, __global const flo
                                   __global const half* shares, int width, int height, int x_major, float slope,
                                   int major_origin, __global const int2* steps, int first_step, int first_line,
                                   int half_length, int k, float count_scale, __constant float* coefficients,
-                                  __global float* acc) {
+                                  __global const uchar* share_masks, __global float* acc) {
   const int line = first_line + (int)get_global_id(0);
   const int majors = x_major ? width : height;
   const int minors = x_major ? height : width;
@@ -274,17 +285,18 @@ __kernel void oriented_accumulate(__global const half* boxed, __global const flo
   }
   /* Most pixels have no share of a given direction: the line is walked in chunks, a chunk without one
    * is skipped, and the window is rebuilt where a needed chunk follows a skipped one. */
-  /* A share is never negative, so it is nonzero exactly where its half's bits are: a walk tests every pixel
-   * it passes without converting the half (PoCL converts a scalar half in software), and converts only the
-   * shares it uses. */
-  __global const ushort* share_bits = (__global const ushort*)shares;
+  /* Whether a pixel has a share of direction k is a bit of share_masks (direction_shares): a walk tests every
+   * pixel it passes in a plane of a bit a pixel, which stays in cache where the shares' plane did not, and
+   * converts only the shares it uses. */
+  __global const uchar* mask = share_masks + k * ((pixels + 7) / 8);
+#define HAS_SHARE(i) ((mask[(i) >> 3] >> ((i)&7)) & 1)
   bool window_valid = false;
   for (int start = lo; start <= hi; start += CHUNK) {
     const int end = min(start + CHUNK - 1, hi);
     bool needed = false;
     for (int m = start; m <= end && !needed; ++m) {
       const int n = MINOR_AT(m);
-      needed = n >= 0 && n < minors && share_bits[k * pixels + PIXEL_AT(m)] != 0;
+      needed = n >= 0 && n < minors && HAS_SHARE(PIXEL_AT(m));
     }
     if (!needed) {
       window_valid = false;
@@ -310,7 +322,7 @@ __kernel void oriented_accumulate(__global const half* boxed, __global const flo
       const int n = MINOR_AT(m);
       if (n >= 0 && n < minors) {
         const int i = PIXEL_AT(m);
-        if (share_bits[k * pixels + i] != 0) {
+        if (HAS_SHARE(i)) {
           const float share = count_scale * vload_half(k * pixels + i, shares);
           /* A copy, so that `sum` itself never has its address taken and stays in registers. */
           float values[8 * VECTORS];
@@ -336,6 +348,7 @@ __kernel void oriented_accumulate(__global const half* boxed, __global const flo
     for (int p = 0; p < pending_count; ++p)
       for (int c = 0; c < PLANE; ++c) acc[pending_pixel[p] * PLANE + c] += pending[p * PLANE + c];
   }
+#undef HAS_SHARE
 #undef ADD_SAMPLE
 #undef PREFETCH_STEP
 #undef PREFETCH_SAMPLE

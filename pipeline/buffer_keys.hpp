@@ -174,6 +174,7 @@ inline constexpr ImageBufferKey kBandParamLabels{"band-param-labels", 1};
 inline constexpr TableBufferKey kOrientedWeighted{"oriented-weighted", sizeof(std::uint16_t)};
 inline constexpr TableBufferKey kOrientedBoxed{"oriented-boxed", sizeof(std::uint16_t)};
 inline constexpr TableBufferKey kOrientedShares{"oriented-shares", sizeof(std::uint16_t)};
+inline constexpr TableBufferKey kOrientedShareMasks{"oriented-share-masks", sizeof(std::uint8_t)};
 inline constexpr TableBufferKey kOrientedAngles{"oriented-angles", 2 * sizeof(float)};
 inline constexpr TableBufferKey kOrientedAngleCounts{"oriented-angle-counts", sizeof(std::int32_t)};
 inline constexpr TableBufferKey kOrientedCoefficients{"oriented-coefficients", sizeof(float)};

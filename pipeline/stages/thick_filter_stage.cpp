@@ -113,8 +113,9 @@ std::vector<std::string> scratch_names(const ImageBufferKey& target, const std::
   for (const std::string name :
        {scratch::kThickFilterWeights.name, scratch::kBandNoise.name, scratch::kBandLuma.name,
         scratch::kBandDirection.name, scratch::kBandParamLabels.name, scratch::kOrientedWeighted.name,
-        scratch::kOrientedBoxed.name, scratch::kOrientedShares.name, scratch::kOrientedAngles.name,
-        scratch::kOrientedAngleCounts.name, scratch::kOrientedCoefficients.name, scratch::kOrientedSums.name}) {
+        scratch::kOrientedBoxed.name, scratch::kOrientedShares.name, scratch::kOrientedShareMasks.name,
+        scratch::kOrientedAngles.name, scratch::kOrientedAngleCounts.name, scratch::kOrientedCoefficients.name,
+        scratch::kOrientedSums.name}) {
     names.push_back(name + suffix);
   }
   return names;
@@ -204,8 +205,10 @@ int ThickFilterStage::largest_orientations() const {
 
 std::size_t ThickFilterStage::fast_bytes_per_pixel() const {
   const std::size_t inputs = 16 * static_cast<std::size_t>(layers_) + sizeof(float) + 2 * sizeof(float) + 1;
-  return inputs + 2 * sizeof(cl_half) * level_vectors() * 8 +
-         sizeof(cl_half) * static_cast<std::size_t>(largest_orientations()) + sizeof(float) * plane();
+  const auto orientations = static_cast<std::size_t>(largest_orientations());
+  // A share and a bit of its mask per direction.
+  return inputs + 2 * sizeof(cl_half) * level_vectors() * 8 + sizeof(cl_half) * orientations + (orientations + 7) / 8 +
+         sizeof(float) * plane();
 }
 
 std::size_t ThickFilterStage::line_steps() const {
@@ -247,6 +250,7 @@ std::vector<BufferSpec> ThickFilterStage::specs(const Blackboard&) const {
       scratch::kOrientedWeighted.spec(band.pixels() * level_vectors() * 8),
       scratch::kOrientedBoxed.spec(band.pixels() * level_vectors() * 8),
       scratch::kOrientedShares.spec(band.pixels() * static_cast<std::size_t>(largest_orientations())),
+      scratch::kOrientedShareMasks.spec((band.pixels() + 7) / 8 * static_cast<std::size_t>(largest_orientations())),
       scratch::kOrientedAngles.spec(kMaxAngles * rows_.size()),
       scratch::kOrientedAngleCounts.spec(rows_.size()),
       scratch::kOrientedCoefficients.spec((kCoefficientSteps + 1) * static_cast<std::size_t>(levels())),
@@ -395,8 +399,8 @@ void ThickFilterStage::run_fast(StageContext& context) {
       const auto& passes = group.passes;
       shares.set_args(direction, param_labels, context.buffer(buffers::kStrokes), band_pixels, group.along,
                       group.across, static_cast<int>(passes.size()), context.buffer(own(scratch::kOrientedAngles)),
-                      context.buffer(own(scratch::kOrientedAngleCounts)),
-                      context.buffer(own(scratch::kOrientedShares)));
+                      context.buffer(own(scratch::kOrientedAngleCounts)), context.buffer(own(scratch::kOrientedShares)),
+                      context.buffer(own(scratch::kOrientedShareMasks)));
       // A work-item holds 8 x MAX_ORIENTATIONS floats: PoCL gives each of a group's work-items its own copy on
       // one thread's stack, and the 4096 it picks by itself for some sizes (512x512) overflowed that stack.
       context.launch(shares, static_cast<std::size_t>(band_pixels + 7) / 8, 0, 16);
@@ -420,7 +424,8 @@ void ThickFilterStage::run_fast(StageContext& context) {
         accumulate.set_args(boxed, luma, context.buffer(own(scratch::kOrientedShares)), size_.width, rows,
                             pass.x_major ? 1 : 0, pass.slope, origin, context.buffer(own(scratch::kOrientedLineSteps)),
                             static_cast<int>(first_step), -high - 1, pass.half_length, pass.k, pass.count_scale,
-                            context.buffer(own(scratch::kOrientedCoefficients)), sums);
+                            context.buffer(own(scratch::kOrientedCoefficients)),
+                            context.buffer(own(scratch::kOrientedShareMasks)), sums);
         context.launch(accumulate, static_cast<std::size_t>(minors + high - low + 2), 0, 4);
         first_step += static_cast<std::size_t>(majors);
       }
