@@ -73,15 +73,25 @@ inline void sample_direction(corner_samples a, corner_samples b, corner_samples 
  * tracing is vector arithmetic (PoCL runs a work-item's loop as scalar code). A step reads its cell's four
  * corners, direction, noise and label, from one buffer, `samples` (lic_samples): four 4-value loads a lane,
  * each corner's values in one cache line, where the noise and the field were two buffers (as many loads, two
- * lines a corner) and the labels a third (4 more loads); the pencil's LIC is 18% faster. */
-__kernel void line_integral_convolution(__global const float4* samples, int width, int height, int steps,
-                                        float step, __global float* lic) {
+ * lines a corner) and the labels a third (4 more loads); the pencil's LIC is 18% faster. Unless
+ * `everywhere`, a work-item whose 8 pixels are all 0 in `only_where` writes 0 and traces nothing. */
+__kernel void line_integral_convolution(__global const float4* samples, __global const float* only_where,
+                                        int everywhere, int width, int height, int steps, float step,
+                                        __global float* lic) {
   const int x = 8 * (int)get_global_id(0);
   const int y = get_global_id(1);
   if (x >= width || y >= height) return;
   /* Lanes past the row's end repeat its last pixel and are not written. */
   const int8 column = min(x + (int8)(0, 1, 2, 3, 4, 5, 6, 7), width - 1);
   const int8 own = y * width + column;
+  if (!everywhere) {
+    float wanted[8];
+    for (int lane = 0; lane < 8; ++lane) wanted[lane] = only_where[y * width + min(x + lane, width - 1)];
+    if (all(vload8(0, wanted) == 0.0f)) {
+      for (int lane = 0; lane < min(8, width - x); ++lane) lic[y * width + x + lane] = 0.0f;
+      return;
+    }
+  }
   const float8 start_x = convert_float8(column);
   const float8 start_y = (float8)((float)y);
   corner_samples centre, unused;

@@ -256,7 +256,7 @@ void build_pastel_graph(Graph& graph, std::shared_ptr<const RawImage> image, con
     detail.monochrome = options.coordination.monochrome;
     graph.emplace<DetailMaskStage>(size, detail, options.seed, buffers::kLayeredPicture);
     graph.emplace<LicStage>(size, LicOptions{detail.streak_steps, 1.0f, false}, buffers::kDetailSeeds,
-                            buffers::kDirection, buffers::kDetailStreaks);
+                            buffers::kDirection, buffers::kDetailStreaks, buffers::kDetailMask);
     graph.emplace<DetailCompositeStage>(size, detail, options.composite.grain, buffers::kLayeredPicture,
                                         draw_lines ? buffers::kDetailedPicture : buffers::kPicture);
   }

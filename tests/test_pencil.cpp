@@ -98,12 +98,30 @@ TEST(PencilNoise, WhiteFractionPerRegionMatchesTheProbability) {
 }
 
 std::vector<float> run_lic(const std::vector<float>& noise, const std::vector<float>& field, ImageSize size,
-                           LicOptions options) {
+                           LicOptions options, const std::vector<float>& only_where = {}) {
   Graph graph;
-  graph.emplace<HostBuffers>().add("pencil-noise", noise).add("direction", field).add("labels", std::vector<std::uint32_t>(size.pixels(), 0));
-  graph.emplace<LicStage>(size, options);
+  auto& inputs = graph.emplace<HostBuffers>();
+  inputs.add("pencil-noise", noise).add("direction", field).add("labels", std::vector<std::uint32_t>(size.pixels(), 0));
+  if (only_where.empty()) {
+    graph.emplace<LicStage>(size, options);
+  } else {
+    inputs.add("detail-mask", only_where);
+    graph.emplace<LicStage>(size, options, buffers::kPencilNoise, buffers::kDirection, buffers::kLic,
+                            buffers::kDetailMask);
+  }
   auto executor = run_all(graph);
   return read<float>(executor, "lic");
+}
+
+std::vector<float> curved_field(Fresh& fresh, ImageSize size) {
+  std::vector<float> field;
+  const float a = fresh.uniform(0.02f, 0.2f), b = fresh.uniform(0.02f, 0.2f);
+  for (int y = 0; y < size.height; ++y)
+    for (int x = 0; x < size.width; ++x) {
+      const float angle = a * x + b * y;  // streamlines that curve
+      field.insert(field.end(), {std::cos(angle), std::sin(angle)});
+    }
+  return field;
 }
 
 TEST(Lic, MatchesTheOracleOnCurvedFields) {
@@ -111,13 +129,7 @@ TEST(Lic, MatchesTheOracleOnCurvedFields) {
   // One pixel wide, a cell's corners are the same pixels; from two wide, its right corners are loaded with its left.
   for (ImageSize size : {ImageSize{1, 1}, ImageSize{1, 9}, ImageSize{2, 6}, ImageSize{3, 7}, ImageSize{45, 37}}) {
     const auto noise = fresh.floats(size.pixels());
-    std::vector<float> field;
-    const float a = fresh.uniform(0.02f, 0.2f), b = fresh.uniform(0.02f, 0.2f);
-    for (int y = 0; y < size.height; ++y)
-      for (int x = 0; x < size.width; ++x) {
-        const float angle = a * x + b * y;  // streamlines that curve
-        field.insert(field.end(), {std::cos(angle), std::sin(angle)});
-      }
+    const auto field = curved_field(fresh, size);
     LicOptions options;
     options.steps = fresh.integer(1, 20);
     options.step = fresh.uniform(0.5f, 1.5f);
@@ -129,6 +141,37 @@ TEST(Lic, MatchesTheOracleOnCurvedFields) {
     for (std::size_t i = 0; i < want.size(); ++i) close += std::fabs(got[i] - want[i]) < 1e-4;
     EXPECT_GE(close, want.size() * 99 / 100);
   }
+}
+
+// A mask that is 0 in most places, in runs that cover whole groups of 8 and runs that do not: every pixel the
+// mask keeps gets what the LIC everywhere gives it, bit for bit, and the others that or 0.
+TEST(Lic, OnlyWhereKeepsEveryPixelTheMaskKeeps) {
+  Fresh fresh;
+  const ImageSize size{45, 37};
+  const auto noise = fresh.floats(size.pixels());
+  const auto field = curved_field(fresh, size);
+  std::vector<float> mask(size.pixels(), 0.0f);
+  for (std::size_t i = 0; i < size.pixels();) {
+    const auto run = static_cast<std::size_t>(fresh.integer(1, 30));
+    const bool kept = fresh.uniform() < 0.3f;
+    for (std::size_t j = i; j < std::min(i + run, size.pixels()); ++j)
+      mask[j] = kept ? fresh.uniform(0.01f, 1.0f) : 0.0f;
+    i += run;
+  }
+  LicOptions options;
+  options.steps = fresh.integer(3, 12);
+  const auto everywhere = run_lic(noise, field, size, options);
+  const auto masked = run_lic(noise, field, size, options, mask);
+  std::size_t skipped = 0;
+  for (std::size_t i = 0; i < size.pixels(); ++i) {
+    if (mask[i] != 0.0f) {
+      ASSERT_EQ(masked[i], everywhere[i]) << "pixel " << i;
+    } else {
+      ASSERT_TRUE(masked[i] == everywhere[i] || masked[i] == 0.0f) << "pixel " << i;
+      skipped += masked[i] == 0.0f && everywhere[i] != 0.0f;
+    }
+  }
+  EXPECT_GT(skipped, size.pixels() / 4);
 }
 
 TEST(Lic, ConstantFieldIsABoxFilterAlongIt) {

@@ -65,7 +65,10 @@ void LicStage::run(StageContext& context) {
   pack.set_args(context.buffer(noise_), context.buffer(field_), labels, static_cast<int>(size_.pixels()), samples);
   context.launch(pack, size_.pixels());
   auto kernel = context.kernel(program(), "line_integral_convolution");
-  kernel.set_args(samples, size_.width, size_.height, options_.steps, options_.step, context.buffer(output_));
+  // Everywhere, the kernel reads no mask: the noise stands in for the argument.
+  const bool everywhere = only_where_.empty();
+  kernel.set_args(samples, context.buffer(everywhere ? std::string(noise_) : only_where_), static_cast<int>(everywhere),
+                  size_.width, size_.height, options_.steps, options_.step, context.buffer(output_));
   context.launch(kernel, static_cast<std::size_t>(size_.width + 7) / 8, static_cast<std::size_t>(size_.height));
 }
 

@@ -56,14 +56,19 @@ struct LicOptions {
 class LicStage : public Stage {
  public:
   // `noise` and `output`: of the pencil noise's layout; `field`: of the direction's (the ETF's is the same).
+  // With `only_where` (a float a pixel), the pixels whose value there is 0 may get 0 instead of their
+  // streamline's average (those of the kernel's groups of 8 that are 0 throughout), and every other pixel
+  // gets its average: the detail pass reads its streaks only where its mask is above 0.
   LicStage(ImageSize size, LicOptions options, const ImageBufferKey& noise = buffers::kPencilNoise,
-           const ImageBufferKey& field = buffers::kDirection, const ImageBufferKey& output = buffers::kLic)
-      : Stage(output, lic_inputs(noise, field, options.sharp_boundaries), {output, samples_of(output)}),
+           const ImageBufferKey& field = buffers::kDirection, const ImageBufferKey& output = buffers::kLic,
+           std::string only_where = {})
+      : Stage(output, lic_inputs(noise, field, options.sharp_boundaries, only_where), {output, samples_of(output)}),
         size_(size),
         options_(options),
         noise_(with_layout_of(noise, buffers::kPencilNoise)),
         field_(with_layout_of(field, buffers::kDirection)),
-        output_(with_layout_of(output, buffers::kPencilNoise)) {}
+        output_(with_layout_of(output, buffers::kPencilNoise)),
+        only_where_(std::move(only_where)) {}
   std::vector<BufferSpec> specs(const Blackboard& board) const override;
   ParameterList parameters() const override;
   std::vector<ProgramKey> programs() const override;
@@ -73,9 +78,11 @@ class LicStage : public Stage {
  private:
   // The labels only with sharp boundaries: a LIC that does not read them need not wait for the segmentation
   // (the flow lines' LIC ran after it, its device idle while the host merged regions).
-  static std::vector<std::string> lic_inputs(const ImageBufferKey& noise, const ImageBufferKey& field, bool sharp) {
+  static std::vector<std::string> lic_inputs(const ImageBufferKey& noise, const ImageBufferKey& field, bool sharp,
+                                             const std::string& only_where) {
     std::vector<std::string> inputs{noise, field};
     if (sharp) inputs.push_back(buffers::kLabels);
+    if (!only_where.empty()) inputs.push_back(only_where);
     return inputs;
   }
   // Scratch: each pixel's direction, noise and label together (lic_samples), one name per LIC of a graph.
@@ -84,6 +91,7 @@ class LicStage : public Stage {
   ImageSize size_;
   LicOptions options_;
   ImageBufferKey noise_, field_, output_;
+  std::string only_where_;
 };
 
 // "outlines" (or `output`): the segmentation boundaries as pencil lines of `strength` (0: none).
