@@ -251,19 +251,24 @@ KERNEL_COSTS = {
         "segment-edges.edge_keys": (16 + 4 * 8, 4 * 12, "4 edges a pixel: colour distance, 24-bit key"),
         "segment-sort.radix_scatter": (4 * 16, 4 * 6, "4 edges, key and index read and written, a pass"),
         "segment-sort.radix_histogram": (4 * 4, 4 * 2, "4 keys read, a pass"),
-        "bold-noise.deposit_bold_noise": (2 * 16, 500, "per 8-pixel strip: the cells its darts can reach (a cell "
-                                                      "is skipped whole when its largest dart cannot), their darts "
-                                                      "culled (8 flops), ~35 tested on 8 lanes (12 flops a lane), "
-                                                      "edge lanes by the slabs' closed form (~40), corner lanes "
-                                                      "by the exact clip (~250)"),
-        "thick-filter.weighted_samples": (36 + 112, 6 * 10 + 10, "6 levels x 9 channels"),
-        "thick-filter.column_box": (112 + 112, 2 * 56, "running sum of 56 values down 8 columns at once, unrolled"),
-        "thick-filter.row_box": (112 + 112, 2 * 56, "running sum of 56 values along a row"),
-        "thick-filter.oriented_accumulate": (112 + 2 + 4 + 2 * 36, 2 * 56 + 2 * 54 + 18,
+        "bold-noise.deposit_bold_noise": (2 * 16, 450, "per block of 8 rows of 8 pixels: the cells its darts can "
+                                                      "reach (a cell is skipped whole when its largest dart "
+                                                      "cannot), their darts culled for the block and for each row "
+                                                      "(8 flops), ~35 tested on 8 lanes (12 flops a lane), partial "
+                                                      "lanes by the product of the two slabs' closed forms (~40)"),
+        "thick-filter.weighted_samples": (36 + 112, 6 * 10 + 10, "6 levels x 9 channels; streaming stores"),
+        "thick-filter.column_box": (112 + 112, 2 * 56, "running sum of 56 values down 8 columns at once, unrolled; "
+                                                       "the entering row prefetched 4 rows ahead; streaming stores "
+                                                       "(no read of a line before it is written, so above the copy's "
+                                                       "limit, whose stores read each line first)"),
+        "thick-filter.row_box": (112 + 112, 2 * 56, "running sum of 56 values along a row; streaming stores"),
+        "thick-filter.oriented_accumulate": (112 + 4 + 2 * 36, 2 * 56 + 2 * 54 + 18,
                                              "running sum of 56 values, 6 x 9 level mix, 9 accumulated; loads "
-                                             "prefetched 16 steps ahead"),
-        "thick-filter.direction_shares": (9 + 2 * 24, 7 * 25, "8 pixels a work-item; per angular sample: split "
-                                                             "between two of 24 directions"),
+                                             "prefetched 16 steps ahead, a rebuilt window's too; positions from a "
+                                             "table of the direction's steps; shares tested in a plane of bits"),
+        "thick-filter.direction_shares": (9 + 2 * 24 + 3, 7 * 25, "8 pixels a work-item; per angular sample: split "
+                                                                 "between two of 24 directions; a bit a pixel a "
+                                                                 "direction where the share is nonzero"),
         "composite.composite_layers": (2 * 16 + 4 + 16, 60, "two media layers over paper"),
     },
     "pencil": {
