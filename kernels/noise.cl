@@ -52,7 +52,7 @@ inline float8 slab_coverage(float8 distance, float half_width, float a, float b)
   return cdf[0] + cdf[1] - 1.0f;
 }
 
-/* reaches[c]: the largest reach of the darts centred in cell c (0 for none), so that a strip skips the cells
+/* reaches[c]: the largest reach of the darts centred in cell c (0 for none), so that a block skips the cells
  * none of whose darts reach it without reading their darts. */
 __kernel void cell_reaches(__global const uint2* cell_ranges, __global const float4* size, int cells,
                            __global float* reaches) {
@@ -138,7 +138,7 @@ __kernel void deposit_bold_noise(__global const float4* shape, __global const fl
             /* The rectangle is the intersection of two slabs, along and across, and a partial lane is covered
              * by the product of the two slabs' coverages: exact where one slab cuts the pixel (along the
              * dart's sides or its ends), and at a corner, where both do, off by at most 0.025 of the pixel for
-             * a dart at least 1 px long and wide (every stroke is), unbiased. The exact clip of the corner
+             * a dart at least 1 px long and wide (every stroke is), by 1e-4 on average. The exact clip of the corner
              * lanes took 43% of the kernel's time, for an error that the thick filter's box then averages
              * over hundreds of pixels. */
             delta = select(delta, slab_coverage(u, z.x, a, b) * slab_coverage(v, z.y, a, b), partial);

@@ -310,7 +310,7 @@ __kernel void oriented_accumulate(__global const half* boxed, __global const flo
         ADD_SAMPLE(m, +=)
       }
       /* The walk's own prefetches for its first PREFETCH_STEPS steps. */
-      for (int m = start - PREFETCH_STEPS; m < start; ++m) PREFETCH_STEP(max(m, lo))
+      for (int m = start - PREFETCH_STEPS; m < start; ++m) PREFETCH_STEP(m)
       window_valid = true;
     }
     float pending[CHUNK * PLANE];

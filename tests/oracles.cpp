@@ -243,10 +243,13 @@ double pixel_rectangle_overlap(int px, int py, Vec2 c, double angle, double hl, 
   return polygon_area(clip_slab(clip_slab(pixel_square(px, py), c, along, hl), c, across, hw));
 }
 
+double pixel_slab_overlap(int px, int py, Vec2 c, Vec2 normal, double half_width) {
+  return polygon_area(clip_slab(pixel_square(px, py), c, normal, half_width));
+}
+
 double pixel_dart_coverage(int px, int py, Vec2 c, double angle, double hl, double hw) {
   const Vec2 along{std::cos(angle), std::sin(angle)}, across{-std::sin(angle), std::cos(angle)};
-  return polygon_area(clip_slab(pixel_square(px, py), c, along, hl)) *
-         polygon_area(clip_slab(pixel_square(px, py), c, across, hw));
+  return pixel_slab_overlap(px, py, c, along, hl) * pixel_slab_overlap(px, py, c, across, hw);
 }
 
 std::vector<double> thick_filter(const std::vector<float>& noise, int planes, const std::vector<float>& luma,

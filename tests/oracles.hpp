@@ -44,6 +44,8 @@ bool same_partition(const std::vector<std::uint32_t>& a, const std::vector<std::
 // Area of the unit pixel [px, px+1] x [py, py+1] inside the rectangle centred at c, axis angle `angle`,
 // half length hl, half width hw: the pixel clipped by the rectangle's four sides.
 double pixel_rectangle_overlap(int px, int py, Vec2 c, double angle, double hl, double hw);
+// Area of that pixel inside the slab |normal . (p - c)| <= half_width (normal a unit vector).
+double pixel_slab_overlap(int px, int py, Vec2 c, Vec2 normal, double half_width);
 // The bold noise's coverage of that pixel by that rectangle: the product of the pixel's areas inside the
 // rectangle's two slabs, along (|u| <= hl) and across (|v| <= hw), each exact.
 double pixel_dart_coverage(int px, int py, Vec2 c, double angle, double hl, double hw);

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <optional>
 
 #include "pipeline/stages/darts_stage.hpp"
 #include "pipeline/stages/directions_stage.hpp"
@@ -26,9 +27,12 @@ float dart_reach(const Dart& d) { return static_cast<float>(std::hypot(d.half_le
 
 // The deposit's model of a pixel's coverage: the product of its slabs' (oracle::pixel_dart_coverage), where its
 // centre is within the dart's reach; beyond it a pixel overlaps the rectangle nowhere, and one diagonally past a
-// corner, inside both slabs' reach, gets none of their product's small remainder.
-double dart_coverage(int x, int y, const Dart& d) {
-  if (std::hypot(x + 0.5 - d.x, y + 0.5 - d.y) > static_cast<double>(dart_reach(d))) return 0.0;
+// corner, inside both slabs' reach, gets none of their product's small remainder. None for a centre within
+// rounding of the reach, where the kernel's float test may fall either way.
+std::optional<double> dart_coverage(int x, int y, const Dart& d) {
+  const double distance = std::hypot(x + 0.5 - d.x, y + 0.5 - d.y), reach = dart_reach(d);
+  if (std::fabs(distance - reach) < 1e-4) return std::nullopt;
+  if (distance > reach) return 0.0;
   return oracle::pixel_dart_coverage(x, y, {d.x, d.y}, d.angle, d.half_length, d.half_width);
 }
 
@@ -88,26 +92,39 @@ TEST(BoldNoise, CoverageOfOneRectangleIsItsSlabsProductWithinACornerBoundOfExact
       d.half_length = std::round(d.half_length) + 0.5f;
     }
     const auto noise = deposit({d}, size, 1, 16);
-    double mass = 0;
+    const oracle::Vec2 centre{d.x, d.y}, along{std::cos(d.angle), std::sin(d.angle)},
+        across{-std::sin(d.angle), std::cos(d.angle)};
+    double mass = 0, model_mass = 0, exact_mass = 0;
     int corners = 0;
     for (int y = 0; y < size.height; ++y)
       for (int x = 0; x < size.width; ++x) {
-        const double model = dart_coverage(x, y, d);
-        const double exact = oracle::pixel_rectangle_overlap(x, y, {d.x, d.y}, d.angle, d.half_length, d.half_width);
         const float got = noise[4 * (y * size.width + x) + 3];
-        ASSERT_NEAR(got, model, 2e-5) << "pixel " << x << "," << y << " trial " << trial;
-        const bool corner = std::fabs(model - exact) > 1e-9;
-        corners += corner;
-        ASSERT_NEAR(got, exact, corner && !axis_parallel ? 0.025 : 2e-5)
-            << "pixel " << x << "," << y << " trial " << trial;
+        const double exact = oracle::pixel_rectangle_overlap(x, y, centre, d.angle, d.half_length, d.half_width);
+        const auto model = dart_coverage(x, y, d);
         mass += got;
+        model_mass += model ? *model : got;
+        exact_mass += exact;
+        if (!model) continue;
+        ASSERT_NEAR(got, *model, 2e-5) << "pixel " << x << "," << y << " trial " << trial;
+        // A corner pixel: both slabs' edges cross it.
+        const double in_along = oracle::pixel_slab_overlap(x, y, centre, along, d.half_length);
+        const double in_across = oracle::pixel_slab_overlap(x, y, centre, across, d.half_width);
+        const bool corner = in_along > 1e-12 && in_along < 1 - 1e-12 && in_across > 1e-12 && in_across < 1 - 1e-12;
+        corners += corner;
+        // An axis-parallel dart's angle is so to float precision (sin(float π) is 9e-8).
+        ASSERT_NEAR(*model, exact,
+                    !corner         ? 1e-9
+                    : axis_parallel ? 1e-6
+                                    : 0.025)
+            << "pixel " << x << "," << y << " trial " << trial;
       }
     if (!axis_parallel) {
       EXPECT_GT(corners, 0) << "trial " << trial;
     }
-    // The coverages of a rectangle inside the image add up to its area, but for its corner pixels' errors.
-    EXPECT_NEAR(mass, 4 * d.half_length * d.half_width,
-                0.025 * corners + 1e-3 * (1 + 4 * d.half_length * d.half_width));
+    const double area = 4 * d.half_length * d.half_width;
+    EXPECT_NEAR(exact_mass, area, 1e-6 * area);
+    EXPECT_NEAR(model_mass, exact_mass, 0.025 * corners + 1e-9);
+    EXPECT_NEAR(mass, model_mass, 1e-4 * (1 + area));
   }
 }
 
@@ -128,14 +145,18 @@ void expect_premultiplied_sums(int cell, float longest, int long_darts) {
     for (int x = 0; x < size.width; ++x) {
       for (int l = 0; l < layers; ++l) {
         double sum = 0, r = 0, g = 0, b = 0;
+        bool undecided = false;
         for (const auto& d : darts) {
           if (d.layer != l) continue;
-          const double delta = dart_coverage(x, y, d);
+          const auto coverage = dart_coverage(x, y, d);
+          undecided |= !coverage;
+          const double delta = coverage.value_or(0.0);
           sum += delta;
           r += delta * d.r;
           g += delta * d.g;
           b += delta * d.b;
         }
+        if (undecided) continue;
         const double density = std::min(1.0, sum);
         const float* got = &noise[4 * (l * size.pixels() + y * size.width + x)];
         ASSERT_NEAR(got[3], density, 1e-4);

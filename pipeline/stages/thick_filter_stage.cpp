@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <set>
 #include <string>
 #include <utility>
@@ -80,7 +81,7 @@ struct DirectionGroup {
 void append_line_steps(std::vector<cl_int2>& steps, const DirectionPass& pass, int width, int majors, int origin) {
   const int slope_fixed = static_cast<int>(std::round(pass.slope * 65536.0f));
   for (int m = 0; m < majors; ++m) {
-    const int minor = ((m + origin) * slope_fixed + 32768) >> 16;
+    const auto minor = static_cast<int>((std::int64_t{m + origin} * slope_fixed + 32768) >> 16);
     steps.push_back(cl_int2{{pass.x_major ? minor * width + m : m * width + minor, minor}});
   }
 }
@@ -115,7 +116,7 @@ std::vector<std::string> scratch_names(const ImageBufferKey& target, const std::
         scratch::kBandDirection.name, scratch::kBandParamLabels.name, scratch::kOrientedWeighted.name,
         scratch::kOrientedBoxed.name, scratch::kOrientedShares.name, scratch::kOrientedShareMasks.name,
         scratch::kOrientedAngles.name, scratch::kOrientedAngleCounts.name, scratch::kOrientedCoefficients.name,
-        scratch::kOrientedSums.name}) {
+        scratch::kOrientedSums.name, scratch::kOrientedLineSteps.name}) {
     names.push_back(name + suffix);
   }
   return names;

@@ -61,7 +61,7 @@ class ThickFilterStage : public Stage {
   std::size_t plane() const { return (options_.monochrome ? 2 : 4) * static_cast<std::size_t>(layers_) + 1; }
   std::size_t level_vectors() const { return (plane() * static_cast<std::size_t>(levels()) + 7) / 8; }
   int largest_orientations() const;  // the most directions any (S, T) group of the stroke table takes
-  std::size_t line_steps() const;    // the fast filter's steps along one line of each direction, in all
+  std::size_t line_steps() const;    // the step table's length: one line's steps a pass, for the largest band
   // The fast method runs on horizontal bands of the image (with halo rows the boxes reach), so its working
   // buffers stay within a fixed budget at any image size.
   int band_rows() const;
